@@ -1,0 +1,50 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.20)
+project(polyvol VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(POLYVOL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(POLYVOL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(POLYVOL_BUILD_EXAMPLES "Build the examples" ON)
+option(POLYVOL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(glm REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Warnings for our own targets only.
+add_library(polyvol_warnings INTERFACE)
+target_compile_options(polyvol_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                  -Wno-sign-conversion)
+if(POLYVOL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(mesh)
+#add_subdirectory(convert)
+#add_subdirectory(decimate)
+
+#add_subdirectory(cli)
+
+if(POLYVOL_BUILD_EXAMPLES OR POLYVOL_BUILD_TESTS)
+  #add_subdirectory(examples)
+endif()
+if(POLYVOL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  #add_subdirectory(tests)
+endif()
+if(POLYVOL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  #add_subdirectory(bench)
+endif()

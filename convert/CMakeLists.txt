@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: MIT
+add_library(polyvol_convert
+  src/plot3d.cpp
+  src/tetrahedralize.cpp)
+add_library(polyvol::convert ALIAS polyvol_convert)
+target_include_directories(polyvol_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(polyvol_convert PUBLIC polyvol::mesh PRIVATE polyvol_warnings)

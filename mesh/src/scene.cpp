@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#include "polyvol/mesh/scene.hpp"
+
+namespace polyvol {
+
+Grid& Scene::add(Grid grid) {
+    if (find(grid.name)) {
+        const std::string base = grid.name;
+        for (int n = 2;; ++n) {
+            grid.name = base + "~" + std::to_string(n);
+            if (!find(grid.name)) break;
+        }
+    }
+    grids_.push_back(std::move(grid));
+    return grids_.back();
+}
+
+const Grid* Scene::find(std::string_view name) const {
+    for (const auto& g : grids_)
+        if (g.name == name) return &g;
+    return nullptr;
+}
+
+const Grid& Scene::grid(std::string_view name) const {
+    if (const Grid* g = find(name)) return *g;
+    std::string have;
+    for (const auto& g : grids_) have += (have.empty() ? "" : ", ") + g.name;
+    throw Error("no grid '" + std::string(name) + "' in the scene (there are: " + have + ")");
+}
+
+Grid& Scene::grid(std::string_view name) {
+    return const_cast<Grid&>(static_cast<const Scene&>(*this).grid(name));
+}
+
+}  // namespace polyvol
