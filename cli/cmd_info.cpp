@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: MIT
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "scene_options.hpp"
+
+namespace polyvol::cli {
+
+namespace {
+
+nlohmann::json describe(const Grid& g) {
+    using nlohmann::json;
+    const Topology& t = g.topology;
+    json cells = json::object();
+    const auto counts = t.cell_type_counts();
+    for (int c = 0; c < n_cell_types; ++c)
+        if (counts[c]) cells[std::string(cell_type_name(static_cast<CellType>(c)))] = counts[c];
+    json fields = json::object();
+    for (const auto& [name, array] : g.vertex_properties.all()) {
+        std::optional<ValueRange> r;
+        std::string type;
+        if (auto* s = std::get_if<std::vector<double>>(&array)) r = value_range(*s), type = "scalar";
+        else if (auto* v = std::get_if<std::vector<glm::dvec3>>(&array)) r = magnitude_range(*v), type = "vector";
+        else continue;  // integer flags such as iblank are not fields
+        json f = {{"type", type}, {"association", "vertex"}};
+        if (r) f["min"] = r->min, f["max"] = r->max;
+        else f["min"] = nullptr, f["max"] = nullptr;
+        fields[name] = f;
+    }
+    const Bounds b = g.bounds();
+    json j = {{"name", g.name},
+              {"kind", g.kind == GridKind::curvilinear ? "curvilinear" : "unstructured"},
+              {"vertices", t.n_vertices()},
+              {"faces", t.n_faces()},
+              {"boundary_faces", t.n_boundary_faces()},
+              {"cells", cells},
+              {"fields", fields},
+              {"bounds", {{"min", {b.min.x, b.min.y, b.min.z}}, {"max", {b.max.x, b.max.y, b.max.z}}}},
+              {"bytes", g.bytes()}};
+    if (g.kind == GridKind::curvilinear) j["dims"] = g.dims;
+    if (!g.attributes.empty()) j["attributes"] = g.attributes;
+    return j;
+}
+
+void print_text(const nlohmann::json& grids) {
+    for (const auto& g : grids) {
+        std::printf("%s: %s", g["name"].get<std::string>().c_str(), g["kind"].get<std::string>().c_str());
+        if (g.contains("dims"))
+            std::printf(" %d x %d x %d", g["dims"][0].get<int>(), g["dims"][1].get<int>(), g["dims"][2].get<int>());
+        std::printf("\n  vertices %zu, faces %zu (%zu on the boundary), cells",
+                    g["vertices"].get<std::size_t>(), g["faces"].get<std::size_t>(),
+                    g["boundary_faces"].get<std::size_t>());
+        for (const auto& [type, n] : g["cells"].items()) std::printf(" %s %zu", type.c_str(), n.get<std::size_t>());
+        const auto& b = g["bounds"];
+        std::printf("\n  bounds [%g, %g] x [%g, %g] x [%g, %g]\n", b["min"][0].get<double>(),
+                    b["max"][0].get<double>(), b["min"][1].get<double>(), b["max"][1].get<double>(),
+                    b["min"][2].get<double>(), b["max"][2].get<double>());
+        for (const auto& [name, f] : g["fields"].items()) {
+            if (f["min"].is_null()) std::printf("  %-20s (no finite value)\n", name.c_str());
+            else
+                std::printf("  %-20s %s %.6g .. %.6g\n", name.c_str(),
+                            f["type"] == "vector" ? "|v|" : "   ", f["min"].get<double>(), f["max"].get<double>());
+        }
+        std::printf("  memory %.2f MB\n", g["bytes"].get<double>() / 1e6);
+    }
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app) {
+    auto* cmd = app.add_subcommand("info", "Describe each grid of a scene");
+    auto scene_options = std::make_shared<SceneOptions>();
+    auto json_out = std::make_shared<bool>(false);
+    scene_options->add_to(*cmd);
+    cmd->add_flag("--json", *json_out, "Print one JSON object");
+    cmd->callback([scene_options, json_out] {
+        Scene scene = scene_options->load();
+        nlohmann::json grids = nlohmann::json::array();
+        for (Grid& g : scene.grids()) {
+            g.topology.build_vertex_neighbours();  // counted in "bytes": decimation needs them
+            grids.push_back(describe(g));
+        }
+        if (*json_out) std::cout << nlohmann::json{{"grids", grids}}.dump(2) << "\n";
+        else print_text(grids);
+    });
+}
+
+}  // namespace polyvol::cli

@@ -1,0 +1,11 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Each polyvol command registers itself on the app; its callback does the work and throws
+/// polyvol::Error on failure, which main() turns into one message and exit code 2.
+#include <CLI/CLI.hpp>
+
+namespace polyvol::cli {
+
+void add_info_command(CLI::App& app);
+
+}  // namespace polyvol::cli

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#include "scene_options.hpp"
+
+namespace polyvol::cli {
+
+namespace {
+std::optional<bool> yes_no(const std::string& v) {
+    if (v.empty()) return std::nullopt;
+    return v == "yes";
+}
+}  // namespace
+
+void SceneOptions::add_to(CLI::App& cmd) {
+    cmd.add_option("inputs", inputs,
+                   "Scene files; a PLOT3D grid names its Q and function files after '+': "
+                   "grid.xyz+grid.q")
+        ->required();
+    cmd.add_option("--format", format, "Force the input format")->check(CLI::IsMember({"plot3d"}));
+    auto* g = cmd.add_option_group("PLOT3D layout", "Force what detection cannot tell");
+    g->add_option("--endian", endian, "Byte order")->check(CLI::IsMember({"little", "big"}));
+    g->add_option("--records", records, "Fortran record markers")->check(CLI::IsMember({"yes", "no"}));
+    g->add_option("--real-bytes", real_bytes, "4 (float32) or 8 (float64)")->check(CLI::IsMember({4, 8}));
+    g->add_option("--iblank", iblank, "IBLANK array present")->check(CLI::IsMember({"yes", "no"}));
+    g->add_option("--multi-grid", multi_grid, "Grid-count header present")->check(CLI::IsMember({"yes", "no"}));
+    g->add_flag("--ascii", ascii, "Text PLOT3D files");
+    g->add_option("--gamma", gamma, "Ratio of specific heats for pressure and Mach number")
+        ->check(CLI::Range(1.0001, 10.0));
+}
+
+LoadOptions SceneOptions::load_options() const {
+    LoadOptions o;
+    if (format == "plot3d") o.format = FileFormat::plot3d;
+    if (!endian.empty()) o.plot3d.endian = endian == "big" ? Endian::big : Endian::little;
+    o.plot3d.fortran_records = yes_no(records);
+    if (real_bytes) o.plot3d.real_bytes = real_bytes;
+    o.plot3d.iblank = yes_no(iblank);
+    o.plot3d.multi_grid = yes_no(multi_grid);
+    if (ascii) o.plot3d.ascii = true;
+    o.plot3d.gamma = gamma;
+    return o;
+}
+
+Scene SceneOptions::load() const { return load_scene(inputs, load_options()); }
+
+}  // namespace polyvol::cli

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The options every command that reads a scene shares: the input specs and how to read them.
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "polyvol/convert/scene_io.hpp"
+
+namespace polyvol::cli {
+
+struct SceneOptions {
+    std::vector<std::string> inputs;
+    std::string format;          ///< "" = by extension
+    std::string endian;          ///< "", "little", "big"
+    std::string records;         ///< "", "yes", "no"
+    int real_bytes = 0;          ///< 0 = detect
+    std::string iblank;          ///< "", "yes", "no"
+    std::string multi_grid;      ///< "", "yes", "no"
+    bool ascii = false;
+    double gamma = 1.4;
+
+    void add_to(CLI::App& cmd);
+    LoadOptions load_options() const;
+    Scene load() const;
+};
+
+}  // namespace polyvol::cli

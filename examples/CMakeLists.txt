@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: MIT
+# Each example is a short program over the library API; the test suite builds and runs it.
+function(polyvol_add_example name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} polyvol_warnings)
+  if(POLYVOL_BUILD_TESTS)
+    add_test(NAME example.${name} COMMAND ${name} ${PROJECT_SOURCE_DIR}/examples/data)
+  endif()
+endfunction()
+
+polyvol_add_example(load_bluntfin polyvol::mesh polyvol::convert)
