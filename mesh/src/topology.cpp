@@ -3,13 +3,38 @@
 
 #include <algorithm>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "polyvol/mesh/error.hpp"
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 namespace polyvol {
 
 namespace {
+
+/// Asks for transparent huge pages on a large buffer before its first touch: on a 10-million
+/// tetrahedron mesh page faults otherwise cost about a third of the build.
+void advise_huge_pages(void* data, std::size_t bytes) {
+#ifdef __linux__
+    constexpr std::uintptr_t huge = 2u << 20;
+    if (bytes < 4 * huge) return;
+    const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+    (void)data, (void)bytes;
+#endif
+}
+
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+    v.reserve(n);
+    advise_huge_pages(v.data(), n * sizeof(T));
+}
 
 std::string list_vertices(std::span<const Index> v) {
     std::string s = "(";
@@ -69,14 +94,17 @@ bool same_key(const FaceRecord& a, const FaceRecord& b) {
 Index min_vertex(std::span<const Index> v) { return *std::min_element(v.begin(), v.end()); }
 
 void sorted_rest(std::span<const Index> v, Index out[3]) {
-    Index s[4] = {0, 0, 0, 0};
-    const std::size_t n = v.size();
-    for (std::size_t i = 0; i < n; ++i) {  // insertion sort of 3 or 4 values
-        Index x = v[i];
-        std::size_t j = i;
-        for (; j > 0 && s[j - 1] > x; --j) s[j] = s[j - 1];
-        s[j] = x;
-    }
+    // A sorting network: branch-free min/max instead of a general sort of 3 or 4 values.
+    auto order = [](Index& a, Index& b) {
+        const Index lo = std::min(a, b), hi = std::max(a, b);
+        a = lo, b = hi;
+    };
+    Index s[4] = {v[0], v[1], v[2], v.size() == 4 ? v[3] : invalid_index};
+    order(s[0], s[1]);
+    order(s[2], s[3]);
+    order(s[0], s[2]);
+    order(s[1], s[3]);
+    order(s[1], s[2]);
     out[0] = s[1];
     out[1] = s[2];
     out[2] = v.size() == 4 ? s[3] : invalid_index;
@@ -106,42 +134,44 @@ void validate_cells(Index n_vertices, const CellArrays& cells) {
     for (std::size_t c = 0; c < cells.size(); ++c) {
         const auto cv = cells.vertices[c];
         const CellType t = cells.type[c];
-        const std::string which = "cell " + std::to_string(c) + " (" +
-                                  std::string(cell_type_name(t)) + ")";
+        // a lambda, so the message is only built when a check fails
+        const auto which = [&] {
+            return "cell " + std::to_string(c) + " (" + std::string(cell_type_name(t)) + ")";
+        };
         if (t == CellType::polyhedron) {
             if (n_poly >= cells.polyhedron_face_count.size())
-                throw Error(which + " has no face list");
+                throw Error(which() + " has no face list");
             const Index nf = cells.polyhedron_face_count[n_poly++];
-            if (nf < 4) throw Error(which + " has " + std::to_string(nf) + " faces; at least 4 needed");
-            if (cv.size() < 4) throw Error(which + " has " + std::to_string(cv.size()) + " vertices; at least 4 needed");
+            if (nf < 4) throw Error(which() + " has " + std::to_string(nf) + " faces; at least 4 needed");
+            if (cv.size() < 4) throw Error(which() + " has " + std::to_string(cv.size()) + " vertices; at least 4 needed");
             for (Index lf = 0; lf < nf; ++lf, ++poly_rows) {
                 if (poly_rows >= cells.polyhedron_faces.size())
-                    throw Error(which + ": polyhedron face rows run out");
+                    throw Error(which() + ": polyhedron face rows run out");
                 const auto fv = cells.polyhedron_faces[poly_rows];
                 if (fv.size() < 3)
-                    throw Error(which + " face " + std::to_string(lf) + " has fewer than 3 vertices");
+                    throw Error(which() + " face " + std::to_string(lf) + " has fewer than 3 vertices");
                 for (std::size_t a = 0; a < fv.size(); ++a) {
                     if (std::find(cv.begin(), cv.end(), fv[a]) == cv.end())
-                        throw Error(which + " face " + std::to_string(lf) + " uses vertex " +
+                        throw Error(which() + " face " + std::to_string(lf) + " uses vertex " +
                                     std::to_string(fv[a]) + " that is not in the cell");
                     for (std::size_t b = a + 1; b < fv.size(); ++b)
                         if (fv[a] == fv[b])
-                            throw Error(which + " face " + std::to_string(lf) + " repeats vertex " +
+                            throw Error(which() + " face " + std::to_string(lf) + " repeats vertex " +
                                         std::to_string(fv[a]));
                 }
             }
         } else if (static_cast<int>(cv.size()) != descriptor(t).n_vertices) {
-            throw Error(which + " has " + std::to_string(cv.size()) + " vertices; a " +
+            throw Error(which() + " has " + std::to_string(cv.size()) + " vertices; a " +
                         std::string(cell_type_name(t)) + " has " +
                         std::to_string(descriptor(t).n_vertices));
         }
         for (std::size_t a = 0; a < cv.size(); ++a) {
             if (cv[a] >= n_vertices)
-                throw Error(which + " uses vertex " + std::to_string(cv[a]) + " of only " +
+                throw Error(which() + " uses vertex " + std::to_string(cv[a]) + " of only " +
                             std::to_string(n_vertices));
             for (std::size_t b = a + 1; b < cv.size(); ++b)
                 if (cv[a] == cv[b])
-                    throw Error(which + " repeats vertex " + std::to_string(cv[a]) + " " +
+                    throw Error(which() + " repeats vertex " + std::to_string(cv[a]) + " " +
                                 list_vertices(cv));
         }
     }
@@ -206,7 +236,9 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         ++slot;
     });
     for (std::size_t v = 0; v < n_vertices; ++v) bucket_begin[v + 1] += bucket_begin[v];
-    std::vector<FaceRecord> records(bucket_begin[n_vertices]);
+    // Left uninitialised: every record is written by the fill pass below.
+    std::unique_ptr<FaceRecord[]> records(new FaceRecord[bucket_begin[n_vertices]]);
+    advise_huge_pages(records.get(), bucket_begin[n_vertices] * sizeof(FaceRecord));
     {
         std::vector<Index> fill(bucket_begin.begin(), bucket_begin.end() - 1);
         slot = 0;
@@ -220,16 +252,18 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         });
     }
 
-    // Vertex lists per slot are needed again to store faces and check orientation:
-    // keep the slot -> (cell, local face) way to them through the cell offsets.
-    std::vector<Index> slot_cell(n_slots);
-    std::vector<std::uint8_t> slot_local(n_slots);
-    slot = 0;
-    walker.for_each([&](std::size_t c, Index lf, std::span<const Index>) {
-        slot_cell[slot] = static_cast<Index>(c);
-        slot_local[slot] = static_cast<std::uint8_t>(std::min<Index>(lf, 255));
-        ++slot;
-    });
+    // Slot -> (cell, local face): arithmetic when every cell has the same face count,
+    // through a slot -> cell array otherwise.
+    const std::size_t slots_per_cell = slot_offsets.empty() && cells.size() ? n_slots / cells.size() : 0;
+    std::vector<Index> slot_cell;
+    if (!slot_offsets.empty()) {
+        slot_cell.resize(n_slots);
+        for (std::size_t c = 0; c < cells.size(); ++c)
+            std::fill(slot_cell.begin() + slot_offsets[c], slot_cell.begin() + slot_offsets[c + 1], Index(c));
+    }
+    auto cell_of_slot = [&](Index s) -> Index {
+        return slots_per_cell ? static_cast<Index>(s / slots_per_cell) : slot_cell[s];
+    };
     // Polyhedron face rows by slot (only for polyhedra).
     std::vector<Index> poly_row_of_slot;
     if (!cells.polyhedron_faces.empty()) {
@@ -242,64 +276,36 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         });
     }
     auto slot_vertices = [&](Index s, Index* scratch) -> std::span<const Index> {
-        const Index c = slot_cell[s];
+        const Index c = cell_of_slot(s);
         if (cells.type[c] == CellType::polyhedron) return cells.polyhedron_faces[poly_row_of_slot[s]];
         const CellDescriptor& d = descriptor(cells.type[c]);
-        const int lf = slot_local[s];
+        const std::size_t lf = slots_per_cell ? s % slots_per_cell : s - slot_offsets[c];
         const auto cv = cells.vertices[c];
         for (int k = 0; k < d.face_size[lf]; ++k) scratch[k] = cv[d.faces[lf][k]];
         return {scratch, static_cast<std::size_t>(d.face_size[lf])};
-    };
-
-    std::vector<Index> slot_halfface(n_slots, invalid_index);
-    std::vector<Index> face_values;
-    std::vector<Index> face_offsets{0};
-    bool faces_uniform = true;
-    std::size_t face_size0 = 0;
-    face_values.reserve(n_slots / 2 * 3 + 16);
-    t.halfface_cell_.reserve(n_slots + 16);
-
-    auto emit_face = [&](Index s0, Index s1) {
-        const Index f = static_cast<Index>(face_offsets.size() - 1);
-        Index buf0[4], buf1[4];
-        const auto copy = slot_vertices(s0, buf0);
-        if (s1 != invalid_index) {
-            const auto gv = slot_vertices(s1, buf1);
-            const int o = relative_orientation(copy, gv);
-            if (o != -1) {
-                const std::string what =
-                    o == 1 ? " use it with the same orientation: one of them is inverted or listed twice"
-                           : " list its vertices in different cyclic orders";
-                throw Error("face " + list_vertices(copy) + ": cells " +
-                            std::to_string(slot_cell[s0]) + " and " + std::to_string(slot_cell[s1]) + what);
-            }
-        }
-        if (f == 0) face_size0 = copy.size();
-        faces_uniform = faces_uniform && copy.size() == face_size0;
-        face_values.insert(face_values.end(), copy.begin(), copy.end());
-        face_offsets.push_back(static_cast<Index>(face_values.size()));
-        slot_halfface[s0] = 2 * f;
-        t.halfface_cell_.push_back(slot_cell[s0]);
-        if (s1 != invalid_index) {
-            slot_halfface[s1] = 2 * f + 1;
-            t.halfface_cell_.push_back(slot_cell[s1]);
-        } else {
-            t.halfface_cell_.push_back(invalid_index);
-            ++t.n_boundary_faces_;
-        }
     };
     auto shared_by_three = [&](std::span<const Index> slots) {
         Index buf[4];
         const auto fv = slot_vertices(slots[0], buf);
         std::string who;
-        for (Index s : slots) who += (who.empty() ? "" : ", ") + std::to_string(slot_cell[s]);
+        for (Index s : slots) who += (who.empty() ? "" : ", ") + std::to_string(cell_of_slot(s));
         return Error("face " + list_vertices(fv) + " is shared by " + std::to_string(slots.size()) +
                      " cells (" + who + "); a face has at most two");
     };
 
+    // Sort each bucket and count faces first, so the face arrays are allocated once, exactly.
+    std::size_t n_faces = 0, n_face_values = 0;
+    std::size_t face_size0 = 0;
+    bool faces_uniform = true;
+    auto count_face = [&](std::size_t size) {
+        if (n_faces == 0) face_size0 = size;
+        faces_uniform = faces_uniform && size == face_size0;
+        ++n_faces;
+        n_face_values += size;
+    };
     for (std::size_t v = 0; v < n_vertices; ++v) {
-        FaceRecord* b = records.data() + bucket_begin[v];
-        FaceRecord* e = records.data() + bucket_begin[v + 1];
+        FaceRecord* b = records.get() + bucket_begin[v];
+        FaceRecord* e = records.get() + bucket_begin[v + 1];
         if (e - b <= 16) {  // buckets are small: insertion sort beats std::sort here
             for (FaceRecord* i = b + 1; i < e; ++i)
                 for (FaceRecord* j = i; j > b && *j < *(j - 1); --j) std::swap(*j, *(j - 1));
@@ -309,32 +315,76 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         for (FaceRecord* r = b; r < e;) {
             FaceRecord* run = r + 1;
             while (run < e && same_key(*run, *r)) ++run;
-            const auto n = run - r;
-            if (n > 2) {
+            if (run - r > 2) {
                 std::vector<Index> slots;
                 for (FaceRecord* q = r; q < run; ++q) slots.push_back(q->slot);
                 throw shared_by_three(slots);
             }
-            emit_face(r->slot, n == 2 ? (r + 1)->slot : invalid_index);
+            count_face(r->rest[2] == invalid_index ? 3 : 4);
             r = run;
         }
     }
-    if (!large_slots.empty()) {
-        std::map<std::vector<Index>, std::vector<Index>> by_set;
-        for (Index s : large_slots) {
-            Index buf[4];
-            auto fv = slot_vertices(s, buf);
-            std::vector<Index> key(fv.begin(), fv.end());
-            std::sort(key.begin(), key.end());
-            by_set[key].push_back(s);
+    std::map<std::vector<Index>, std::vector<Index>> large_by_set;
+    for (Index s : large_slots) {
+        auto fv = cells.polyhedron_faces[poly_row_of_slot[s]];
+        std::vector<Index> key(fv.begin(), fv.end());
+        std::sort(key.begin(), key.end());
+        large_by_set[key].push_back(s);
+    }
+    for (const auto& [key, slots] : large_by_set) {
+        if (slots.size() > 2) throw shared_by_three(slots);
+        count_face(key.size());
+    }
+
+    std::vector<Index> slot_halfface;  // every slot is written by emit_face
+    reserve_huge(slot_halfface, n_slots);
+    slot_halfface.resize(n_slots);
+    std::vector<Index> face_values;
+    std::vector<Index> face_offsets;
+    reserve_huge(face_values, n_face_values);
+    if (!faces_uniform) face_offsets.reserve(n_faces + 1), face_offsets.push_back(0);
+    reserve_huge(t.halfface_cell_, 2 * n_faces);
+
+    auto emit_face = [&](Index s0, Index s1) {
+        const Index f = static_cast<Index>(t.halfface_cell_.size() / 2);
+        Index buf0[4], buf1[4];
+        const auto fv = slot_vertices(s0, buf0);
+        if (s1 != invalid_index) {
+            const auto gv = slot_vertices(s1, buf1);
+            const int o = relative_orientation(fv, gv);
+            if (o != -1) {
+                const std::string what =
+                    o == 1 ? " use it with the same orientation: one of them is inverted or listed twice"
+                           : " list its vertices in different cyclic orders";
+                throw Error("face " + list_vertices(fv) + ": cells " + std::to_string(cell_of_slot(s0)) +
+                            " and " + std::to_string(cell_of_slot(s1)) + what);
+            }
         }
-        for (const auto& [key, slots] : by_set) {
-            if (slots.size() > 2) throw shared_by_three(slots);
-            emit_face(slots[0], slots.size() == 2 ? slots[1] : invalid_index);
+        for (Index v : fv) face_values.push_back(v);
+        if (!faces_uniform) face_offsets.push_back(static_cast<Index>(face_values.size()));
+        slot_halfface[s0] = 2 * f;
+        t.halfface_cell_.push_back(cell_of_slot(s0));
+        if (s1 != invalid_index) {
+            slot_halfface[s1] = 2 * f + 1;
+            t.halfface_cell_.push_back(cell_of_slot(s1));
+        } else {
+            t.halfface_cell_.push_back(invalid_index);
+            ++t.n_boundary_faces_;
+        }
+    };
+    for (std::size_t v = 0; v < n_vertices; ++v) {
+        const FaceRecord* b = records.get() + bucket_begin[v];
+        const FaceRecord* e = records.get() + bucket_begin[v + 1];
+        for (const FaceRecord* r = b; r < e;) {
+            const bool pair = r + 1 < e && same_key(r[1], *r);
+            emit_face(r->slot, pair ? r[1].slot : invalid_index);
+            r += pair ? 2 : 1;
         }
     }
-    records = {};
-    bucket_begin = {};
+    for (const auto& [key, slots] : large_by_set)
+        emit_face(slots[0], slots.size() == 2 ? slots[1] : invalid_index);
+    records.reset();  // free the scratch before the outputs are moved in
+    std::vector<Index>().swap(bucket_begin);
 
     t.face_vertices_ = faces_uniform ? RaggedArray::uniform(face_size0, std::move(face_values))
                                      : RaggedArray::from_offsets(std::move(face_offsets),
@@ -343,7 +393,6 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
                             ? RaggedArray::uniform(cells.size() ? n_slots / cells.size() : 0,
                                                    std::move(slot_halfface))
                             : RaggedArray::from_offsets(std::move(slot_offsets), std::move(slot_halfface));
-    t.halfface_cell_.shrink_to_fit();
 
     t.vertex_exterior_.assign(n_vertices, 0);
     for (Index f = 0; f < t.n_faces(); ++f)
@@ -361,7 +410,9 @@ void Topology::build_vertex_neighbours() {
     const auto& cv_values = cells_.vertices.values();
     for (Index v : cv_values) ++vc_begin[v + 1];
     for (std::size_t v = 0; v < nv; ++v) vc_begin[v + 1] += vc_begin[v];
-    std::vector<Index> vc(vc_begin[nv]);
+    std::vector<Index> vc;
+    reserve_huge(vc, vc_begin[nv]);
+    vc.resize(vc_begin[nv]);
     {
         std::vector<Index> fill(vc_begin.begin(), vc_begin.end() - 1);
         for (Index c = 0; c < n_cells(); ++c)
@@ -371,7 +422,7 @@ void Topology::build_vertex_neighbours() {
     std::vector<Index> stamp(nv, invalid_index);
     neighbour_offsets_.assign(nv + 1, 0);
     neighbour_indices_.clear();
-    neighbour_indices_.reserve(vc.size() * 3 / 2);
+    reserve_huge(neighbour_indices_, vc.size() * 3 / 2);
     for (std::size_t v = 0; v < nv; ++v) {
         const std::size_t begin = neighbour_indices_.size();
         stamp[v] = static_cast<Index>(v);
@@ -388,8 +439,8 @@ void Topology::build_vertex_neighbours() {
 }
 
 void Topology::drop_vertex_neighbours() {
-    neighbour_offsets_ = {};
-    neighbour_indices_ = {};
+    std::vector<Index>().swap(neighbour_offsets_);  // `= {}` would keep the capacity
+    std::vector<Index>().swap(neighbour_indices_);
 }
 
 std::array<std::size_t, n_cell_types> Topology::cell_type_counts() const {

@@ -47,9 +47,9 @@ public:
     Topology topology;
     /// positions: n_vertices x 3, in the file's units.
     std::vector<glm::dvec3> positions;
-    PropertySet vertex_properties{"vertex"};
-    PropertySet face_properties{"face"};
-    PropertySet cell_properties{"cell"};
+    PropertySet vertex_properties{"vertex", "vertices"};
+    PropertySet face_properties{"face", "faces"};
+    PropertySet cell_properties{"cell", "cells"};
     /// Scalars that describe the whole grid, e.g. PLOT3D's free-stream "mach", "alpha",
     /// "reynolds", "time".
     std::map<std::string, double, std::less<>> attributes;

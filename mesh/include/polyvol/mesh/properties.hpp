@@ -27,7 +27,9 @@ inline constexpr bool is_property_type =
 class PropertySet {
 public:
     PropertySet() = default;
-    explicit PropertySet(std::string entity) : entity_(std::move(entity)) {}
+    /// entity: "vertex", "face" or "cell"; entities: its plural, for messages.
+    PropertySet(std::string entity, std::string entities)
+        : entity_(std::move(entity)), entities_(std::move(entities)) {}
 
     /// Number of entities every property has (vertices, faces or cells).
     std::size_t n_entities() const { return n_entities_; }
@@ -39,7 +41,7 @@ public:
         static_assert(is_property_type<T>);
         if (values.size() != n_entities_)
             throw Error(entity_ + " property '" + name + "' has " + std::to_string(values.size()) +
-                        " values for " + std::to_string(n_entities_) + " " + entity_ + "s");
+                        " values for " + std::to_string(n_entities_) + " " + entities_);
         auto& slot = properties_[name];
         slot = std::move(values);
         return std::get<std::vector<T>>(slot);
@@ -75,6 +77,7 @@ private:
     Error missing(std::string_view name, bool wrong_type) const;
 
     std::string entity_ = "entity";
+    std::string entities_ = "entities";
     std::size_t n_entities_ = 0;
     std::map<std::string, PropertyArray, std::less<>> properties_;
 };
