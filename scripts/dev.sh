@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Set-up, build and run on a fresh Debian 12 machine.
+#   scripts/dev.sh main   install what is missing, build (Release), run the main job
+#   scripts/dev.sh test   install what is missing, build (Release), run the whole test suite
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode=${1:-main}
+build=${POLYVOL_BUILD_DIR:-build}
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  libglm-dev libopenmesh-dev libtet1.5-dev zlib1g-dev libpng-dev
+  libcli11-dev nlohmann-json3-dev libtbb-dev
+  libgtest-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" --parallel "$(nproc)"
+
+case "$mode" in
+  main)
+    "$build/cli/polyvol" info examples/data/bluntfinxyz.bin+examples/data/bluntfinq.bin
+    ;;
+  test)
+    ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 600
+    ;;
+  *)
+    echo "usage: scripts/dev.sh main|test" >&2
+    exit 2
+    ;;
+esac
