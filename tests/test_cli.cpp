@@ -1,1 +1,103 @@
+// SPDX-License-Identifier: MIT
+// `polyvol info` end to end: JSON contents on the bundled data, and clear failures.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+using polyvol::testing::bluntfin_spec;
+using polyvol::testing::data;
+using polyvol::testing::run_cli;
+
+TEST(CliInfo, BluntFinJson) {
+    const auto r = run_cli("info --json " + bluntfin_spec());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["grids"].size(), 1u);
+    const auto& g = j["grids"][0];
+    EXPECT_EQ(g["name"], "bluntfinxyz");
+    EXPECT_EQ(g["kind"], "curvilinear");
+    EXPECT_EQ(g["vertices"], 40960);
+    EXPECT_EQ(g["faces"], 115816);
+    EXPECT_EQ(g["boundary_faces"], 2 * (31 * 31 + 39 * 31 + 39 * 31));
+    EXPECT_EQ(g["cells"], nlohmann::json({{"hex", 37479}}));
+    EXPECT_EQ(g["dims"], nlohmann::json({40, 32, 32}));
+    EXPECT_NEAR(g["fields"]["density"]["min"].get<double>(), 0.1926, 1e-4);
+    EXPECT_NEAR(g["fields"]["density"]["max"].get<double>(), 4.9775, 1e-4);
+    EXPECT_EQ(g["fields"]["momentum"]["type"], "vector");
+    EXPECT_TRUE(g["fields"].contains("pressure"));
+    EXPECT_TRUE(g["fields"].contains("mach"));
+    EXPECT_GT(g["bytes"].get<double>(), 40960.0 * 24);
+    EXPECT_LT(g["bounds"]["min"][0].get<double>(), g["bounds"]["max"][0].get<double>());
+    EXPECT_NEAR(g["attributes"]["mach"].get<double>(), 2.95, 1e-6);
+}
+
+TEST(CliInfo, BluntFinText) {
+    const auto r = run_cli("info " + bluntfin_spec());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("vertices 40960, faces 115816 (6758 on the boundary), cells hex 37479"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("density"), std::string::npos);
+}
+
+TEST(CliInfo, TwoOverlappingBlocks) {
+    const auto r = run_cli("info --json " + data("multi-bin.xyz") + "+" + data("multi-bin.q"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["grids"].size(), 2u);
+    for (const auto& g : j["grids"]) {
+        EXPECT_EQ(g["dims"], nlohmann::json({8, 12, 12}));
+        EXPECT_EQ(g["vertices"], 8 * 12 * 12);
+        EXPECT_EQ(g["cells"]["hex"], 7 * 11 * 11);
+    }
+    const auto& a = j["grids"][0]["bounds"];
+    const auto& b = j["grids"][1]["bounds"];
+    for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_LE(a["min"][axis].get<double>(), b["max"][axis].get<double>());
+        EXPECT_LE(b["min"][axis].get<double>(), a["max"][axis].get<double>());
+    }
+    EXPECT_EQ(j["grids"][0]["name"], "multi-bin/1");
+    EXPECT_EQ(j["grids"][1]["name"], "multi-bin/2");
+}
+
+TEST(CliErrors, MissingFile) {
+    const auto r = run_cli("info /nonexistent/grid.xyz");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("/nonexistent/grid.xyz"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+}
+
+TEST(CliErrors, TruncatedFile) {
+    const auto path = std::filesystem::temp_directory_path() / "polyvol-truncated.xyz";
+    {
+        const std::string bytes = polyvol::testing::slurp(data("bluntfinxyz.bin"));
+        std::ofstream(path, std::ios::binary).write(bytes.data(), 100000);
+    }
+    const auto r = run_cli("info " + path.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(path.string()), std::string::npos) << r.err;
+    std::filesystem::remove(path);
+}
+
+TEST(CliErrors, BadOptionValues) {
+    EXPECT_EQ(run_cli("info --real-bytes 5 " + bluntfin_spec()).code, 2);
+    EXPECT_EQ(run_cli("info --endian middle " + bluntfin_spec()).code, 2);
+    EXPECT_EQ(run_cli("info").code, 2);              // no input
+    EXPECT_EQ(run_cli("").code, 2);                  // no command
+    EXPECT_EQ(run_cli("frobnicate x").code, 2);      // unknown command
+    const auto r = run_cli("info " + data("bluntfinxyz.bin") + "+");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("empty file name"), std::string::npos) << r.err;
+}
+
+TEST(CliErrors, UnknownExtension) {
+    const auto r = run_cli("info grid.unknownext");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("grid.unknownext"), std::string::npos) << r.err;
+}
+
+TEST(CliHelp, ExitsZero) {
+    const auto r = run_cli("--help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("info"), std::string::npos);
+}
