@@ -2,6 +2,9 @@
 add_library(polyvol_convert
   src/file_io.cpp
   src/plot3d.cpp
+  src/plot3d_layout.cpp
+  src/plot3d_stream.cpp
+  src/plot3d_write.cpp
   src/scene_io.cpp
   src/tetrahedralize.cpp)
 add_library(polyvol::convert ALIAS polyvol_convert)
