@@ -32,16 +32,20 @@ endif()
 
 add_subdirectory(mesh)
 add_subdirectory(convert)
-#add_subdirectory(decimate)
+add_subdirectory(render)
+add_subdirectory(decimate)
 
 add_subdirectory(cli)
 
+# Before the examples: the test suite runs each of them.
+if(POLYVOL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
 if(POLYVOL_BUILD_EXAMPLES OR POLYVOL_BUILD_TESTS)
   add_subdirectory(examples)
 endif()
 if(POLYVOL_BUILD_TESTS)
-  enable_testing()
-  find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
 if(POLYVOL_BUILD_BENCH)

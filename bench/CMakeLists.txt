@@ -1,3 +1,13 @@
 # SPDX-License-Identifier: MIT
 add_executable(bench_topology bench_topology.cpp)
 target_link_libraries(bench_topology PRIVATE polyvol::mesh polyvol::convert benchmark::benchmark polyvol_warnings)
+
+add_executable(bench_decimate bench_decimate.cpp)
+target_link_libraries(bench_decimate PRIVATE polyvol::mesh polyvol::convert polyvol::decimate polyvol::render
+                                             TBB::tbb benchmark::benchmark polyvol_warnings)
+target_compile_definitions(bench_decimate PRIVATE POLYVOL_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE polyvol::mesh polyvol::convert polyvol::decimate polyvol::render
+                                           benchmark::benchmark polyvol_warnings)
+target_compile_definitions(bench_render PRIVATE POLYVOL_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")

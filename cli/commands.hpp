@@ -7,5 +7,9 @@
 namespace polyvol::cli {
 
 void add_info_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+void add_decimate_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_tetrahedralize_command(CLI::App& app);
 
 }  // namespace polyvol::cli

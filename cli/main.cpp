@@ -10,6 +10,10 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", "polyvol 0.1.0");
     polyvol::cli::add_info_command(app);
+    polyvol::cli::add_convert_command(app);
+    polyvol::cli::add_decimate_command(app);
+    polyvol::cli::add_render_command(app);
+    polyvol::cli::add_tetrahedralize_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -10,3 +10,27 @@ add_library(polyvol_convert
 add_library(polyvol::convert ALIAS polyvol_convert)
 target_include_directories(polyvol_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(polyvol_convert PUBLIC polyvol::mesh PRIVATE polyvol_warnings)
+target_sources(polyvol_convert PRIVATE
+  src/format_util.cpp
+  src/polydata.cpp
+  src/vtk_xml_codec.cpp
+  src/fields.cpp
+  src/vtk_legacy.cpp)
+target_link_libraries(polyvol_convert PRIVATE ZLIB::ZLIB)
+find_package(EXPAT REQUIRED)
+target_sources(polyvol_convert PRIVATE src/vtk_xml.cpp)
+target_link_libraries(polyvol_convert PRIVATE EXPAT::EXPAT)
+target_sources(polyvol_convert PRIVATE src/gmsh.cpp)
+target_sources(polyvol_convert PRIVATE src/tetgen_files.cpp)
+target_sources(polyvol_convert PRIVATE src/off.cpp)
+target_sources(polyvol_convert PRIVATE src/medit.cpp)
+# TetGen meshing (tetgen.cpp) runs TetGen in its own helper executable, polyvol-tetgen
+# (tetgen_helper/, AGPL-3.0 when built); polyvol_convert never links TetGen. Surfaces via OpenMesh.
+option(POLYVOL_WITH_TETGEN "Build the TetGen helper (AGPL-3.0)" ON)
+find_package(OpenMesh REQUIRED)
+target_sources(polyvol_convert PRIVATE src/tetgen.cpp src/surface_io.cpp src/csv_points.cpp)
+target_link_libraries(polyvol_convert PRIVATE OpenMeshCore)
+if(POLYVOL_WITH_TETGEN)
+  add_subdirectory(tetgen_helper)
+  target_compile_definitions(polyvol_convert PRIVATE POLYVOL_TETGEN_BUILD_PATH="$<TARGET_FILE:polyvol-tetgen>")
+endif()

@@ -1,6 +1,17 @@
 # SPDX-License-Identifier: MIT
-# The decimation module (histograms, bucket strategies, masks) is built by its own issue.
-add_library(polyvol_decimate INTERFACE)
+# Histograms, bucket strategies and decimation masks (paper sections 3.1 and 3.2).
+find_package(TBB REQUIRED)
+# Static library: its users link TBB too, from other directories.
+get_target_property(polyvol_tbb_global TBB::tbb IMPORTED_GLOBAL)
+if(NOT polyvol_tbb_global)
+  set_target_properties(TBB::tbb PROPERTIES IMPORTED_GLOBAL TRUE)
+endif()
+add_library(polyvol_decimate
+  src/histogram.cpp
+  src/buckets.cpp
+  src/mask.cpp
+  src/target.cpp
+  src/local.cpp)
 add_library(polyvol::decimate ALIAS polyvol_decimate)
-target_include_directories(polyvol_decimate INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(polyvol_decimate INTERFACE polyvol::mesh)
+target_include_directories(polyvol_decimate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(polyvol_decimate PUBLIC polyvol::mesh PRIVATE TBB::tbb polyvol_warnings)

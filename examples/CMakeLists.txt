@@ -9,3 +9,9 @@ function(polyvol_add_example name)
 endfunction()
 
 polyvol_add_example(load_bluntfin polyvol::mesh polyvol::convert)
+if(POLYVOL_BUILD_TESTS)
+  set_tests_properties(example.load_bluntfin PROPERTIES
+    PASS_REGULAR_EXPRESSION "vertices 40960, faces 115816 \\(6758 boundary\\), hexahedra 37479")
+endif()
+polyvol_add_example(decimate_tetrahedral polyvol::mesh polyvol::convert polyvol::decimate)
+polyvol_add_example(render_overlapping polyvol::mesh polyvol::convert polyvol::render)

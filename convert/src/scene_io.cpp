@@ -2,7 +2,17 @@
 #include "polyvol/convert/scene_io.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstdio>
 #include <filesystem>
+
+#include "polyvol/convert/gmsh.hpp"
+#include "polyvol/convert/medit.hpp"
+#include "polyvol/convert/off.hpp"
+#include "polyvol/convert/tetgen_files.hpp"
+#include "polyvol/convert/vtk_legacy.hpp"
+#include "polyvol/convert/vtk_xml.hpp"
 
 namespace polyvol {
 
@@ -33,14 +43,125 @@ bool is_function_file(const std::string& path) {
     return ext == ".f" || ext == ".fun" || ext == ".func";
 }
 
+struct FormatInfo {
+    FileFormat format;
+    std::string_view name;
+};
+constexpr std::array<FormatInfo, 9> formats{{{FileFormat::plot3d, "plot3d"},
+                                             {FileFormat::vtk_legacy, "vtk"},
+                                             {FileFormat::vtu, "vtu"},
+                                             {FileFormat::vts, "vts"},
+                                             {FileFormat::vtm, "vtm"},
+                                             {FileFormat::gmsh, "gmsh"},
+                                             {FileFormat::tetgen, "tetgen"},
+                                             {FileFormat::off, "off"},
+                                             {FileFormat::medit, "medit"}}};
+constexpr std::array<std::string_view, 9> names{"plot3d", "vtk", "vtu", "vts", "vtm", "gmsh", "tetgen", "off", "medit"};
+
+/// The first bytes of a file (up to n).
+std::string head(const std::string& path, std::size_t n) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw Error("cannot open", path);
+    std::string s(n, '\0');
+    s.resize(std::fread(s.data(), 1, n, f));
+    std::fclose(f);
+    return s;
+}
+
+void only_one_file(const std::vector<std::string>& parts, std::string_view what) {
+    if (parts.size() > 1)
+        throw Error("a " + std::string(what) + " file takes no '+' files; " + parts[1] + " was given", parts[0]);
+}
+
 }  // namespace
+
+std::string_view format_name(FileFormat f) {
+    for (const auto& i : formats)
+        if (i.format == f) return i.name;
+    return "?";
+}
+
+std::optional<FileFormat> format_from_name(std::string_view name) {
+    for (const auto& i : formats)
+        if (i.name == name) return i.format;
+    return std::nullopt;
+}
+
+std::span<const std::string_view> format_names() { return names; }
 
 std::optional<FileFormat> format_from_extension(const std::string& path) {
     static const char* plot3d_ext[] = {".xyz", ".x", ".g", ".grd", ".p3d", ".bin", ".q", ".f", ".fun"};
     const std::string ext = lower_extension(path);
     for (const char* e : plot3d_ext)
         if (ext == e) return FileFormat::plot3d;
+    if (ext == ".vtk") return FileFormat::vtk_legacy;
+    if (ext == ".vtu") return FileFormat::vtu;
+    if (ext == ".vts") return FileFormat::vts;
+    if (ext == ".vtm") return FileFormat::vtm;
+    if (ext == ".msh") return FileFormat::gmsh;
+    if (ext == ".node" || ext == ".ele" || ext == ".face") return FileFormat::tetgen;
+    if (ext == ".off") return FileFormat::off;
+    if (ext == ".mesh" || ext == ".meshb") return FileFormat::medit;
     return std::nullopt;
+}
+
+void check_magic(const std::string& path, FileFormat format) {
+    auto expect = [&](bool ok, const std::string& what) {
+        if (!ok)
+            throw Error::at_byte("the file does not start like a " + std::string(format_name(format)) + " file (" + what +
+                                     "); force another format with --format",
+                                 path, 0);
+    };
+    switch (format) {
+        case FileFormat::plot3d:
+        case FileFormat::tetgen: return;  // no signature
+        case FileFormat::off: {
+            std::string h = head(path, 64);
+            h.erase(0, h.find_first_not_of(" \t\r\n"));
+            expect(!h.empty() && (std::isdigit(static_cast<unsigned char>(h[0])) || h[0] == '#' || h.rfind("OFF", 0) == 0 ||
+                                  h.rfind("TOFF", 0) == 0),
+                   "'OFF' or the vertex and tetrahedron counts expected");
+            return;
+        }
+        case FileFormat::vtk_legacy: {
+            expect(head(path, 22) == "# vtk DataFile Version", "'# vtk DataFile Version' expected");
+            return;
+        }
+        case FileFormat::vtu:
+        case FileFormat::vts:
+        case FileFormat::vtm: {
+            const std::string h = head(path, 1024);
+            const std::size_t at = h.find("<VTKFile");
+            expect(at != std::string::npos, "no <VTKFile> element in its first 1024 bytes");
+            static constexpr std::string_view type[] = {"UnstructuredGrid", "StructuredGrid", "vtkMultiBlockDataSet"};
+            const auto& want = type[format == FileFormat::vtu ? 0 : format == FileFormat::vts ? 1 : 2];
+            const std::size_t t = h.find("type=\"", at);
+            expect(t != std::string::npos && h.compare(t + 6, want.size() + 1, std::string(want) + "\"") == 0,
+                   "VTKFile type=\"" + std::string(want) + "\" expected");
+            return;
+        }
+        case FileFormat::medit: {
+            std::string h = head(path, 4096);
+            if (h.size() >= 4 && (h.compare(0, 4, std::string("\1\0\0\0", 4)) == 0 || h.compare(0, 4, std::string("\0\0\0\1", 4)) == 0))
+                return;  // .meshb: the int32 1 that tells the byte order
+            std::size_t at = 0;
+            while (at < h.size()) {  // past blank lines and comments
+                at = h.find_first_not_of(" \t\r\n", at);
+                if (at == std::string::npos || h[at] != '#') break;
+                at = h.find('\n', at);
+            }
+            std::string word = at == std::string::npos ? std::string() : h.substr(at, 20);
+            std::transform(word.begin(), word.end(), word.begin(), [](unsigned char c) { return std::tolower(c); });
+            expect(word == "meshversionformatted", "'MeshVersionFormatted' or the binary mark 1 expected");
+            return;
+        }
+        case FileFormat::gmsh: {
+            std::string h = head(path, 64);
+            h.erase(0, h.find_first_not_of(" \t\r\n"));
+            expect(h.rfind("$MeshFormat", 0) == 0, "'$MeshFormat' expected");
+            return;
+        }
+    }
 }
 
 Scene load_scene(std::span<const std::string> specs, const LoadOptions& options) {
@@ -51,6 +172,7 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
         const auto format = options.format ? options.format : format_from_extension(main_file);
         if (!format)
             throw Error("unknown file format (by extension); force one with --format", main_file);
+        check_magic(main_file, *format);
         switch (*format) {
             case FileFormat::plot3d: {
                 std::string q;
@@ -63,9 +185,65 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
                 for (Grid& g : read_plot3d(main_file, q, functions, options.plot3d)) scene.add(std::move(g));
                 break;
             }
+            case FileFormat::vtk_legacy:
+                only_one_file(parts, "VTK");
+                scene.add(read_vtk_legacy(main_file));
+                break;
+            case FileFormat::vtu:
+            case FileFormat::vts:
+                only_one_file(parts, "VTK XML");
+                scene.add(read_vtk_xml(main_file));
+                break;
+            case FileFormat::vtm:
+                only_one_file(parts, "VTK multi-block");
+                for (Grid& g : read_vtm(main_file)) scene.add(std::move(g));
+                break;
+            case FileFormat::gmsh:
+                only_one_file(parts, "Gmsh");
+                scene.add(read_gmsh(main_file));
+                break;
+            case FileFormat::tetgen:
+                // "a.node+a.ele" names the pair explicitly; either one alone finds the other.
+                for (std::size_t i = 1; i < parts.size(); ++i)
+                    if (std::filesystem::path(parts[i]).replace_extension() != std::filesystem::path(main_file).replace_extension())
+                        throw Error("TetGen files of one mesh share their base name; " + parts[i] + " does not", main_file);
+                scene.add(read_tetgen(main_file));
+                break;
+            case FileFormat::off:
+                only_one_file(parts, "OFF");
+                scene.add(read_off_tetrahedra(main_file));
+                break;
+            case FileFormat::medit:
+                if (parts.size() > 2) throw Error("a Medit mesh takes one solution file", main_file);
+                scene.add(read_medit(main_file, parts.size() == 2 ? parts[1] : std::string()));
+                break;
         }
     }
     return scene;
+}
+
+void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options) {
+    switch (format) {
+        case FileFormat::vtk_legacy: return write_vtk_legacy(grid, path, options);
+        case FileFormat::vtu: return write_vtu(grid, path, options);
+        case FileFormat::vts: return write_vts(grid, path, options);
+        case FileFormat::vtm: return write_vtm(std::span<const Grid>(&grid, 1), path, options);
+        case FileFormat::gmsh: return write_gmsh(grid, path, options);
+        case FileFormat::tetgen: return write_tetgen(grid, path, options);
+        case FileFormat::medit: return write_medit(grid, path, options);
+        case FileFormat::plot3d:
+        case FileFormat::off: break;
+    }
+    throw Error("writing " + std::string(format_name(format)) + " files is not supported here", path);
+}
+
+void write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options) {
+    if (format == FileFormat::vtm) return write_vtm(scene.grids(), path, options);
+    if (scene.size() != 1)
+        throw Error("the scene has " + std::to_string(scene.size()) + " grids; a " + std::string(format_name(format)) +
+                        " file holds one (write .vtm for several)",
+                    path);
+    write_grid(scene.grids()[0], path, format, options);
 }
 
 }  // namespace polyvol

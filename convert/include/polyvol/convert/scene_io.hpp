@@ -1,20 +1,42 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Reading a scene from the command line's input specs.
+/// Reading a scene from the command line's input specs, and writing grids and scenes.
 ///
 /// A spec is one mesh file, optionally followed by '+' and the files that carry its data:
 ///   bluntfinxyz.bin+bluntfinq.bin        PLOT3D grid with its Q file
 ///   wing.xyz+wing.q+wing.f               ... and a function file (.f, .fun, .func)
+///   box.mesh+box.sol                     Medit mesh with its solution file
+///   box.1.node+box.1.ele                 TetGen nodes and tetrahedra (either names the pair)
 /// Several specs form one scene, whose grids may overlap.
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "polyvol/convert/plot3d.hpp"
+#include "polyvol/convert/write_options.hpp"
 #include "polyvol/mesh/scene.hpp"
 
 namespace polyvol {
 
-enum class FileFormat { plot3d };
+enum class FileFormat {
+    plot3d,      ///< .xyz .x .g .grd .p3d .bin (+ .q, .f)
+    vtk_legacy,  ///< .vtk
+    vtu,         ///< .vtu
+    vts,         ///< .vts
+    vtm,         ///< .vtm (a scene: one file per grid)
+    gmsh,        ///< .msh
+    tetgen,      ///< .node + .ele (+ .face)
+    off,         ///< .off tetrahedra (read only)
+    medit,       ///< .mesh .meshb (+ .sol .solb)
+};
+
+/// Lower-case name used by --format and in messages: "plot3d", "vtk", "vtu", ...
+std::string_view format_name(FileFormat f);
+/// The format of a --format name, or std::nullopt.
+std::optional<FileFormat> format_from_name(std::string_view name);
+/// The names format_from_name takes.
+std::span<const std::string_view> format_names();
 
 struct LoadOptions {
     /// Forces the format of every spec's main file; detected from the extension otherwise.
@@ -25,7 +47,18 @@ struct LoadOptions {
 /// The format a path's extension names, or std::nullopt.
 std::optional<FileFormat> format_from_extension(const std::string& path);
 
+/// Throws polyvol::Error (naming the file, at byte 0) when the file's first bytes cannot be
+/// those of `format` (formats without a signature, such as PLOT3D, always pass).
+void check_magic(const std::string& path, FileFormat format);
+
 /// Reads every spec into one scene. Throws polyvol::Error naming the file at fault.
 Scene load_scene(std::span<const std::string> specs, const LoadOptions& options = {});
+
+/// Writes one grid in `format` (see each format's writer for what it carries).
+void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options = {});
+
+/// Writes a scene: every grid into one .vtm, or a one-grid scene into any volume format;
+/// several grids in a one-grid format are an error that suggests .vtm.
+void write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options = {});
 
 }  // namespace polyvol

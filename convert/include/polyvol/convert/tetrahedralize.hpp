@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Curvilinear blocks split into conforming tetrahedra, without TetGen.
+/// Hexahedral meshes split into conforming tetrahedra, without TetGen: curvilinear blocks 5
+/// per hexahedron (by parity) or 6 (Kuhn), unstructured meshes of hexahedra, wedges,
+/// pyramids and tetrahedra by the smallest-vertex rule.
 #include <array>
+#include <vector>
 
 #include "polyvol/mesh/grid.hpp"
 
@@ -16,5 +19,34 @@ CellArrays block_tetrahedra(std::array<Index, 3> dims);
 /// A curvilinear grid as a tetrahedral grid over the same vertices and vertex fields;
 /// hexahedra left out for IBLANK stay out. Throws polyvol::Error for other grids.
 Grid split_to_tetrahedra(const Grid& curvilinear);
+
+/// Tetrahedra of a (ni, nj, nk) block, 6 per hexahedron (Kuhn / Freudenthal): every
+/// hexahedron is cut around its main diagonal from corner 0 (i, j, k) to corner 6
+/// (i+1, j+1, k+1), so every quad is cut along its diagonal from its lowest to its highest
+/// (i, j, k) corner and neighbours agree. Positive volumes on a right-handed block; VTK
+/// tetra order, 6 per hexahedron in (i fastest) hexahedron order.
+CellArrays block_tetrahedra_kuhn(std::array<Index, 3> dims);
+
+/// Tetrahedra of mixed cells (tetrahedron, hexahedron, wedge, pyramid) by the smallest-vertex
+/// rule (Dompierre et al. 1999): every quad face is cut along the diagonal through its
+/// smallest vertex index, which both cells sharing it see the same way, so the result is
+/// conforming. A hexahedron gives 6 tetrahedra when at least one of the three faces away from
+/// its smallest vertex V has its diagonal through the corner opposite V (it is cut into two
+/// wedges, each split into 3), and 5 when none has (a corner-cut split around a central
+/// tetrahedron); no configuration needs a Steiner point. A wedge gives 3, a pyramid 2, a
+/// tetrahedron itself. Orientation follows the cell's (VTK order). `parent`, when given,
+/// receives the index of the cell each tetrahedron comes from. Throws polyvol::Error on a
+/// polyhedron.
+CellArrays tetrahedra_by_smallest_vertex(const CellArrays& cells, std::vector<Index>* parent = nullptr);
+
+enum class HexSplit {
+    five,  ///< blocks only: 5 per hexahedron by parity (block_tetrahedra)
+    six,   ///< blocks: Kuhn, 6 per hexahedron; unstructured grids: the smallest-vertex rule
+};
+
+/// A grid as a tetrahedral grid over the same vertices, with its vertex fields and grid
+/// attributes; cell fields are copied to each cell's tetrahedra. HexSplit::five is the
+/// function above (blocks only: an unstructured grid is an error suggesting six).
+Grid split_to_tetrahedra(const Grid& grid, HexSplit split);
 
 }  // namespace polyvol

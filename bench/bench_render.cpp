@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// Frame time of the renderer on the blunt fin at 500 x 500: hexahedral faces, the 187,395
+// tetrahedra split, x-ray, and decimated by the transfer-function strategy (the paper's
+// Table 2 setting). Run with --benchmark_repetitions=5 for medians.
+#include <cstdio>
+#include <memory>
+
+#include <benchmark/benchmark.h>
+
+#include "polyvol/convert/scene_io.hpp"
+#include "polyvol/convert/tetrahedralize.hpp"
+#include "polyvol/decimate.hpp"
+#include "polyvol/render.hpp"
+
+using namespace polyvol;
+
+namespace {
+
+const std::string data_dir = POLYVOL_DATA_DIR;
+
+const Scene& bluntfin(bool tets) {
+    static std::unique_ptr<Scene> hex, tet;
+    auto& s = tets ? tet : hex;
+    if (!s) {
+        const std::string spec = data_dir + "/bluntfinxyz.bin+" + data_dir + "/bluntfinq.bin";
+        Scene loaded = load_scene(std::span<const std::string>(&spec, 1));
+        s = std::make_unique<Scene>();
+        s->add(tets ? split_to_tetrahedra(loaded.grids()[0]) : std::move(loaded.grids()[0]));
+        // Decimating tetrahedra needs the neighbour lists (blocks use their implicit 26).
+        if (tets) s->grids()[0].topology.build_vertex_neighbours();
+    }
+    return *s;
+}
+
+const TransferFunction& bluntfin_tf() {
+    static const TransferFunction tf = read_transfer_function(data_dir + "/bluntfin_density_tf.json");
+    return tf;
+}
+
+void report(benchmark::State& state, const FrameStats& st) {
+    state.counters["faces"] = static_cast<double>(st.faces);
+    state.counters["faces_drawn"] = static_cast<double>(st.faces_drawn);
+    state.counters["culled_inactive"] = static_cast<double>(st.culled_inactive);
+    state.counters["culled_no_pixel"] = static_cast<double>(st.culled_no_pixel);
+    state.counters["culled_outside"] = static_cast<double>(st.culled_outside);
+    state.counters["fragments"] = static_cast<double>(st.fragments);
+    state.counters["segments"] = static_cast<double>(st.segments);
+}
+
+/// args: tetrahedra (0/1), decimated (0/1), x-ray (0/1)
+void BM_RenderBluntFin(benchmark::State& state) {
+    const bool tets = state.range(0) != 0, decimated = state.range(1) != 0, xray = state.range(2) != 0;
+    const Scene& scene = bluntfin(tets);
+    Renderer r(scene, {});
+    if (decimated) {
+        const auto masks = decimate(scene, "density", transfer_function_boundaries(control_point_values(bluntfin_tf())));
+        r.set_face_active(0, masks[0].face_active);
+        state.counters["decimation"] = decimation(masks);
+    }
+    const Camera cam = orbit_camera(scene.grids()[0].bounds(), 30, 20, 1.0, 500, 500);
+    Image im;
+    XrayImage x;
+    FrameStats st;
+    for (auto _ : state) {
+        st = xray ? r.render_xray(cam, {1.0, 5.0}, {}, x) : r.render(cam, bluntfin_tf(), {}, im);
+        benchmark::DoNotOptimize(im.rgba.data());
+    }
+    report(state, st);
+}
+
+}  // namespace
+
+BENCHMARK(BM_RenderBluntFin)
+    ->ArgNames({"tets", "decimated", "xray"})
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({0, 0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(0.2);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+// polyvol convert IN... OUT: read a scene, write it in the format OUT's extension names.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "polyvol/convert/scene_io.hpp"
+
+namespace polyvol::cli {
+
+namespace {
+
+struct ConvertOptions {
+    std::vector<std::string> files;  ///< inputs, then the output last
+    std::vector<std::string> fields;
+    std::string format;        ///< output format; "" = by OUT's extension
+    std::string input_format;  ///< "" = by each input's extension
+    std::string encoding = "binary";
+    int gmsh_version = 41;
+    int vtk_header = 8;
+    bool vtk_inline = false;
+    bool json = false;
+};
+
+FileFormat parse_format(const std::string& name, const char* option) {
+    const auto f = format_from_name(name);
+    if (!f) throw Error(std::string(option) + ": unknown format '" + name + "'");
+    return *f;
+}
+
+nlohmann::json summary(const Grid& g) {
+    nlohmann::json cells = nlohmann::json::object();
+    const auto counts = g.topology.cell_type_counts();
+    for (int c = 0; c < n_cell_types; ++c)
+        if (counts[c]) cells[std::string(cell_type_name(static_cast<CellType>(c)))] = counts[c];
+    return {{"name", g.name},
+            {"vertices", g.n_vertices()},
+            {"cells", cells},
+            {"vertex_fields", g.vertex_properties.names()},
+            {"cell_fields", g.cell_properties.names()}};
+}
+
+void run(const ConvertOptions& o) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string& out = o.files.back();
+    const std::vector<std::string> inputs(o.files.begin(), o.files.end() - 1);
+    LoadOptions load;
+    if (!o.input_format.empty()) load.format = parse_format(o.input_format, "--from");
+    std::optional<FileFormat> format = o.format.empty() ? format_from_extension(out) : parse_format(o.format, "--format");
+    if (!format) throw Error("cannot tell the output format from the extension; give --format", out);
+    if (*format == FileFormat::plot3d) throw Error("convert does not write PLOT3D files", out);
+
+    WriteOptions w;
+    w.encoding = o.encoding == "ascii" ? Encoding::ascii : o.encoding == "compressed" ? Encoding::compressed : Encoding::binary;
+    w.fields = o.fields;
+    w.gmsh_version = o.gmsh_version;
+    w.vtk_header_bytes = o.vtk_header;
+    w.vtk_appended = !o.vtk_inline;
+
+    const Scene scene = load_scene(inputs, load);
+    write_scene(scene, out, *format, w);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (o.json) {
+        nlohmann::json grids = nlohmann::json::array();
+        for (const Grid& g : scene.grids()) grids.push_back(summary(g));
+        std::cout << nlohmann::json{{"inputs", inputs},
+                                    {"output", out},
+                                    {"format", std::string(format_name(*format))},
+                                    {"encoding", o.encoding},
+                                    {"grids", grids},
+                                    {"seconds", seconds}}
+                         .dump(2)
+                  << "\n";
+    } else {
+        std::size_t cells = 0, vertices = 0;
+        for (const Grid& g : scene.grids()) cells += g.topology.n_cells(), vertices += g.n_vertices();
+        std::printf("wrote %s (%s): %zu grid%s, %zu vertices, %zu cells\n", out.c_str(),
+                    std::string(format_name(*format)).c_str(), scene.size(), scene.size() == 1 ? "" : "s", vertices, cells);
+    }
+}
+
+}  // namespace
+
+void add_convert_command(CLI::App& app) {
+    auto* cmd = app.add_subcommand("convert", "Convert mesh files: inputs first, the output last");
+    auto o = std::make_shared<ConvertOptions>();
+    std::vector<std::string> names(format_names().begin(), format_names().end());
+    cmd->add_option("files", o->files, "Input specs (grid.xyz+grid.q, mesh.vtu, ...), then the output file")
+        ->required()
+        ->expected(2, -1);
+    cmd->add_option("--field", o->fields, "Write only these fields (vertex or cell; repeat the option)");
+    cmd->add_option("--format", o->format, "Output format; by the output's extension otherwise")
+        ->check(CLI::IsMember(names));
+    cmd->add_option("--from", o->input_format, "Input format of every input; by extension otherwise")
+        ->check(CLI::IsMember(names));
+    cmd->add_option("--encoding", o->encoding, "ascii, binary or compressed (zlib, VTK XML only)")
+        ->check(CLI::IsMember({"ascii", "binary", "compressed"}));
+    cmd->add_option("--gmsh-version", o->gmsh_version, "MSH version written: 41 or 22")->check(CLI::IsMember({41, 22}));
+    cmd->add_option("--vtk-header", o->vtk_header, "VTK XML binary header bytes: 4 (UInt32) or 8 (UInt64)")
+        ->check(CLI::IsMember({4, 8}));
+    cmd->add_flag("--vtk-inline", o->vtk_inline, "VTK XML: inline base64 data instead of one appended section");
+    cmd->add_flag("--json", o->json, "Print a JSON summary");
+    cmd->callback([o] { run(*o); });
+}
+
+}  // namespace polyvol::cli

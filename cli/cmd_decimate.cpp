@@ -1,0 +1,297 @@
+// SPDX-License-Identifier: MIT
+// polyvol decimate: bucket boundaries by a strategy, the decimation rule per grid, and what
+// it kept (text or JSON), optionally the kept faces as polydata and a histogram plot.
+#include <chrono>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "histogram_plot.hpp"
+#include "polyvol/convert/polydata.hpp"
+#include "polyvol/convert/tetrahedralize.hpp"
+#include "polyvol/decimate.hpp"
+#include "polyvol/render/transfer_function.hpp"
+#include "scene_options.hpp"
+
+namespace polyvol::cli {
+
+namespace {
+
+struct DecimateArgs {
+    SceneOptions scene;
+    std::string strategy;
+    int buckets = 0;
+    bool buckets_given = false;
+    std::vector<double> boundaries;
+    std::string tf;
+    std::vector<int> use;
+    double target = 0.0;
+    bool target_given = false;
+    std::string field;
+    std::vector<std::string> keep;
+    double tolerance = 0.01;
+    bool tolerance_given = false;
+    bool split_tets = false;
+    bool json = false;
+    std::string out;
+    std::string plot;
+};
+
+/// One grid's field and the options of the rule for it, prepared once.
+struct Prepared {
+    const Grid* grid;
+    std::vector<double> values;
+    DecimateOptions options;
+};
+
+/// Option combinations, checked before any file is read.
+void check_args(const DecimateArgs& a, bool local) {
+    const bool counted = !local && strategy_takes_count(parse_strategy(a.strategy));
+    if (a.target_given) check_target(a.target);
+    if (a.buckets_given && a.buckets < 1)
+        throw Error("--buckets must be at least 1, got " + std::to_string(a.buckets));
+    if (counted && !a.buckets_given && !a.target_given)
+        throw Error("--strategy " + a.strategy + " needs --buckets N or --target FRACTION");
+    if (a.buckets_given && a.target_given) throw Error("give --buckets or --target, not both");
+    if (!counted && a.buckets_given)
+        throw Error("--buckets goes with uniform-range, uniform-histogram, curvature or features");
+    if (a.target_given && !counted)
+        throw Error("--target needs a strategy with a bucket count (uniform-range, uniform-histogram, "
+                    "curvature, features)");
+    if (a.strategy == "user" && a.boundaries.empty()) throw Error("--strategy user needs --boundaries v,...");
+    if (a.strategy != "user" && !a.boundaries.empty()) throw Error("--boundaries goes with --strategy user");
+    if (a.strategy == "user") check_boundaries(a.boundaries, "--boundaries");
+    if (a.strategy == "tf" && a.tf.empty()) throw Error("--strategy tf needs --tf FILE");
+    if (a.strategy != "tf" && !a.tf.empty()) throw Error("--tf goes with --strategy tf");
+    if (local && !a.use.empty()) throw Error("--use thins bucket boundaries; the local method has none");
+    if (!local && a.tolerance_given) throw Error("--tolerance goes with --strategy local");
+    if (a.target_given && !a.use.empty())
+        throw Error("--use and --target do not combine: thinning would change the rate the search reached");
+    auto ext = [](const std::string& path) {
+        std::string e = std::filesystem::path(path).extension().string();
+        for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+        return e;
+    };
+    if (!a.plot.empty() && ext(a.plot) != ".png" && ext(a.plot) != ".svg")
+        throw Error("--plot: the file must end in .png or .svg", a.plot);
+    if (!a.out.empty() && ext(a.out) != ".vtk" && ext(a.out) != ".vtp")
+        throw Error("--out: the file must end in .vtk (legacy) or .vtp (XML polydata)", a.out);
+    if (local && !(a.tolerance >= 0.0)) throw Error("--tolerance must be >= 0, got " + std::to_string(a.tolerance));
+}
+
+std::vector<Mask> run_rule(const std::vector<Prepared>& grids, std::span<const double> boundaries) {
+    std::vector<Mask> masks;
+    for (const Prepared& p : grids) masks.push_back(decimate(p.grid->topology, p.values, boundaries, p.options));
+    return masks;
+}
+
+/// The kept faces of every grid as one polygon set over all grids' points, with the field.
+void write_kept_faces(const std::string& path, const std::vector<Prepared>& grids, const std::vector<Mask>& masks,
+                      const std::string& field) {
+    std::vector<glm::dvec3> points;
+    std::vector<double> values;
+    RaggedArray polygons;
+    std::vector<Index> row;
+    for (std::size_t g = 0; g < grids.size(); ++g) {
+        const Grid& grid = *grids[g].grid;
+        const Index base = static_cast<Index>(points.size());
+        points.insert(points.end(), grid.positions.begin(), grid.positions.end());
+        values.insert(values.end(), grids[g].values.begin(), grids[g].values.end());
+        for (Index f = 0; f < grid.topology.n_faces(); ++f) {
+            if (!masks[g].face_active[f]) continue;
+            row.clear();
+            for (Index v : grid.topology.face_vertices(FaceHandle(f))) row.push_back(base + v);
+            polygons.push_back(row);
+        }
+    }
+    const PointScalars scalars[1] = {{field, values}};
+    write_polydata(path, points, polygons, scalars);
+}
+
+double percent(double fraction) { return 100.0 * fraction; }
+
+void run(const DecimateArgs& a) {
+    const bool local = a.strategy == "local";
+    check_args(a, local);
+    std::vector<ImportanceRegion> regions;
+    for (const auto& k : a.keep) regions.push_back(parse_region(k));
+
+    std::optional<TransferFunction> tf;
+    if (!a.tf.empty()) tf = read_transfer_function(a.tf);
+    const std::string field = !a.field.empty() ? a.field : tf && !tf->field().empty() ? tf->field() : "density";
+
+    Scene scene = a.scene.load();
+    if (scene.size() == 0) throw Error("the scene has no grid");
+    for (const auto& r : regions)
+        if (!r.grid.empty()) (void)scene.grid(r.grid);
+    if (a.split_tets) {
+        Scene tets;
+        for (const Grid& g : scene.grids())
+            tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
+        scene = std::move(tets);
+    }
+    std::vector<Prepared> grids;
+    for (Grid& g : scene.grids()) {
+        // Whole curvilinear blocks use their implicit 26-neighbourhood; everything else the CSR.
+        const bool implicit = uses_implicit_neighbours(g);
+        if (local || !implicit) g.topology.build_vertex_neighbours();
+        Prepared p{&g, field_values(g, field), {}};
+        p.options.keep = regions_for(regions, g.name);
+        p.options.positions = g.positions;
+        if (implicit) p.options.block_dims = g.dims;
+        grids.push_back(std::move(p));
+    }
+    std::vector<std::span<const double>> spans;
+    for (const auto& p : grids) spans.emplace_back(p.values);
+    const Histogram hist = make_histogram(std::span<const std::span<const double>>(spans));
+
+    std::vector<double> boundaries;
+    std::optional<int> n_used;
+    std::optional<TargetResult> target;
+    double search_seconds = 0.0;
+    if (!local) {
+        const Strategy s = parse_strategy(a.strategy);
+        if (a.target_given) {
+            const auto t0 = std::chrono::steady_clock::now();
+            const auto [lo, hi] = target_range(s);
+            target = find_target(
+                a.target, lo, hi, [&](int n) { return strategy_boundaries(s, hist, n); },
+                [&](std::span<const double> b) { return decimation(run_rule(grids, b)); });
+            boundaries = target->boundaries;
+            n_used = target->n;
+            search_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        } else if (strategy_takes_count(s)) {
+            boundaries = strategy_boundaries(s, hist, a.buckets);
+            n_used = a.buckets;
+        } else if (s == Strategy::transfer_function) {
+            boundaries = transfer_function_boundaries(control_point_values(*tf));
+        } else {
+            boundaries = user_boundaries(a.boundaries);
+        }
+        if (!a.use.empty()) boundaries = thin_boundaries(boundaries, a.use);
+    }
+
+    // The decimation itself: buckets and the rule (or the local fits). Run twice and timed
+    // both times: the first run also pays for starting the thread pool.
+    auto decimate_all = [&] {
+        std::vector<Mask> out;
+        if (!local) return run_rule(grids, boundaries);
+        for (const Prepared& p : grids) {
+            LocalOptions o;
+            o.tolerance = a.tolerance;
+            o.range = hist.max - hist.min;
+            o.keep = p.options.keep;
+            out.push_back(decimate_local(p.grid->topology, p.grid->positions, p.values, o));
+        }
+        return out;
+    };
+    auto timed = [&](std::vector<Mask>& out) {
+        const auto t0 = std::chrono::steady_clock::now();
+        out = decimate_all();
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    std::vector<Mask> masks;
+    const double seconds_cold = timed(masks);
+    const double seconds = timed(masks);
+
+    if (!a.out.empty()) write_kept_faces(a.out, grids, masks, field);
+    if (!a.plot.empty()) {
+        // With a transfer function, its opacity (extinction normalised to its largest) too.
+        std::vector<std::pair<double, double>> curve;
+        if (tf) {
+            double top = 0.0;
+            for (const auto& p : tf->opacity_points()) top = std::max(top, p.extinction);
+            for (const auto& p : tf->opacity_points()) curve.emplace_back(p.value, top > 0 ? p.extinction / top : 0.0);
+        }
+        write_histogram_plot(a.plot, hist, boundaries, field + ", " + a.strategy, curve);
+    }
+
+    std::size_t nv = 0, nv_kept = 0;
+    for (const auto& m : masks) nv += m.n_vertices(), nv_kept += m.vertices_kept;
+    const double dec = decimation(masks);
+    const double vdec = nv ? 1.0 - double(nv_kept) / double(nv) : 0.0;
+    if (a.json) {
+        using nlohmann::json;
+        json gj = json::array();
+        for (std::size_t g = 0; g < grids.size(); ++g)
+            gj.push_back({{"name", grids[g].grid->name},
+                          {"vertices", masks[g].n_vertices()},
+                          {"vertices_kept", masks[g].vertices_kept},
+                          {"faces", masks[g].n_faces()},
+                          {"faces_kept", masks[g].faces_kept},
+                          {"decimation", masks[g].decimation()}});
+        json j = {{"strategy", a.strategy},
+                  {"field", field},
+                  {"decimation", dec},
+                  {"vertex_decimation", vdec},
+                  {"seconds", seconds},
+                  {"seconds_first_run", seconds_cold},
+                  {"boundaries", boundaries},
+                  {"range", {hist.min, hist.max}},
+                  {"grids", gj}};
+        if (n_used) j["buckets"] = *n_used;
+        if (local) j["tolerance"] = a.tolerance;
+        if (target)
+            j["target"] = {{"wanted", a.target}, {"reached", target->reached}, {"buckets", target->n},
+                           {"evaluations", target->evaluations}, {"seconds", search_seconds}};
+        std::cout << j.dump(2) << "\n";
+        return;
+    }
+    for (std::size_t g = 0; g < grids.size(); ++g) {
+        const Mask& m = masks[g];
+        std::printf("%s: vertices %zu kept %zu (%.1f%% decimated), faces %zu kept %zu (%.1f%% decimated)\n",
+                    grids[g].grid->name.c_str(), m.n_vertices(), m.vertices_kept, percent(m.vertex_decimation()),
+                    m.n_faces(), m.faces_kept, percent(m.decimation()));
+    }
+    if (target)
+        std::printf("target %.1f%%: reached %.1f%% with %s %d\n", percent(a.target), percent(target->reached),
+                    a.strategy.c_str(), target->n);
+    std::printf("decimation %.1f%% of faces, %.1f%% of vertices, in %.3f ms", percent(dec), percent(vdec),
+                seconds * 1e3);
+    if (!local) {
+        std::printf("\n%zu boundaries:", boundaries.size());
+        for (double b : boundaries) std::printf(" %.6g", b);
+    }
+    std::printf("\n");
+}
+
+}  // namespace
+
+void add_decimate_command(CLI::App& app) {
+    auto* cmd = app.add_subcommand("decimate", "Decimate a scene by bucket boundaries (or the local baseline)");
+    auto a = std::make_shared<DecimateArgs>();
+    a->scene.add_to(*cmd);
+    cmd->add_option("--strategy", a->strategy,
+                    "uniform-range, uniform-histogram (N buckets), curvature, features (N boundaries), "
+                    "tf (a boundary per transfer-function control point), user (--boundaries), or local "
+                    "(the paper's local-linearity baseline)")
+        ->required()
+        ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local"}));
+    cmd->add_option("--buckets", a->buckets, "N: buckets (uniform strategies) or boundaries (curvature, features)");
+    cmd->add_option("--boundaries", a->boundaries, "Bucket boundaries for --strategy user, ascending")->delimiter(',');
+    cmd->add_option("--tf", a->tf, "Transfer function file (polyvol or ParaView JSON) for --strategy tf");
+    cmd->add_option("--use", a->use, "Keep only these boundaries (indices from 0, comma-separated)")->delimiter(',');
+    cmd->add_option("--target", a->target, "Wanted fraction of faces removed (0..1): searches N");
+    cmd->add_option("--field", a->field, "Vertex field (default: the transfer function's, else density)");
+    cmd->add_option("--keep", a->keep,
+                    "Importance region kept whole: box:x0,y0,z0,x1,y1,z1 or sphere:cx,cy,cz,r, "
+                    "optionally GRID@ first (repeatable)");
+    cmd->add_option("--tolerance", a->tolerance, "Local baseline: residual limit relative to the field's range");
+    cmd->add_flag("--tetrahedra", a->split_tets, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");
+    cmd->add_flag("--json", a->json, "Print one JSON object");
+    cmd->add_option("--out", a->out, "Write the kept faces with the field as polydata (.vtk or .vtp)");
+    cmd->add_option("--plot", a->plot, "Plot the raw and smoothed histogram with the boundaries (.png or .svg)");
+    cmd->callback([a, cmd] {
+        a->buckets_given = cmd->count("--buckets") > 0;
+        a->target_given = cmd->count("--target") > 0;
+        a->tolerance_given = cmd->count("--tolerance") > 0;
+        run(*a);
+    });
+}
+
+}  // namespace polyvol::cli

@@ -1,0 +1,380 @@
+// SPDX-License-Identifier: MIT
+// polyvol render: one image (or a turntable of frames) of a scene, colour through a transfer
+// function or x-ray through a grey ramp, optionally decimated first; timings as JSON.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include "commands.hpp"
+#include "polyvol/convert/tetrahedralize.hpp"
+#include "polyvol/decimate.hpp"
+#include "polyvol/render.hpp"
+#include "scene_options.hpp"
+
+namespace polyvol::cli {
+
+namespace {
+
+struct RenderArgs {
+    SceneOptions scene;
+    std::string tf;
+    std::string field;
+    double opacity_unit = 1.0;
+    std::string cell_data = "average";
+    std::vector<double> xray;
+    int bits = 8;
+    std::vector<double> view{30.0, 20.0};
+    double zoom = 1.0;
+    bool perspective = false;
+    double fov = 30.0;
+    std::vector<double> eye, centre, up;
+    std::string size = "500x500";
+    std::vector<double> background;
+    std::string overlap = "average";
+    std::vector<int> priority;
+    std::vector<std::string> walls;
+    double termination = 0.998;
+    int frames = 1;
+    double orbit = 360.0;
+    bool tetrahedra = false;
+    int threads = 0;
+    std::string out;
+    bool json = false;
+    // Decimation.
+    std::string decimate;
+    int buckets = 0;
+    bool buckets_given = false;
+    std::vector<double> boundaries;
+    std::vector<int> use;
+    double target = 0.0;
+    bool target_given = false;
+    std::vector<std::string> keep;
+};
+
+glm::dvec3 vec3_of(const std::vector<double>& v, const char* what) {
+    if (v.size() != 3) throw Error(std::string(what) + " needs three numbers x,y,z");
+    return {v[0], v[1], v[2]};
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// "frame.png" -> "frame_007.png" for frame 7 of several.
+std::string frame_path(const std::string& out, int frame, int frames) {
+    if (frames <= 1) return out;
+    const auto dot = out.find_last_of('.');
+    char num[16];
+    std::snprintf(num, sizeof num, "_%03d", frame);
+    if (dot == std::string::npos || out.find('/', dot) != std::string::npos) return out + num;
+    return out.substr(0, dot) + num + out.substr(dot);
+}
+
+/// Walls: "k=1" for every curvilinear grid, or "N:k=1" for grid N (from 1).
+std::vector<std::vector<std::uint8_t>> wall_flags(const Scene& scene, const std::vector<std::string>& specs) {
+    std::vector<std::vector<std::uint8_t>> walls(scene.size());
+    for (const auto& spec : specs) {
+        std::string face = spec;
+        std::optional<std::size_t> only;
+        if (const auto colon = spec.find(':'); colon != std::string::npos) {
+            try {
+                only = std::stoul(spec.substr(0, colon)) - 1;
+            } catch (...) {
+                throw Error("--wall '" + spec + "': the grid number before ':' is not a number");
+            }
+            if (*only >= scene.size()) throw Error("--wall '" + spec + "': the scene has " + std::to_string(scene.size()) + " grids");
+            face = spec.substr(colon + 1);
+        }
+        for (std::size_t g = 0; g < scene.size(); ++g) {
+            if (only && *only != g) continue;
+            const Grid& grid = scene.grids()[g];
+            if (grid.kind != GridKind::curvilinear) {
+                if (only) throw Error("--wall '" + spec + "': grid '" + grid.name + "' is not a curvilinear block");
+                continue;
+            }
+            auto f = block_wall_faces(grid, face);
+            if (walls[g].empty()) walls[g].assign(f.size(), 0);
+            for (std::size_t i = 0; i < f.size(); ++i) walls[g][i] |= f[i];
+        }
+    }
+    return walls;
+}
+
+struct Decimation {
+    std::vector<Mask> masks;
+    std::vector<double> boundaries;
+    double seconds = 0.0;
+    std::optional<int> buckets;
+};
+
+Decimation run_decimation(const RenderArgs& a, Scene& scene, const std::string& field,
+                          const TransferFunction* tf) {
+    const Strategy s = parse_strategy(a.decimate);
+    const bool counted = strategy_takes_count(s);
+    if (counted && !a.buckets_given && !a.target_given)
+        throw Error("--decimate " + a.decimate + " needs --buckets N or --target FRACTION");
+    if (!counted && (a.buckets_given || a.target_given))
+        throw Error("--buckets and --target go with uniform-range, uniform-histogram, curvature or features");
+    if (s == Strategy::user && a.boundaries.empty()) throw Error("--decimate user needs --boundaries v,...");
+    if (s == Strategy::transfer_function && !tf) throw Error("--decimate tf needs --tf FILE (x-ray has none)");
+    if (a.target_given) check_target(a.target);
+    std::vector<ImportanceRegion> regions;
+    for (const auto& k : a.keep) regions.push_back(parse_region(k));
+    const Histogram hist = make_histogram(scene, field);
+    Decimation d;
+    auto all_masks = [&](std::span<const double> b) { return decimate(scene, field, b, regions); };
+    if (a.target_given) {
+        const auto [lo, hi] = target_range(s);
+        const TargetResult t = find_target(
+            a.target, lo, hi, [&](int n) { return strategy_boundaries(s, hist, n); },
+            [&](std::span<const double> b) { return decimation(all_masks(b)); });
+        d.boundaries = t.boundaries;
+        d.buckets = t.n;
+    } else if (counted) {
+        d.boundaries = strategy_boundaries(s, hist, a.buckets);
+        d.buckets = a.buckets;
+    } else if (s == Strategy::transfer_function) {
+        d.boundaries = transfer_function_boundaries(control_point_values(*tf));
+    } else {
+        d.boundaries = user_boundaries(a.boundaries);
+    }
+    if (!a.use.empty()) d.boundaries = thin_boundaries(d.boundaries, a.use);
+    const auto t0 = std::chrono::steady_clock::now();
+    d.masks = all_masks(d.boundaries);
+    d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return d;
+}
+
+void run(const RenderArgs& a) {
+    const auto t_start = std::chrono::steady_clock::now();
+    const bool xray = !a.xray.empty();
+    if (xray && a.xray.size() != 2) throw Error("--xray needs LO,HI");
+    if (xray && !(a.xray[1] > a.xray[0])) throw Error("--xray needs LO < HI");
+    if (!xray && a.tf.empty()) throw Error("give --tf FILE (colour) or --xray LO,HI");
+    if (a.frames < 1) throw Error("--frames must be at least 1");
+    if (a.view.size() != 2) throw Error("--view needs AZIMUTH,ELEVATION in degrees");
+    if (a.out.empty() && !a.json) throw Error("give --out image.png (or --json for timings only)");
+    std::optional<tbb::global_control> threads;
+    if (a.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(a.threads));
+
+    std::optional<TransferFunction> tf;
+    if (!a.tf.empty()) {
+        TransferFunctionReadOptions o;
+        o.field = a.field;
+        o.opacity_unit_length = a.opacity_unit;
+        tf = read_transfer_function(a.tf, o);
+    }
+    const std::string field = !a.field.empty() ? a.field : tf && !tf->field().empty() ? tf->field() : "density";
+    if (tf && !a.field.empty() && !tf->field().empty() && tf->field() != a.field)
+        throw Error("--field " + a.field + " but the transfer function is for '" + tf->field() + "'");
+    if (tf) tf->set_field(field);
+
+    Scene scene = a.scene.load();
+    if (scene.size() == 0) throw Error("the scene has no grid");
+    if (a.tetrahedra) {
+        Scene tets;
+        for (const Grid& g : scene.grids()) tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
+        scene = std::move(tets);
+    }
+    const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+    RenderSetup setup;
+    setup.field = field;
+    setup.cell_data = a.cell_data == "constant" ? CellData::constant_per_cell : CellData::average_to_vertices;
+    setup.walls = wall_flags(scene, a.walls);
+    Renderer renderer(scene, setup);
+
+    std::optional<Decimation> dec;
+    if (!a.decimate.empty()) {
+        dec = run_decimation(a, scene, field, tf ? &*tf : nullptr);
+        for (std::size_t g = 0; g < scene.size(); ++g) renderer.set_face_active(g, dec->masks[g].face_active);
+    } else if (a.buckets_given || a.target_given || !a.boundaries.empty() || !a.use.empty() || !a.keep.empty()) {
+        throw Error("--buckets, --target, --boundaries, --use and --keep go with --decimate STRATEGY");
+    }
+
+    RenderOptions opt;
+    opt.overlap = a.overlap == "sum" ? OverlapRule::sum : a.overlap == "priority" ? OverlapRule::priority : OverlapRule::average;
+    opt.priority = a.priority;
+    opt.termination_opacity = a.termination;
+    if (!a.background.empty()) opt.background = vec3_of(a.background, "--background");
+
+    const auto [width, height] = parse_image_size(a.size);
+    Bounds bounds = scene.grids()[0].bounds();
+    for (const Grid& g : scene.grids()) {
+        const Bounds b = g.bounds();
+        bounds.min = glm::min(bounds.min, b.min);
+        bounds.max = glm::max(bounds.max, b.max);
+    }
+    const Projection proj = a.perspective ? Projection::perspective : Projection::orthographic;
+    auto camera_for = [&](int frame) {
+        const double az = a.view[0] + (a.frames > 1 ? a.orbit * frame / a.frames : 0.0);
+        Camera c = orbit_camera(bounds, az, a.view[1], a.zoom, width, height, proj, a.fov);
+        if (!a.eye.empty() || !a.centre.empty() || !a.up.empty()) {
+            if (a.eye.empty()) throw Error("--centre and --up need --eye");
+            c.eye = vec3_of(a.eye, "--eye");
+            if (!a.centre.empty()) c.centre = vec3_of(a.centre, "--centre");
+            c.up = a.up.empty() ? glm::dvec3(0, 1, 0) : vec3_of(a.up, "--up");
+            if (proj == Projection::orthographic) c.ortho_height = 2.0 * 0.5 * glm::length(bounds.max - bounds.min) / a.zoom;
+        }
+        return c;
+    };
+
+    std::vector<double> frame_seconds;
+    std::vector<FrameStats> stats;
+    std::vector<XrayImage> xrays;
+    Image image;
+    for (int f = 0; f < a.frames; ++f) {
+        const Camera cam = camera_for(f);
+        FrameStats st;
+        if (xray) {
+            XrayImage x;
+            st = renderer.render_xray(cam, XrayRamp{a.xray[0], a.xray[1]}, opt, x);
+            if (!a.out.empty()) xrays.push_back(std::move(x));
+        } else {
+            st = renderer.render(cam, *tf, opt, image);
+            if (!a.out.empty()) write_png(frame_path(a.out, f, a.frames), image);
+        }
+        frame_seconds.push_back(st.total_seconds);
+        stats.push_back(st);
+    }
+    // X-ray frames share one normalisation: the largest value of the set.
+    double norm = 1.0;
+    if (xray && !xrays.empty()) {
+        norm = xray_normalisation(xrays);
+        for (std::size_t f = 0; f < xrays.size(); ++f) write_xray(frame_path(a.out, static_cast<int>(f), a.frames), xrays[f], norm, a.bits);
+    }
+    const FrameStats& st = stats.front();
+    std::size_t fragments = 0;
+    for (const auto& s : stats) fragments += s.fragments;
+
+    if (a.json) {
+        using nlohmann::json;
+        json assoc = json::array();
+        for (std::size_t g = 0; g < scene.size(); ++g)
+            assoc.push_back({{"grid", scene.grids()[g].name}, {"field", field}, {"association", renderer.field_association(g)}});
+        json j = {{"width", width},
+                  {"height", height},
+                  {"mode", xray ? "xray" : "colour"},
+                  {"projection", a.perspective ? "perspective" : "orthographic"},
+                  {"field", field},
+                  {"fields", assoc},
+                  {"grids", scene.size()},
+                  {"faces", st.faces},
+                  {"load_seconds", load_seconds},
+                  {"setup_seconds", renderer.setup_seconds()},
+                  {"frame_seconds", median(frame_seconds)},
+                  {"frame_seconds_all", frame_seconds},
+                  {"frames", a.frames},
+                  {"orbit_degrees", a.frames > 1 ? a.orbit : 0.0},
+                  {"faces_drawn", st.faces_drawn},
+                  {"faces_culled",
+                   {{"inactive", st.culled_inactive},
+                    {"behind", st.culled_behind},
+                    {"outside", st.culled_outside},
+                    {"no_pixel_centre", st.culled_no_pixel}}},
+                  {"triangles_drawn", st.triangles_drawn},
+                  {"fragments", st.fragments},
+                  {"fragments_all_frames", fragments},
+                  {"tiles", st.tiles},
+                  {"tiles_empty", st.tiles_empty},
+                  {"rays_terminated", st.rays_terminated},
+                  {"segments", st.segments},
+                  {"segments_transparent", st.segments_transparent},
+                  {"phase_seconds", {{"project_cull", st.project_seconds}, {"bin", st.bin_seconds}, {"tiles", st.tile_seconds}}},
+                  {"overlap", a.overlap},
+                  {"decimation", nullptr}};
+        if (tf && !tf->notes().empty()) j["transfer_function_notes"] = tf->notes();
+        if (xray) j["xray"] = {{"lo", a.xray[0]}, {"hi", a.xray[1]}, {"normalisation", norm}};
+        if (!a.out.empty()) j["out"] = a.out;
+        if (dec) {
+            json grids = json::array();
+            for (std::size_t g = 0; g < scene.size(); ++g)
+                grids.push_back({{"name", scene.grids()[g].name}, {"faces", dec->masks[g].n_faces()},
+                                 {"faces_kept", dec->masks[g].faces_kept}, {"decimation", dec->masks[g].decimation()}});
+            j["decimation"] = {{"strategy", a.decimate},
+                               {"fraction", decimation(dec->masks)},
+                               {"boundaries", dec->boundaries},
+                               {"seconds", dec->seconds},
+                               {"grids", grids}};
+            if (dec->buckets) j["decimation"]["buckets"] = *dec->buckets;
+        }
+        std::cout << j.dump(2) << "\n";
+        return;
+    }
+    for (std::size_t g = 0; g < scene.size(); ++g)
+        std::printf("%s: field %s (%s)\n", scene.grids()[g].name.c_str(), field.c_str(), renderer.field_association(g).c_str());
+    if (tf)
+        for (const auto& n : tf->notes()) std::printf("transfer function: %s\n", n.c_str());
+    if (dec) std::printf("decimation %s: %.1f%% of faces removed\n", a.decimate.c_str(), 100.0 * decimation(dec->masks));
+    std::printf("%d x %d, %d frame%s: median %.2f ms a frame (setup %.2f ms)\n", width, height, a.frames,
+                a.frames > 1 ? "s" : "", 1e3 * median(frame_seconds), 1e3 * renderer.setup_seconds());
+    std::printf("faces %zu: drawn %zu, culled inactive %zu, behind %zu, outside %zu, no pixel centre %zu\n", st.faces,
+                st.faces_drawn, st.culled_inactive, st.culled_behind, st.culled_outside, st.culled_no_pixel);
+    std::printf("fragments %zu, rays terminated %zu, tiles empty %zu of %zu\n", st.fragments, st.rays_terminated,
+                st.tiles_empty, st.tiles);
+    if (xray) std::printf("x-ray normalisation %.6g\n", norm);
+    if (!a.out.empty()) std::printf("wrote %s\n", a.frames > 1 ? frame_path(a.out, 0, a.frames).c_str() : a.out.c_str());
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+    auto* cmd = app.add_subcommand("render", "Render a scene: colour through a transfer function, or x-ray");
+    auto a = std::make_shared<RenderArgs>();
+    a->scene.add_to(*cmd);
+    cmd->add_option("--tf", a->tf, "Transfer function: polyvol JSON or ParaView colour map JSON");
+    cmd->add_option("--field", a->field, "Field to render (default: the transfer function's, else density)");
+    cmd->add_option("--opacity-unit", a->opacity_unit, "Grid units over which a ParaView opacity is reached")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--cell-data", a->cell_data, "Cell fields: average to vertices, or constant per cell")
+        ->check(CLI::IsMember({"average", "constant"}));
+    cmd->add_option("--xray", a->xray, "X-ray mode: linear grey ramp over LO,HI, no absorption")->delimiter(',');
+    cmd->add_option("--bits", a->bits, "X-ray PNG bit depth (8 or 16); a .pfm --out writes floats")
+        ->check(CLI::IsMember({8, 16}));
+    cmd->add_option("--view", a->view, "AZIMUTH,ELEVATION in degrees around the scene's centre (y up)")
+        ->delimiter(',');
+    cmd->add_option("--zoom", a->zoom, "1 fits the bounding sphere; 2 shows half as much")->check(CLI::PositiveNumber);
+    cmd->add_flag("--perspective", a->perspective, "Perspective projection (default orthographic)");
+    cmd->add_option("--fov", a->fov, "Perspective vertical field of view, degrees")->check(CLI::Range(1.0, 170.0));
+    cmd->add_option("--eye", a->eye, "Camera position x,y,z (replaces --view)")->delimiter(',');
+    cmd->add_option("--centre", a->centre, "Point looked at x,y,z (default: the scene's centre)")->delimiter(',');
+    cmd->add_option("--up", a->up, "Up direction x,y,z (default 0,1,0)")->delimiter(',');
+    cmd->add_option("--size", a->size, "Image size WxH");
+    cmd->add_option("--background", a->background, "Background r,g,b in 0..1")->delimiter(',');
+    cmd->add_option("--overlap", a->overlap, "Where grids overlap: average the field, sum the media, or priority")
+        ->check(CLI::IsMember({"average", "sum", "priority"}));
+    cmd->add_option("--priority", a->priority, "Per grid priorities for --overlap priority (highest wins)")->delimiter(',');
+    cmd->add_option("--wall", a->walls, "Opaque block face, e.g. k=1 or kmax (all blocks) or 2:j=1 (grid 2); repeatable");
+    cmd->add_option("--termination", a->termination, "Stop a ray at this opacity (>= 1: never)")->check(CLI::Range(0.0, 2.0));
+    cmd->add_option("--frames", a->frames, "Render N frames of a turntable; reports the median frame time");
+    cmd->add_option("--orbit", a->orbit, "Degrees of azimuth the turntable covers");
+    cmd->add_flag("--tetrahedra", a->tetrahedra, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");
+    cmd->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::PositiveNumber);
+    cmd->add_option("--out", a->out, "Image file (.png; x-ray also .pfm); frames get _000, _001, ...");
+    cmd->add_flag("--json", a->json, "Print one JSON object with timings and statistics");
+    auto* d = cmd->add_option_group("Decimation", "Decimate before rendering (polyvol decimate's strategies)");
+    d->add_option("--decimate", a->decimate, "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user")
+        ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user"}));
+    d->add_option("--buckets", a->buckets, "N: buckets (uniform strategies) or boundaries (curvature, features)");
+    d->add_option("--boundaries", a->boundaries, "Bucket boundaries for --decimate user")->delimiter(',');
+    d->add_option("--use", a->use, "Keep only these boundaries (indices from 0)")->delimiter(',');
+    d->add_option("--target", a->target, "Wanted fraction of faces removed: searches N");
+    d->add_option("--keep", a->keep, "Importance region: box:x0,y0,z0,x1,y1,z1 or sphere:cx,cy,cz,r (repeatable)");
+    cmd->callback([a, cmd] {
+        a->buckets_given = cmd->count("--buckets") > 0;
+        a->target_given = cmd->count("--target") > 0;
+        run(*a);
+    });
+}
+
+}  // namespace polyvol::cli

@@ -1,0 +1,625 @@
+// SPDX-License-Identifier: MIT
+#include "polyvol/convert/vtk_legacy.hpp"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "byte_buffer.hpp"
+#include "cell_codes.hpp"
+#include "fields.hpp"
+#include "text_cursor.hpp"
+
+namespace polyvol {
+
+namespace {
+
+using detail::FileField;
+using detail::iequals;
+using detail::TextCursor;
+
+enum class VType { bit, u8, i8, u16, i16, u32, i32, u64, i64, f32, f64, string };
+
+std::optional<VType> parse_type(std::string_view t) {
+    struct Name { const char* name; VType type; };
+    static constexpr Name names[] = {
+        {"bit", VType::bit},          {"unsigned_char", VType::u8},   {"char", VType::i8},
+        {"signed_char", VType::i8},   {"unsigned_short", VType::u16}, {"short", VType::i16},
+        {"unsigned_int", VType::u32}, {"int", VType::i32},            {"unsigned_long", VType::u64},
+        {"long", VType::i64},         {"float", VType::f32},          {"double", VType::f64},
+        {"vtktypeint64", VType::i64}, {"vtktypeuint64", VType::u64},  {"vtkidtype", VType::i64},
+        {"vtktypeint32", VType::i32}, {"vtktypeuint32", VType::u32},  {"string", VType::string},
+        {"utf8_string", VType::string}};
+    for (const Name& n : names)
+        if (iequals(t, n.name)) return n.type;
+    return std::nullopt;
+}
+
+std::size_t type_size(VType t) {
+    switch (t) {
+        case VType::u8: case VType::i8: return 1;
+        case VType::u16: case VType::i16: return 2;
+        case VType::u32: case VType::i32: case VType::f32: return 4;
+        case VType::u64: case VType::i64: case VType::f64: return 8;
+        case VType::bit: case VType::string: return 0;
+    }
+    return 0;
+}
+bool is_integer(VType t) { return t != VType::f32 && t != VType::f64; }
+
+// Legacy names encode spaces as %20 (VTK 4.2 and later).
+std::string decode_name(std::string_view s) {
+    const auto hex = [](char c) {
+        return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+    };
+    std::string out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s[i] == '%' && i + 2 < s.size()) {
+            const int hi = hex(s[i + 1]), lo = hex(s[i + 2]);
+            if (hi >= 0 && lo >= 0) {
+                out += static_cast<char>(hi * 16 + lo);
+                i += 2;
+                continue;
+            }
+        }
+        out += s[i];
+    }
+    return out;
+}
+std::string encode_name(std::string_view s) {
+    std::string out;
+    static const char hex[] = "0123456789ABCDEF";
+    for (unsigned char c : s) {
+        if (c <= ' ' || c == '%' || c >= 127) {
+            out += '%';
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    return out.empty() ? std::string("unnamed") : out;
+}
+
+/// Where an array's values start, to name the place of a bad value afterwards.
+struct ArrayPos {
+    std::optional<TextCursor> start;
+    std::size_t data_offset = 0;
+    std::size_t elem = 0;
+};
+
+class LegacyReader {
+public:
+    LegacyReader(std::span<const std::uint8_t> bytes, std::string file)
+        : bytes_(bytes), file_(file), tc_(bytes, file) {}
+
+    Grid read();
+
+private:
+    template <class T>
+    std::vector<T> values(VType t, std::size_t n, const char* what, ArrayPos* pos = nullptr);
+    [[noreturn]] void fail_value(const ArrayPos& pos, std::size_t i, const std::string& msg) const;
+    VType type_token() {
+        const std::string_view t = tc_.token("a data type");
+        const auto vt = parse_type(t);
+        if (!vt) tc_.fail_at_token("unknown data type '" + std::string(t) + "'");
+        return *vt;
+    }
+    std::size_t count_token(const char* what) {
+        const auto n = tc_.number<std::uint64_t>(what);
+        if (n > bytes_.size()) tc_.fail_at_token(std::string(what) + " " + std::to_string(n) + " exceeds the file's size");
+        return static_cast<std::size_t>(n);
+    }
+    /// Binary data starts after the newline that ends its header line.
+    void header_done() {
+        if (binary_) tc_.end_line();
+    }
+    bool next_is(std::string_view word) {
+        if (binary_) {
+            const std::size_t at = tc_.offset();
+            tc_.more_on_line();
+            const bool yes = tc_.at_word(word) || (tc_.peek(), tc_.at_word(word));
+            if (!yes) tc_.seek(at);
+            return yes;
+        }
+        return iequals(tc_.peek(), word);
+    }
+    void read_attribute(std::string_view keyword);
+    void read_field(bool in_data_section);
+    void read_cells();
+    void skip_metadata();
+
+    std::span<const std::uint8_t> bytes_;
+    std::string file_;
+    TextCursor tc_;
+    bool binary_ = false;
+    int version_major_ = 0;
+
+    std::vector<glm::dvec3> positions_;
+    bool have_points_ = false;
+    std::optional<std::array<Index, 3>> dims_;
+    bool structured_ = false;
+    // Cells as in the file: either the legacy list (count, ids...) or offsets + connectivity.
+    std::size_t n_cells_ = 0;
+    bool have_cells_ = false;
+    std::vector<std::int64_t> cell_list_, cell_offsets_, cell_conn_, cell_types_;
+    ArrayPos cell_list_pos_, cell_conn_pos_, cell_types_pos_;
+    // Data sections.
+    enum class Section { none, points, cells } section_ = Section::none;
+    std::size_t section_count_ = 0;
+    std::vector<FileField> fields_;
+    std::vector<std::pair<std::string, double>> attributes_;
+};
+
+template <class T>
+std::vector<T> LegacyReader::values(VType t, std::size_t n, const char* what, ArrayPos* pos) {
+    if (n > tc_.size() - std::min(tc_.size(), tc_.offset()))
+        tc_.fail(std::string("file ends early: ") + std::to_string(n) + " " + what + " announced");
+    std::vector<T> out(n);
+    if (binary_) {
+        if (t == VType::bit || t == VType::string)
+            tc_.fail(std::string("binary ") + (t == VType::bit ? "bit" : "string") + " arrays are not supported");
+        ByteCursor bc(bytes_, file_, Endian::big);
+        bc.seek(tc_.offset());
+        if (pos) pos->data_offset = bc.offset(), pos->elem = type_size(t);
+        switch (t) {
+            case VType::u8: bc.read_array<std::uint8_t>(n, out.data(), what); break;
+            case VType::i8: bc.read_array<std::int8_t>(n, out.data(), what); break;
+            case VType::u16: bc.read_array<std::uint16_t>(n, out.data(), what); break;
+            case VType::i16: bc.read_array<std::int16_t>(n, out.data(), what); break;
+            case VType::u32: bc.read_array<std::uint32_t>(n, out.data(), what); break;
+            case VType::i32: bc.read_array<std::int32_t>(n, out.data(), what); break;
+            case VType::u64: bc.read_array<std::uint64_t>(n, out.data(), what); break;
+            case VType::i64: bc.read_array<std::int64_t>(n, out.data(), what); break;
+            case VType::f32: bc.read_array<float>(n, out.data(), what); break;
+            case VType::f64: bc.read_array<double>(n, out.data(), what); break;
+            default: break;
+        }
+        tc_.seek(bc.offset());
+        return out;
+    }
+    if (t == VType::string) tc_.fail("string arrays are not supported");
+    if (pos) pos->start = tc_;
+    const bool want_int = std::is_integral_v<T>;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (want_int && !is_integer(t)) {
+            out[i] = static_cast<T>(tc_.number<double>(what));
+        } else {
+            out[i] = tc_.number<T>(what);
+        }
+    }
+    return out;
+}
+
+void LegacyReader::fail_value(const ArrayPos& pos, std::size_t i, const std::string& msg) const {
+    if (binary_) throw Error::at_byte(msg, file_, pos.data_offset + i * pos.elem);
+    TextCursor c = *pos.start;
+    for (std::size_t k = 0; k <= i; ++k) c.token();
+    c.fail_at_token(msg);
+}
+
+void LegacyReader::skip_metadata() {
+    // METADATA blocks (VTK 8+) end at the first empty line.
+    tc_.token();
+    tc_.rest_of_line();
+    while (tc_.offset() < tc_.size()) {
+        const std::string_view l = tc_.rest_of_line();
+        if (l.find_first_not_of(" \t") == std::string_view::npos) break;
+    }
+}
+
+void LegacyReader::read_cells() {
+    n_cells_ = count_token("cell count");
+    const std::size_t size = count_token("cell list size");
+    header_done();
+    if (next_is("OFFSETS")) {  // version 5.1: offsets (n + 1) and connectivity
+        tc_.token();
+        const VType ot = type_token();
+        header_done();
+        if (n_cells_ == 0) tc_.fail("CELLS with OFFSETS needs at least one offset");
+        cell_offsets_ = values<std::int64_t>(ot, n_cells_, "cell offsets");
+        if (!next_is("CONNECTIVITY")) tc_.fail("expected CONNECTIVITY after OFFSETS");
+        tc_.token();
+        const VType ct = type_token();
+        header_done();
+        cell_conn_ = values<std::int64_t>(ct, size, "cell connectivity", &cell_conn_pos_);
+        --n_cells_;
+        if (cell_offsets_[0] != 0) tc_.fail("cell offsets must start at 0");
+        for (std::size_t c = 0; c < n_cells_; ++c)
+            if (cell_offsets_[c + 1] < cell_offsets_[c] || cell_offsets_[c + 1] > std::int64_t(size))
+                tc_.fail("cell offset " + std::to_string(c + 1) + " (" + std::to_string(cell_offsets_[c + 1]) +
+                         ") is out of order or past the connectivity's end");
+    } else {
+        cell_list_ = values<std::int64_t>(VType::i32, size, "cell list", &cell_list_pos_);
+    }
+    have_cells_ = true;
+}
+
+void LegacyReader::read_attribute(std::string_view keyword) {
+    if (section_ == Section::none) tc_.fail_at_token(std::string(keyword) + " outside POINT_DATA and CELL_DATA");
+    FileField f;
+    f.on_cells = section_ == Section::cells;
+    f.name = decode_name(tc_.token("a name"));
+    VType t = VType::f32;
+    std::size_t nc = 1;
+    if (iequals(keyword, "SCALARS")) {
+        t = type_token();
+        if (tc_.more_on_line()) nc = tc_.number<std::size_t>("a component count");
+        if (nc < 1 || nc > 4) tc_.fail_at_token("SCALARS take 1 to 4 components, not " + std::to_string(nc));
+        header_done();
+        if (next_is("LOOKUP_TABLE")) {
+            tc_.token();
+            tc_.token("a lookup table name");
+            header_done();
+        }
+    } else if (iequals(keyword, "VECTORS") || iequals(keyword, "NORMALS")) {
+        t = type_token();
+        nc = 3;
+        header_done();
+    } else if (iequals(keyword, "TENSORS") || iequals(keyword, "TENSORS6")) {
+        t = type_token();
+        nc = iequals(keyword, "TENSORS") ? 9 : 6;
+        header_done();
+    } else if (iequals(keyword, "TEXTURE_COORDINATES")) {
+        nc = tc_.number<std::size_t>("a dimension");
+        if (nc < 1 || nc > 3) tc_.fail_at_token("texture coordinates have 1 to 3 dimensions");
+        t = type_token();
+        header_done();
+    } else {  // COLOR_SCALARS name n: unsigned char in binary files, floats in ASCII ones
+        nc = tc_.number<std::size_t>("a component count");
+        if (nc < 1 || nc > 4) tc_.fail_at_token("COLOR_SCALARS take 1 to 4 components");
+        t = binary_ ? VType::u8 : VType::f32;
+        header_done();
+    }
+    f.n_components = static_cast<int>(nc);
+    f.integer = is_integer(t) && !iequals(keyword, "COLOR_SCALARS");
+    if (section_count_ > std::numeric_limits<std::size_t>::max() / nc) tc_.fail("array too large");
+    f.values = values<double>(t, section_count_ * nc, f.name.c_str());
+    if (iequals(keyword, "COLOR_SCALARS") && binary_)
+        for (double& v : f.values) v /= 255.0;
+    fields_.push_back(std::move(f));
+}
+
+void LegacyReader::read_field(bool in_data_section) {
+    tc_.token("a field name");
+    const std::size_t n_arrays = tc_.number<std::size_t>("an array count");
+    header_done();
+    for (std::size_t a = 0; a < n_arrays; ++a) {
+        if (next_is("METADATA")) skip_metadata();
+        std::string name = decode_name(tc_.token("an array name"));
+        if (iequals(name, "NULL_ARRAY")) continue;
+        const std::size_t nc = tc_.number<std::size_t>("a component count");
+        const std::size_t nt = tc_.number<std::size_t>("a tuple count");
+        const VType t = type_token();
+        header_done();
+        if (nc == 0 || nt > bytes_.size() || nc > bytes_.size() / std::max<std::size_t>(nt, 1))
+            tc_.fail_at_token("array '" + name + "' has an impossible size");
+        if (t == VType::string && !binary_) {  // one string a line; not kept
+            tc_.end_line();
+            for (std::size_t i = 0; i < nt * nc; ++i) tc_.rest_of_line();
+            continue;
+        }
+        FileField f;
+        f.name = std::move(name);
+        f.n_components = static_cast<int>(nc);
+        f.integer = is_integer(t);
+        f.values = values<double>(t, nt * nc, f.name.c_str());
+        if (in_data_section && nt == section_count_) {
+            f.on_cells = section_ == Section::cells;
+            fields_.push_back(std::move(f));
+        } else if (!in_data_section && f.values.size() == 1) {
+            // Data-set field data: one value, e.g. TIME or CYCLE.
+            attributes_.emplace_back(f.name, f.values[0]);
+        }
+        // Other arrays (tuple count not matching the section) describe nothing we keep.
+    }
+}
+
+Grid LegacyReader::read() {
+    // Header: "# vtk DataFile Version x.y", a title line, ASCII | BINARY.
+    const std::string_view first = tc_.rest_of_line();
+    constexpr std::string_view magic = "# vtk DataFile Version";
+    if (first.substr(0, magic.size()) != magic)
+        throw Error::at_line("not a VTK legacy file (the first line is not '# vtk DataFile Version x.y')", file_, 1);
+    {
+        std::string_view v = first.substr(magic.size());
+        while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
+        version_major_ = v.empty() ? 0 : v.front() - '0';
+    }
+    tc_.rest_of_line();  // title
+    const std::string_view enc = tc_.token("ASCII or BINARY");
+    if (iequals(enc, "BINARY")) binary_ = true;
+    else if (!iequals(enc, "ASCII")) tc_.fail_at_token("expected ASCII or BINARY, found '" + std::string(enc) + "'");
+    if (binary_) tc_.report_bytes(true);
+    if (!iequals(tc_.token("DATASET"), "DATASET")) tc_.fail_at_token("expected DATASET");
+    const std::string_view kind = tc_.token("a data set type");
+    if (iequals(kind, "STRUCTURED_GRID")) structured_ = true;
+    else if (iequals(kind, "POLYDATA"))
+        tc_.fail_at_token("a POLYDATA file is a surface; polyvol reads volume meshes (UNSTRUCTURED_GRID, STRUCTURED_GRID)");
+    else if (!iequals(kind, "UNSTRUCTURED_GRID"))
+        tc_.fail_at_token("data set type '" + std::string(kind) + "' is not supported (UNSTRUCTURED_GRID, STRUCTURED_GRID)");
+
+    while (!tc_.at_end()) {
+        const std::string_view kw = tc_.token();
+        if (iequals(kw, "POINTS")) {
+            const std::size_t n = count_token("point count");
+            const VType t = type_token();
+            header_done();
+            ArrayPos pos;
+            const auto xyz = values<double>(t, 3 * n, "point coordinates", &pos);
+            for (std::size_t i = 0; i < xyz.size(); ++i)
+                if (!std::isfinite(xyz[i])) fail_value(pos, i, "point " + std::to_string(i / 3) + " has a non-finite coordinate");
+            positions_.resize(n);
+            for (std::size_t i = 0; i < n; ++i) positions_[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+            have_points_ = true;
+        } else if (iequals(kw, "DIMENSIONS")) {
+            std::array<Index, 3> d{};
+            for (auto& x : d) x = tc_.number<Index>("a dimension");
+            dims_ = d;
+        } else if (iequals(kw, "CELLS")) {
+            read_cells();
+        } else if (iequals(kw, "CELL_TYPES")) {
+            const std::size_t n = count_token("cell count");
+            header_done();
+            cell_types_ = values<std::int64_t>(VType::i32, n, "cell types", &cell_types_pos_);
+        } else if (iequals(kw, "POINT_DATA") || iequals(kw, "CELL_DATA")) {
+            const bool cells = iequals(kw, "CELL_DATA");
+            section_count_ = tc_.number<std::size_t>("a count");
+            std::size_t expect = 0;
+            if (cells) {
+                if (structured_) {
+                    if (!dims_) tc_.fail_at_token("CELL_DATA before DIMENSIONS");
+                    expect = std::size_t((*dims_)[0] - ((*dims_)[0] > 0)) * ((*dims_)[1] - ((*dims_)[1] > 0)) *
+                             ((*dims_)[2] - ((*dims_)[2] > 0));
+                } else {
+                    if (cell_types_.empty() && !have_cells_) tc_.fail_at_token("CELL_DATA before CELLS and CELL_TYPES");
+                    expect = cell_types_.size();
+                }
+            } else {
+                if (!have_points_) tc_.fail_at_token("POINT_DATA before POINTS");
+                expect = positions_.size();
+            }
+            if (section_count_ != expect)
+                tc_.fail_at_token(std::string(kw) + " " + std::to_string(section_count_) + " does not match the " +
+                                  std::to_string(expect) + (cells ? " cells" : " points"));
+            section_ = cells ? Section::cells : Section::points;
+        } else if (iequals(kw, "SCALARS") || iequals(kw, "VECTORS") || iequals(kw, "NORMALS") ||
+                   iequals(kw, "TENSORS") || iequals(kw, "TENSORS6") || iequals(kw, "TEXTURE_COORDINATES") ||
+                   iequals(kw, "COLOR_SCALARS")) {
+            read_attribute(kw);
+        } else if (iequals(kw, "LOOKUP_TABLE")) {  // a colour table: read past it
+            tc_.token("a table name");
+            const std::size_t n = count_token("a table size");
+            header_done();
+            values<double>(binary_ ? VType::u8 : VType::f32, 4 * n, "lookup table");
+        } else if (iequals(kw, "FIELD")) {
+            read_field(section_ != Section::none);
+        } else if (iequals(kw, "METADATA")) {
+            tc_.seek(tc_.offset() - kw.size());
+            skip_metadata();
+        } else {
+            tc_.fail_at_token("unexpected keyword '" + std::string(kw.substr(0, 40)) + "'");
+        }
+    }
+    if (!have_points_) tc_.fail("no POINTS in the file");
+
+    const std::string name = detail::file_stem(file_);
+    if (structured_) {
+        if (!dims_) tc_.fail("STRUCTURED_GRID without DIMENSIONS");
+        const auto [ni, nj, nk] = *dims_;
+        if (std::uint64_t(ni) * nj * nk != positions_.size())
+            tc_.fail("DIMENSIONS " + std::to_string(ni) + " " + std::to_string(nj) + " " + std::to_string(nk) +
+                     " do not match the " + std::to_string(positions_.size()) + " points");
+        std::vector<std::int32_t> iblank;
+        for (auto it = fields_.begin(); it != fields_.end(); ++it)
+            if (!it->on_cells && it->name == "iblank" && it->integer && it->n_components == 1) {
+                iblank.assign(it->values.begin(), it->values.end());
+                fields_.erase(it);
+                break;
+            }
+        Grid g;
+        try {
+            g = make_curvilinear_grid(name, *dims_, std::move(positions_), iblank);
+        } catch (const Error& e) {
+            throw Error(e.message(), file_);
+        }
+        const std::vector<std::size_t> kept = detail::unblanked_cells(*dims_, iblank);
+        detail::attach_fields(g, fields_, file_, kept);
+        for (const auto& [n, v] : attributes_) g.attributes[n] = v;
+        return g;
+    }
+
+    if (!have_cells_) tc_.fail("no CELLS in the file");
+    if (cell_types_.size() != n_cells_)
+        tc_.fail("CELL_TYPES has " + std::to_string(cell_types_.size()) + " entries for " + std::to_string(n_cells_) +
+                 " cells");
+    CellArrays cells;
+    cells.type.reserve(n_cells_);
+    const std::size_t n_points = positions_.size();
+    std::size_t quadratic = 0;
+    std::size_t pos = 0;  // running position in the legacy cell list
+    const bool legacy_list = cell_offsets_.empty();
+    const std::vector<std::int64_t>& ids = legacy_list ? cell_list_ : cell_conn_;
+    const ArrayPos& ids_pos = legacy_list ? cell_list_pos_ : cell_conn_pos_;
+    std::vector<Index> row;
+    std::vector<std::vector<Index>> poly_faces;
+    for (std::size_t c = 0; c < n_cells_; ++c) {
+        std::size_t begin = 0, count = 0;
+        if (legacy_list) {
+            if (pos >= ids.size()) fail_value(ids_pos, ids.size() - 1, "the cell list ends before cell " + std::to_string(c));
+            if (ids[pos] < 0 || std::size_t(ids[pos]) > ids.size() - pos - 1)
+                fail_value(ids_pos, pos, "cell " + std::to_string(c) + " claims " + std::to_string(ids[pos]) +
+                                             " entries, past the end of the cell list");
+            count = static_cast<std::size_t>(ids[pos]);
+            begin = pos + 1;
+            pos = begin + count;
+        } else {
+            begin = static_cast<std::size_t>(cell_offsets_[c]);
+            count = static_cast<std::size_t>(cell_offsets_[c + 1] - cell_offsets_[c]);
+        }
+        const auto ft = detail::from_vtk_code(cell_types_[c]);
+        if (!ft)
+            fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " has VTK cell type " +
+                                               std::to_string(cell_types_[c]) +
+                                               ", which is no volume cell polyvol reads (10, 12, 13, 14, 42; "
+                                               "quadratic 24-27, 29, 32)");
+        auto check_id = [&](std::size_t at) {
+            if (ids[at] < 0 || std::uint64_t(ids[at]) >= n_points)
+                fail_value(ids_pos, at, "cell " + std::to_string(c) + " uses point " + std::to_string(ids[at]) +
+                                            " of only " + std::to_string(n_points));
+            return static_cast<Index>(ids[at]);
+        };
+        if (ft->type == CellType::polyhedron) {
+            if (!legacy_list) tc_.fail("polyhedra in VTK 5.1 files (FACES sections) are not read yet");
+            // n_faces, then per face: n, ids...
+            std::size_t q = begin, end = begin + count;
+            if (count == 0) fail_value(ids_pos, begin - 1, "polyhedron " + std::to_string(c) + " has no faces");
+            const std::int64_t nf = ids[q++];
+            poly_faces.clear();
+            for (std::int64_t f = 0; f < nf; ++f) {
+                if (q >= end || ids[q] < 3 || std::size_t(ids[q]) > end - q - 1)
+                    fail_value(ids_pos, std::min(q, ids.size() - 1), "polyhedron " + std::to_string(c) + " face " + std::to_string(f) + " overruns its cell");
+                const std::size_t nv = static_cast<std::size_t>(ids[q++]);
+                std::vector<Index> face(nv);
+                for (std::size_t k = 0; k < nv; ++k) face[k] = check_id(q + k);
+                q += nv;
+                poly_faces.push_back(std::move(face));
+            }
+            cells.add_polyhedron(poly_faces);
+            continue;
+        }
+        if (count != std::size_t(ft->n_nodes))
+            fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " of VTK type " + std::to_string(cell_types_[c]) +
+                                               " has " + std::to_string(count) + " points, not " +
+                                               std::to_string(ft->n_nodes));
+        quadratic += ft->quadratic;
+        const int nv = descriptor(ft->type).n_vertices;
+        row.resize(static_cast<std::size_t>(nv));
+        for (int k = 0; k < nv; ++k) row[k] = check_id(begin + static_cast<std::size_t>(k));
+        cells.add(ft->type, row);
+    }
+    detail::note_quadratic_cells(file_, quadratic);
+    Grid g = detail::make_grid_from_file(file_, name, std::move(positions_), std::move(cells));
+    detail::attach_fields(g, fields_, file_);
+    for (const auto& [n, v] : attributes_) g.attributes[n] = v;
+    return g;
+}
+
+// ---- writing
+
+void put_values(detail::ByteBuffer& b, bool binary, std::size_t n, int nc, const detail::OutField& f) {
+    for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < nc; ++k) {
+            if (binary) {
+                if (f.integers) b.value(f.integers[i], Endian::big);
+                else b.value(f.component(i, k), Endian::big);
+            } else {
+                if (f.integers) b.number(f.integers[i]);
+                else b.number(f.component(i, k));
+                b.byte(k + 1 == nc ? '\n' : ' ');
+            }
+        }
+    if (binary) b.byte('\n');
+}
+
+}  // namespace
+
+Grid read_vtk_legacy(const std::string& path) {
+    const auto bytes = read_file_bytes(path);
+    return LegacyReader(bytes, path).read();
+}
+
+void write_vtk_legacy(const Grid& g, const std::string& path, const WriteOptions& options) {
+    const bool binary = options.encoding != Encoding::ascii;
+    const auto fields = detail::out_fields(g, options.fields, path);
+    const Topology& t = g.topology;
+    const auto [ni, nj, nk] = g.dims;
+    const bool structured = g.kind == GridKind::curvilinear &&
+                            std::size_t(t.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
+    detail::ByteBuffer b;
+    b.text("# vtk DataFile Version 3.0\n");
+    std::string title = g.name.empty() ? std::string("polyvol") : g.name;
+    for (char& c : title)
+        if (c == '\n' || c == '\r') c = ' ';
+    b.text(title.substr(0, 255) + "\n");
+    b.text(binary ? "BINARY\n" : "ASCII\n");
+    b.text(structured ? "DATASET STRUCTURED_GRID\n" : "DATASET UNSTRUCTURED_GRID\n");
+    if (!g.attributes.empty()) {
+        b.text("FIELD FieldData " + std::to_string(g.attributes.size()) + "\n");
+        for (const auto& [name, v] : g.attributes) {
+            b.text(encode_name(name) + " 1 1 double\n");
+            if (binary) b.value(v, Endian::big);
+            else b.number(v);
+            b.byte('\n');
+        }
+    }
+    if (structured)
+        b.text("DIMENSIONS " + std::to_string(ni) + " " + std::to_string(nj) + " " + std::to_string(nk) + "\n");
+    b.text("POINTS " + std::to_string(g.positions.size()) + " double\n");
+    for (const auto& p : g.positions) {
+        for (int k = 0; k < 3; ++k) {
+            if (binary) b.value(p[k], Endian::big);
+            else b.number(p[k]), b.byte(k == 2 ? '\n' : ' ');
+        }
+    }
+    if (binary) b.byte('\n');
+    if (!structured) {
+        const CellArrays& cells = t.cells();
+        std::vector<std::int32_t> list;
+        std::size_t poly = 0, poly_row = 0;
+        for (std::size_t c = 0; c < cells.size(); ++c) {
+            if (cells.type[c] == CellType::polyhedron) {
+                const Index nf = cells.polyhedron_face_count[poly++];
+                const std::size_t at = list.size();
+                list.push_back(0);
+                list.push_back(static_cast<std::int32_t>(nf));
+                for (Index f = 0; f < nf; ++f) {
+                    const auto fv = cells.polyhedron_faces[poly_row++];
+                    list.push_back(static_cast<std::int32_t>(fv.size()));
+                    for (Index v : fv) list.push_back(static_cast<std::int32_t>(v));
+                }
+                list[at] = static_cast<std::int32_t>(list.size() - at - 1);
+            } else {
+                const auto cv = cells.vertices[c];
+                list.push_back(static_cast<std::int32_t>(cv.size()));
+                for (Index v : cv) list.push_back(static_cast<std::int32_t>(v));
+            }
+            if (list.size() > std::size_t(std::numeric_limits<std::int32_t>::max()))
+                throw Error("too many cell entries for a legacy VTK file; write .vtu", path);
+        }
+        b.text("CELLS " + std::to_string(cells.size()) + " " + std::to_string(list.size()) + "\n");
+        if (binary) {
+            for (std::int32_t v : list) b.value(v, Endian::big);
+            b.byte('\n');
+        } else {
+            std::size_t q = 0;
+            for (std::size_t c = 0; c < cells.size(); ++c) {
+                const std::size_t n = static_cast<std::size_t>(list[q]);
+                for (std::size_t k = 0; k <= n; ++k) b.number(list[q + k]), b.byte(k == n ? '\n' : ' ');
+                q += n + 1;
+            }
+        }
+        b.text("CELL_TYPES " + std::to_string(cells.size()) + "\n");
+        for (CellType ct : cells.type) {
+            if (binary) b.value(static_cast<std::int32_t>(detail::vtk_code(ct)), Endian::big);
+            else b.number(detail::vtk_code(ct)), b.byte('\n');
+        }
+        if (binary) b.byte('\n');
+    }
+    for (bool on_cells : {false, true}) {
+        bool first = true;
+        for (const detail::OutField& f : fields) {
+            if (f.on_cells != on_cells) continue;
+            if (first) {
+                b.text(std::string(on_cells ? "CELL_DATA " : "POINT_DATA ") + std::to_string(f.n) + "\n");
+                first = false;
+            }
+            if (f.n_components == 3) b.text("VECTORS " + encode_name(f.name) + " double\n");
+            else b.text("SCALARS " + encode_name(f.name) + (f.integers ? " int 1\n" : " double 1\n") + "LOOKUP_TABLE default\n");
+            put_values(b, binary, f.n, f.n_components, f);
+        }
+    }
+    b.write_to(path);
+}
+
+}  // namespace polyvol

@@ -1,0 +1,816 @@
+// SPDX-License-Identifier: MIT
+#include "polyvol/convert/vtk_xml.hpp"
+
+#include <expat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <optional>
+
+#include "cell_codes.hpp"
+#include "fields.hpp"
+#include "polyvol/convert/vtk_legacy.hpp"
+#include "text_cursor.hpp"
+#include "vtk_xml_codec.hpp"
+
+namespace polyvol {
+
+namespace {
+
+using detail::FileField;
+using detail::TextCursor;
+
+// ---- a small DOM over expat; the appended raw section never goes through the parser
+
+struct XmlNode {
+    std::string name;
+    std::vector<std::pair<std::string, std::string>> attrs;
+    std::string text;  ///< character data, kept for DataArray elements only
+    std::vector<std::size_t> children;
+    std::uint64_t line = 0;
+
+    const std::string* attr(std::string_view key) const {
+        for (const auto& [k, v] : attrs)
+            if (k == key) return &v;
+        return nullptr;
+    }
+};
+
+class XmlDoc {
+public:
+    XmlDoc(std::span<const std::uint8_t> bytes, const std::string& file) : file_(file) {
+        const std::string_view sv(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+        std::size_t xml_end = sv.size();
+        const std::size_t ad = sv.find("<AppendedData");
+        if (ad != std::string_view::npos) {
+            const std::size_t gt = sv.find('>', ad);
+            if (gt == std::string_view::npos) throw Error::at_byte("unterminated <AppendedData> tag", file, ad);
+            if (sv[gt - 1] != '/') {
+                const std::size_t us = sv.find('_', gt);
+                if (us == std::string_view::npos)
+                    throw Error::at_byte("<AppendedData> without the '_' that starts its data", file, gt);
+                appended_start = us + 1;
+                const std::size_t close = sv.rfind("</AppendedData>");
+                appended_end = close != std::string_view::npos && close >= appended_start ? close : sv.size();
+                xml_end = gt + 1;
+            }
+        }
+        XML_Parser p = XML_ParserCreate(nullptr);
+        if (!p) throw Error("out of memory creating an XML parser", file);
+        XML_SetUserData(p, this);
+        XML_SetElementHandler(p, &XmlDoc::on_start, &XmlDoc::on_end);
+        XML_SetCharacterDataHandler(p, &XmlDoc::on_text);
+        parser_ = p;
+        bool ok = XML_Parse(p, sv.data(), static_cast<int>(std::min<std::size_t>(xml_end, INT32_MAX)),
+                            xml_end == sv.size()) != XML_STATUS_ERROR;
+        if (ok && xml_end != sv.size()) {
+            static constexpr std::string_view tail = "</AppendedData></VTKFile>";
+            ok = XML_Parse(p, tail.data(), static_cast<int>(tail.size()), 1) != XML_STATUS_ERROR;
+        }
+        if (!ok) {
+            const std::string msg = std::string("XML error: ") + XML_ErrorString(XML_GetErrorCode(p));
+            const auto line = static_cast<std::uint64_t>(XML_GetCurrentLineNumber(p));
+            XML_ParserFree(p);
+            throw Error::at_line(msg, file, line);
+        }
+        XML_ParserFree(p);
+        if (nodes.empty()) throw Error("no XML elements", file);
+    }
+
+    std::vector<XmlNode> nodes;  ///< nodes[0] is the root element
+    std::size_t appended_start = std::string::npos;
+    std::size_t appended_end = 0;
+
+    const XmlNode& root() const { return nodes[0]; }
+    std::vector<const XmlNode*> children(const XmlNode& n, std::string_view name) const {
+        std::vector<const XmlNode*> out;
+        for (std::size_t c : n.children)
+            if (nodes[c].name == name) out.push_back(&nodes[c]);
+        return out;
+    }
+    const XmlNode* child(const XmlNode& n, std::string_view name) const {
+        for (std::size_t c : n.children)
+            if (nodes[c].name == name) return &nodes[c];
+        return nullptr;
+    }
+
+private:
+    static void XMLCALL on_start(void* ud, const XML_Char* name, const XML_Char** atts) {
+        auto* d = static_cast<XmlDoc*>(ud);
+        XmlNode n;
+        n.name = name;
+        for (int i = 0; atts[i]; i += 2) n.attrs.emplace_back(atts[i], atts[i + 1]);
+        n.line = static_cast<std::uint64_t>(XML_GetCurrentLineNumber(d->parser_));
+        const std::size_t id = d->nodes.size();
+        if (!d->stack_.empty()) d->nodes[d->stack_.back()].children.push_back(id);
+        d->nodes.push_back(std::move(n));
+        d->stack_.push_back(id);
+    }
+    static void XMLCALL on_end(void* ud, const XML_Char*) { static_cast<XmlDoc*>(ud)->stack_.pop_back(); }
+    static void XMLCALL on_text(void* ud, const XML_Char* s, int len) {
+        auto* d = static_cast<XmlDoc*>(ud);
+        if (d->stack_.empty()) return;
+        XmlNode& n = d->nodes[d->stack_.back()];
+        if (n.name == "DataArray") n.text.append(s, static_cast<std::size_t>(len));
+    }
+
+    std::string file_;
+    XML_Parser parser_ = nullptr;
+    std::vector<std::size_t> stack_;
+};
+
+// ---- data arrays
+
+enum class XType { i8, u8, i16, u16, i32, u32, i64, u64, f32, f64 };
+
+std::optional<XType> parse_xtype(std::string_view t) {
+    struct Name { const char* name; XType type; };
+    static constexpr Name names[] = {{"Int8", XType::i8},     {"UInt8", XType::u8},     {"Int16", XType::i16},
+                                     {"UInt16", XType::u16},  {"Int32", XType::i32},    {"UInt32", XType::u32},
+                                     {"Int64", XType::i64},   {"UInt64", XType::u64},   {"Float32", XType::f32},
+                                     {"Float64", XType::f64}, {"Char", XType::i8},      {"UChar", XType::u8},
+                                     {"Int", XType::i32},     {"Float", XType::f32},    {"Double", XType::f64},
+                                     {"IdType", XType::i64}};
+    for (const Name& n : names)
+        if (t == n.name) return n.type;
+    return std::nullopt;
+}
+std::size_t xtype_size(XType t) {
+    switch (t) {
+        case XType::i8: case XType::u8: return 1;
+        case XType::i16: case XType::u16: return 2;
+        case XType::i32: case XType::u32: case XType::f32: return 4;
+        default: return 8;
+    }
+}
+bool xtype_integer(XType t) { return t != XType::f32 && t != XType::f64; }
+
+template <class T>
+void convert_raw(XType t, const std::uint8_t* p, std::size_t n, Endian e, T* out) {
+    ByteCursor c(std::span<const std::uint8_t>(p, n * xtype_size(t)), "", e);
+    switch (t) {
+        case XType::i8: c.read_array<std::int8_t>(n, out); break;
+        case XType::u8: c.read_array<std::uint8_t>(n, out); break;
+        case XType::i16: c.read_array<std::int16_t>(n, out); break;
+        case XType::u16: c.read_array<std::uint16_t>(n, out); break;
+        case XType::i32: c.read_array<std::int32_t>(n, out); break;
+        case XType::u32: c.read_array<std::uint32_t>(n, out); break;
+        case XType::i64: c.read_array<std::int64_t>(n, out); break;
+        case XType::u64: c.read_array<std::uint64_t>(n, out); break;
+        case XType::f32: c.read_array<float>(n, out); break;
+        case XType::f64: c.read_array<double>(n, out); break;
+    }
+}
+
+std::uint64_t parse_count(const XmlNode& n, const char* key, const std::string& file, bool required = true) {
+    const std::string* v = n.attr(key);
+    if (!v) {
+        if (!required) return 0;
+        throw Error::at_line("<" + n.name + "> has no " + key + " attribute", file, n.line);
+    }
+    std::uint64_t x = 0;
+    if (!TextCursor::parse(std::string_view(*v), x))
+        throw Error::at_line("<" + n.name + "> " + key + "=\"" + *v + "\" is not a count", file, n.line);
+    return x;
+}
+
+class XmlReader {
+public:
+    XmlReader(std::vector<std::uint8_t> bytes, std::string file)
+        : bytes_(std::move(bytes)), file_(std::move(file)), doc_(bytes_, file_) {
+        const XmlNode& r = doc_.root();
+        if (r.name != "VTKFile") throw Error::at_line("not a VTK XML file (the root is <" + r.name + ">)", file_, r.line);
+        if (const auto* bo = r.attr("byte_order")) endian_ = *bo == "BigEndian" ? Endian::big : Endian::little;
+        if (const auto* ht = r.attr("header_type")) {
+            if (*ht == "UInt64") header_bytes_ = 8;
+            else if (*ht != "UInt32") throw Error::at_line("unknown header_type " + *ht, file_, r.line);
+        }
+        if (const auto* c = r.attr("compressor")) {
+            if (*c == "vtkZLibDataCompressor") compressed_ = true;
+            else if (!c->empty())
+                throw Error::at_line("compressor " + *c + " is not supported (only vtkZLibDataCompressor)", file_, r.line);
+        }
+    }
+
+    const XmlDoc& doc() const { return doc_; }
+    const std::string& file() const { return file_; }
+    std::string type() const {
+        const auto* t = doc_.root().attr("type");
+        return t ? *t : std::string();
+    }
+
+    /// The values of a DataArray, n_values of them, converted to T.
+    template <class T>
+    std::vector<T> values(const XmlNode& da, std::size_t n_values) const;
+    XType type_of(const XmlNode& da) const {
+        const auto* t = da.attr("type");
+        if (!t) fail(da, "<DataArray> has no type");
+        const auto xt = parse_xtype(*t);
+        if (!xt) fail(da, "unknown DataArray type " + *t);
+        return *xt;
+    }
+    int components(const XmlNode& da) const {
+        const std::uint64_t nc = da.attr("NumberOfComponents") ? parse_count(da, "NumberOfComponents", file_) : 1;
+        if (nc < 1 || nc > 64) fail(da, "NumberOfComponents=" + std::to_string(nc));
+        return static_cast<int>(nc);
+    }
+    [[noreturn]] void fail(const XmlNode& n, const std::string& what) const {
+        throw Error::at_line(what, file_, n.line);
+    }
+
+    FileField field(const XmlNode& da, std::size_t n_tuples, bool on_cells) const {
+        FileField f;
+        const auto* name = da.attr("Name");
+        f.name = name && !name->empty() ? *name : std::string("unnamed");
+        f.on_cells = on_cells;
+        f.n_components = components(da);
+        f.integer = xtype_integer(type_of(da));
+        f.values = values<double>(da, n_tuples * static_cast<std::size_t>(f.n_components));
+        return f;
+    }
+
+private:
+    /// Binary payload: header word(s), then raw or zlib blocks. `at` is the file offset of
+    /// p (appended raw data) or npos (inline: errors name the element's line).
+    void payload(const XmlNode& da, std::span<const std::uint8_t> p, std::size_t at, std::size_t n_bytes,
+                 std::vector<std::uint8_t>& out) const;
+
+    std::vector<std::uint8_t> bytes_;
+    std::string file_;
+    XmlDoc doc_;
+    Endian endian_ = Endian::little;
+    int header_bytes_ = 4;
+    bool compressed_ = false;
+};
+
+void XmlReader::payload(const XmlNode& da, std::span<const std::uint8_t> p, std::size_t at, std::size_t n_bytes,
+                        std::vector<std::uint8_t>& out) const {
+    auto bad = [&](const std::string& what, std::size_t local) -> void {
+        if (at != std::string::npos) throw Error::at_byte(what, file_, at + local);
+        fail(da, what);
+    };
+    ByteCursor c(p, file_, endian_);
+    auto word = [&]() -> std::uint64_t {
+        if (c.remaining() < std::size_t(header_bytes_)) bad("data ends inside its header", c.offset());
+        return header_bytes_ == 8 ? c.read<std::uint64_t>() : c.read<std::uint32_t>();
+    };
+    if (!compressed_) {
+        const std::uint64_t n = word();
+        if (n != n_bytes)
+            bad("data header says " + std::to_string(n) + " bytes; " + std::to_string(n_bytes) + " expected", 0);
+        if (c.remaining() < n_bytes) bad("data ends early: " + std::to_string(n_bytes) + " bytes expected, " +
+                                             std::to_string(c.remaining()) + " left", c.offset());
+        out.resize(n_bytes);
+        if (n_bytes) std::memcpy(out.data(), p.data() + c.offset(), n_bytes);
+        return;
+    }
+    const std::uint64_t nb = word(), bs = word(), last = word();
+    if (nb > c.remaining() / std::size_t(header_bytes_)) bad("compressed data header claims " + std::to_string(nb) + " blocks", 0);
+    if (bs > (std::uint64_t(1) << 32) || last > bs) bad("compressed data header has a bad block size", 0);
+    const std::uint64_t total = nb == 0 ? 0 : (nb - 1) * bs + (last == 0 ? bs : last);
+    if (total != n_bytes)
+        bad("compressed data holds " + std::to_string(total) + " bytes; " + std::to_string(n_bytes) + " expected", 0);
+    std::vector<std::uint64_t> sizes(nb);
+    std::uint64_t packed = 0;
+    for (auto& s : sizes) s = word(), packed += s;
+    if (total > 1040 * packed + 1024) bad("compressed data claims more bytes than zlib can produce from it", 0);
+    out.resize(n_bytes);
+    std::size_t src = c.offset(), dst = 0;
+    for (std::uint64_t b = 0; b < nb; ++b) {
+        const std::size_t raw = b + 1 == nb ? n_bytes - dst : bs;
+        if (sizes[b] > p.size() - src) bad("compressed block " + std::to_string(b) + " runs past the end of the data", src);
+        if (!detail::zlib_uncompress(p.subspan(src, sizes[b]), std::span(out).subspan(dst, raw)))
+            bad("corrupt zlib data in block " + std::to_string(b), src);
+        src += sizes[b];
+        dst += raw;
+    }
+}
+
+template <class T>
+std::vector<T> XmlReader::values(const XmlNode& da, std::size_t n) const {
+    const XType t = type_of(da);
+    const std::string* format = da.attr("format");
+    if (!format) fail(da, "<DataArray> has no format");
+    std::vector<T> out;
+    if (*format == "ascii") {
+        // Each value takes a character at least: a larger count is a lie, not an allocation.
+        if (n > da.text.size()) fail(da, std::to_string(n) + " values expected; the DataArray's text is too short");
+        out.resize(n);
+        const auto* p = reinterpret_cast<const std::uint8_t*>(da.text.data());
+        TextCursor tc(std::span<const std::uint8_t>(p, da.text.size()), file_);
+        try {
+            for (std::size_t i = 0; i < n; ++i) {
+                if constexpr (std::is_integral_v<T>) {
+                    if (xtype_integer(t)) out[i] = tc.number<T>("an integer");
+                    else out[i] = static_cast<T>(tc.number<double>("a number"));
+                } else {
+                    out[i] = tc.number<T>("a number");
+                }
+            }
+            if (!tc.at_end()) tc.fail("more values than the " + std::to_string(n) + " expected");
+        } catch (const Error& e) {
+            throw Error::at_line(e.message() + " in DataArray", file_, da.line + e.position() - 1);
+        }
+        return out;
+    }
+    const std::size_t elem = xtype_size(t);
+    if (n > std::numeric_limits<std::size_t>::max() / elem) fail(da, "array too large");
+    std::vector<std::uint8_t> raw;
+    if (*format == "binary") {
+        std::vector<std::uint8_t> decoded;
+        std::size_t bad_at = 0;
+        if (!detail::base64_decode(da.text, decoded, bad_at))
+            fail(da, "bad base64 data at character " + std::to_string(bad_at) + " of the DataArray");
+        payload(da, decoded, std::string::npos, n * elem, raw);
+    } else if (*format == "appended") {
+        if (doc_.appended_start == std::string::npos) fail(da, "format=\"appended\" but the file has no <AppendedData>");
+        const std::uint64_t off = parse_count(da, "offset", file_);
+        const std::size_t base = doc_.appended_start;
+        if (off > doc_.appended_end - base) fail(da, "offset " + std::to_string(off) + " is past the appended data");
+        const std::size_t from = base + static_cast<std::size_t>(off);
+        const XmlNode* ad = doc_.child(doc_.root(), "AppendedData");
+        const std::string* enc = ad ? ad->attr("encoding") : nullptr;
+        if (enc && *enc == "base64") {
+            // Decode up to the next array's offset (or the section's end).
+            std::size_t to = doc_.appended_end;
+            for (const XmlNode& other : doc_.nodes)
+                if (other.name == "DataArray" && other.attr("offset") && other.attr("format") && *other.attr("format") == "appended") {
+                    std::uint64_t o = 0;
+                    if (TextCursor::parse(std::string_view(*other.attr("offset")), o) && base + o > from)
+                        to = std::min<std::size_t>(to, base + static_cast<std::size_t>(o));
+                }
+            std::vector<std::uint8_t> decoded;
+            std::size_t bad_at = 0;
+            const std::string_view text(reinterpret_cast<const char*>(bytes_.data()) + from, to - from);
+            if (!detail::base64_decode(text, decoded, bad_at))
+                throw Error::at_byte("bad base64 appended data", file_, from + bad_at);
+            payload(da, decoded, std::string::npos, n * elem, raw);
+        } else {
+            payload(da, std::span<const std::uint8_t>(bytes_).subspan(from, doc_.appended_end - from), from, n * elem, raw);
+        }
+    } else {
+        fail(da, "unknown DataArray format \"" + *format + "\"");
+    }
+    out.resize(n);
+    convert_raw(t, raw.data(), n, endian_, out.data());
+    return out;
+}
+
+const XmlNode* named_array(const XmlDoc& doc, const XmlNode& parent, std::string_view name) {
+    for (const XmlNode* da : doc.children(parent, "DataArray")) {
+        const auto* n = da->attr("Name");
+        if (n && *n == name) return da;
+    }
+    return nullptr;
+}
+
+std::vector<glm::dvec3> read_points(const XmlReader& r, const XmlNode& piece, std::size_t n) {
+    const XmlNode* pts = r.doc().child(piece, "Points");
+    if (!pts) {
+        if (n == 0) return {};
+        r.fail(piece, "<Piece> has no <Points>");
+    }
+    const auto arrays = r.doc().children(*pts, "DataArray");
+    if (arrays.empty()) r.fail(*pts, "<Points> has no DataArray");
+    const XmlNode& da = *arrays[0];
+    if (r.components(da) != 3) r.fail(da, "points need NumberOfComponents=\"3\"");
+    const auto xyz = r.values<double>(da, 3 * n);
+    std::vector<glm::dvec3> p(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        p[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+        if (!std::isfinite(xyz[3 * i]) || !std::isfinite(xyz[3 * i + 1]) || !std::isfinite(xyz[3 * i + 2]))
+            r.fail(da, "point " + std::to_string(i) + " has a non-finite coordinate");
+    }
+    return p;
+}
+
+void read_data(const XmlReader& r, const XmlNode& piece, const char* section, std::size_t n, bool on_cells,
+               std::vector<FileField>& out) {
+    const XmlNode* s = r.doc().child(piece, section);
+    if (!s) return;
+    for (const XmlNode* da : r.doc().children(*s, "DataArray")) {
+        const auto* t = da->attr("type");
+        if (t && (*t == "String" || *t == "Bit")) continue;  // nothing polyvol keeps
+        out.push_back(r.field(*da, n, on_cells));
+    }
+}
+
+void read_field_data(const XmlReader& r, const XmlNode& grid_node, std::map<std::string, double, std::less<>>& attributes) {
+    const XmlNode* fd = r.doc().child(grid_node, "FieldData");
+    if (!fd) return;
+    for (const XmlNode* da : r.doc().children(*fd, "DataArray")) {
+        const auto* t = da->attr("type");
+        const auto* name = da->attr("Name");
+        if (!name || (t && (*t == "String" || *t == "Bit"))) continue;
+        const std::uint64_t nt = da->attr("NumberOfTuples") ? parse_count(*da, "NumberOfTuples", r.file()) : 1;
+        if (nt != 1 || r.components(*da) != 1) continue;
+        attributes[*name] = r.values<double>(*da, 1)[0];
+    }
+}
+
+/// Fields of several pieces joined; a field missing from some piece is dropped.
+std::vector<FileField> join_fields(std::vector<std::vector<FileField>>& pieces, const std::string& file) {
+    if (pieces.size() == 1) return std::move(pieces[0]);
+    std::vector<FileField> out;
+    for (FileField& f : pieces[0]) {
+        bool everywhere = true;
+        for (std::size_t p = 1; p < pieces.size() && everywhere; ++p) {
+            const auto it = std::find_if(pieces[p].begin(), pieces[p].end(), [&](const FileField& g) {
+                return g.name == f.name && g.on_cells == f.on_cells && g.n_components == f.n_components;
+            });
+            everywhere = it != pieces[p].end();
+        }
+        if (!everywhere) {
+            std::fprintf(stderr, "polyvol: %s: field '%s' is missing from some pieces; not read\n", file.c_str(), f.name.c_str());
+            continue;
+        }
+        FileField j = std::move(f);
+        for (std::size_t p = 1; p < pieces.size(); ++p) {
+            auto it = std::find_if(pieces[p].begin(), pieces[p].end(),
+                                   [&](const FileField& g) { return g.name == j.name && g.on_cells == j.on_cells; });
+            j.values.insert(j.values.end(), it->values.begin(), it->values.end());
+            j.integer = j.integer && it->integer;
+        }
+        out.push_back(std::move(j));
+    }
+    return out;
+}
+
+Grid read_unstructured(const XmlReader& r) {
+    const XmlDoc& doc = r.doc();
+    const XmlNode* grid = doc.child(doc.root(), "UnstructuredGrid");
+    if (!grid) r.fail(doc.root(), "no <UnstructuredGrid> element");
+    std::vector<glm::dvec3> positions;
+    CellArrays cells;
+    std::vector<std::vector<FileField>> piece_fields;
+    std::size_t quadratic = 0;
+    std::vector<Index> row;
+    std::vector<std::vector<Index>> poly_faces;
+    for (const XmlNode* piece : doc.children(*grid, "Piece")) {
+        const std::uint64_t np = parse_count(*piece, "NumberOfPoints", r.file());
+        const std::uint64_t nc = parse_count(*piece, "NumberOfCells", r.file());
+        if (np >= invalid_index || nc >= invalid_index) r.fail(*piece, "too many points or cells");
+        const std::size_t base = positions.size();
+        if (base + np >= invalid_index) r.fail(*piece, "too many points");
+        auto p = read_points(r, *piece, static_cast<std::size_t>(np));
+        positions.insert(positions.end(), p.begin(), p.end());
+
+        const XmlNode* cn = doc.child(*piece, "Cells");
+        if (!cn && nc) r.fail(*piece, "<Piece> has no <Cells>");
+        if (nc) {
+            const XmlNode* conn_n = named_array(doc, *cn, "connectivity");
+            const XmlNode* off_n = named_array(doc, *cn, "offsets");
+            const XmlNode* types_n = named_array(doc, *cn, "types");
+            if (!conn_n || !off_n || !types_n) r.fail(*cn, "<Cells> needs connectivity, offsets and types arrays");
+            const auto types = r.values<std::int64_t>(*types_n, static_cast<std::size_t>(nc));
+            // offsets: nc end offsets (file versions up to 1.0) or nc + 1 starting at 0 (2.x).
+            std::uint64_t n_off = nc;
+            if (const auto* v = doc.root().attr("version"); v && !v->empty() && (*v)[0] >= '2') n_off = nc + 1;
+            auto offsets = r.values<std::int64_t>(*off_n, static_cast<std::size_t>(n_off));
+            if (n_off == nc) offsets.insert(offsets.begin(), 0);
+            const std::int64_t n_conn = offsets.back();
+            for (std::size_t c = 0; c < nc; ++c)
+                if (offsets[c + 1] < offsets[c]) r.fail(*off_n, "cell offsets decrease at cell " + std::to_string(c));
+            if (offsets[0] != 0 || n_conn < 0) r.fail(*off_n, "bad cell offsets");
+            const auto conn = r.values<std::int64_t>(*conn_n, static_cast<std::size_t>(n_conn));
+            const XmlNode* faces_n = named_array(doc, *cn, "faces");
+            const XmlNode* faceoff_n = named_array(doc, *cn, "faceoffsets");
+            std::vector<std::int64_t> faces, faceoffsets;
+            if (faces_n && faceoff_n) {
+                faceoffsets = r.values<std::int64_t>(*faceoff_n, static_cast<std::size_t>(nc));
+                std::int64_t n_faces = 0;
+                for (auto o : faceoffsets) n_faces = std::max(n_faces, o);
+                faces = r.values<std::int64_t>(*faces_n, static_cast<std::size_t>(n_faces));
+            }
+            std::int64_t face_start = 0;
+            for (std::size_t c = 0; c < nc; ++c) {
+                const auto ft = detail::from_vtk_code(types[c]);
+                if (!ft)
+                    r.fail(*types_n, "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types[c]) +
+                                         ", which is no volume cell polyvol reads (10, 12, 13, 14, 42; quadratic 24-27, 29, 32)");
+                auto id = [&](std::int64_t v, const XmlNode& where) {
+                    if (v < 0 || std::uint64_t(v) >= np)
+                        r.fail(where, "cell " + std::to_string(c) + " uses point " + std::to_string(v) + " of only " +
+                                          std::to_string(np));
+                    return static_cast<Index>(base + static_cast<std::size_t>(v));
+                };
+                const std::size_t b = static_cast<std::size_t>(offsets[c]);
+                const std::size_t count = static_cast<std::size_t>(offsets[c + 1] - offsets[c]);
+                if (ft->type == CellType::polyhedron) {
+                    if (faceoffsets.empty() || faceoffsets[c] < 0) r.fail(*cn, "polyhedron " + std::to_string(c) + " without faces");
+                    // faceoffsets[c] is the end of this cell's face list; it starts where the
+                    // previous polyhedron's ended.
+                    std::size_t q = static_cast<std::size_t>(face_start);
+                    const std::size_t end = static_cast<std::size_t>(faceoffsets[c]);
+                    face_start = faceoffsets[c];
+                    if (q >= end || end > faces.size()) r.fail(*faces_n, "polyhedron " + std::to_string(c) + " has a bad face list");
+                    const std::int64_t nf = faces[q++];
+                    poly_faces.clear();
+                    for (std::int64_t f = 0; f < nf; ++f) {
+                        if (q >= end || faces[q] < 3 || std::size_t(faces[q]) > end - q - 1)
+                            r.fail(*faces_n, "polyhedron " + std::to_string(c) + " face " + std::to_string(f) + " overruns its list");
+                        const std::size_t nv = static_cast<std::size_t>(faces[q++]);
+                        std::vector<Index> face(nv);
+                        for (std::size_t k = 0; k < nv; ++k) face[k] = id(faces[q + k], *faces_n);
+                        q += nv;
+                        poly_faces.push_back(std::move(face));
+                    }
+                    cells.add_polyhedron(poly_faces);
+                    continue;
+                }
+                if (count != std::size_t(ft->n_nodes))
+                    r.fail(*conn_n, "cell " + std::to_string(c) + " of VTK type " + std::to_string(types[c]) + " has " +
+                                        std::to_string(count) + " points, not " + std::to_string(ft->n_nodes));
+                quadratic += ft->quadratic;
+                const int nv = descriptor(ft->type).n_vertices;
+                row.resize(static_cast<std::size_t>(nv));
+                for (int k = 0; k < nv; ++k) row[k] = id(conn[b + static_cast<std::size_t>(k)], *conn_n);
+                cells.add(ft->type, row);
+            }
+        }
+        std::vector<FileField> fields;
+        read_data(r, *piece, "PointData", static_cast<std::size_t>(np), false, fields);
+        read_data(r, *piece, "CellData", static_cast<std::size_t>(nc), true, fields);
+        piece_fields.push_back(std::move(fields));
+    }
+    if (piece_fields.empty()) r.fail(*grid, "<UnstructuredGrid> has no <Piece>");
+    detail::note_quadratic_cells(r.file(), quadratic);
+    auto fields = join_fields(piece_fields, r.file());
+    Grid g = detail::make_grid_from_file(r.file(), detail::file_stem(r.file()), std::move(positions), std::move(cells));
+    detail::attach_fields(g, fields, r.file());
+    read_field_data(r, *grid, g.attributes);
+    return g;
+}
+
+std::array<std::int64_t, 6> parse_extent(const XmlReader& r, const XmlNode& n, const char* key) {
+    const std::string* v = n.attr(key);
+    if (!v) r.fail(n, "<" + n.name + "> has no " + key);
+    std::array<std::int64_t, 6> e{};
+    const auto* p = reinterpret_cast<const std::uint8_t*>(v->data());
+    TextCursor tc(std::span<const std::uint8_t>(p, v->size()), r.file());
+    try {
+        for (auto& x : e) x = tc.number<std::int64_t>("an extent");
+    } catch (const Error&) {
+        r.fail(n, std::string(key) + "=\"" + *v + "\" is not six integers");
+    }
+    for (int a = 0; a < 3; ++a)
+        if (e[2 * a + 1] < e[2 * a] || e[2 * a + 1] - e[2 * a] > (1 << 20)) r.fail(n, std::string("bad ") + key + " " + *v);
+    return e;
+}
+
+Grid read_structured(const XmlReader& r) {
+    const XmlDoc& doc = r.doc();
+    const XmlNode* grid = doc.child(doc.root(), "StructuredGrid");
+    if (!grid) r.fail(doc.root(), "no <StructuredGrid> element");
+    const auto whole = parse_extent(r, *grid, "WholeExtent");
+    const std::array<Index, 3> dims{Index(whole[1] - whole[0] + 1), Index(whole[3] - whole[2] + 1),
+                                    Index(whole[5] - whole[4] + 1)};
+    const std::uint64_t n_points = std::uint64_t(dims[0]) * dims[1] * dims[2];
+    if (n_points >= invalid_index) r.fail(*grid, "too many points");
+    const std::array<Index, 3> cdims{std::max<Index>(dims[0], 2) - 1, std::max<Index>(dims[1], 2) - 1,
+                                     std::max<Index>(dims[2], 2) - 1};
+    std::vector<glm::dvec3> positions(n_points);
+    std::vector<std::uint8_t> covered(n_points, 0);
+    std::vector<FileField> fields;  // over the whole extent
+    bool first = true;
+    for (const XmlNode* piece : doc.children(*grid, "Piece")) {
+        const auto e = parse_extent(r, *piece, "Extent");
+        for (int a = 0; a < 3; ++a)
+            if (e[2 * a] < whole[2 * a] || e[2 * a + 1] > whole[2 * a + 1]) r.fail(*piece, "piece extent outside WholeExtent");
+        const std::array<std::size_t, 3> pd{std::size_t(e[1] - e[0] + 1), std::size_t(e[3] - e[2] + 1),
+                                            std::size_t(e[5] - e[4] + 1)};
+        const std::array<std::size_t, 3> pc{std::max<std::size_t>(pd[0], 2) - 1, std::max<std::size_t>(pd[1], 2) - 1,
+                                            std::max<std::size_t>(pd[2], 2) - 1};
+        const std::size_t np = pd[0] * pd[1] * pd[2], nc = pc[0] * pc[1] * pc[2];
+        const auto p = read_points(r, *piece, np);
+        auto point_index = [&](std::size_t l) {
+            const std::size_t i = l % pd[0], j = (l / pd[0]) % pd[1], k = l / (pd[0] * pd[1]);
+            return std::size_t(i + std::size_t(e[0] - whole[0])) +
+                   dims[0] * (std::size_t(j + std::size_t(e[2] - whole[2])) + dims[1] * std::size_t(k + std::size_t(e[4] - whole[4])));
+        };
+        auto cell_index = [&](std::size_t l) {
+            const std::size_t i = l % pc[0], j = (l / pc[0]) % pc[1], k = l / (pc[0] * pc[1]);
+            return std::size_t(i + std::size_t(e[0] - whole[0])) +
+                   cdims[0] * (std::size_t(j + std::size_t(e[2] - whole[2])) + cdims[1] * std::size_t(k + std::size_t(e[4] - whole[4])));
+        };
+        for (std::size_t l = 0; l < np; ++l) positions[point_index(l)] = p[l], covered[point_index(l)] = 1;
+        std::vector<FileField> pf;
+        read_data(r, *piece, "PointData", np, false, pf);
+        read_data(r, *piece, "CellData", nc, true, pf);
+        for (FileField& f : pf) {
+            const std::size_t ncomp = static_cast<std::size_t>(f.n_components);
+            auto it = std::find_if(fields.begin(), fields.end(),
+                                   [&](const FileField& g) { return g.name == f.name && g.on_cells == f.on_cells; });
+            if (it == fields.end()) {
+                if (!first) continue;  // only fields of the first piece, as for .vtu
+                FileField w = f;
+                w.values.assign((f.on_cells ? std::size_t(cdims[0]) * cdims[1] * cdims[2] : n_points) * ncomp, 0.0);
+                fields.push_back(std::move(w));
+                it = fields.end() - 1;
+            }
+            if (it->n_components != f.n_components) r.fail(*piece, "field '" + f.name + "' changes its component count");
+            const std::size_t n = f.on_cells ? nc : np;
+            for (std::size_t l = 0; l < n; ++l) {
+                const std::size_t gidx = f.on_cells ? cell_index(l) : point_index(l);
+                for (std::size_t k = 0; k < ncomp; ++k) it->values[gidx * ncomp + k] = f.values[l * ncomp + k];
+            }
+        }
+        first = false;
+    }
+    if (first) r.fail(*grid, "<StructuredGrid> has no <Piece>");
+    if (std::find(covered.begin(), covered.end(), 0) != covered.end()) r.fail(*grid, "the pieces do not cover WholeExtent");
+    std::vector<std::int32_t> iblank;
+    for (auto it = fields.begin(); it != fields.end(); ++it)
+        if (!it->on_cells && it->name == "iblank" && it->integer && it->n_components == 1) {
+            iblank.assign(it->values.begin(), it->values.end());
+            fields.erase(it);
+            break;
+        }
+    Grid g;
+    try {
+        g = make_curvilinear_grid(detail::file_stem(r.file()), dims, std::move(positions), iblank);
+    } catch (const Error& e) {
+        throw Error(e.message(), r.file());
+    }
+    detail::attach_fields(g, fields, r.file(), detail::unblanked_cells(dims, iblank));
+    read_field_data(r, *grid, g.attributes);
+    return g;
+}
+
+// ---- writing
+
+void write_arrays(detail::VtkXmlDataWriter& w, std::string& xml, const std::vector<detail::OutField>& fields, bool on_cells) {
+    bool any = false;
+    for (const auto& f : fields) any = any || f.on_cells == on_cells;
+    if (!any) return;
+    xml += on_cells ? "      <CellData>\n" : "      <PointData>\n";
+    for (const auto& f : fields) {
+        if (f.on_cells != on_cells) continue;
+        if (f.integers) w.data_array<std::int32_t>(xml, "        ", f.name, 1, std::span(f.integers, f.n));
+        else if (f.scalars) w.data_array<double>(xml, "        ", f.name, 1, std::span(f.scalars, f.n));
+        else w.data_array<double>(xml, "        ", f.name, 3, std::span(f.n ? &f.vectors[0].x : nullptr, f.n * 3));
+    }
+    xml += on_cells ? "      </CellData>\n" : "      </PointData>\n";
+}
+
+void write_field_data(detail::VtkXmlDataWriter& w, std::string& xml, const Grid& g) {
+    if (g.attributes.empty()) return;
+    xml += "    <FieldData>\n";
+    for (const auto& [name, v] : g.attributes) {
+        std::string one;
+        w.data_array<double>(one, "      ", name, 1, std::span(&v, 1));
+        one.insert(one.find(" NumberOfComponents"), " NumberOfTuples=\"1\"");
+        xml += one;
+    }
+    xml += "    </FieldData>\n";
+}
+
+void write_points(detail::VtkXmlDataWriter& w, std::string& xml, const Grid& g) {
+    xml += "      <Points>\n";
+    w.data_array<double>(xml, "        ", "Points", 3,
+                         std::span(g.positions.empty() ? nullptr : &g.positions[0].x, g.positions.size() * 3));
+    xml += "      </Points>\n";
+}
+
+void finish(detail::VtkXmlDataWriter& w, std::string& xml, const std::string& path) {
+    detail::ByteBuffer b;
+    b.text(xml);
+    w.append_section(b);
+    b.text("</VTKFile>\n");
+    b.write_to(path);
+}
+
+bool complete_block(const Grid& g) {
+    const auto [ni, nj, nk] = g.dims;
+    return g.kind == GridKind::curvilinear && ni >= 2 && nj >= 2 && nk >= 2 &&
+           std::size_t(g.topology.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
+}
+
+}  // namespace
+
+Grid read_vtk_xml(const std::string& path) {
+    XmlReader r(read_file_bytes(path), path);
+    const std::string t = r.type();
+    if (t == "UnstructuredGrid") return read_unstructured(r);
+    if (t == "StructuredGrid") return read_structured(r);
+    r.fail(r.doc().root(), "VTK XML type \"" + t + "\" is not read (UnstructuredGrid, StructuredGrid)");
+}
+
+std::vector<Grid> read_vtm(const std::string& path) {
+    XmlReader r(read_file_bytes(path), path);
+    if (r.type() != "vtkMultiBlockDataSet")
+        r.fail(r.doc().root(), "not a multi-block file (VTKFile type \"" + r.type() + "\")");
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    std::vector<Grid> grids;
+    for (const XmlNode& n : r.doc().nodes) {  // document order flattens nested blocks
+        if (n.name != "DataSet") continue;
+        const std::string* file = n.attr("file");
+        if (!file || file->empty()) continue;  // an empty block
+        const std::string sub = (dir / *file).string();
+        std::string ext = std::filesystem::path(sub).extension().string();
+        Grid g;
+        if (ext == ".vtk") g = read_vtk_legacy(sub);
+        else if (ext == ".vtu" || ext == ".vts") g = read_vtk_xml(sub);
+        else r.fail(n, "block file " + *file + " is not .vtu, .vts or .vtk");
+        if (const std::string* name = n.attr("name"); name && !name->empty()) g.name = *name;
+        grids.push_back(std::move(g));
+    }
+    return grids;
+}
+
+void write_vtu(const Grid& g, const std::string& path, const WriteOptions& options) {
+    const auto fields = detail::out_fields(g, options.fields, path);
+    detail::VtkXmlDataWriter w(options);
+    const CellArrays& cells = g.topology.cells();
+    std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\"" + w.file_attributes() +
+                      ">\n  <UnstructuredGrid>\n";
+    write_field_data(w, xml, g);
+    xml += "    <Piece NumberOfPoints=\"" + std::to_string(g.positions.size()) + "\" NumberOfCells=\"" +
+           std::to_string(cells.size()) + "\">\n";
+    write_arrays(w, xml, fields, false);
+    write_arrays(w, xml, fields, true);
+    write_points(w, xml, g);
+    std::vector<std::int64_t> conn(cells.vertices.values().begin(), cells.vertices.values().end());
+    std::vector<std::int64_t> offsets(cells.size());
+    std::vector<std::uint8_t> types(cells.size());
+    std::vector<std::int64_t> faces, faceoffsets;
+    const bool has_poly = !cells.polyhedron_face_count.empty();
+    std::size_t poly = 0, poly_row = 0;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+        offsets[c] = static_cast<std::int64_t>(cells.vertices.row_begin(c) + cells.vertices.row_size(c));
+        types[c] = static_cast<std::uint8_t>(detail::vtk_code(cells.type[c]));
+        if (!has_poly) continue;
+        if (cells.type[c] == CellType::polyhedron) {
+            const Index nf = cells.polyhedron_face_count[poly++];
+            faces.push_back(nf);
+            for (Index f = 0; f < nf; ++f) {
+                const auto fv = cells.polyhedron_faces[poly_row++];
+                faces.push_back(static_cast<std::int64_t>(fv.size()));
+                faces.insert(faces.end(), fv.begin(), fv.end());
+            }
+            faceoffsets.push_back(static_cast<std::int64_t>(faces.size()));
+        } else {
+            faceoffsets.push_back(-1);
+        }
+    }
+    xml += "      <Cells>\n";
+    w.data_array<std::int64_t>(xml, "        ", "connectivity", 1, conn);
+    w.data_array<std::int64_t>(xml, "        ", "offsets", 1, offsets);
+    w.data_array<std::uint8_t>(xml, "        ", "types", 1, types);
+    if (has_poly) {
+        w.data_array<std::int64_t>(xml, "        ", "faces", 1, faces);
+        w.data_array<std::int64_t>(xml, "        ", "faceoffsets", 1, faceoffsets);
+    }
+    xml += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n";
+    finish(w, xml, path);
+}
+
+void write_vts(const Grid& g, const std::string& path, const WriteOptions& options) {
+    if (!complete_block(g))
+        throw Error("grid '" + g.name + "' is not a curvilinear block with all its cells; write it as .vtu", path);
+    const auto fields = detail::out_fields(g, options.fields, path);
+    detail::VtkXmlDataWriter w(options);
+    const auto [ni, nj, nk] = g.dims;
+    const std::string extent =
+        "0 " + std::to_string(ni - 1) + " 0 " + std::to_string(nj - 1) + " 0 " + std::to_string(nk - 1);
+    std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"StructuredGrid\" version=\"1.0\"" + w.file_attributes() +
+                      ">\n  <StructuredGrid WholeExtent=\"" + extent + "\">\n";
+    write_field_data(w, xml, g);
+    xml += "    <Piece Extent=\"" + extent + "\">\n";
+    write_arrays(w, xml, fields, false);
+    write_arrays(w, xml, fields, true);
+    write_points(w, xml, g);
+    xml += "    </Piece>\n  </StructuredGrid>\n";
+    finish(w, xml, path);
+}
+
+void write_vtm(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
+    const std::filesystem::path p(path);
+    const std::string stem = p.stem().string();
+    const std::filesystem::path dir = p.parent_path() / stem;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw Error("cannot create the block directory " + dir.string() + ": " + ec.message(), path);
+    std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\">\n"
+                      "  <vtkMultiBlockDataSet>\n";
+    for (std::size_t i = 0; i < grids.size(); ++i) {
+        const Grid& g = grids[i];
+        std::string safe = g.name;
+        for (char& c : safe)
+            if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+        const bool block = complete_block(g);
+        const std::string file = std::to_string(i) + "_" + safe + (block ? ".vts" : ".vtu");
+        if (block) write_vts(g, (dir / file).string(), options);
+        else write_vtu(g, (dir / file).string(), options);
+        xml += "    <DataSet index=\"" + std::to_string(i) + "\" name=\"" + detail::VtkXmlDataWriter::escape(g.name) +
+               "\" file=\"" + detail::VtkXmlDataWriter::escape(stem + "/" + file) + "\"/>\n";
+    }
+    xml += "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
+    detail::ByteBuffer b;
+    b.text(xml);
+    b.write_to(path);
+}
+
+}  // namespace polyvol

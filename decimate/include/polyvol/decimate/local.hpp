@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The paper's first, purely local method (section 3.1), kept as a baseline: it decimates a
+/// vertex whose neighbourhood is nearly linear. The paper found it leaves holes (long runs
+/// of decimated vertices along a view) and bleeding at strong transfer-function changes;
+/// it is here so the error metric can show that.
+#include <span>
+
+#include <glm/vec3.hpp>
+
+#include "polyvol/decimate/mask.hpp"
+
+namespace polyvol {
+
+struct LocalOptions {
+    /// Relative tolerance: a vertex goes when every residual is <= tolerance * range,
+    /// range = max - min of the finite values of the field over the grid (or `range`).
+    double tolerance = 0.01;
+    /// When > 0, the value range the tolerance is relative to (e.g. a scene's range).
+    double range = 0.0;
+    std::vector<ImportanceRegion> keep;  ///< as DecimateOptions::keep
+};
+
+/// For each vertex v that is not exterior and not in a region: fit
+///   f(x) = a + g . (x - p_v)     (4 unknowns: a, g)
+/// by least squares to the values at v's neighbours (CSR), and decimate v when
+///   max |f(p_u) - value_u| over u = v and its neighbours <= tolerance * range.
+/// A vertex with fewer than 4 neighbours, a non-finite value in its neighbourhood, or a
+/// singular fit (neighbours in one plane) is kept. Faces follow the face rule.
+/// positions: n_vertices x 3. Needs the vertex neighbours built; throws polyvol::Error
+/// when they are not, sizes disagree or tolerance < 0.
+Mask decimate_local(const Topology& topology, std::span<const glm::dvec3> positions,
+                    std::span<const double> values, const LocalOptions& options = {});
+
+}  // namespace polyvol

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The decimation rule (paper section 3.1) and its result, a Mask over one grid.
+///
+/// A vertex is decimated when it is in the same bucket as every one of its neighbours,
+/// unless it is grid-exterior (on a boundary face) or inside an importance region.
+/// Neighbours are the vertices sharing a cell with it: Topology's CSR lists, or on a
+/// curvilinear block the 26 (i +- 1, j +- 1, k +- 1) points, which is the same set there
+/// (a vertex that is not exterior has all 8 hexahedra around it). A vertex with no
+/// neighbour at all (in no cell) is decimated unless exterior or kept by a region.
+/// A face is inactive when any of its vertices is decimated. Nothing is copied or
+/// re-gridded: another level is another Mask.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "polyvol/decimate/buckets.hpp"
+#include "polyvol/mesh/grid.hpp"
+#include "polyvol/mesh/scene.hpp"
+#include "polyvol/mesh/topology.hpp"
+
+namespace polyvol {
+
+/// Which vertices and faces stay. One byte per flag rather than a bit vector: threads
+/// write disjoint ranges without atomics or races on shared words, the renderer tests a
+/// face with one load, and a 10-million-tetrahedron mesh (about 20 M faces, 2 M vertices)
+/// costs about 22 MB, 2 bytes a tetrahedron of the 100-byte budget.
+struct Mask {
+    std::vector<std::uint8_t> vertex_active;  ///< 1 = kept, one per vertex
+    std::vector<std::uint8_t> face_active;    ///< 1 = kept, one per face
+    std::size_t vertices_kept = 0;
+    std::size_t faces_kept = 0;
+
+    std::size_t n_vertices() const { return vertex_active.size(); }
+    std::size_t n_faces() const { return face_active.size(); }
+    /// Fraction of faces removed, 0..1 (0 for a grid without faces).
+    double decimation() const;
+    /// Fraction of vertices removed, 0..1.
+    double vertex_decimation() const;
+};
+
+/// A region of world space whose vertices are never decimated.
+struct ImportanceRegion {
+    enum class Kind { box, sphere };
+    Kind kind = Kind::box;
+    glm::dvec3 min{0.0};  ///< box: lower corner; sphere: centre
+    glm::dvec3 max{0.0};  ///< box: upper corner
+    double radius = 0.0;  ///< sphere only
+    /// Grid the region applies to; empty = every grid of the scene.
+    std::string grid;
+
+    static ImportanceRegion box(glm::dvec3 lo, glm::dvec3 hi, std::string grid = {});
+    static ImportanceRegion sphere(glm::dvec3 centre, double r, std::string grid = {});
+    /// Closed: points on the surface are inside.
+    bool contains(const glm::dvec3& p) const;
+};
+
+/// Parses "box:x0,y0,z0,x1,y1,z1" or "sphere:cx,cy,cz,r", optionally prefixed "GRID@".
+/// Throws polyvol::Error saying what is wrong.
+ImportanceRegion parse_region(std::string_view text);
+
+struct DecimateOptions {
+    /// Vertices inside any of these are kept (their `grid` field is ignored here).
+    std::vector<ImportanceRegion> keep;
+    /// positions: n_vertices x 3; needed only when `keep` is not empty.
+    std::span<const glm::dvec3> positions;
+    /// Curvilinear block dimensions: when set (all > 0 and their product is n_vertices),
+    /// neighbours are the implicit 26-neighbourhood and no CSR is needed.
+    std::array<Index, 3> block_dims{0, 0, 0};
+};
+
+/// The rule over per-vertex buckets (bucket_of). Throws polyvol::Error when the sizes
+/// disagree or neighbours are needed and not built (Topology::build_vertex_neighbours).
+Mask decimate_buckets(const Topology& topology, std::span<const Bucket> buckets,
+                      const DecimateOptions& options = {});
+
+/// The rule over a field: bucket_of(values, boundaries), then decimate_buckets.
+Mask decimate(const Topology& topology, std::span<const double> values,
+              std::span<const double> boundaries, const DecimateOptions& options = {});
+
+/// Whether the rule can use a grid's implicit 26-neighbourhood: a curvilinear block with
+/// all its (ni-1)(nj-1)(nk-1) hexahedra (no IBLANK holes). Otherwise it needs the CSR.
+bool uses_implicit_neighbours(const Grid& grid);
+
+/// One grid: the field by name, the grid's positions, the regions whose `grid` is empty
+/// or this grid's name, and the implicit neighbourhood when uses_implicit_neighbours().
+Mask decimate(const Grid& grid, std::string_view field, std::span<const double> boundaries,
+              std::span<const ImportanceRegion> keep = {});
+
+/// Every grid of a scene with one set of boundaries; masks in the scene's grid order.
+/// Throws polyvol::Error when a region names a grid the scene does not have.
+std::vector<Mask> decimate(const Scene& scene, std::string_view field,
+                           std::span<const double> boundaries,
+                           std::span<const ImportanceRegion> keep = {});
+
+/// Fraction of faces removed over several masks together.
+double decimation(std::span<const Mask> masks);
+
+/// Keeps the faces whose vertices are all active (the face rule), counting them; shared
+/// by every method that decides vertices (the bucket rule and the local baseline).
+void apply_face_rule(const Topology& topology, Mask& mask);
+
+/// The regions of `keep` that apply to the grid named `grid_name`.
+std::vector<ImportanceRegion> regions_for(std::span<const ImportanceRegion> keep,
+                                          std::string_view grid_name);
+
+}  // namespace polyvol

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+#include "polyvol/decimate/histogram.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace polyvol {
+
+namespace {
+constexpr int kernel_radius = 12;
+}  // namespace
+
+int Histogram::bin_of(double v) const {
+    if (!(max > min)) return 0;
+    const double t = (v - min) / (max - min) * histogram_bins;
+    if (!(t > 0.0)) return 0;
+    if (t >= histogram_bins - 1) return histogram_bins - 1;
+    return static_cast<int>(t);
+}
+
+std::array<double, histogram_bins> smooth_histogram(std::span<const double, histogram_bins> raw,
+                                                    double sigma) {
+    double g[kernel_radius + 1];
+    for (int k = 0; k <= kernel_radius; ++k) g[k] = std::exp(-double(k) * k / (2.0 * sigma * sigma));
+    std::array<double, histogram_bins> out{};
+    for (int j = 0; j < histogram_bins; ++j) {
+        double sum = 0.0, weight = 0.0;
+        for (int i = std::max(0, j - kernel_radius); i <= std::min(histogram_bins - 1, j + kernel_radius); ++i) {
+            const double w = g[std::abs(j - i)];
+            sum += raw[i] * w;
+            weight += w;
+        }
+        out[j] = sum / weight;
+    }
+    return out;
+}
+
+Histogram make_histogram(std::span<const std::span<const double>> arrays) {
+    Histogram h;
+    bool any = false;
+    for (auto values : arrays)
+        if (auto r = value_range(values)) {
+            h.min = any ? std::min(h.min, r->min) : r->min;
+            h.max = any ? std::max(h.max, r->max) : r->max;
+            any = true;
+        }
+    if (!any) throw Error("histogram: the field has no finite value");
+    for (auto values : arrays)
+        for (double v : values) {
+            if (!std::isfinite(v)) continue;
+            h.raw[h.bin_of(v)] += 1.0;
+            ++h.count;
+        }
+    h.smoothed = smooth_histogram(h.raw);
+    return h;
+}
+
+Histogram make_histogram(std::span<const double> values) {
+    const std::span<const double> one[1] = {values};
+    return make_histogram(std::span<const std::span<const double>>(one));
+}
+
+std::vector<double> field_values(const Grid& grid, std::string_view field) {
+    if (const auto* s = grid.vertex_properties.find<double>(field)) return *s;
+    if (const auto* v = grid.vertex_properties.find<glm::dvec3>(field)) {
+        std::vector<double> out(v->size());
+        for (std::size_t i = 0; i < v->size(); ++i) out[i] = glm::length((*v)[i]);
+        return out;
+    }
+    std::string have;
+    for (const auto& [name, array] : grid.vertex_properties.all())
+        if (!std::holds_alternative<std::vector<std::int32_t>>(array))
+            have += (have.empty() ? "" : ", ") + name;
+    throw Error("grid '" + grid.name + "' has no vertex field '" + std::string(field) + "'" +
+                (have.empty() ? std::string(" (it has no fields)") : " (it has: " + have + ")"));
+}
+
+Histogram make_histogram(const Grid& grid, std::string_view field) {
+    const auto values = field_values(grid, field);
+    return make_histogram(values);
+}
+
+Histogram make_histogram(const Scene& scene, std::string_view field) {
+    std::vector<std::vector<double>> fields;
+    for (const Grid& g : scene.grids()) fields.push_back(field_values(g, field));
+    std::vector<std::span<const double>> spans(fields.begin(), fields.end());
+    if (spans.empty()) throw Error("histogram: the scene has no grid");
+    return make_histogram(spans);
+}
+
+}  // namespace polyvol

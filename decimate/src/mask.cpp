@@ -1,0 +1,260 @@
+// SPDX-License-Identifier: MIT
+#include "polyvol/decimate/mask.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+namespace polyvol {
+
+namespace {
+
+constexpr std::size_t grain = 8192;
+
+/// Sum of the flags; integer sums, so the same on any thread count or split.
+std::size_t count_active(const std::vector<std::uint8_t>& flags) {
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, flags.size(), 65536), std::size_t(0),
+        [&](const tbb::blocked_range<std::size_t>& r, std::size_t n) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) n += flags[i];
+            return n;
+        },
+        [](std::size_t a, std::size_t b) { return a + b; });
+}
+
+bool in_any(std::span<const ImportanceRegion> regions, const glm::dvec3& p) {
+    for (const auto& r : regions)
+        if (r.contains(p)) return true;
+    return false;
+}
+
+std::vector<double> parse_numbers(std::string_view text, std::string_view whole) {
+    std::vector<double> out;
+    std::string s(text);
+    const char* p = s.c_str();
+    while (true) {
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(p, &end);
+        if (end == p || errno == ERANGE || !std::isfinite(v))
+            throw Error("importance region '" + std::string(whole) + "': '" + s + "' is not a list of numbers");
+        out.push_back(v);
+        p = end;
+        if (*p == '\0') break;
+        if (*p != ',')
+            throw Error("importance region '" + std::string(whole) + "': numbers must be separated by commas");
+        ++p;
+    }
+    return out;
+}
+
+}  // namespace
+
+double Mask::decimation() const {
+    return face_active.empty() ? 0.0 : 1.0 - double(faces_kept) / double(face_active.size());
+}
+
+double Mask::vertex_decimation() const {
+    return vertex_active.empty() ? 0.0 : 1.0 - double(vertices_kept) / double(vertex_active.size());
+}
+
+ImportanceRegion ImportanceRegion::box(glm::dvec3 lo, glm::dvec3 hi, std::string grid) {
+    ImportanceRegion r;
+    r.kind = Kind::box;
+    r.min = lo;
+    r.max = hi;
+    r.grid = std::move(grid);
+    return r;
+}
+
+ImportanceRegion ImportanceRegion::sphere(glm::dvec3 centre, double radius, std::string grid) {
+    ImportanceRegion r;
+    r.kind = Kind::sphere;
+    r.min = centre;
+    r.max = centre;
+    r.radius = radius;
+    r.grid = std::move(grid);
+    return r;
+}
+
+bool ImportanceRegion::contains(const glm::dvec3& p) const {
+    if (kind == Kind::sphere) {
+        const glm::dvec3 d = p - min;
+        return glm::dot(d, d) <= radius * radius;
+    }
+    return p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y && p.z >= min.z && p.z <= max.z;
+}
+
+ImportanceRegion parse_region(std::string_view text) {
+    std::string grid;
+    std::string_view rest = text;
+    if (!rest.starts_with("box:") && !rest.starts_with("sphere:")) {
+        const auto at = rest.rfind('@');
+        if (at == std::string_view::npos)
+            throw Error("importance region '" + std::string(text) +
+                        "': expected box:x0,y0,z0,x1,y1,z1 or sphere:cx,cy,cz,r, optionally GRID@ before");
+        grid = std::string(rest.substr(0, at));
+        rest = rest.substr(at + 1);
+        if (grid.empty()) throw Error("importance region '" + std::string(text) + "': empty grid name before '@'");
+    }
+    if (rest.starts_with("box:")) {
+        const auto v = parse_numbers(rest.substr(4), text);
+        if (v.size() != 6)
+            throw Error("importance region '" + std::string(text) + "': a box takes 6 numbers, got " +
+                        std::to_string(v.size()));
+        if (v[0] > v[3] || v[1] > v[4] || v[2] > v[5])
+            throw Error("importance region '" + std::string(text) +
+                        "': the box's first corner must not exceed its second in x, y or z");
+        return ImportanceRegion::box({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, grid);
+    }
+    if (rest.starts_with("sphere:")) {
+        const auto v = parse_numbers(rest.substr(7), text);
+        if (v.size() != 4)
+            throw Error("importance region '" + std::string(text) + "': a sphere takes 4 numbers, got " +
+                        std::to_string(v.size()));
+        if (v[3] < 0.0) throw Error("importance region '" + std::string(text) + "': negative radius");
+        return ImportanceRegion::sphere({v[0], v[1], v[2]}, v[3], grid);
+    }
+    throw Error("importance region '" + std::string(text) + "': the kind must be box: or sphere:");
+}
+
+std::vector<ImportanceRegion> regions_for(std::span<const ImportanceRegion> keep, std::string_view grid_name) {
+    std::vector<ImportanceRegion> out;
+    for (const auto& r : keep)
+        if (r.grid.empty() || r.grid == grid_name) out.push_back(r);
+    return out;
+}
+
+void apply_face_rule(const Topology& t, Mask& mask) {
+    const RaggedArray& fv = t.face_vertex_array();
+    const std::size_t nf = t.n_faces();
+    mask.face_active.assign(nf, 0);
+    const std::uint8_t* active = mask.vertex_active.data();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, grain), [&](const tbb::blocked_range<std::size_t>& r) {
+        if (fv.is_uniform()) {  // pure tetrahedral or hexahedral meshes: no offsets
+            const std::size_t stride = nf ? fv.values().size() / nf : 0;
+            const Index* v = fv.values().data() + r.begin() * stride;
+            for (std::size_t f = r.begin(); f < r.end(); ++f, v += stride) {
+                std::uint8_t keep = 1;
+                for (std::size_t k = 0; k < stride; ++k) keep &= active[v[k]];
+                mask.face_active[f] = keep;
+            }
+        } else {
+            for (std::size_t f = r.begin(); f < r.end(); ++f) {
+                std::uint8_t keep = 1;
+                for (Index v : fv[f]) keep &= active[v];
+                mask.face_active[f] = keep;
+            }
+        }
+    });
+    mask.faces_kept = count_active(mask.face_active);
+}
+
+Mask decimate_buckets(const Topology& t, std::span<const Bucket> buckets, const DecimateOptions& o) {
+    const std::size_t nv = t.n_vertices();
+    if (buckets.size() != nv)
+        throw Error("decimate: " + std::to_string(buckets.size()) + " bucket values for " + std::to_string(nv) +
+                    " vertices");
+    if (!o.keep.empty() && o.positions.size() != nv)
+        throw Error("decimate: importance regions need the " + std::to_string(nv) + " vertex positions, got " +
+                    std::to_string(o.positions.size()));
+    const auto [ni, nj, nk] = o.block_dims;
+    const bool implicit = ni > 0 && nj > 0 && nk > 0 && std::size_t(ni) * nj * nk == nv &&
+                          std::size_t(t.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
+    if (!implicit && !t.has_vertex_neighbours())
+        throw Error("decimate: the vertex neighbours are not built (call Topology::build_vertex_neighbours())");
+
+    Mask mask;
+    mask.vertex_active.assign(nv, 0);
+    const std::uint8_t* exterior = t.vertex_exterior().data();
+    const Bucket* b = buckets.data();
+    const std::span<const ImportanceRegion> regions(o.keep);
+
+    if (implicit) {
+        const std::size_t sj = ni, sk = std::size_t(ni) * nj;
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nk), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t k = r.begin(); k < r.end(); ++k)
+                for (std::size_t j = 0; j < nj; ++j)
+                    for (std::size_t i = 0; i < ni; ++i) {
+                        const std::size_t v = i + sj * j + sk * k;
+                        std::uint8_t keep = exterior[v] || b[v] == nonfinite_bucket;
+                        // Not exterior on a complete block means strictly inside: 26 neighbours.
+                        if (!keep && i > 0 && j > 0 && k > 0 && i + 1 < ni && j + 1 < nj && k + 1 < nk) {
+                            const Bucket bv = b[v];
+                            for (int dk = -1; dk <= 1 && !keep; ++dk)
+                                for (int dj = -1; dj <= 1 && !keep; ++dj) {
+                                    const Bucket* row = b + (v + dk * std::ptrdiff_t(sk) + dj * std::ptrdiff_t(sj));
+                                    keep = (row[-1] != bv) | (row[0] != bv) | (row[1] != bv);
+                                }
+                        }
+                        if (!keep && !regions.empty()) keep = in_any(regions, o.positions[v]);
+                        mask.vertex_active[v] = keep;
+                    }
+        });
+    } else {
+        const Index* offsets = t.neighbour_offsets().data();
+        const Index* nbr = t.neighbour_indices().data();
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, grain), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t v = r.begin(); v < r.end(); ++v) {
+                std::uint8_t keep = exterior[v] || b[v] == nonfinite_bucket;
+                if (!keep) {
+                    const Bucket bv = b[v];
+                    for (Index k = offsets[v]; k < offsets[v + 1]; ++k) keep |= b[nbr[k]] != bv;
+                }
+                if (!keep && !regions.empty()) keep = in_any(regions, o.positions[v]);
+                mask.vertex_active[v] = keep;
+            }
+        });
+    }
+    mask.vertices_kept = count_active(mask.vertex_active);
+    apply_face_rule(t, mask);
+    return mask;
+}
+
+Mask decimate(const Topology& t, std::span<const double> values, std::span<const double> boundaries,
+              const DecimateOptions& o) {
+    if (values.size() != t.n_vertices())
+        throw Error("decimate: " + std::to_string(values.size()) + " field values for " +
+                    std::to_string(t.n_vertices()) + " vertices");
+    const auto buckets = bucket_of(values, boundaries);
+    return decimate_buckets(t, buckets, o);
+}
+
+bool uses_implicit_neighbours(const Grid& g) {
+    const auto [ni, nj, nk] = g.dims;
+    return g.kind == GridKind::curvilinear && ni > 1 && nj > 1 && nk > 1 &&
+           std::size_t(ni) * nj * nk == g.topology.n_vertices() &&
+           std::size_t(g.topology.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
+}
+
+Mask decimate(const Grid& grid, std::string_view field, std::span<const double> boundaries,
+              std::span<const ImportanceRegion> keep) {
+    const auto values = field_values(grid, field);
+    DecimateOptions o;
+    o.keep = regions_for(keep, grid.name);
+    o.positions = grid.positions;
+    if (uses_implicit_neighbours(grid)) o.block_dims = grid.dims;
+    return decimate(grid.topology, values, boundaries, o);
+}
+
+std::vector<Mask> decimate(const Scene& scene, std::string_view field, std::span<const double> boundaries,
+                           std::span<const ImportanceRegion> keep) {
+    for (const auto& r : keep)
+        if (!r.grid.empty()) (void)scene.grid(r.grid);  // throws naming the grids there are
+    std::vector<Mask> masks;
+    for (const Grid& g : scene.grids()) masks.push_back(decimate(g, field, boundaries, keep));
+    return masks;
+}
+
+double decimation(std::span<const Mask> masks) {
+    std::size_t faces = 0, kept = 0;
+    for (const auto& m : masks) faces += m.n_faces(), kept += m.faces_kept;
+    return faces ? 1.0 - double(kept) / double(faces) : 0.0;
+}
+
+}  // namespace polyvol

@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The polygon-based volume renderer (Gibbs et al. 1997, section 3; Wilhelms et al. 1996).
+///
+/// Each face of each grid is split into triangles once (a fan from its smallest vertex
+/// index, so a quad is cut by the diagonal through that vertex, the same from both of its
+/// cells); this and the field's per-vertex values are cached at construction. Per frame:
+/// project the vertices, cull faces (inactive in the mask, behind the eye, outside the
+/// image, or whose bounding box holds no pixel centre / zero area), bin triangles to
+/// 16 x 16 pixel tiles, and per tile (in parallel) rasterise fragments, sort them per pixel
+/// by depth and walk them front to back.
+///
+/// Rules.
+/// - Coverage: pixel centres only; vertices snap to 1/16384 pixel and edge functions are
+///   exact integers; a centre on an edge belongs to the triangle for which the edge, in the
+///   triangle's counter-clockwise screen order, points down or exactly left (an equivalent of
+///   the top-left rule). A centre on an edge shared by two triangles of one surface, or on a
+///   shared vertex, is covered exactly once; faces seen edge-on have zero area and are culled.
+/// - Inside tracking: a boundary face's orientation on screen says whether the ray enters
+///   its grid there (it sees the outside of the face) or leaves. Each grid counts entries
+///   minus exits (never below 0) along the ray; the grid holds the ray while the count is
+///   positive. Concave grids (the blunt fin around its fin) and IBLANK holes simply enter
+///   and leave several times. Decimation never removes boundary faces, so this count does
+///   not depend on the mask.
+/// - Between two consecutive fragments of one grid the scalar varies linearly from the
+///   value behind the first to the value in front of the second (with vertex data both are
+///   the interpolated vertex values; with cell-constant data they are the values of the
+///   cells on each side of the face). With decimated faces the span between consecutive
+///   remaining fragments is one such segment.
+/// - Overlapping grids: all fragments of all grids are sorted together; on each span between
+///   consecutive fragments of any grid, the grids holding the ray combine by
+///   OverlapRule: `average` (default) averages their scalars and applies the transfer
+///   function once; `sum` adds their media (extinctions add, each emits its own colour);
+///   `priority` uses the grid with the highest priority alone.
+/// - Opaque fragments (walls marked per face, Surface meshes) are shaded with a headlight,
+///   0.25 + 0.75 |cos(normal, view)|, and end the ray. So does opacity reaching
+///   `termination_opacity`.
+/// - Segment integration: see segment_integration.hpp (exact, split at control points).
+///
+/// The image does not depend on the thread count: tiles are independent and each does its
+/// work in a fixed order.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "polyvol/mesh/scene.hpp"
+#include "polyvol/render/camera.hpp"
+#include "polyvol/render/image.hpp"
+#include "polyvol/render/segment_integration.hpp"
+#include "polyvol/render/transfer_function.hpp"
+#include "polyvol/render/walls.hpp"
+
+namespace polyvol {
+
+/// How a field stored per cell is rendered.
+enum class CellData {
+    average_to_vertices,  ///< each vertex takes the mean of the cells around it (default)
+    constant_per_cell,    ///< each cell's value, constant inside it
+};
+
+enum class OverlapRule { average, sum, priority };
+
+/// What the renderer caches: does not depend on the view or the transfer function.
+struct RenderSetup {
+    /// The field to render, a vertex or cell property (double) of every grid.
+    std::string field = "density";
+    CellData cell_data = CellData::average_to_vertices;
+    /// Per grid (scene order): one flag per face, 1 = opaque wall. Missing or empty: none.
+    std::vector<std::vector<std::uint8_t>> walls;
+    std::vector<Surface> surfaces;
+};
+
+struct RenderOptions {
+    OverlapRule overlap = OverlapRule::average;
+    /// Per grid (scene order); the highest wins under OverlapRule::priority. Empty: the
+    /// earlier grid wins.
+    std::vector<int> priority;
+    /// Stop a ray once its opacity (1 - transmittance) reaches this; >= 1 never stops early.
+    double termination_opacity = 0.998;
+    glm::dvec3 background{0.0};
+    glm::dvec3 wall_rgb{0.75, 0.75, 0.75};
+};
+
+/// What one frame did. Face counts add up: drawn + all culled = faces of the scene.
+struct FrameStats {
+    std::size_t faces = 0;
+    std::size_t faces_drawn = 0;
+    std::size_t culled_inactive = 0;   ///< off in the decimation mask
+    std::size_t culled_behind = 0;     ///< a vertex behind the eye (or the orthographic eye plane)
+    std::size_t culled_outside = 0;    ///< bounding box off the image
+    std::size_t culled_no_pixel = 0;   ///< zero area, or its bounding box holds no pixel centre
+    std::size_t triangles_drawn = 0;
+    std::size_t fragments = 0;
+    std::size_t tiles = 0;
+    std::size_t tiles_empty = 0;
+    std::size_t rays_terminated = 0;   ///< by opacity or an opaque surface
+    std::size_t segments = 0;          ///< spans integrated with a grid holding the ray
+    std::size_t segments_transparent = 0;  ///< of which had zero extinction (cost nothing)
+    double project_seconds = 0.0;      ///< projection, culling and triangle setup
+    double bin_seconds = 0.0;
+    double tile_seconds = 0.0;         ///< rasterise, sort, integrate
+    double total_seconds = 0.0;
+};
+
+class Renderer {
+public:
+    /// Caches triangles and scalars of `scene`, which must outlive the renderer. Throws
+    /// polyvol::Error when a grid lacks the field or a wall array has the wrong size.
+    Renderer(const Scene& scene, RenderSetup setup);
+    ~Renderer();
+    Renderer(Renderer&&) noexcept;
+    Renderer& operator=(Renderer&&) noexcept;
+
+    std::size_t n_grids() const;
+    std::size_t n_faces() const;
+    /// How the field is taken from grid g: "vertex", "cell, averaged to vertices" or
+    /// "cell, constant per cell".
+    const std::string& field_association(std::size_t grid) const;
+    /// Seconds spent building the cache.
+    double setup_seconds() const;
+
+    /// The decimation mask of grid g: one flag per face (1 = draw); empty draws all faces.
+    void set_face_active(std::size_t grid, std::span<const std::uint8_t> face_active);
+
+    /// Renders a colour image. The transfer function's field, when named, must be the
+    /// setup's field.
+    FrameStats render(const Camera& camera, const TransferFunction& tf,
+                      const RenderOptions& options, Image& out);
+    /// Renders the x-ray integral of the ramp (no absorption; opaque surfaces still stop rays).
+    FrameStats render_xray(const Camera& camera, const XrayRamp& ramp,
+                           const RenderOptions& options, XrayImage& out);
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace polyvol

@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: MIT
+// Per tile: sort each pixel's fragments by depth and walk them front to back.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "frame.hpp"
+
+namespace polyvol::render_detail {
+
+namespace {
+
+/// Sort key: depth (clamped at 0, so its float bits order as numbers) then arrival order.
+inline std::uint64_t sort_key(float depth, std::uint32_t index) {
+    const float d = depth > 0.0f ? depth : 0.0f;
+    return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(d)) << 32) | index;
+}
+
+/// Fragments arrive in face order, which on structured grids is close to depth order or to
+/// its reverse: reverse a descending run first, then insertion sort (linear on nearly sorted
+/// keys); long or scrambled lists go to std::sort. Keys are unique, so the order is the same
+/// whichever way is taken.
+void sort_keys(std::uint64_t* k, std::size_t n) {
+    if (n < 2) return;
+    if (k[0] > k[n - 1]) std::reverse(k, k + n);
+    if (n <= 96) {
+        std::size_t moves = 0;
+        for (std::size_t i = 1; i < n; ++i) {
+            const std::uint64_t v = k[i];
+            std::size_t j = i;
+            for (; j > 0 && k[j - 1] > v; --j) k[j] = k[j - 1];
+            k[j] = v;
+            moves += i - j;
+            if (moves > 4 * n) {  // not nearly sorted after all
+                std::sort(k, k + n);
+                return;
+            }
+        }
+    } else {
+        std::sort(k, k + n);
+    }
+}
+
+struct PixelResult {
+    glm::dvec3 color{0.0};
+    double transmittance = 1.0;
+    double xray = 0.0;
+};
+
+/// Walks the sorted fragments `frag[order[i]]` of one pixel. `length_scale` turns depth
+/// differences into distances along the ray.
+PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* frag,
+                 const std::uint64_t* order, std::size_t n, double length_scale, TileScratch& s) {
+    PixelResult out;
+    RayAccumulator acc;
+    auto F = [&](std::size_t i) -> const Fragment& { return frag[static_cast<std::uint32_t>(order[i])]; };
+    auto add_segment = [&](double s0, double s1, double length) {
+        ++s.segments;
+        if (P.xray) {
+            out.xray += xray_segment(P.ramp, s0, s1, length);
+        } else if (integrate_segment(*P.tf, s0, s1, length, acc) == 0) {
+            ++s.segments_transparent;
+        }
+    };
+    auto opaque_hit = [&](const Fragment& f) {
+        if (!P.xray) acc.color += acc.transmittance * static_cast<double>(f.back) * P.opaque_rgb[f.part];
+        acc.transmittance = 0.0;
+        ++s.rays_terminated;
+    };
+
+    if (cache.parts.size() <= 1) {
+        // One grid and no surfaces: the span between consecutive fragments is one segment
+        // of that grid.
+        int inside = 0;
+        double z_prev = 0.0, s_prev = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Fragment& f = F(i);
+            const double z = f.depth;
+            if (inside > 0 && z > z_prev) add_segment(s_prev, f.front, (z - z_prev) * length_scale);
+            if (f.flags & frag_opaque) {
+                opaque_hit(f);
+                break;
+            }
+            if (f.flags & frag_enter) ++inside;
+            else if ((f.flags & frag_exit) && inside > 0) --inside;
+            z_prev = z;
+            s_prev = f.back;
+            if (acc.transmittance <= P.termination_transmittance) {
+                ++s.rays_terminated;
+                break;
+            }
+        }
+    } else {
+        // Several grids: each grid's scalar runs linearly between its own fragments.
+        const std::size_t G = cache.n_grids;
+        s.next_same.resize(n);
+        s.last_of_part.assign(cache.parts.size(), -1);
+        for (std::size_t i = n; i-- > 0;) {
+            const std::uint16_t p = F(i).part;
+            s.next_same[i] = s.last_of_part[p];
+            s.last_of_part[p] = static_cast<std::int32_t>(i);
+        }
+        s.inside.assign(G, 0);
+        s.last_index.assign(G, -1);
+        s.active.clear();
+        double z_prev = 0.0;
+        auto value_at = [&](std::size_t g, double z) {
+            const std::int32_t j = s.last_index[g];
+            const Fragment& a = F(static_cast<std::size_t>(j));
+            const std::int32_t nx = s.next_same[static_cast<std::size_t>(j)];
+            if (nx < 0) return static_cast<double>(a.back);
+            const Fragment& b = F(static_cast<std::size_t>(nx));
+            const double za = a.depth, zb = b.depth;
+            if (!(zb > za)) return static_cast<double>(b.front);
+            const double u = (z - za) / (zb - za);
+            return a.back + (static_cast<double>(b.front) - a.back) * u;
+        };
+        for (std::size_t i = 0; i < n; ++i) {
+            const Fragment& f = F(i);
+            const double z = f.depth;
+            if (!s.active.empty() && z > z_prev) {
+                const double length = (z - z_prev) * length_scale;
+                if (s.active.size() == 1) {
+                    const std::size_t g = s.active[0];
+                    add_segment(value_at(g, z_prev), value_at(g, z), length);
+                } else if (P.overlap == OverlapRule::average) {
+                    double a = 0.0, c = 0.0;
+                    for (std::uint16_t g : s.active) a += value_at(g, z_prev), c += value_at(g, z);
+                    const double inv = 1.0 / static_cast<double>(s.active.size());
+                    add_segment(a * inv, c * inv, length);
+                } else if (P.overlap == OverlapRule::priority) {
+                    std::uint16_t best = s.active[0];
+                    for (std::uint16_t g : s.active)
+                        if (P.priority[g] > P.priority[best] || (P.priority[g] == P.priority[best] && g < best)) best = g;
+                    add_segment(value_at(best, z_prev), value_at(best, z), length);
+                } else {  // sum of media
+                    s.s0.clear();
+                    s.s1.clear();
+                    for (std::uint16_t g : s.active) s.s0.push_back(value_at(g, z_prev)), s.s1.push_back(value_at(g, z));
+                    ++s.segments;
+                    if (P.xray) {
+                        for (std::size_t m = 0; m < s.s0.size(); ++m) out.xray += xray_segment(P.ramp, s.s0[m], s.s1[m], length);
+                    } else {
+                        integrate_media_segment(*P.tf, s.s0, s.s1, length, acc);
+                    }
+                }
+                if (acc.transmittance <= P.termination_transmittance) {
+                    ++s.rays_terminated;
+                    break;
+                }
+            }
+            if (f.flags & frag_opaque) {
+                opaque_hit(f);
+                break;
+            }
+            if (f.part < G) {
+                const std::size_t g = f.part;
+                const bool was_inside = s.inside[g] > 0;
+                if (f.flags & frag_enter) ++s.inside[g];
+                else if ((f.flags & frag_exit) && s.inside[g] > 0) --s.inside[g];
+                s.last_index[g] = static_cast<std::int32_t>(i);
+                const bool now_inside = s.inside[g] > 0;
+                if (now_inside && !was_inside) s.active.push_back(static_cast<std::uint16_t>(g));
+                if (!now_inside && was_inside) s.active.erase(std::find(s.active.begin(), s.active.end(), static_cast<std::uint16_t>(g)));
+            }
+            z_prev = z;
+        }
+    }
+    out.color = acc.color;
+    out.transmittance = acc.transmittance;
+    return out;
+}
+
+}  // namespace
+
+void composite_tile(const SceneCache& cache, const Frame& frame, const ShadeParams& P, int tile,
+                    TileScratch& s, Image* image, XrayImage* xray) {
+    const int tx = tile % frame.tiles_x, ty = tile / frame.tiles_x;
+    const int x0 = tx * tile_size, y0 = ty * tile_size;
+    const int x1 = std::min(frame.camera.width, x0 + tile_size);
+    const int y1 = std::min(frame.camera.height, y0 + tile_size);
+    const std::size_t n = s.raw.size();
+    s.fragments += n;
+    // Counting sort of the fragments by pixel.
+    constexpr std::size_t tile_pixels = tile_size * tile_size;
+    s.pixel_start.assign(tile_pixels + 1, 0);
+    for (const Fragment& f : s.raw) ++s.pixel_start[f.pixel + 1u];
+    for (std::size_t i = 0; i < tile_pixels; ++i) s.pixel_start[i + 1] += s.pixel_start[i];
+    s.keys.resize(n);
+    // keys[pixel_start[p] ..] = (depth, index into raw) for the fragments of pixel p.
+    std::uint32_t cursor[tile_pixels];
+    std::copy(s.pixel_start.begin(), s.pixel_start.end() - 1, cursor);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const Fragment& f = s.raw[i];
+        s.keys[cursor[f.pixel]++] = sort_key(f.depth, i);
+    }
+    const CameraFrame& cam = frame.camera;
+    for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+            const std::size_t p = static_cast<std::size_t>((y - y0) * tile_size + (x - x0));
+            const std::uint32_t b = s.pixel_start[p], e = s.pixel_start[p + 1];
+            PixelResult r;
+            if (e > b) {
+                sort_keys(s.keys.data() + b, e - b);
+                double scale = 1.0;
+                if (cam.perspective) {
+                    const double u = (x + 0.5 - 0.5 * cam.width) / cam.scale_x;
+                    const double v = (0.5 * cam.height - (y + 0.5)) / cam.scale_y;
+                    scale = std::sqrt(1.0 + u * u + v * v);
+                }
+                r = walk(cache, P, s.raw.data(), s.keys.data() + b, e - b, scale, s);
+            }
+            if (image) {
+                float* px = image->pixel(x, y);
+                const glm::dvec3 c = r.color + r.transmittance * P.background;
+                px[0] = static_cast<float>(c.x);
+                px[1] = static_cast<float>(c.y);
+                px[2] = static_cast<float>(c.z);
+                px[3] = static_cast<float>(1.0 - r.transmittance);
+            }
+            if (xray) xray->value[static_cast<std::size_t>(y) * xray->width + x] = static_cast<float>(r.xray);
+        }
+    }
+}
+
+}  // namespace polyvol::render_detail

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+// One frame: project, cull, bin, then tiles in parallel.
+#include <chrono>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "frame.hpp"
+#include "polyvol/mesh/error.hpp"
+
+namespace polyvol {
+
+using namespace render_detail;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams& P, Image* image,
+                     XrayImage* xray) {
+    const auto t0 = Clock::now();
+    FrameStats st;
+    Frame& F = R.frame;
+    F.camera = camera_frame(camera);
+    F.tiles_x = (camera.width + tile_size - 1) / tile_size;
+    F.tiles_y = (camera.height + tile_size - 1) / tile_size;
+    if (image) image->resize(camera.width, camera.height);
+    if (xray) xray->resize(camera.width, camera.height);
+
+    project_vertices(R.cache, F);
+    const CullCounts cc = cull_and_setup(R.cache, F);
+    st.project_seconds = seconds_since(t0);
+    const auto t1 = Clock::now();
+    bin_triangles(F);
+    st.bin_seconds = seconds_since(t1);
+    const auto t2 = Clock::now();
+
+    for (auto& s : F.scratch) s.fragments = s.rays_terminated = s.segments = s.segments_transparent = 0;
+    const int n_tiles = F.tiles_x * F.tiles_y;
+    tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
+        TileScratch& s = F.scratch.local();
+        for (int tile = r.begin(); tile != r.end(); ++tile) {
+            s.raw.clear();
+            if (F.tile_start[static_cast<std::size_t>(tile)] != F.tile_start[static_cast<std::size_t>(tile) + 1])
+                rasterize_tile(F, tile, s);
+            composite_tile(R.cache, F, P, tile, s, image, xray);
+        }
+    });
+    st.tile_seconds = seconds_since(t2);
+
+    st.faces = R.cache.face_part.size();
+    st.faces_drawn = cc.drawn;
+    st.culled_inactive = cc.inactive;
+    st.culled_behind = cc.behind;
+    st.culled_outside = cc.outside;
+    st.culled_no_pixel = cc.no_pixel;
+    st.triangles_drawn = cc.triangles;
+    st.tiles = static_cast<std::size_t>(n_tiles);
+    for (int i = 0; i < n_tiles; ++i)
+        if (F.tile_start[static_cast<std::size_t>(i)] == F.tile_start[static_cast<std::size_t>(i) + 1]) ++st.tiles_empty;
+    for (const auto& s : F.scratch) {
+        st.fragments += s.fragments;
+        st.rays_terminated += s.rays_terminated;
+        st.segments += s.segments;
+        st.segments_transparent += s.segments_transparent;
+    }
+    st.total_seconds = seconds_since(t0);
+    return st;
+}
+
+ShadeParams base_params(const Renderer::Impl& R, const RenderOptions& o) {
+    ShadeParams P;
+    P.overlap = o.overlap;
+    const std::size_t G = R.cache.n_grids;
+    if (!o.priority.empty() && o.priority.size() != G)
+        throw Error("priority list has " + std::to_string(o.priority.size()) + " entries for " +
+                    std::to_string(G) + " grids");
+    P.priority.resize(G);
+    for (std::size_t g = 0; g < G; ++g) P.priority[g] = o.priority.empty() ? -static_cast<int>(g) : o.priority[g];
+    P.termination_transmittance = o.termination_opacity >= 1.0 ? -1.0 : 1.0 - o.termination_opacity;
+    P.background = o.background;
+    for (const Part& p : R.cache.parts) P.opaque_rgb.push_back(p.surface ? p.rgb : o.wall_rgb);
+    return P;
+}
+
+}  // namespace
+
+FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
+                            const RenderOptions& options, Image& out) {
+    if (!tf.field().empty() && tf.field() != impl_->setup.field)
+        throw Error("transfer function is for field '" + tf.field() + "', the renderer was set up for '" +
+                    impl_->setup.field + "'");
+    if (tf.knots().empty()) throw Error("transfer function has no control points");
+    ShadeParams P = base_params(*impl_, options);
+    P.tf = &tf;
+    return run_frame(*impl_, camera, P, &out, nullptr);
+}
+
+FrameStats Renderer::render_xray(const Camera& camera, const XrayRamp& ramp,
+                                 const RenderOptions& options, XrayImage& out) {
+    if (!(ramp.hi > ramp.lo)) throw Error("x-ray ramp needs LO < HI");
+    ShadeParams P = base_params(*impl_, options);
+    P.xray = true;
+    P.ramp = ramp;
+    P.termination_transmittance = -1.0;
+    return run_frame(*impl_, camera, P, nullptr, &out);
+}
+
+}  // namespace polyvol

@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: MIT
+// The view-independent cache: triangles of every face, the field per vertex, the mask.
+#include <algorithm>
+#include <chrono>
+
+#include "frame.hpp"
+#include "polyvol/mesh/error.hpp"
+
+namespace polyvol {
+
+using namespace render_detail;
+
+namespace {
+
+/// Appends face f's triangles: a fan from its smallest vertex index, keeping its order.
+void split_face(std::span<const Index> fv, Index vertex_begin, std::vector<std::array<Index, 3>>& tris) {
+    const std::size_t n = fv.size();
+    if (n < 3) return;
+    std::size_t k = 0;
+    for (std::size_t i = 1; i < n; ++i)
+        if (fv[i] < fv[k]) k = i;
+    for (std::size_t i = 1; i + 1 < n; ++i)
+        tris.push_back({vertex_begin + fv[k], vertex_begin + fv[(k + i) % n],
+                        vertex_begin + fv[(k + i + 1) % n]});
+}
+
+}  // namespace
+
+Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_unique<Impl>()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    impl_->scene = &scene;
+    impl_->setup = std::move(setup);
+    SceneCache& c = impl_->cache;
+    const RenderSetup& s = impl_->setup;
+    const auto& grids = scene.grids();
+    if (grids.size() + s.surfaces.size() > 65535) throw Error("too many grids and surfaces to render");
+    if (s.walls.size() > grids.size()) throw Error("wall flags given for more grids than the scene has");
+    c.n_grids = grids.size();
+    const bool cell_constant = s.cell_data == CellData::constant_per_cell;
+
+    std::size_t n_faces = 0, n_vertices = 0;
+    for (const Grid& g : grids) n_faces += g.topology.n_faces(), n_vertices += g.n_vertices();
+    for (const Surface& sf : s.surfaces) n_faces += sf.triangles.size(), n_vertices += sf.positions.size();
+    if (n_vertices >= invalid_index || n_faces >= invalid_index) throw Error("scene too large to render");
+    c.n_vertices = static_cast<Index>(n_vertices);
+    c.tri_begin.reserve(n_faces + 1);
+    c.face_part.reserve(n_faces);
+    c.face_flags.reserve(n_faces);
+    c.vertex_value.reserve(n_vertices);
+    c.tris.reserve(2 * n_faces);
+    if (cell_constant) c.face_side_value.reserve(n_faces);
+
+    Index vbase = 0;
+    for (std::size_t gi = 0; gi < grids.size(); ++gi) {
+        const Grid& g = grids[gi];
+        const Topology& t = g.topology;
+        Part p;
+        p.positions = g.positions;
+        p.vertex_begin = vbase;
+        p.face_begin = static_cast<Index>(c.face_part.size());
+        if (g.positions.size() != g.n_vertices())
+            throw Error("grid '" + g.name + "' has " + std::to_string(g.positions.size()) +
+                        " positions for " + std::to_string(g.n_vertices()) + " vertices");
+        // The field: per vertex, or per cell (averaged to vertices, or kept per cell).
+        const auto* vprop = g.vertex_properties.find<double>(s.field);
+        const auto* cprop = g.cell_properties.find<double>(s.field);
+        if (!vprop && !cprop) {
+            std::string names;
+            for (const auto& n : g.vertex_properties.names()) names += (names.empty() ? "" : ", ") + n;
+            for (const auto& n : g.cell_properties.names()) names += (names.empty() ? "" : ", ") + n + " (cell)";
+            throw Error("grid '" + g.name + "' has no field '" + s.field + "'; it has: " +
+                        (names.empty() ? std::string("none") : names));
+        }
+        // A vertex field is used as it is; "constant per cell" applies to cell fields only.
+        p.cell_constant = cell_constant && cprop;
+        std::vector<double> vertex_values;
+        if (vprop && !p.cell_constant) {
+            vertex_values = *vprop;
+            c.association.push_back("vertex");
+        } else {
+            const auto& cv = *cprop;
+            vertex_values.assign(g.n_vertices(), 0.0);
+            std::vector<Index> count(g.n_vertices(), 0);
+            for (Index ci = 0; ci < t.n_cells(); ++ci)
+                for (Index v : t.cell_vertices(CellHandle(ci))) vertex_values[v] += cv[ci], ++count[v];
+            for (Index v = 0; v < g.n_vertices(); ++v)
+                if (count[v]) vertex_values[v] /= count[v];
+            c.association.push_back(p.cell_constant ? "cell, constant per cell" : "cell, averaged to vertices");
+        }
+        for (double v : vertex_values) c.vertex_value.push_back(static_cast<float>(v));
+
+        const std::vector<std::uint8_t>* walls = gi < s.walls.size() && !s.walls[gi].empty() ? &s.walls[gi] : nullptr;
+        if (walls && walls->size() != t.n_faces())
+            throw Error("grid '" + g.name + "': " + std::to_string(walls->size()) + " wall flags for " +
+                        std::to_string(t.n_faces()) + " faces");
+        for (Index f = 0; f < t.n_faces(); ++f) {
+            c.tri_begin.push_back(static_cast<Index>(c.tris.size()));
+            split_face(t.face_vertices(FaceHandle(f)), vbase, c.tris);
+            c.face_part.push_back(static_cast<std::uint16_t>(gi));
+            std::uint8_t flags = t.is_boundary(FaceHandle(f)) ? face_boundary : 0;
+            if (walls && (*walls)[f]) flags |= face_opaque;
+            c.face_flags.push_back(flags);
+            if (cell_constant && !p.cell_constant) {
+                c.face_side_value.push_back({0.0f, 0.0f});
+            } else if (cell_constant) {
+                const auto& cv = *cprop;
+                const CellHandle c0 = t.incident_cell(halfface(FaceHandle(f), 0));
+                const CellHandle c1 = t.incident_cell(halfface(FaceHandle(f), 1));
+                const double v0 = c0.is_valid() ? cv[c0.idx()] : (c1.is_valid() ? cv[c1.idx()] : 0.0);
+                const double v1 = c1.is_valid() ? cv[c1.idx()] : v0;
+                c.face_side_value.push_back({static_cast<float>(v0), static_cast<float>(v1)});
+            }
+        }
+        p.face_end = static_cast<Index>(c.face_part.size());
+        c.parts.push_back(p);
+        vbase += g.n_vertices();
+    }
+    for (std::size_t si = 0; si < s.surfaces.size(); ++si) {
+        const Surface& sf = s.surfaces[si];
+        Part p;
+        p.positions = sf.positions;
+        p.vertex_begin = vbase;
+        p.face_begin = static_cast<Index>(c.face_part.size());
+        p.surface = true;
+        p.rgb = sf.rgb;
+        for (const auto& tri : sf.triangles) {
+            for (Index v : tri)
+                if (v >= sf.positions.size())
+                    throw Error("surface '" + sf.name + "': triangle vertex " + std::to_string(v) + " out of range");
+            c.tri_begin.push_back(static_cast<Index>(c.tris.size()));
+            c.tris.push_back({vbase + tri[0], vbase + tri[1], vbase + tri[2]});
+            c.face_part.push_back(static_cast<std::uint16_t>(c.parts.size()));
+            c.face_flags.push_back(face_opaque | face_boundary);
+            if (cell_constant) c.face_side_value.push_back({0.0f, 0.0f});
+        }
+        c.vertex_value.insert(c.vertex_value.end(), sf.positions.size(), 0.0f);
+        p.face_end = static_cast<Index>(c.face_part.size());
+        c.parts.push_back(p);
+        vbase += static_cast<Index>(sf.positions.size());
+    }
+    c.tri_begin.push_back(static_cast<Index>(c.tris.size()));
+    c.face_active.assign(c.face_part.size(), 1);
+    c.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+std::size_t Renderer::n_grids() const { return impl_->cache.n_grids; }
+std::size_t Renderer::n_faces() const { return impl_->cache.face_part.size(); }
+const std::string& Renderer::field_association(std::size_t grid) const {
+    return impl_->cache.association.at(grid);
+}
+double Renderer::setup_seconds() const { return impl_->cache.setup_seconds; }
+
+void Renderer::set_face_active(std::size_t grid, std::span<const std::uint8_t> face_active) {
+    SceneCache& c = impl_->cache;
+    if (grid >= c.n_grids) throw Error("no grid " + std::to_string(grid) + " to mask");
+    const Part& p = c.parts[grid];
+    const std::size_t n = p.face_end - p.face_begin;
+    auto dst = c.face_active.begin() + p.face_begin;
+    if (face_active.empty()) {
+        std::fill(dst, dst + static_cast<std::ptrdiff_t>(n), std::uint8_t{1});
+        return;
+    }
+    if (face_active.size() != n)
+        throw Error("mask for grid " + std::to_string(grid) + " has " + std::to_string(face_active.size()) +
+                    " flags for " + std::to_string(n) + " faces");
+    for (std::size_t i = 0; i < n; ++i) dst[static_cast<std::ptrdiff_t>(i)] = face_active[i] ? 1 : 0;
+}
+
+}  // namespace polyvol

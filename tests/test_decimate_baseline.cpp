@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+// The paper's local-linearity baseline (section 3.1).
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "test_decimate_grids.hpp"
+
+namespace polyvol {
+namespace {
+
+using V = std::vector<double>;
+
+TEST(LocalBaseline, ALinearFieldLosesEveryInsideVertexOnEachCellType) {
+    auto linear = [](const glm::dvec3& p) { return 2.0 * p.x + 3.0 * p.y - p.z + 1.0; };
+    for (Grid g : {test::hex_block({5, 5, 5}), test::tet_block({5, 5, 5})}) {
+        LocalOptions o;
+        o.tolerance = 1e-9;
+        const Mask m = decimate_local(g.topology, g.positions, test::field_of(g, linear), o);
+        EXPECT_EQ(m.vertices_kept, 98u) << g.name;  // only the exterior
+    }
+    Grid mixed = test::mixed_block();
+    LocalOptions o;
+    o.tolerance = 1e-9;
+    EXPECT_EQ(decimate_local(mixed.topology, mixed.positions, test::field_of(mixed, linear), o).vertices_kept, 27u);
+}
+
+TEST(LocalBaseline, ToleranceIsRelativeToTheRangeOfTheField) {
+    // f = x^2 on the 5 x 5 x 5 block (range 0..16). Around an inside vertex the 26 neighbours
+    // are symmetric, so the fit is a = x^2 + mean(dx^2) = x^2 + 18/26 with gradient 2x: the
+    // worst residual is 18/26 at the vertex itself, relative to the range 18/26/16 = 0.04327.
+    Grid g = test::hex_block({5, 5, 5});
+    const V f = test::field_of(g, [](const glm::dvec3& p) { return p.x * p.x; });
+    LocalOptions o;
+    o.tolerance = 0.0433;
+    EXPECT_EQ(decimate_local(g.topology, g.positions, f, o).vertices_kept, 98u);
+    o.tolerance = 0.0432;
+    EXPECT_EQ(decimate_local(g.topology, g.positions, f, o).vertices_kept, 125u);
+    o.range = 32.0;  // a wider range (say, the scene's) halves the relative threshold
+    o.tolerance = 0.0217;
+    EXPECT_EQ(decimate_local(g.topology, g.positions, f, o).vertices_kept, 98u);
+}
+
+TEST(LocalBaseline, DecimatesLongRunsTheBucketRuleKeeps) {
+    // A linear ramp through a bucket boundary: the local rule removes the whole inside (the
+    // paper's holes along a line of sight), the bucket rule keeps the vertices at the boundary.
+    Grid g = test::curvilinear_block({9, 5, 5});
+    g.topology.build_vertex_neighbours();
+    const V f = test::field_of(g, [](const glm::dvec3& p) { return p.x; });
+    LocalOptions o;
+    o.tolerance = 1e-9;
+    const Mask local = decimate_local(g.topology, g.positions, f, o);
+    const Mask buckets = decimate(g.topology, f, V{4.0});
+    EXPECT_EQ(local.vertices_kept, 225u - 7u * 3u * 3u);
+    EXPECT_EQ(buckets.vertices_kept, 225u - 5u * 3u * 3u);  // x = 3 and x = 4 stay
+    EXPECT_GT(local.decimation(), buckets.decimation());
+}
+
+TEST(LocalBaseline, RegionsAndBadOptions) {
+    Grid g = test::hex_block({5, 5, 5});
+    const V f(125, 1.0);
+    LocalOptions o;
+    o.keep.push_back(ImportanceRegion::sphere({2, 2, 2}, 0.5));
+    EXPECT_EQ(decimate_local(g.topology, g.positions, f, o).vertices_kept, 99u);
+    o.tolerance = -1.0;
+    EXPECT_THROW(decimate_local(g.topology, g.positions, f, o), Error);
+    EXPECT_THROW(decimate_local(g.topology, g.positions, V(3, 1.0)), Error);
+    g.topology.drop_vertex_neighbours();
+    EXPECT_THROW(decimate_local(g.topology, g.positions, f), Error);
+}
+
+}  // namespace
+}  // namespace polyvol

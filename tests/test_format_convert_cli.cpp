@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+// `polyvol convert` end to end: formats by extension, --json, --field, scenes to .vtm, and
+// failures (exit code 2, the file and position named, no output file).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "polyvol/convert/scene_io.hpp"
+#include "polyvol/convert/vtk_xml.hpp"
+#include "test_format_util.hpp"
+
+namespace {
+
+using polyvol::testing::run_cli;
+namespace test = polyvol::test;
+
+const char* tet_vtk = R"(# vtk DataFile Version 3.0
+one tetrahedron
+ASCII
+DATASET UNSTRUCTURED_GRID
+POINTS 4 double
+0 0 0 1 0 0 0 1 0 0 0 1
+CELLS 1 5
+4 0 1 2 3
+CELL_TYPES 1
+10
+CELL_DATA 1
+SCALARS p double 1
+LOOKUP_TABLE default
+0.75
+POINT_DATA 4
+SCALARS t double 1
+LOOKUP_TABLE default
+1 2 3 4
+VECTORS v double
+1 0 0 0 1 0 0 0 1 1 1 1
+)";
+
+TEST(ConvertCli, VtkToVtuJson) {
+    const std::string in = test::write_file("cli_tet.vtk", tet_vtk);
+    const std::string out = test::temp_path("cli_tet.vtu");
+    std::filesystem::remove(out);
+    const auto r = run_cli("convert " + in + " " + out + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["format"], "vtu");
+    ASSERT_EQ(j["grids"].size(), 1u);
+    EXPECT_EQ(j["grids"][0]["vertices"], 4);
+    EXPECT_EQ(j["grids"][0]["cells"], nlohmann::json({{"tet", 1}}));
+    const polyvol::Grid g = polyvol::read_vtk_xml(out);
+    EXPECT_EQ(g.vertex_properties.get<double>("t"), (std::vector<double>{1, 2, 3, 4}));
+    EXPECT_EQ(g.cell_properties.get<double>("p"), (std::vector<double>{0.75}));
+}
+
+TEST(ConvertCli, FieldSelectionAndFormatOption) {
+    const std::string in = test::write_file("cli_tet2.vtk", tet_vtk);
+    const std::string out = test::temp_path("cli_tet2.data");
+    const auto r = run_cli("convert " + in + " " + out + " --format gmsh --field t --encoding ascii");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string spec[1] = {out};
+    polyvol::LoadOptions lo;
+    lo.format = polyvol::FileFormat::gmsh;
+    const auto scene = polyvol::load_scene(spec, lo);
+    const auto& g = scene.grids()[0];
+    EXPECT_TRUE(g.vertex_properties.contains("t"));
+    EXPECT_FALSE(g.vertex_properties.contains("v"));
+    EXPECT_FALSE(g.cell_properties.contains("p"));
+    const auto bad = run_cli("convert " + in + " " + test::temp_path("cli_nofield.vtu") + " --field nope");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("no vertex or cell field 'nope'"), std::string::npos) << bad.err;
+}
+
+TEST(ConvertCli, SeveralInputsToVtm) {
+    const std::string a = test::write_file("cli_a.vtk", tet_vtk);
+    const std::string b = test::write_file("cli_b.vtk", tet_vtk);
+    const std::string out = test::temp_path("cli_scene.vtm");
+    const auto r = run_cli("convert " + a + " " + b + " " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto grids = polyvol::read_vtm(out);
+    ASSERT_EQ(grids.size(), 2u);
+    EXPECT_EQ(grids[0].name, "cli_a");
+    EXPECT_EQ(grids[1].name, "cli_b");
+    const auto one = run_cli("convert " + a + " " + b + " " + test::temp_path("cli_two.vtu"));
+    EXPECT_EQ(one.code, 2);
+    EXPECT_NE(one.err.find("write .vtm"), std::string::npos) << one.err;
+}
+
+TEST(ConvertCli, BluntFinToVts) {
+    const std::string out = test::temp_path("cli_bluntfin.vts");
+    const auto r = run_cli("convert " + polyvol::testing::bluntfin_spec() + " " + out + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const polyvol::Grid g = polyvol::read_vtk_xml(out);
+    EXPECT_EQ(g.kind, polyvol::GridKind::curvilinear);
+    EXPECT_EQ(g.dims, (std::array<polyvol::Index, 3>{40, 32, 32}));
+    EXPECT_TRUE(g.vertex_properties.contains("density"));
+}
+
+TEST(ConvertCli, BadInputExitsTwoWithoutOutput) {
+    std::string truncated = tet_vtk;
+    truncated.resize(truncated.find("CELL_TYPES"));
+    const std::string in = test::write_file("cli_trunc.vtk", truncated);
+    const std::string out = test::temp_path("cli_trunc.vtu");
+    std::filesystem::remove(out);
+    const auto r = run_cli("convert " + in + " " + out);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(in + ": line "), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+
+    const std::string liar = test::write_file("cli_liar.msh", tet_vtk);  // VTK text behind a .msh name
+    const auto m = run_cli("convert " + liar + " " + out);
+    EXPECT_EQ(m.code, 2);
+    EXPECT_NE(m.err.find("does not start like a gmsh file"), std::string::npos) << m.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+
+    const auto e = run_cli("convert " + in + " " + test::temp_path("cli_out.xyz9"));
+    EXPECT_EQ(e.code, 2);
+}
+
+}  // namespace

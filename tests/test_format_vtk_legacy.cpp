@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: MIT
+// VTK legacy files: hand-written fixtures in the format's syntax, a hand-built binary file,
+// errors with their position, and round trips.
+#include <gtest/gtest.h>
+
+#include "polyvol/convert/vtk_legacy.hpp"
+#include "test_format_util.hpp"
+
+namespace {
+
+using namespace polyvol;
+using test::expect_error_at;
+using test::write_file;
+
+// One cell of each type, in VTK's own vertex order, with cell and point data and FIELD data.
+const char* four_cells = R"(# vtk DataFile Version 3.0
+four cells written by hand
+ASCII
+DATASET UNSTRUCTURED_GRID
+FIELD FieldData 1
+TIME 1 1 double
+2.5
+POINTS 23 float
+0 0 0  1 0 0  0 1 0  0 0 1
+2 0 0  3 0 0  3 1 0  2 1 0  2 0 1  3 0 1  3 1 1  2 1 1
+4 0 0  4 1 0  5 0 0  4 0 1  4 1 1  5 0 1
+6 0 0  7 0 0  7 1 0  6 1 0  6.5 0.5 1
+CELLS 4 27
+4 0 1 2 3
+8 4 5 6 7 8 9 10 11
+6 12 13 14 15 16 17
+5 18 19 20 21 22
+CELL_TYPES 4
+10
+12
+13
+14
+CELL_DATA 4
+SCALARS material int 1
+LOOKUP_TABLE default
+3 1 4 1
+FIELD more 1
+heat%20flux 1 4 double
+0.25 -1.5e-3 7 1e300
+POINT_DATA 23
+SCALARS density double
+LOOKUP_TABLE default
+0 0.5 1 1.5 2 2.5 3 3.5 4 4.5 5 5.5 6 6.5 7 7.5 8 8.5 9 9.5 10 10.5 11
+)";
+
+TEST(VtkLegacy, AsciiEveryCellType) {
+    const std::string path = write_file("four_cells.vtk", four_cells);
+    const Grid g = read_vtk_legacy(path);
+    EXPECT_EQ(g.name, "four_cells");
+    ASSERT_EQ(g.n_vertices(), 23u);
+    ASSERT_EQ(g.topology.n_cells(), 4u);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(0)), CellType::tetrahedron);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(1)), CellType::hexahedron);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(2)), CellType::wedge);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(3)), CellType::pyramid);
+    const auto wedge = g.topology.cell_vertices(CellHandle(2));
+    EXPECT_EQ(std::vector<Index>(wedge.begin(), wedge.end()), (std::vector<Index>{12, 13, 14, 15, 16, 17}));
+    EXPECT_EQ(g.positions[22], glm::dvec3(6.5, 0.5, 1));
+    test::expect_positive_volumes(g);
+    EXPECT_DOUBLE_EQ(test::cell_volume(g, 0), 1.0 / 6);
+    EXPECT_DOUBLE_EQ(test::cell_volume(g, 1), 1.0);
+    EXPECT_DOUBLE_EQ(test::cell_volume(g, 2), 0.5);
+    EXPECT_DOUBLE_EQ(test::cell_volume(g, 3), 1.0 / 3);
+    EXPECT_EQ(g.cell_properties.get<std::int32_t>("material"), (std::vector<std::int32_t>{3, 1, 4, 1}));
+    EXPECT_EQ(g.cell_properties.get<double>("heat flux"), (std::vector<double>{0.25, -1.5e-3, 7, 1e300}));
+    const auto& density = g.vertex_properties.get<double>("density");
+    ASSERT_EQ(density.size(), 23u);
+    for (std::size_t i = 0; i < 23; ++i) EXPECT_EQ(density[i], 0.5 * double(i));
+    EXPECT_EQ(g.attributes.at("TIME"), 2.5);
+}
+
+// Version 5.1 (VTK 9's default): OFFSETS and CONNECTIVITY arrays; a quadratic tetrahedron.
+TEST(VtkLegacy, Version51OffsetsAndQuadratic) {
+    const std::string path = write_file("v51.vtk", R"(# vtk DataFile Version 5.1
+vtk output
+ASCII
+DATASET UNSTRUCTURED_GRID
+POINTS 10 double
+0 0 0 1 0 0 0 1 0 0 0 1
+0.5 0 0 0.5 0.5 0 0 0.5 0 0 0 0.5 0.5 0 0.5 0 0.5 0.5
+METADATA
+INFORMATION 0
+
+CELLS 2 10
+OFFSETS vtktypeint64
+0 10
+CONNECTIVITY vtktypeint64
+0 1 2 3 4 5 6 7 8 9
+CELL_TYPES 1
+24
+)");
+    const Grid g = read_vtk_legacy(path);
+    ASSERT_EQ(g.topology.n_cells(), 1u);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(0)), CellType::tetrahedron);
+    const auto v = g.topology.cell_vertices(CellHandle(0));
+    EXPECT_EQ(std::vector<Index>(v.begin(), v.end()), (std::vector<Index>{0, 1, 2, 3}));
+    EXPECT_EQ(g.n_vertices(), 10u);  // mid-edge nodes stay as (unused) vertices
+}
+
+TEST(VtkLegacy, StructuredGridAscii) {
+    const std::string path = write_file("block.vtk", R"(# vtk DataFile Version 2.0
+a 3 x 2 x 2 block
+ASCII
+DATASET STRUCTURED_GRID
+DIMENSIONS 3 2 2
+POINTS 12 double
+0 0 0 1 0 0 2 0 0
+0 1 0 1 1 0 2 1 0
+0 0 1 1 0 1 2 0 1
+0 1 1 1 1 1 2 1 1
+CELL_DATA 2
+SCALARS q float 1
+LOOKUP_TABLE default
+0.5 -0.5
+POINT_DATA 12
+VECTORS m double
+1 0 0 2 0 0 3 0 0 4 0 0 5 0 0 6 0 0 7 0 0 8 0 0 9 0 0 10 0 0 11 0 0 12 0 -1
+)");
+    const Grid g = read_vtk_legacy(path);
+    EXPECT_EQ(g.kind, GridKind::curvilinear);
+    EXPECT_EQ(g.dims, (std::array<Index, 3>{3, 2, 2}));
+    EXPECT_EQ(g.topology.n_cells(), 2u);
+    test::expect_positive_volumes(g);
+    EXPECT_EQ(g.cell_properties.get<double>("q"), (std::vector<double>{0.5, -0.5}));
+    EXPECT_EQ(g.vertex_properties.get<glm::dvec3>("m")[11], glm::dvec3(12, 0, -1));
+}
+
+// Binary, built byte by byte: big-endian floats and ints after each header line.
+TEST(VtkLegacy, BinaryBuiltByHand) {
+    test::Bytes b;
+    b.endian = Endian::big;
+    b.text("# vtk DataFile Version 3.0\nbinary tet\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n");
+    b.put_all<float>({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1.5f});
+    b.text("\nCELLS 1 5\n").put_all<std::int32_t>({4, 0, 1, 2, 3});
+    b.text("\nCELL_TYPES 1\n").put<std::int32_t>(10);
+    b.text("\nPOINT_DATA 4\nSCALARS s double 1\nLOOKUP_TABLE default\n").put_all<double>({0.1, 0.2, 0.3, 10.0});
+    // 0x0a in the data right after the header's newline must not be taken for whitespace.
+    b.text("\nVECTORS v float\n").put_all<float>({1, 2, 3, 4, 5, 6, 7, 8, 9, 1e-3f, 0.0f, 0.0f});
+    b.text("\nCELL_DATA 1\nSCALARS tag short\nLOOKUP_TABLE default\n").put<std::int16_t>(0x0a0a);
+    b.text("\n");
+    const std::string path = write_file("bin.vtk", b.b);
+    const Grid g = read_vtk_legacy(path);
+    ASSERT_EQ(g.topology.n_cells(), 1u);
+    EXPECT_EQ(g.positions[3], glm::dvec3(0, 0, 1.5));
+    EXPECT_EQ(g.vertex_properties.get<double>("s"), (std::vector<double>{0.1, 0.2, 0.3, 10.0}));
+    EXPECT_EQ(g.vertex_properties.get<glm::dvec3>("v")[3], glm::dvec3(double(1e-3f), 0, 0));
+    EXPECT_EQ(g.cell_properties.get<std::int32_t>("tag")[0], 0x0a0a);
+    test::expect_positive_volumes(g);
+}
+
+TEST(VtkLegacy, Errors) {
+    const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n"
+                             "0 0 0 1 0 0 0 1 0 0 0 1\n";
+    {  // line 10: a triangle is no volume cell
+        const std::string p = write_file("e1.vtk", head + "CELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\n");
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 10, "VTK cell type 5");
+    }
+    {  // line 9: point 4 of only 4
+        const std::string p = write_file("e2.vtk", head + "CELLS 1 5\n4 0 1 2\n4\nCELL_TYPES 1\n10\n");
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 9, "point 4 of only 4");
+    }
+    {  // NaN coordinate on line 6
+        std::string h = head;
+        h.replace(h.find("0 0 1\n"), 6, "0 nan 1\n");
+        const std::string p = write_file("e3.vtk", h + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 6, "non-finite");
+    }
+    {  // wrong count
+        const std::string p = write_file("e4.vtk", head + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\nPOINT_DATA 5\n");
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 11, "does not match");
+    }
+    {  // truncated ASCII
+        const std::string p = write_file("e5.vtk", head + "CELLS 1 5\n4 0 1 2");
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 8, "file ends early");
+    }
+    {  // truncated binary: byte offset where the points start
+        test::Bytes b;
+        b.endian = Endian::big;
+        b.text("# vtk DataFile Version 3.0\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n");
+        const std::size_t at = b.b.size();
+        b.put_all<float>({0, 0, 0, 1, 0});
+        const std::string p = write_file("e6.vtk", b.b);
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::byte, at, "file ends early");
+    }
+    {
+        const std::string p = write_file("e7.vtk", "not vtk\n");
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 1, "not a VTK legacy file");
+    }
+}
+
+TEST(VtkLegacy, RoundTripAsciiAndBinaryExact) {
+    const Grid g = test::every_cell_type_grid();
+    for (Encoding e : {Encoding::ascii, Encoding::binary}) {
+        const std::string path = test::temp_path(e == Encoding::ascii ? "rt_ascii.vtk" : "rt_binary.vtk");
+        WriteOptions o;
+        o.encoding = e;
+        write_vtk_legacy(g, path, o);
+        const Grid back = read_vtk_legacy(path);
+        test::expect_same_grid(g, back);
+        test::expect_positive_volumes(back);
+    }
+}
+
+TEST(VtkLegacy, RoundTripCurvilinearAndPolyhedron) {
+    std::vector<glm::dvec3> p;
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 2; ++i) p.push_back({i * 0.5, j * 0.25, k * 2.0});
+    Grid block = make_curvilinear_grid("block", {2, 3, 2}, p);
+    block.cell_properties.add<double>("c", {1.5, 2.5});
+    const std::string path = test::temp_path("block_rt.vtk");
+    write_vtk_legacy(block, path);
+    const Grid back = read_vtk_legacy(path);
+    EXPECT_EQ(back.kind, GridKind::curvilinear);
+    EXPECT_EQ(back.dims, block.dims);
+    test::expect_same_grid(block, back);
+
+    // A cube as a polyhedron (faces outward).
+    CellArrays cells;
+    cells.add_polyhedron({{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
+    const std::vector<glm::dvec3> cube{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    const Grid poly("poly", cube, cells);
+    const std::string pp = test::temp_path("poly_rt.vtk");
+    write_vtk_legacy(poly, pp);
+    const Grid pb = read_vtk_legacy(pp);
+    ASSERT_EQ(pb.topology.n_cells(), 1u);
+    EXPECT_EQ(pb.topology.cell_type(CellHandle(0)), CellType::polyhedron);
+    EXPECT_EQ(pb.topology.n_faces(), 6u);
+    EXPECT_EQ(pb.topology.cells().polyhedron_faces.values(), poly.topology.cells().polyhedron_faces.values());
+}
+
+TEST(VtkLegacy, FieldSelection) {
+    const Grid g = test::every_cell_type_grid();
+    WriteOptions o;
+    o.fields = {"pressure"};
+    const std::string path = test::temp_path("select.vtk");
+    write_vtk_legacy(g, path, o);
+    const Grid back = read_vtk_legacy(path);
+    EXPECT_EQ(back.cell_properties.names(), std::vector<std::string>{"pressure"});
+    EXPECT_TRUE(back.vertex_properties.names().empty());
+    o.fields = {"nope"};
+    EXPECT_THROW(write_vtk_legacy(g, test::temp_path("select2.vtk"), o), Error);
+    EXPECT_FALSE(std::filesystem::exists(test::temp_path("select2.vtk")));
+}
+
+}  // namespace

@@ -1,0 +1,387 @@
+// SPDX-License-Identifier: MIT
+// VTK XML (.vtu, .vts, .vtm): hand-written ascii files, binary variants built byte by byte
+// (inline base64, appended raw, zlib blocks, UInt32/UInt64 headers, big-endian), errors
+// with their position, and round trips in every encoding.
+#include <gtest/gtest.h>
+
+#include <zlib.h>
+
+#include "polyvol/convert/vtk_xml.hpp"
+#include "test_format_util.hpp"
+
+namespace {
+
+using namespace polyvol;
+using test::Bytes;
+using test::expect_error_at;
+using test::write_file;
+
+const char* ascii_vtu = R"(<?xml version="1.0"?>
+<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
+  <UnstructuredGrid>
+    <FieldData>
+      <DataArray type="Float64" Name="TIME" NumberOfTuples="1" format="ascii">0.125</DataArray>
+    </FieldData>
+    <Piece NumberOfPoints="23" NumberOfCells="4">
+      <PointData Scalars="density">
+        <DataArray type="Float32" Name="density" format="ascii">
+          0 0.5 1 1.5 2 2.5 3 3.5 4 4.5 5 5.5 6 6.5 7 7.5 8 8.5 9 9.5 10 10.5 11
+        </DataArray>
+      </PointData>
+      <CellData>
+        <DataArray type="Int32" Name="material" format="ascii">3 1 4 1</DataArray>
+        <DataArray type="Float64" Name="flow" NumberOfComponents="3" format="ascii">
+          1 2 3  4 5 6  7 8 9  -1 -2 -3.5
+        </DataArray>
+      </CellData>
+      <Points>
+        <DataArray type="Float64" NumberOfComponents="3" format="ascii">
+          0 0 0  1 0 0  0 1 0  0 0 1
+          2 0 0  3 0 0  3 1 0  2 1 0  2 0 1  3 0 1  3 1 1  2 1 1
+          4 0 0  4 1 0  5 0 0  4 0 1  4 1 1  5 0 1
+          6 0 0  7 0 0  7 1 0  6 1 0  6.5 0.5 1
+        </DataArray>
+      </Points>
+      <Cells>
+        <DataArray type="Int32" Name="connectivity" format="ascii">
+          0 1 2 3  4 5 6 7 8 9 10 11  12 13 14 15 16 17  18 19 20 21 22
+        </DataArray>
+        <DataArray type="Int32" Name="offsets" format="ascii">4 12 18 23</DataArray>
+        <DataArray type="UInt8" Name="types" format="ascii">10 12 13 14</DataArray>
+      </Cells>
+    </Piece>
+  </UnstructuredGrid>
+</VTKFile>
+)";
+
+TEST(VtkXml, AsciiEveryCellType) {
+    const std::string path = write_file("four.vtu", ascii_vtu);
+    const Grid g = read_vtk_xml(path);
+    ASSERT_EQ(g.n_vertices(), 23u);
+    ASSERT_EQ(g.topology.n_cells(), 4u);
+    const CellType expect[] = {CellType::tetrahedron, CellType::hexahedron, CellType::wedge, CellType::pyramid};
+    for (Index c = 0; c < 4; ++c) EXPECT_EQ(g.topology.cell_type(CellHandle(c)), expect[c]);
+    test::expect_positive_volumes(g);
+    EXPECT_DOUBLE_EQ(test::cell_volume(g, 2), 0.5);
+    EXPECT_EQ(g.cell_properties.get<std::int32_t>("material"), (std::vector<std::int32_t>{3, 1, 4, 1}));
+    EXPECT_EQ(g.cell_properties.get<glm::dvec3>("flow")[3], glm::dvec3(-1, -2, -3.5));
+    EXPECT_EQ(g.vertex_properties.get<double>("density")[22], 11.0);
+    EXPECT_EQ(g.attributes.at("TIME"), 0.125);
+}
+
+// One tetrahedron: its arrays as raw little-endian bytes.
+struct TetArrays {
+    std::vector<std::uint8_t> points, conn, offsets, types, s;
+    TetArrays(Endian e = Endian::little, bool conn64 = false) {
+        Bytes p{{}, e}, c{{}, e}, o{{}, e}, t{{}, e}, v{{}, e};
+        p.put_all<double>({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0.75});
+        if (conn64) c.put_all<std::int64_t>({0, 1, 2, 3}), o.put<std::int64_t>(4);
+        else c.put_all<std::int32_t>({0, 1, 2, 3}), o.put<std::int32_t>(4);
+        t.put<std::uint8_t>(10);
+        v.put_all<float>({0.5f, 1.5f, 2.5f, 3.5f});
+        points = p.b, conn = c.b, offsets = o.b, types = t.b, s = v.b;
+    }
+};
+
+std::vector<std::uint8_t> with_header(const std::vector<std::uint8_t>& data, int header_bytes, Endian e = Endian::little) {
+    Bytes b{{}, e};
+    if (header_bytes == 8) b.put<std::uint64_t>(data.size());
+    else b.put<std::uint32_t>(static_cast<std::uint32_t>(data.size()));
+    b.b.insert(b.b.end(), data.begin(), data.end());
+    return b.b;
+}
+
+// zlib blocks as VTK writes them: [nblocks, blocksize, lastsize, csize...] then the blocks.
+std::vector<std::uint8_t> compressed(const std::vector<std::uint8_t>& data, int header_bytes, std::size_t block = 16) {
+    std::vector<std::vector<std::uint8_t>> blocks;
+    for (std::size_t at = 0; at < data.size(); at += block) {
+        const std::size_t n = std::min(block, data.size() - at);
+        uLongf len = compressBound(static_cast<uLong>(n));
+        std::vector<std::uint8_t> out(len);
+        compress(out.data(), &len, data.data() + at, static_cast<uLong>(n));
+        out.resize(len);
+        blocks.push_back(out);
+    }
+    Bytes h;
+    auto word = [&](std::uint64_t v) {
+        if (header_bytes == 8) h.put<std::uint64_t>(v);
+        else h.put<std::uint32_t>(static_cast<std::uint32_t>(v));
+    };
+    word(blocks.size());
+    word(block);
+    word(data.size() % block == 0 ? block : data.size() % block);
+    for (const auto& b : blocks) word(b.size());
+    for (const auto& b : blocks) h.b.insert(h.b.end(), b.begin(), b.end());
+    return h.b;
+}
+
+std::string piece_xml(const std::string& format, const std::vector<std::string>& data, bool conn64 = false) {
+    const char* it = conn64 ? "Int64" : "Int32";
+    auto da = [&](const std::string& type, const std::string& name, int nc, const std::string& d) {
+        std::string s = "<DataArray type=\"" + type + "\"" + (name.empty() ? "" : " Name=\"" + name + "\"") +
+                        " NumberOfComponents=\"" + std::to_string(nc) + "\" format=\"" + format + "\"";
+        if (format == "appended") return s + " offset=\"" + d + "\"/>\n";
+        return s + ">" + d + "</DataArray>\n";
+    };
+    return "<Piece NumberOfPoints=\"4\" NumberOfCells=\"1\">\n<PointData>\n" + da("Float32", "s", 1, data[4]) +
+           "</PointData>\n<Points>\n" + da("Float64", "", 3, data[0]) + "</Points>\n<Cells>\n" +
+           da(it, "connectivity", 1, data[1]) + da(it, "offsets", 1, data[2]) + da("UInt8", "types", 1, data[3]) +
+           "</Cells>\n</Piece>\n";
+}
+
+void expect_tet(const Grid& g) {
+    ASSERT_EQ(g.topology.n_cells(), 1u);
+    EXPECT_EQ(g.positions[3], glm::dvec3(0, 0, 0.75));
+    EXPECT_EQ(g.vertex_properties.get<double>("s"), (std::vector<double>{0.5, 1.5, 2.5, 3.5}));
+    test::expect_positive_volumes(g);
+}
+
+TEST(VtkXml, InlineBase64UInt32AndUInt64) {
+    for (int hb : {4, 8}) {
+        TetArrays a;
+        std::vector<std::string> d;
+        for (const auto* v : {&a.points, &a.conn, &a.offsets, &a.types, &a.s}) d.push_back(test::base64(with_header(*v, hb)));
+        const std::string xml = std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+                                            "byte_order=\"LittleEndian\" header_type=\"") +
+                                (hb == 8 ? "UInt64" : "UInt32") + "\">\n<UnstructuredGrid>\n" + piece_xml("binary", d) +
+                                "</UnstructuredGrid>\n</VTKFile>\n";
+        expect_tet(read_vtk_xml(write_file("inline" + std::to_string(hb) + ".vtu", xml)));
+    }
+}
+
+TEST(VtkXml, InlineCompressedHeaderAndDataEncodedApart) {
+    TetArrays a;
+    std::vector<std::string> d;
+    for (const auto* v : {&a.points, &a.conn, &a.offsets, &a.types, &a.s}) {
+        const auto c = compressed(*v, 4);
+        const std::size_t nb = c[0];
+        const std::size_t header = (3 + nb) * 4;
+        d.push_back(test::base64({c.begin(), c.begin() + long(header)}) + test::base64({c.begin() + long(header), c.end()}));
+    }
+    const std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+                            "byte_order=\"LittleEndian\" compressor=\"vtkZLibDataCompressor\">\n<UnstructuredGrid>\n" +
+                            piece_xml("binary", d) + "</UnstructuredGrid>\n</VTKFile>\n";
+    expect_tet(read_vtk_xml(write_file("inline_z.vtu", xml)));
+}
+
+// Appended raw data: two pieces, Int64 connectivity, UInt64 headers, optionally big-endian
+// and zlib-compressed.
+std::vector<std::uint8_t> appended_two_pieces(Endian e, bool zlib) {
+    Bytes blob;
+    std::vector<std::string> offsets[2];
+    for (int piece = 0; piece < 2; ++piece) {
+        TetArrays a(e, true);
+        if (piece == 1) {  // second tetrahedron shifted by 2 in x, points big-endian if asked
+            Bytes p{{}, e};
+            p.put_all<double>({2, 0, 0, 3, 0, 0, 2, 1, 0, 2, 0, 0.75});
+            a.points = p.b;
+        }
+        for (const auto* v : {&a.points, &a.conn, &a.offsets, &a.types, &a.s}) {
+            offsets[piece].push_back(std::to_string(blob.b.size()));
+            const auto payload = zlib ? compressed(*v, 8) : with_header(*v, 8, e);
+            if (zlib && e == Endian::big) {  // compressed headers in the file's byte order too
+                std::vector<std::uint8_t> h = payload;
+                const std::size_t nwords = 3 + h[0];
+                for (std::size_t w = 0; w < nwords; ++w) std::reverse(h.begin() + long(8 * w), h.begin() + long(8 * w + 8));
+                blob.b.insert(blob.b.end(), h.begin(), h.end());
+            } else {
+                blob.b.insert(blob.b.end(), payload.begin(), payload.end());
+            }
+        }
+    }
+    Bytes f;
+    f.text(std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"") +
+           (e == Endian::big ? "BigEndian" : "LittleEndian") + "\" header_type=\"UInt64\"" +
+           (zlib ? " compressor=\"vtkZLibDataCompressor\"" : "") + ">\n<UnstructuredGrid>\n" +
+           piece_xml("appended", offsets[0], true) + piece_xml("appended", offsets[1], true) +
+           "</UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n   _");
+    f.b.insert(f.b.end(), blob.b.begin(), blob.b.end());
+    f.text("\n</AppendedData>\n</VTKFile>\n");
+    return f.b;
+}
+
+TEST(VtkXml, AppendedRawTwoPiecesEveryVariant) {
+    for (Endian e : {Endian::little, Endian::big})
+        for (bool zlib : {false, true}) {
+            const std::string path = write_file("appended.vtu", appended_two_pieces(e, zlib));
+            const Grid g = read_vtk_xml(path);
+            ASSERT_EQ(g.n_vertices(), 8u);
+            ASSERT_EQ(g.topology.n_cells(), 2u);
+            const auto c1 = g.topology.cell_vertices(CellHandle(1));
+            EXPECT_EQ(std::vector<Index>(c1.begin(), c1.end()), (std::vector<Index>{4, 5, 6, 7}));
+            EXPECT_EQ(g.positions[5], glm::dvec3(3, 0, 0));
+            EXPECT_EQ(g.vertex_properties.get<double>("s")[7], 3.5);
+            test::expect_positive_volumes(g);
+        }
+}
+
+const char* ascii_vts = R"(<?xml version="1.0"?>
+<VTKFile type="StructuredGrid" version="0.1">
+  <StructuredGrid WholeExtent="0 2 0 1 0 1">
+    <Piece Extent="0 1 0 1 0 1">
+      <PointData><DataArray type="Int32" Name="p" format="ascii">0 1 10 11 100 101 110 111</DataArray></PointData>
+      <CellData><DataArray type="Float64" Name="c" format="ascii">-1</DataArray></CellData>
+      <Points><DataArray type="Float32" NumberOfComponents="3" format="ascii">
+        0 0 0 1 0 0 0 1 0 1 1 0 0 0 1 1 0 1 0 1 1 1 1 1
+      </DataArray></Points>
+    </Piece>
+    <Piece Extent="1 2 0 1 0 1">
+      <PointData><DataArray type="Int32" Name="p" format="ascii">1 2 11 12 101 102 111 112</DataArray></PointData>
+      <CellData><DataArray type="Float64" Name="c" format="ascii">-2</DataArray></CellData>
+      <Points><DataArray type="Float32" NumberOfComponents="3" format="ascii">
+        1 0 0 2 0 0 1 1 0 2 1 0 1 0 1 2 0 1 1 1 1 2 1 1
+      </DataArray></Points>
+    </Piece>
+  </StructuredGrid>
+</VTKFile>
+)";
+
+TEST(VtkXml, StructuredTwoPieces) {
+    const Grid g = read_vtk_xml(write_file("two.vts", ascii_vts));
+    EXPECT_EQ(g.kind, GridKind::curvilinear);
+    EXPECT_EQ(g.dims, (std::array<Index, 3>{3, 2, 2}));
+    EXPECT_EQ(g.vertex_properties.get<std::int32_t>("p"),
+              (std::vector<std::int32_t>{0, 1, 2, 10, 11, 12, 100, 101, 102, 110, 111, 112}));
+    EXPECT_EQ(g.cell_properties.get<double>("c"), (std::vector<double>{-1, -2}));
+    EXPECT_EQ(g.positions[5], glm::dvec3(2, 1, 0));
+    test::expect_positive_volumes(g);
+}
+
+TEST(VtkXml, MultiBlockScene) {
+    write_file("four.vtu", ascii_vtu);
+    write_file("two.vts", ascii_vts);
+    const std::string path = write_file("scene.vtm", R"(<?xml version="1.0"?>
+<VTKFile type="vtkMultiBlockDataSet" version="1.0">
+  <vtkMultiBlockDataSet>
+    <Block index="0" name="outer">
+      <DataSet index="0" name="cells" file="four.vtu"/>
+    </Block>
+    <DataSet index="1" file="two.vts"/>
+    <DataSet index="2" name="empty"/>
+  </vtkMultiBlockDataSet>
+</VTKFile>
+)");
+    const auto grids = read_vtm(path);
+    ASSERT_EQ(grids.size(), 2u);
+    EXPECT_EQ(grids[0].name, "cells");
+    EXPECT_EQ(grids[0].topology.n_cells(), 4u);
+    EXPECT_EQ(grids[1].name, "two");
+    EXPECT_EQ(grids[1].kind, GridKind::curvilinear);
+}
+
+TEST(VtkXml, Errors) {
+    {  // bad base64 on the DataArray's line (6)
+        std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\">\n<UnstructuredGrid>\n"
+                          "<Piece NumberOfPoints=\"4\" NumberOfCells=\"0\">\n<Points>\n"
+                          "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"binary\">AAA*AAAA</DataArray>\n"
+                          "</Points></Piece></UnstructuredGrid></VTKFile>\n";
+        const std::string p = write_file("e1.vtu", xml);
+        expect_error_at([&] { read_vtk_xml(p); }, p, Error::Where::line, 6, "bad base64");
+    }
+    {  // corrupt zlib data in appended raw: byte offset of the bad block
+        auto bytes = appended_two_pieces(Endian::little, true);
+        const std::string text(bytes.begin(), bytes.end());
+        const std::size_t start = text.find('_', text.find("<AppendedData")) + 1;
+        // The first array (points, 96 bytes) has 6 blocks of 16: 9 header words, then data.
+        const std::size_t data = start + 9 * 8;
+        bytes[data + 2] ^= 0xff;
+        bytes[data + 3] ^= 0xff;
+        const std::string p = write_file("e2.vtu", bytes);
+        expect_error_at([&] { read_vtk_xml(p); }, p, Error::Where::byte, data, "corrupt zlib");
+    }
+    {  // truncated appended data
+        auto bytes = appended_two_pieces(Endian::little, false);
+        const std::string text(bytes.begin(), bytes.end());
+        const std::size_t start = text.find('_', text.find("<AppendedData")) + 1;
+        bytes.resize(start + 50);
+        const std::string p = write_file("e3.vtu", bytes);
+        expect_error_at([&] { read_vtk_xml(p); }, p, Error::Where::byte, start + 8, "data ends early");
+    }
+    {  // unknown cell type and an index out of range, on the arrays' lines
+        std::string xml = ascii_vtu;
+        xml.replace(xml.find("10 12 13 14"), 11, "10 12 13 5 ");
+        const std::string p = write_file("e4.vtu", xml);
+        expect_error_at([&] { read_vtk_xml(p); }, p, Error::Where::line, 32, "VTK cell type 5");
+        xml = ascii_vtu;
+        xml.replace(xml.find("18 19 20 21 22"), 14, "18 19 20 21 23");
+        const std::string p2 = write_file("e5.vtu", xml);
+        expect_error_at([&] { read_vtk_xml(p2); }, p2, Error::Where::line, 28, "point 23 of only 23");
+    }
+    {  // NaN coordinate; XML syntax error
+        std::string xml = ascii_vtu;
+        xml.replace(xml.find("6.5 0.5 1"), 9, "6.5 nan 1");
+        const std::string p = write_file("e6.vtu", xml);
+        expect_error_at([&] { read_vtk_xml(p); }, p, Error::Where::line, 20, "non-finite");
+        xml = ascii_vtu;
+        xml.replace(xml.find("</Cells>"), 8, "</Cellz>");
+        const std::string p2 = write_file("e7.vtu", xml);
+        expect_error_at([&] { read_vtk_xml(p2); }, p2, Error::Where::line, 33, "XML error");
+        xml = ascii_vtu;  // wrong count: a value short; the last value is on line 10
+        xml.replace(xml.find("10.5 11"), 7, "10.5   ");
+        const std::string p3 = write_file("e8.vtu", xml);
+        expect_error_at([&] { read_vtk_xml(p3); }, p3, Error::Where::line, 10, "file ends early");
+    }
+}
+
+TEST(VtkXml, RoundTripEveryEncodingExact) {
+    const Grid g = test::every_cell_type_grid();
+    struct Case { Encoding e; bool appended; int header; };
+    for (const Case c : {Case{Encoding::ascii, false, 4}, Case{Encoding::binary, false, 4}, Case{Encoding::binary, true, 8},
+                         Case{Encoding::compressed, false, 8}, Case{Encoding::compressed, true, 4},
+                         Case{Encoding::binary, true, 4}}) {
+        WriteOptions o;
+        o.encoding = c.e;
+        o.vtk_appended = c.appended;
+        o.vtk_header_bytes = c.header;
+        const std::string path = test::temp_path("rt.vtu");
+        write_vtu(g, path, o);
+        SCOPED_TRACE(int(c.e) * 100 + c.appended * 10 + c.header);
+        const Grid back = read_vtk_xml(path);
+        test::expect_same_grid(g, back);
+        EXPECT_EQ(back.topology.n_faces(), g.topology.n_faces());
+    }
+}
+
+TEST(VtkXml, RoundTripStructuredPolyhedronAndScene) {
+    std::vector<glm::dvec3> p;
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < 3; ++i) p.push_back({i * 0.5, j * 0.25 + i * 0.01, k * 2.0});
+    Grid block = make_curvilinear_grid("block", {3, 2, 2}, p);
+    block.cell_properties.add<double>("c", {1.5, 2.5});
+    block.vertex_properties.add<std::int32_t>("n", {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+    block.attributes["mach"] = 0.75;
+    for (Encoding e : {Encoding::ascii, Encoding::compressed}) {
+        WriteOptions o;
+        o.encoding = e;
+        write_vts(block, test::temp_path("rt.vts"), o);
+        const Grid back = read_vtk_xml(test::temp_path("rt.vts"));
+        EXPECT_EQ(back.dims, block.dims);
+        EXPECT_EQ(back.attributes.at("mach"), 0.75);
+        test::expect_same_grid(block, back);
+    }
+    EXPECT_THROW(write_vts(test::every_cell_type_grid(), test::temp_path("no.vts")), Error);
+
+    CellArrays cells;
+    cells.add_polyhedron({{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
+    cells.add(CellType::tetrahedron, {4, 5, 7, 8});
+    const std::vector<glm::dvec3> pts{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1},
+                                      {1, 0, 1}, {1, 1, 1}, {0, 1, 1}, {0, 0, 2}};
+    const Grid poly("poly", pts, cells);
+    write_vtu(poly, test::temp_path("poly.vtu"));
+    const Grid pb = read_vtk_xml(test::temp_path("poly.vtu"));
+    test::expect_same_grid(poly, pb);
+    EXPECT_EQ(pb.topology.cells().polyhedron_faces.values(), poly.topology.cells().polyhedron_faces.values());
+
+    const Grid grids[] = {test::every_cell_type_grid(), block};
+    write_vtm(grids, test::temp_path("scene_rt.vtm"));
+    const auto back = read_vtm(test::temp_path("scene_rt.vtm"));
+    ASSERT_EQ(back.size(), 2u);
+    EXPECT_EQ(back[0].name, "mixed");
+    EXPECT_EQ(back[1].name, "block");
+    EXPECT_EQ(back[1].kind, GridKind::curvilinear);
+    test::expect_same_grid(grids[0], back[0]);
+    test::expect_same_grid(grids[1], back[1]);
+}
+
+}  // namespace

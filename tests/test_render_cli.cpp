@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// `polyvol render` end to end: the JSON it promises, images written, x-ray sets, decimation,
+// turntables, and clear failures.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+using polyvol::testing::bluntfin_spec;
+using polyvol::testing::data;
+using polyvol::testing::run_cli;
+
+namespace {
+std::string tmp(const std::string& name) {
+    return (std::filesystem::temp_directory_path() / ("polyvol_render_cli_" + name)).string();
+}
+}  // namespace
+
+TEST(CliRender, BluntFinColourJson) {
+    const std::string out = tmp("fin.png");
+    const auto r = run_cli("render " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") +
+                           " --size 120x100 --view 30,20 --wall k=1 --json --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["width"], 120);
+    EXPECT_EQ(j["height"], 100);
+    EXPECT_EQ(j["frames"], 1);
+    EXPECT_EQ(j["faces"], 115816);
+    for (const char* k : {"setup_seconds", "frame_seconds", "faces_drawn", "fragments"}) EXPECT_TRUE(j.contains(k)) << k;
+    for (const char* k : {"inactive", "behind", "outside", "no_pixel_centre"}) EXPECT_TRUE(j["faces_culled"].contains(k)) << k;
+    EXPECT_TRUE(j["decimation"].is_null());
+    EXPECT_EQ(j["fields"][0]["association"], "vertex");
+    EXPECT_GT(j["fragments"].get<double>(), 1000);
+    EXPECT_GT(j["rays_terminated"].get<double>(), 0);  // the wall
+    EXPECT_GT(std::filesystem::file_size(out), 100u);
+    std::filesystem::remove(out);
+}
+
+TEST(CliRender, DecimatedTurntableIsCheaper) {
+    const std::string base = "render " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") +
+                             " --size 80x80 --frames 3 --orbit 90 --json";
+    const auto full = run_cli(base);
+    const auto dec = run_cli(base + " --decimate tf");
+    ASSERT_EQ(full.code, 0) << full.err;
+    ASSERT_EQ(dec.code, 0) << dec.err;
+    const auto a = nlohmann::json::parse(full.out), b = nlohmann::json::parse(dec.out);
+    EXPECT_EQ(b["frames"], 3);
+    EXPECT_EQ(b["frame_seconds_all"].size(), 3u);
+    EXPECT_GT(b["decimation"]["fraction"].get<double>(), 0.2);
+    EXPECT_GT(b["faces_culled"]["inactive"].get<double>(), 0);
+    EXPECT_LT(b["fragments"].get<double>(), a["fragments"].get<double>());
+}
+
+TEST(CliRender, XrayFramesShareOneNormalisation) {
+    const std::string out = tmp("x.png");
+    const auto r = run_cli("render " + data("multi-bin.xyz") + "+" + data("multi-bin.q") +
+                           " --xray 0.5,1.5 --bits 16 --size 40x40 --frames 2 --json --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["mode"], "xray");
+    EXPECT_GT(j["xray"]["normalisation"].get<double>(), 0.0);
+    for (const char* f : {"x_000.png", "x_001.png"}) {
+        const std::string p = tmp(f);
+        EXPECT_TRUE(std::filesystem::exists(p)) << p;
+        std::filesystem::remove(p);
+    }
+}
+
+TEST(CliRender, Failures) {
+    EXPECT_EQ(run_cli("render " + bluntfin_spec() + " --json").code, 2);  // no --tf, no --xray
+    const auto r = run_cli("render " + bluntfin_spec() + " --tf /nonexistent.json --out x.png");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("/nonexistent.json"), std::string::npos) << r.err;
+    EXPECT_EQ(run_cli("render " + bluntfin_spec() + " --xray 2,1 --json").code, 2);
+    EXPECT_EQ(run_cli("render " + bluntfin_spec() + " --xray 0,1 --size 10 --json").code, 2);
+    EXPECT_EQ(run_cli("render " + bluntfin_spec() + " --xray 0,1 --wall q=1 --json").code, 2);
+    EXPECT_EQ(run_cli("render " + bluntfin_spec() + " --xray 0,1 --buckets 4 --json").code, 2);
+}

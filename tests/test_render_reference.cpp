@@ -1,0 +1,216 @@
+// SPDX-License-Identifier: MIT
+// The fast renderer against the slow reference ray marcher (render_reference.cpp) on small
+// tetrahedral and hexahedral scenes: colour and x-ray images agree to RMS < 1e-3.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <glm/common.hpp>
+#include <gtest/gtest.h>
+
+#include "polyvol/convert/tetrahedralize.hpp"
+#include "polyvol/render.hpp"
+#include "render_reference.hpp"
+
+using namespace polyvol;
+using namespace polyvol::test;
+
+namespace {
+
+TransferFunction test_tf() {
+    return TransferFunction("density",
+                            {{0.0, {0.1, 0.2, 0.9}}, {0.35, {0.2, 0.9, 0.4}}, {0.6, {1.0, 0.8, 0.1}},
+                             {1.0, {0.9, 0.1, 0.1}}},
+                            {{0.0, 0.2}, {0.3, 1.5}, {0.5, 0.0}, {0.7, 0.0}, {0.85, 3.0}, {1.0, 1.0}});
+}
+
+double wavy(const glm::dvec3& p) {
+    return 0.5 + 0.45 * std::sin(2.1 * p.x + 0.3) * std::cos(1.7 * p.y - 0.2) * std::cos(1.3 * p.z);
+}
+double linear_field(const glm::dvec3& p) { return 0.1 + 0.35 * p.x + 0.25 * p.y + 0.2 * p.z; }
+
+ReferenceGrid ref_of(const Grid& tets, int priority = 0) {
+    return {&tets, tets.vertex_properties.get<double>("density"), priority};
+}
+
+Camera view(const Scene& s, double az, double el, int n = 48,
+            Projection proj = Projection::orthographic) {
+    Bounds b = s.grids()[0].bounds();
+    for (const Grid& g : s.grids()) {
+        b.min = glm::min(b.min, g.bounds().min);
+        b.max = glm::max(b.max, g.bounds().max);
+    }
+    return orbit_camera(b, az, el, 1.1, n, n, proj);
+}
+
+/// RMS of two colour images (printed); writes both to /tmp when POLYVOL_RENDER_DUMP is set
+/// and they differ too much.
+double compare(const Image& fast, const Image& slow, const char* name) {
+    const double rms = rms_difference(fast, slow);
+    std::printf("[ rms      ] %-28s %.2e\n", name, rms);
+    if (rms >= 1e-3 && std::getenv("POLYVOL_RENDER_DUMP")) {
+        write_png(std::string("/tmp/") + name + "_fast.png", fast);
+        write_png(std::string("/tmp/") + name + "_slow.png", slow);
+    }
+    return rms;
+}
+
+/// RMS of two x-ray images under their common normalisation (printed).
+double compare_xray(const XrayImage& fast, const XrayImage& slow, const char* name) {
+    const XrayImage both[2] = {fast, slow};
+    const double norm = xray_normalisation(both);
+    EXPECT_GT(norm, 0.05) << name;
+    const double rms = rms_difference(fast, slow, norm);
+    std::printf("[ rms      ] %-28s %.2e\n", name, rms);
+    return rms;
+}
+
+RenderOptions exact_options() {
+    RenderOptions o;
+    o.termination_opacity = 1.0;  // the reference never stops early
+    return o;
+}
+
+}  // namespace
+
+TEST(RenderReference, TetrahedralSceneColour) {
+    Scene scene;
+    scene.add(split_to_tetrahedra(make_block({5, 5, 5}, {0, 0, 0}, {1, 1, 1}, 0.3, wavy)));
+    Renderer r(scene, {});
+    ReferenceScene ref;
+    ref.grids.push_back(ref_of(scene.grids()[0]));
+    const auto tf = test_tf();
+    for (auto [az, el] : {std::pair{30.0, 20.0}, std::pair{-70.0, 55.0}}) {
+        const Camera cam = view(scene, az, el);
+        Image fast;
+        const FrameStats st = r.render(cam, tf, exact_options(), fast);
+        EXPECT_GT(st.fragments, 0u);
+        const Image slow = reference_render(ref, cam, tf);
+        EXPECT_LT(compare(fast, slow, "tet colour"), 1e-3) << "az " << az << " el " << el;
+    }
+}
+
+TEST(RenderReference, TetrahedralScenePerspective) {
+    Scene scene;
+    scene.add(split_to_tetrahedra(make_block({5, 4, 4}, {0, 0, 0}, {1.2, 1, 0.8}, 0.3, wavy)));
+    Renderer r(scene, {});
+    ReferenceScene ref;
+    ref.grids.push_back(ref_of(scene.grids()[0]));
+    const auto tf = test_tf();
+    const Camera cam = view(scene, 40, 25, 48, Projection::perspective);
+    Image fast;
+    r.render(cam, tf, exact_options(), fast);
+    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "tet perspective"), 1e-3);
+}
+
+TEST(RenderReference, HexahedralSceneColourAndXray) {
+    // Hexahedra with a linear field: the renderer's linear-between-faces scalar is then the
+    // trilinear field exactly, and the reference marches the same block split into tets.
+    Scene scene;
+    scene.add(make_block({5, 4, 6}, {0, 0, 0}, {1, 0.8, 1.2}, 0.0, linear_field));
+    const Grid tets = split_to_tetrahedra(scene.grids()[0]);
+    Renderer r(scene, {});
+    ReferenceScene ref;
+    ref.grids.push_back(ref_of(tets));
+    const auto tf = test_tf();
+    const Camera cam = view(scene, 25, 30);
+    Image fast;
+    r.render(cam, tf, exact_options(), fast);
+    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "hex colour"), 1e-3);
+
+    const XrayRamp ramp{0.2, 0.7};
+    XrayImage xf;
+    r.render_xray(cam, ramp, exact_options(), xf);
+    const XrayImage xs = reference_xray(ref, cam, ramp);
+    const XrayImage both[2] = {xf, xs};
+    const double norm = xray_normalisation(both);
+    EXPECT_GT(norm, 0.1);
+    EXPECT_LT(compare_xray(xf, xs, "hex x-ray"), 1e-3);
+}
+
+TEST(RenderReference, TetrahedralXray) {
+    Scene scene;
+    scene.add(split_to_tetrahedra(make_block({5, 5, 5}, {0, 0, 0}, {1, 1, 1}, 0.3, wavy)));
+    Renderer r(scene, {});
+    ReferenceScene ref;
+    ref.grids.push_back(ref_of(scene.grids()[0]));
+    const XrayRamp ramp{0.3, 0.8};
+    const Camera cam = view(scene, 60, -15);
+    XrayImage xf;
+    r.render_xray(cam, ramp, {}, xf);
+    EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, ramp), "tet x-ray"), 1e-3);
+}
+
+TEST(RenderReference, TwoOverlappingGridsEveryRule) {
+    Scene scene;
+    scene.add(split_to_tetrahedra(make_block({5, 4, 4}, {0, 0, 0}, {1, 1, 1}, 0.25, wavy)));
+    scene.add(split_to_tetrahedra(make_block({4, 5, 4}, {0.55, 0.2, 0.1}, {1.5, 1.1, 0.9}, 0.25, linear_field)));
+    Renderer r(scene, {});
+    ReferenceScene ref;
+    ref.grids.push_back(ref_of(scene.grids()[0], 1));
+    ref.grids.push_back(ref_of(scene.grids()[1], 2));
+    const auto tf = test_tf();
+    const Camera cam = view(scene, 35, 25);
+    for (OverlapRule rule : {OverlapRule::average, OverlapRule::sum, OverlapRule::priority}) {
+        RenderOptions o = exact_options();
+        o.overlap = rule;
+        o.priority = {1, 2};
+        ReferenceOptions ro;
+        ro.overlap = rule;
+        Image fast;
+        r.render(cam, tf, o, fast);
+        const char* names[3][2] = {{"overlap average colour", "overlap average x-ray"},
+                                   {"overlap sum colour", "overlap sum x-ray"},
+                                   {"overlap priority colour", "overlap priority x-ray"}};
+        const auto& name = names[static_cast<int>(rule)];
+        EXPECT_LT(compare(fast, reference_render(ref, cam, tf, ro), name[0]), 1e-3);
+        XrayImage xf;
+        r.render_xray(cam, {0.2, 0.9}, o, xf);
+        EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, {0.2, 0.9}, ro), name[1]), 1e-3);
+    }
+}
+
+TEST(RenderReference, OpaqueWallEndsRays) {
+    // A hexahedral block whose k = 1 face is an opaque wall, seen through the volume.
+    Scene scene;
+    scene.add(make_block({4, 4, 5}, {0, 0, 0}, {1, 1, 1}, 0.0, linear_field));
+    const Grid tets = split_to_tetrahedra(scene.grids()[0]);
+    RenderSetup setup;
+    setup.walls.push_back(block_wall_faces(scene.grids()[0], "k=1"));
+    Renderer r(scene, setup);
+    ReferenceScene ref;
+    ref.grids.push_back(ref_of(tets));
+    ref.opaque = block_face_triangles(scene.grids()[0], 2, 0);
+    ref.opaque_rgb.assign(ref.opaque.size(), RenderOptions{}.wall_rgb);
+    const auto tf = test_tf();
+    const Camera cam = view(scene, 20, 30);  // looks down -z onto the k = 1 wall at z = 0
+    Image fast;
+    const FrameStats st = r.render(cam, tf, exact_options(), fast);
+    EXPECT_GT(st.rays_terminated, 100u);
+    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "opaque wall"), 1e-3);
+}
+
+TEST(RenderReference, IblankHoleInConcaveBlock) {
+    // Blank one corner point of a block: the hexahedra around it leave, the block becomes
+    // concave and rays enter and leave it twice.
+    const std::array<Index, 3> dims{5, 5, 4};
+    std::vector<std::int32_t> iblank(5 * 5 * 4, 1);
+    iblank[2 + 5 * (2 + 5 * 3)] = 0;  // a point on the top face: a notch
+    iblank[2 + 5 * (1 + 5 * 3)] = 0;
+    const auto tf = test_tf();
+    // Tetrahedra with a wavy field, and hexahedra with a linear one (see above).
+    for (bool hexahedra : {false, true}) {
+        Scene scene;
+        Grid block = make_block(dims, {0, 0, 0}, {1, 1, 0.8}, 0.0, hexahedra ? linear_field : wavy, iblank);
+        const Grid tets = split_to_tetrahedra(block);
+        scene.add(hexahedra ? std::move(block) : split_to_tetrahedra(block));
+        Renderer r(scene, {});
+        ReferenceScene ref;
+        ref.grids.push_back(ref_of(tets));
+        const Camera cam = view(scene, 70, 15);
+        Image fast;
+        r.render(cam, tf, exact_options(), fast);
+        EXPECT_LT(compare(fast, reference_render(ref, cam, tf), hexahedra ? "iblank hex" : "iblank tet"), 1e-3);
+    }
+}
