@@ -51,7 +51,6 @@ void run(const ConvertOptions& o) {
     if (!o.input_format.empty()) load.format = parse_format(o.input_format, "--from");
     std::optional<FileFormat> format = o.format.empty() ? format_from_extension(out) : parse_format(o.format, "--format");
     if (!format) throw Error("cannot tell the output format from the extension; give --format", out);
-    if (*format == FileFormat::plot3d) throw Error("convert does not write PLOT3D files", out);
 
     WriteOptions w;
     w.encoding = o.encoding == "ascii" ? Encoding::ascii : o.encoding == "compressed" ? Encoding::compressed : Encoding::binary;

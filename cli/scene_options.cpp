@@ -15,7 +15,9 @@ void SceneOptions::add_to(CLI::App& cmd) {
                    "Scene files; a PLOT3D grid names its Q and function files after '+': "
                    "grid.xyz+grid.q")
         ->required();
-    cmd.add_option("--format", format, "Force the input format")->check(CLI::IsMember({"plot3d"}));
+    std::vector<std::string> names(format_names().begin(), format_names().end());
+    cmd.add_option("--format", format, "Force the input format (detected from the extension otherwise)")
+        ->check(CLI::IsMember(names));
     auto* g = cmd.add_option_group("PLOT3D layout", "Force what detection cannot tell");
     g->add_option("--endian", endian, "Byte order")->check(CLI::IsMember({"little", "big"}));
     g->add_option("--records", records, "Fortran record markers")->check(CLI::IsMember({"yes", "no"}));
@@ -29,7 +31,7 @@ void SceneOptions::add_to(CLI::App& cmd) {
 
 LoadOptions SceneOptions::load_options() const {
     LoadOptions o;
-    if (format == "plot3d") o.format = FileFormat::plot3d;
+    if (!format.empty()) o.format = format_from_name(format);
     if (!endian.empty()) o.plot3d.endian = endian == "big" ? Endian::big : Endian::little;
     o.plot3d.fortran_records = yes_no(records);
     if (real_bytes) o.plot3d.real_bytes = real_bytes;

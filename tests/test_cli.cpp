@@ -101,3 +101,30 @@ TEST(CliHelp, ExitsZero) {
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("info"), std::string::npos);
 }
+
+TEST(CliConvert, BluntFinRoundTripsThroughPlot3d) {
+    const auto dir = std::filesystem::temp_directory_path() / ("polyvol-p3d-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string out = (dir / "fin.xyz").string();
+    const auto c = run_cli("convert " + bluntfin_spec() + " " + out);
+    ASSERT_EQ(c.code, 0) << c.err;
+    ASSERT_TRUE(std::filesystem::exists(dir / "fin.q"));
+    const auto a = nlohmann::json::parse(run_cli("info --json " + bluntfin_spec()).out)["grids"][0];
+    const auto r = run_cli("info --json " + out + "+" + (dir / "fin.q").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto b = nlohmann::json::parse(r.out)["grids"][0];
+    EXPECT_EQ(b["faces"], a["faces"]);
+    EXPECT_EQ(b["dims"], a["dims"]);
+    EXPECT_EQ(b["bounds"], a["bounds"]);              // float32 values survive float64 exactly
+    EXPECT_EQ(b["fields"]["density"], a["fields"]["density"]);
+    EXPECT_EQ(b["fields"]["mach"], a["fields"]["mach"]);
+    EXPECT_EQ(b["attributes"], a["attributes"]);
+    // An unstructured grid cannot become PLOT3D: exit 2 and no file.
+    const std::string tets = (dir / "tets.vtu").string();
+    ASSERT_EQ(run_cli("tetrahedralize " + bluntfin_spec() + " " + tets).code, 0);
+    const auto bad = run_cli("convert " + tets + " " + (dir / "tets.xyz").string());
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("curvilinear blocks only"), std::string::npos) << bad.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "tets.xyz"));
+    std::filesystem::remove_all(dir);
+}

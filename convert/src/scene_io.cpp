@@ -222,6 +222,54 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
     return scene;
 }
 
+namespace {
+
+/// PLOT3D output: the grid file at `path`; a Q file beside it (".q") when every grid has
+/// density, momentum and energy; a function file (".f") for the other scalar fields asked
+/// for with WriteOptions::fields. Multi-grid Fortran records, little-endian, float64 (the
+/// layout most readers take), or ASCII.
+void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
+    for (const Grid& g : grids)
+        if (g.kind != GridKind::curvilinear)
+            throw Error("grid '" + g.name + "' is unstructured; PLOT3D holds curvilinear blocks only", path);
+    Plot3dLayout layout;
+    layout.ascii = options.encoding == Encoding::ascii;
+    layout.endian = Endian::little;
+    layout.record_marker_bytes = layout.ascii ? 0 : 4;
+    layout.multi_grid = true;
+    layout.real_bytes = 8;
+    layout.iblank = std::all_of(grids.begin(), grids.end(),
+                                [](const Grid& g) { return g.vertex_properties.contains("iblank"); });
+    static constexpr std::string_view q_fields[] = {"density", "momentum", "energy"};
+    static constexpr std::string_view derived[] = {"velocity", "velocity_magnitude", "pressure", "mach", "iblank"};
+    const bool has_q = std::all_of(grids.begin(), grids.end(), [](const Grid& g) {
+        return std::all_of(std::begin(q_fields), std::end(q_fields),
+                           [&](std::string_view f) { return g.vertex_properties.contains(f); });
+    });
+    auto asked = [&](std::string_view f) {
+        return options.fields.empty() || std::find(options.fields.begin(), options.fields.end(), f) != options.fields.end();
+    };
+    const bool write_q = has_q && std::all_of(std::begin(q_fields), std::end(q_fields), asked);
+    std::vector<std::string> function_fields;
+    for (const std::string& f : options.fields) {
+        const bool in_q = std::find(std::begin(q_fields), std::end(q_fields), f) != std::end(q_fields);
+        const bool is_derived = std::find(std::begin(derived), std::end(derived), f) != std::end(derived);
+        if (in_q && write_q) continue;
+        if (is_derived && write_q) continue;  // recomputed from the Q file on reading
+        for (const Grid& g : grids)
+            if (!g.vertex_properties.find<double>(f))
+                throw Error("grid '" + g.name + "' has no scalar vertex field '" + f + "' to write", path);
+        function_fields.push_back(f);
+    }
+    const std::filesystem::path base(path);
+    const std::string q_path = write_q ? std::filesystem::path(base).replace_extension(".q").string() : "";
+    write_plot3d(path, q_path, grids, layout);
+    if (!function_fields.empty())
+        write_plot3d_function(std::filesystem::path(base).replace_extension(".f").string(), grids, function_fields, layout);
+}
+
+}  // namespace
+
 void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options) {
     switch (format) {
         case FileFormat::vtk_legacy: return write_vtk_legacy(grid, path, options);
@@ -231,7 +279,7 @@ void write_grid(const Grid& grid, const std::string& path, FileFormat format, co
         case FileFormat::gmsh: return write_gmsh(grid, path, options);
         case FileFormat::tetgen: return write_tetgen(grid, path, options);
         case FileFormat::medit: return write_medit(grid, path, options);
-        case FileFormat::plot3d:
+        case FileFormat::plot3d: return write_plot3d_grids(std::span<const Grid>(&grid, 1), path, options);
         case FileFormat::off: break;
     }
     throw Error("writing " + std::string(format_name(format)) + " files is not supported here", path);
@@ -239,6 +287,7 @@ void write_grid(const Grid& grid, const std::string& path, FileFormat format, co
 
 void write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options) {
     if (format == FileFormat::vtm) return write_vtm(scene.grids(), path, options);
+    if (format == FileFormat::plot3d) return write_plot3d_grids(scene.grids(), path, options);
     if (scene.size() != 1)
         throw Error("the scene has " + std::to_string(scene.size()) + " grids; a " + std::string(format_name(format)) +
                         " file holds one (write .vtm for several)",
