@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "polyvol/convert/scene_io.hpp"
+#include "scene_options.hpp"
 
 namespace polyvol::cli {
 
@@ -17,19 +18,13 @@ struct ConvertOptions {
     std::vector<std::string> files;  ///< inputs, then the output last
     std::vector<std::string> fields;
     std::string format;        ///< output format; "" = by OUT's extension
-    std::string input_format;  ///< "" = by each input's extension
+    SceneOptions input;        ///< how to read the inputs (--from, PLOT3D layout)
     std::string encoding = "binary";
     int gmsh_version = 41;
     int vtk_header = 8;
     bool vtk_inline = false;
     bool json = false;
 };
-
-FileFormat parse_format(const std::string& name, const char* option) {
-    const auto f = format_from_name(name);
-    if (!f) throw Error(std::string(option) + ": unknown format '" + name + "'");
-    return *f;
-}
 
 nlohmann::json summary(const Grid& g) {
     nlohmann::json cells = nlohmann::json::object();
@@ -43,13 +38,12 @@ nlohmann::json summary(const Grid& g) {
             {"cell_fields", g.cell_properties.names()}};
 }
 
-void run(const ConvertOptions& o) {
+void run(ConvertOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     const std::string& out = o.files.back();
     const std::vector<std::string> inputs(o.files.begin(), o.files.end() - 1);
-    LoadOptions load;
-    if (!o.input_format.empty()) load.format = parse_format(o.input_format, "--from");
-    std::optional<FileFormat> format = o.format.empty() ? format_from_extension(out) : parse_format(o.format, "--format");
+    o.input.inputs = inputs;
+    std::optional<FileFormat> format = o.format.empty() ? format_from_extension(out) : format_from_name(o.format);
     if (!format) throw Error("cannot tell the output format from the extension; give --format", out);
 
     WriteOptions w;
@@ -59,7 +53,7 @@ void run(const ConvertOptions& o) {
     w.vtk_header_bytes = o.vtk_header;
     w.vtk_appended = !o.vtk_inline;
 
-    const Scene scene = load_scene(inputs, load);
+    const Scene scene = o.input.load();
     write_scene(scene, out, *format, w);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.json) {
@@ -93,8 +87,7 @@ void add_convert_command(CLI::App& app) {
     cmd->add_option("--field", o->fields, "Write only these fields (vertex or cell; repeat the option)");
     cmd->add_option("--format", o->format, "Output format; by the output's extension otherwise")
         ->check(CLI::IsMember(names));
-    cmd->add_option("--from", o->input_format, "Input format of every input; by extension otherwise")
-        ->check(CLI::IsMember(names));
+    o->input.add_to(*cmd, false);
     cmd->add_option("--encoding", o->encoding, "ascii, binary or compressed (zlib, VTK XML only)")
         ->check(CLI::IsMember({"ascii", "binary", "compressed"}));
     cmd->add_option("--gmsh-version", o->gmsh_version, "MSH version written: 41 or 22")->check(CLI::IsMember({41, 22}));

@@ -10,13 +10,14 @@ std::optional<bool> yes_no(const std::string& v) {
 }
 }  // namespace
 
-void SceneOptions::add_to(CLI::App& cmd) {
-    cmd.add_option("inputs", inputs,
-                   "Scene files; a PLOT3D grid names its Q and function files after '+': "
-                   "grid.xyz+grid.q")
-        ->required();
+void SceneOptions::add_to(CLI::App& cmd, bool with_inputs) {
+    if (with_inputs)
+        cmd.add_option("inputs", inputs,
+                       "Scene files; a PLOT3D grid names its Q and function files after '+': "
+                       "grid.xyz+grid.q")
+            ->required();
     std::vector<std::string> names(format_names().begin(), format_names().end());
-    cmd.add_option("--format", format, "Force the input format (detected from the extension otherwise)")
+    cmd.add_option("--from", format, "Force the input format (detected from the extension otherwise)")
         ->check(CLI::IsMember(names));
     auto* g = cmd.add_option_group("PLOT3D layout", "Force what detection cannot tell");
     g->add_option("--endian", endian, "Byte order")->check(CLI::IsMember({"little", "big"}));

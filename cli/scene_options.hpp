@@ -12,7 +12,7 @@ namespace polyvol::cli {
 
 struct SceneOptions {
     std::vector<std::string> inputs;
-    std::string format;          ///< "" = by extension
+    std::string format;          ///< input format, --from; "" = by extension
     std::string endian;          ///< "", "little", "big"
     std::string records;         ///< "", "yes", "no"
     int real_bytes = 0;          ///< 0 = detect
@@ -21,7 +21,9 @@ struct SceneOptions {
     bool ascii = false;
     double gamma = 1.4;
 
-    void add_to(CLI::App& cmd);
+    /// with_inputs = false: the command takes the input specs itself (convert's last
+    /// positional is its output).
+    void add_to(CLI::App& cmd, bool with_inputs = true);
     LoadOptions load_options() const;
     Scene load() const;
 };
