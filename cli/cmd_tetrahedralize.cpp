@@ -102,7 +102,10 @@ void run(const TetrahedralizeOptions& o) {
         }
         input_points = set.positions.size();
         if (o.merge) merged = merge_repeated_points(set);
-        method = tetgen_switches(tetgen, false);
+        TetgenOptions plain;
+        method = tetgen_switches(plain, false);
+        if (tetgen.max_radius_edge > 0.0 || tetgen.max_volume > 0.0)
+            method += " then " + tetgen_switches(tetgen, true) + " in the convex hull";
         result.add(delaunay_tetrahedralize(set.positions, set.scalars(), tetgen, grid_name(o.input)));
     } else if (kind == InputKind::surface) {
         const TriangleSurface surface = read_surface(o.input);
@@ -115,7 +118,7 @@ void run(const TetrahedralizeOptions& o) {
         }
     } else {
         if (o.quality || o.max_volume > 0 || o.min_dihedral > 0)
-            throw Error("--quality, --min-dihedral and --max-volume are TetGen options for surfaces; "
+            throw Error("--quality, --min-dihedral and --max-volume are TetGen options, for surfaces and points; "
                         "a grid is split without TetGen", o.input);
         const Scene scene = load_scene(std::vector<std::string>{o.input});
         for (const Grid& g : scene.grids()) {
@@ -174,9 +177,9 @@ void add_tetrahedralize_command(CLI::App& app) {
                     "default 5 on blocks, 6 otherwise")
         ->check(CLI::IsMember({"5", "6"}));
     cmd->add_option("--quality", o->quality,
-                    "Surfaces: TetGen radius-edge bound (above 1; 0 = none; default 1.5)");
-    cmd->add_option("--min-dihedral", o->min_dihedral, "Surfaces: TetGen minimum dihedral angle in degrees, with --quality");
-    cmd->add_option("--max-volume", o->max_volume, "Surfaces: TetGen largest tetrahedron volume (input units cubed)");
+                    "TetGen radius-edge bound (above 1; 0 = none); default 1.5 for surfaces, none for points");
+    cmd->add_option("--min-dihedral", o->min_dihedral, "TetGen minimum dihedral angle in degrees, with --quality");
+    cmd->add_option("--max-volume", o->max_volume, "TetGen largest tetrahedron volume (input units cubed)");
     cmd->add_option("--time-limit", o->time_limit, "Stop TetGen after this many seconds (0 = no limit)");
     cmd->add_flag("--points", o->points, "Use only the input mesh's vertices and vertex fields (Delaunay)");
     cmd->add_flag("--merge-points", o->merge,

@@ -106,7 +106,8 @@ TEST(TetgenSwitches, QualityVolumeAndAngle) {
 
 TEST(TetgenSwitches, PointSetsTakeNoQualityOrVolumeBound) {
     // TetGen 1.5 refines only inside a closed surface: with -q or -a a bare point set loses
-    // every tetrahedron as exterior, or TetGen aborts. Refused up front.
+    // every tetrahedron as exterior, or TetGen aborts. Refused up front (delaunay_tetrahedralize
+    // refines in a second run over the convex hull instead).
     TetgenOptions o;
     o.max_radius_edge = 1.5;
     EXPECT_THROW(tetgen_switches(o, false), Error);
@@ -250,6 +251,34 @@ TEST(TetgenDelaunay, CubeCornersAndCentreCarryTheirValues) {
     EXPECT_NEAR(boundary_surface(mesh).area(), 6.0, 1e-14);
     // The centre is inside: it is used by tetrahedra (12 of them, one per boundary triangle).
     EXPECT_EQ(mesh.topology.n_cells(), 12u);
+}
+
+TEST(TetgenDelaunay, QualityRefinesInsideTheConvexHull) {
+    auto points = cube_corners();
+    points.push_back({0.5, 0.5, 0.5});
+    std::vector<double> f;
+    for (const auto& p : points) f.push_back(p.x + 2 * p.y + 3 * p.z);
+    const std::vector<PointScalars> values = {{"f", f}};
+    TetgenOptions o = with_helper();
+    o.max_radius_edge = 1.5;
+    o.max_volume = 0.01;
+    const Grid mesh = delaunay_tetrahedralize(points, values, o);
+    ASSERT_GT(mesh.n_vertices(), 9u);
+    double low = 0, high = 0;
+    EXPECT_NEAR(total_volume(mesh, &low), 1.0, 1e-12);
+    EXPECT_GT(low, 0.0);
+    for (Index c = 0; c < mesh.topology.n_cells(); ++c) high = std::max(high, tet_volume(mesh, c));
+    EXPECT_LE(high, 0.01 + 1e-15);
+    EXPECT_NEAR(boundary_surface(mesh).area(), 6.0, 1e-12);
+    const auto& g = mesh.vertex_properties.get<double>("f");
+    for (Index i = 0; i < 9; ++i) {  // the input points first, exactly
+        EXPECT_EQ(mesh.positions[i], points[i]);
+        EXPECT_EQ(g[i], f[i]);
+    }
+    for (Index i = 9; i < mesh.n_vertices(); ++i) {  // added points: f is linear, so exact up to rounding
+        const auto& p = mesh.positions[i];
+        EXPECT_NEAR(g[i], p.x + 2 * p.y + 3 * p.z, 1e-12) << i;
+    }
 }
 
 TEST(TetgenDelaunay, CoplanarPointsAreAnError) {

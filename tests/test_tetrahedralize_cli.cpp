@@ -85,6 +85,12 @@ TEST(TetrahedralizeCli, CsvPointsThroughTetGen) {
     EXPECT_EQ(j["tetrahedra"], 12);
     const auto info = nlohmann::json::parse(run_cli("info " + out.string() + " --json").out);
     EXPECT_EQ(info["grids"][0]["fields"]["temperature"]["max"], 9.0);
+    // With bounds: a second TetGen run refines inside the convex hull.
+    const auto q = json_of(run_cli("tetrahedralize " + in.string() + " " + out.string() +
+                                   " --quality 1.5 --max-volume 0.01 --json"));
+    EXPECT_EQ(q["tetgen_switches"], "zQ then pzQq1.5a0.01 in the convex hull");
+    EXPECT_GE(q["tetrahedra"].get<int>(), 100);
+    EXPECT_GT(q["output_vertices"].get<int>(), 9);
     for (const auto& p : {in, out}) std::filesystem::remove(p);
 }
 
@@ -120,10 +126,9 @@ TEST(TetrahedralizeCli, ErrorsAreExitCodeTwoWithOneMessage) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("coplanar"), std::string::npos) << r.err;
 
-    std::ofstream(in) << "x,y,z\n0,0,0\n1,0,0\n0,1,0\n0,0,1\n";
-    r = run_cli("tetrahedralize " + in.string() + " " + out.string() + " --quality 1.5");
+    r = run_cli("tetrahedralize " + in.string() + " " + out.string() + " --quality 0.5");
     EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.err.find("need a closed surface"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("radius-edge bound must be above 1"), std::string::npos) << r.err;
 
     r = run_cli("tetrahedralize " + bluntfin_spec() + " " + out.string() + " --quality 2");
     EXPECT_EQ(r.code, 2);

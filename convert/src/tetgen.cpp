@@ -92,6 +92,78 @@ double signed_volume(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3&
     return glm::dot(glm::cross(b - a, c - a), d - a) / 6.0;
 }
 
+/// TetGen 1.5 leaves the attributes of the points it adds at 0: give every vertex of `refined`
+/// from `first` on the values of `mesh` interpolated linearly (barycentric) at its place.
+/// Tetrahedra are found through a uniform grid of buckets over their bounding boxes.
+void interpolate_added_points(const Grid& mesh, std::size_t first, Grid& refined) {
+    if (refined.n_vertices() <= first) return;
+    const Bounds b = mesh.bounds();
+    const Index n_tets = mesh.topology.n_cells();
+    const int n = std::max(1, int(std::cbrt(double(n_tets) / 2.0)));
+    const glm::dvec3 size = glm::max(b.max - b.min, glm::dvec3(1e-300));
+    auto bucket_of = [&](const glm::dvec3& p) {
+        glm::ivec3 c = glm::ivec3(glm::floor((p - b.min) / size * double(n)));
+        return glm::clamp(c, glm::ivec3(0), glm::ivec3(n - 1));
+    };
+    auto flat = [&](glm::ivec3 c) { return std::size_t(c.x) + std::size_t(n) * (std::size_t(c.y) + std::size_t(n) * std::size_t(c.z)); };
+    const std::size_t n_buckets = std::size_t(n) * std::size_t(n) * std::size_t(n);
+    std::vector<Index> start(n_buckets + 1, 0), entries;
+    auto for_each_bucket = [&](Index t, auto&& f) {
+        const auto v = mesh.topology.cell_vertices(CellHandle(t));
+        glm::dvec3 lo = mesh.positions[v[0]], hi = lo;
+        for (int k = 1; k < 4; ++k) lo = glm::min(lo, mesh.positions[v[k]]), hi = glm::max(hi, mesh.positions[v[k]]);
+        const glm::ivec3 a = bucket_of(lo), z = bucket_of(hi);
+        for (int k = a.z; k <= z.z; ++k)
+            for (int j = a.y; j <= z.y; ++j)
+                for (int i = a.x; i <= z.x; ++i) f(flat({i, j, k}));
+    };
+    for (Index t = 0; t < n_tets; ++t) for_each_bucket(t, [&](std::size_t f) { ++start[f + 1]; });
+    for (std::size_t f = 0; f < n_buckets; ++f) start[f + 1] += start[f];
+    entries.resize(start[n_buckets]);
+    std::vector<Index> cursor(start.begin(), start.end() - 1);
+    for (Index t = 0; t < n_tets; ++t) for_each_bucket(t, [&](std::size_t f) { entries[cursor[f]++] = t; });
+    auto bucket_range = [&](std::size_t f) { return std::pair<Index, Index>(start[f], start[f + 1]); };
+    std::vector<std::vector<double>*> out;
+    std::vector<const std::vector<double>*> in;
+    for (const auto& name : mesh.vertex_properties.names()) {
+        in.push_back(&mesh.vertex_properties.get<double>(name));
+        out.push_back(refined.vertex_properties.find<double>(name));
+    }
+    for (std::size_t p = first; p < refined.n_vertices(); ++p) {
+        const glm::dvec3 q = refined.positions[p];
+        double best = -1e300;
+        Index best_tet = invalid_index;
+        double w[4] = {0, 0, 0, 0}, best_w[4] = {0, 0, 0, 0};
+        const auto [begin, end] = bucket_range(flat(bucket_of(q)));
+        for (Index e = begin; e < end; ++e) {
+            const auto v = mesh.topology.cell_vertices(CellHandle(entries[e]));
+            const glm::dvec3 &a = mesh.positions[v[0]], &b1 = mesh.positions[v[1]], &c = mesh.positions[v[2]],
+                             &d = mesh.positions[v[3]];
+            const double vol = signed_volume(a, b1, c, d);
+            if (vol <= 0.0) continue;
+            w[0] = signed_volume(q, b1, c, d) / vol;
+            w[1] = signed_volume(a, q, c, d) / vol;
+            w[2] = signed_volume(a, b1, q, d) / vol;
+            w[3] = 1.0 - w[0] - w[1] - w[2];
+            const double worst = std::min({w[0], w[1], w[2], w[3]});
+            if (worst > best) {
+                best = worst;
+                best_tet = entries[e];
+                std::copy(w, w + 4, best_w);
+                if (worst >= 0.0) break;
+            }
+        }
+        if (best_tet == invalid_index) continue;  // not reached: every point lies in the hull
+        const auto v = mesh.topology.cell_vertices(CellHandle(best_tet));
+        for (std::size_t f = 0; f < in.size(); ++f) {
+            if (!out[f]) continue;
+            double value = 0.0;
+            for (int k = 0; k < 4; ++k) value += best_w[k] * (*in[f])[v[k]];
+            (*out[f])[p] = value;
+        }
+    }
+}
+
 }  // namespace
 
 std::string tetgen_switches(const TetgenOptions& o, bool surface) {
@@ -109,8 +181,8 @@ std::string tetgen_switches(const TetgenOptions& o, bool surface) {
                     fixed_number(o.min_dihedral_degrees));
     if (!surface && (o.max_radius_edge > 0.0 || o.max_volume > 0.0))
         throw Error("quality and volume bounds need a closed surface: TetGen 1.5 given them with a bare point "
-                    "set removes every tetrahedron (or aborts); mesh the points' Delaunay tetrahedralization "
-                    "without them");
+                    "set removes every tetrahedron (or aborts); delaunay_tetrahedralize() refines inside the "
+                    "convex hull in a second pass instead");
     std::string s;
     if (surface) s += 'p';
     s += 'z';
@@ -341,11 +413,35 @@ Grid grid_from_tetgen_response(const wire::Message& r, std::string name, std::sp
 
 Grid delaunay_tetrahedralize(std::span<const glm::dvec3> points, std::span<const PointScalars> values,
                              const TetgenOptions& options, std::string name) {
-    const auto request = make_delaunay_request(points, values, options);
-    const auto response = run_tetgen_helper(request, options);
+    const auto start = std::chrono::steady_clock::now();
     std::vector<std::string> names;
     for (const auto& v : values) names.push_back(v.name);
-    return grid_from_tetgen_response(response, std::move(name), names);
+    TetgenOptions plain = options;
+    plain.max_radius_edge = plain.min_dihedral_degrees = plain.max_volume = 0.0;
+    auto request = make_delaunay_request(points, values, plain);
+    Grid delaunay = grid_from_tetgen_response(run_tetgen_helper(request, plain), name, names);
+    if (options.max_radius_edge == 0.0 && options.max_volume == 0.0) return delaunay;
+
+    // TetGen refines only inside a closed surface: the second pass meshes the convex hull
+    // (the boundary of the first) with every point inside it, under the bounds.
+    TetgenOptions refine = options;
+    if (options.time_limit_seconds > 0.0) {
+        const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (used >= options.time_limit_seconds)
+            throw Error("TetGen took longer than the time limit of " + seconds_text(options.time_limit_seconds) +
+                        " s and was stopped; raise the limit (--time-limit) or simplify the input");
+        refine.time_limit_seconds = options.time_limit_seconds - used;
+    }
+    request.switches = tetgen_switches(refine, true);
+    request.corners = 3;
+    request.cells.clear();
+    const Topology& t = delaunay.topology;
+    for (Index f = 0; f < t.n_faces(); ++f)
+        if (t.is_boundary(FaceHandle(f)))
+            for (Index v : t.face_vertices(FaceHandle(f))) request.cells.push_back(static_cast<std::int32_t>(v));
+    Grid refined = grid_from_tetgen_response(run_tetgen_helper(request, refine), std::move(name), names);
+    if (!names.empty()) interpolate_added_points(delaunay, points.size(), refined);
+    return refined;
 }
 
 Grid tetrahedralize_surface(const TriangleSurface& surface, const TetgenOptions& options, std::string name) {

@@ -75,7 +75,11 @@ Grid grid_from_tetgen_response(const tetgen_wire::Message& response, std::string
                                std::span<const std::string> value_names);
 
 /// The three steps: Delaunay tetrahedralization of a point set, values carried exactly at the
-/// input points (and interpolated by TetGen at points quality refinement adds).
+/// input points. With a quality or volume bound, a second run refines inside the convex hull
+/// (the first mesh's boundary, as a closed surface with every point inside it): the input
+/// points stay first, in order, with their values; values at the points TetGen adds are
+/// interpolated linearly in the first (Delaunay) mesh, since TetGen 1.5 leaves them 0. The
+/// time limit covers both runs.
 Grid delaunay_tetrahedralize(std::span<const glm::dvec3> points, std::span<const PointScalars> values,
                              const TetgenOptions& options = {}, std::string name = "delaunay");
 

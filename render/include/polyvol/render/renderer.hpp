@@ -39,6 +39,12 @@
 ///
 /// The image does not depend on the thread count: tiles are independent and each does its
 /// work in a fixed order.
+///
+/// Limits: a face with a vertex behind the eye (perspective) or behind the orthographic eye
+/// plane is culled, not clipped, so the eye belongs outside the volume; a face with a vertex
+/// more than 65,536 pixels off the image is culled as outside. One Renderer renders one
+/// frame at a time (its buffers are pooled across frames); use one Renderer per thread that
+/// renders.
 #include <cstdint>
 #include <memory>
 #include <span>
