@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include <glm/common.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -45,6 +46,17 @@ nlohmann::json describe(const Grid& g) {
     return j;
 }
 
+nlohmann::json describe(const Surface& s) {
+    Bounds b;
+    if (!s.positions.empty()) b.min = b.max = s.positions[0];
+    for (const auto& p : s.positions) b.min = glm::min(b.min, p), b.max = glm::max(b.max, p);
+    return {{"name", s.name},
+            {"points", s.positions.size()},
+            {"triangles", s.triangles.size()},
+            {"area", s.area()},
+            {"bounds", {{"min", {b.min.x, b.min.y, b.min.z}}, {"max", {b.max.x, b.max.y, b.max.z}}}}};
+}
+
 void print_text(const nlohmann::json& grids) {
     for (const auto& g : grids) {
         std::printf("%s: %s", g["name"].get<std::string>().c_str(), g["kind"].get<std::string>().c_str());
@@ -83,8 +95,17 @@ void add_info_command(CLI::App& app) {
             g.topology.build_vertex_neighbours();  // counted in "bytes": decimation needs them
             grids.push_back(describe(g));
         }
-        if (*json_out) std::cout << nlohmann::json{{"grids", grids}}.dump(2) << "\n";
-        else print_text(grids);
+        nlohmann::json surfaces = nlohmann::json::array();
+        for (const Surface& s : scene.surfaces()) surfaces.push_back(describe(s));
+        if (*json_out) {
+            std::cout << nlohmann::json{{"grids", grids}, {"surfaces", surfaces}}.dump(2) << "\n";
+            return;
+        }
+        print_text(grids);
+        for (const auto& s : surfaces)
+            std::printf("%s: opaque surface, %zu points, %zu triangles, area %g\n",
+                        s["name"].get<std::string>().c_str(), s["points"].get<std::size_t>(),
+                        s["triangles"].get<std::size_t>(), s["area"].get<double>());
     });
 }
 

@@ -108,7 +108,7 @@ void run(const TetrahedralizeOptions& o) {
             method += " then " + tetgen_switches(tetgen, true) + " in the convex hull";
         result.add(delaunay_tetrahedralize(set.positions, set.scalars(), tetgen, grid_name(o.input)));
     } else if (kind == InputKind::surface) {
-        const TriangleSurface surface = read_surface(o.input);
+        const Surface surface = read_surface(o.input);
         input_points = surface.positions.size();
         method = tetgen_switches(tetgen, true);
         try {
@@ -134,7 +134,7 @@ void run(const TetrahedralizeOptions& o) {
 
     if (surface_out) {
         if (result.size() != 1) throw Error("a surface file holds one grid's boundary; write a .vtm", o.output);
-        const TriangleSurface boundary = boundary_surface(result.grids()[0]);
+        const Surface boundary = boundary_surface(result.grids()[0]);
         write_surface(o.output, boundary.positions, boundary.triangles, lower_extension(o.output) != ".obj");
     } else {
         write_scene(result, o.output, *format);

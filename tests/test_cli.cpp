@@ -128,3 +128,35 @@ TEST(CliConvert, BluntFinRoundTripsThroughPlot3d) {
     EXPECT_FALSE(std::filesystem::exists(dir / "tets.xyz"));
     std::filesystem::remove_all(dir);
 }
+
+TEST(CliSurfaces, BoundaryExportedAndReadBackAsAnOpaqueSurface) {
+    const auto dir = std::filesystem::temp_directory_path() / ("polyvol-surf-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string obj = (dir / "fin.obj").string();
+    const auto c = run_cli("convert " + bluntfin_spec() + " " + obj);
+    ASSERT_EQ(c.code, 0) << c.err;
+    EXPECT_TRUE(c.err.empty()) << c.err;
+    const auto r = run_cli("info --json " + bluntfin_spec() + " " + obj);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["grids"].size(), 1u);
+    ASSERT_EQ(j["surfaces"].size(), 1u);
+    const auto& s = j["surfaces"][0];
+    EXPECT_EQ(s["name"], "fin");
+    EXPECT_EQ(s["triangles"], 2 * 6758);  // every boundary quad as two triangles
+    EXPECT_EQ(s["points"], 6760);         // the boundary's vertices
+    // the boundary surface spans the grid (to float precision: OpenMesh reads float32)
+    for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_NEAR(s["bounds"]["min"][axis].get<double>(), j["grids"][0]["bounds"]["min"][axis].get<double>(), 1e-5);
+        EXPECT_NEAR(s["bounds"]["max"][axis].get<double>(), j["grids"][0]["bounds"]["max"][axis].get<double>(), 1e-5);
+    }
+    // STL has no shared vertices: reading merges the 39 points the blunt fin repeats, and
+    // the 78 boundary triangles that collapse are dropped; the area stays.
+    const std::string stl = (dir / "fin.stl").string();
+    ASSERT_EQ(run_cli("convert " + bluntfin_spec() + " " + stl).code, 0);
+    const auto t = nlohmann::json::parse(run_cli("info --json " + stl).out)["surfaces"][0];
+    EXPECT_EQ(t["points"], 6760 - 39);
+    EXPECT_EQ(t["triangles"], 2 * 6758 - 78);
+    EXPECT_NEAR(t["area"].get<double>(), s["area"].get<double>(), 1e-3);
+    std::filesystem::remove_all(dir);
+}

@@ -113,8 +113,8 @@ TEST(RenderRaster, SharedEdgesAndVerticesOfOneSurfaceCoverOnce) {
     s.positions = {{2, 2, 1}, {0, 0, 1}, {2, 0, 1}, {4, 0, 1}, {4, 2, 1}, {4, 4, 1}, {2, 4, 1}, {0, 4, 1}, {0, 2, 1}};
     for (Index i = 1; i <= 8; ++i) s.triangles.push_back({0, i, i % 8 + 1});
     Scene empty;
+    empty.add_surface(s);
     RenderSetup setup;
-    setup.surfaces.push_back(s);
     Renderer r(empty, setup);
     Image im;
     const FrameStats st = r.render(aligned_camera(), constant_tf, {}, im);

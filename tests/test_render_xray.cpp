@@ -71,7 +71,7 @@ TEST(RenderXray, OpaqueSurfacesStopXrays) {
     Surface plate;  // z = 0.5 across the left half
     plate.positions = {{-1, -1, 0.5}, {0.5, -1, 0.5}, {0.5, 2, 0.5}, {-1, 2, 0.5}};
     plate.triangles = {{0, 1, 2}, {0, 2, 3}};
-    setup.surfaces.push_back(plate);
+    s.add_surface(plate);
     Renderer r(s, setup);
     Camera cam;
     cam.eye = {0.5, 0.5, 4};

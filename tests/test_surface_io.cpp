@@ -35,7 +35,7 @@ protected:
 };
 
 /// Volume enclosed by a closed surface, by the divergence theorem: positive when outward.
-double enclosed_volume(const TriangleSurface& s) {
+double enclosed_volume(const Surface& s) {
     double v = 0;
     for (const auto& t : s.triangles)
         v += glm::dot(s.positions[t[0]], glm::cross(s.positions[t[1]], s.positions[t[2]])) / 6.0;
@@ -70,7 +70,7 @@ const char* tet_stl =
 // ---- reading ----
 
 TEST_F(Files, OffQuadsBecomeTwoTrianglesEach) {
-    const TriangleSurface s = read_surface(write("cube.off", cube_off));
+    const Surface s = read_surface(write("cube.off", cube_off));
     EXPECT_EQ(s.positions.size(), 8u);
     EXPECT_EQ(s.triangles.size(), 12u);
     EXPECT_DOUBLE_EQ(s.area(), 6.0);
@@ -88,7 +88,7 @@ TEST_F(Files, ObjTrianglesWithTextureAndNormalIndices) {
         "v 0 0 0\nv 2 0 0\nv 0 2 0\nv 0 0 2\n"
         "vt 0 0\nvn 0 0 1\n"
         "f 1/1/1 3/1/1 2/1/1\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
-    const TriangleSurface s = read_surface(write("tet.obj", obj));
+    const Surface s = read_surface(write("tet.obj", obj));
     EXPECT_EQ(s.positions.size(), 4u);
     EXPECT_EQ(s.triangles.size(), 4u);
     EXPECT_NEAR(enclosed_volume(s), 8.0 / 6.0, 1e-15);
@@ -96,7 +96,7 @@ TEST_F(Files, ObjTrianglesWithTextureAndNormalIndices) {
 }
 
 TEST_F(Files, AsciiStlMergesRepeatedCorners) {
-    const TriangleSurface s = read_surface(write("tet.stl", tet_stl));
+    const Surface s = read_surface(write("tet.stl", tet_stl));
     EXPECT_EQ(s.positions.size(), 4u);
     EXPECT_EQ(s.triangles.size(), 4u);
     EXPECT_NEAR(enclosed_volume(s), 1.0 / 6.0, 1e-15);
@@ -108,7 +108,7 @@ TEST_F(Files, AsciiPly) {
         "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
         "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
         "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
-    const TriangleSurface s = read_surface(write("tet.ply", ply));
+    const Surface s = read_surface(write("tet.ply", ply));
     EXPECT_EQ(s.positions.size(), 4u);
     EXPECT_EQ(s.triangles.size(), 4u);
     EXPECT_NEAR(enclosed_volume(s), 1.0 / 6.0, 1e-7);
@@ -138,12 +138,12 @@ TEST_F(Files, OffSurfaceOrTetrahedra) {
 // ---- writing ----
 
 TEST_F(Files, WriteAndReadBackEveryFormat) {
-    const TriangleSurface cube = read_surface(write("cube.off", cube_off));
+    const Surface cube = read_surface(write("cube.off", cube_off));
     for (const char* name : {"out.off", "out.obj", "out.ply", "out.stl"})
         for (bool binary : {false, true}) {
             if (binary && std::string(name) != "out.stl" && std::string(name) != "out.ply") continue;
             write_surface(path(name), cube.positions, cube.triangles, binary);
-            const TriangleSurface back = read_surface(path(name));
+            const Surface back = read_surface(path(name));
             EXPECT_EQ(back.positions.size(), 8u) << name << binary;
             EXPECT_EQ(back.triangles.size(), 12u) << name << binary;
             EXPECT_NEAR(back.area(), 6.0, 1e-12) << name << binary;
@@ -176,7 +176,7 @@ TEST(BoundarySurface, BlockOfEightUnitCellsIsOutward) {
         for (int j = 0; j < 3; ++j)
             for (int i = 0; i < 3; ++i) p.push_back({double(i), double(j), double(k)});
     const Grid block = make_curvilinear_grid("block", {3, 3, 3}, std::move(p));
-    const TriangleSurface s = boundary_surface(block);
+    const Surface s = boundary_surface(block);
     EXPECT_EQ(s.triangles.size(), 48u);
     EXPECT_EQ(s.positions.size(), 26u);  // every vertex but the centre
     EXPECT_DOUBLE_EQ(s.area(), 24.0);
@@ -191,7 +191,7 @@ TEST(BoundarySurface, TetrahedronAndMixedCells) {
     CellArrays cells;
     cells.add(CellType::tetrahedron, {0, 1, 2, 3});
     const Grid tet("tet", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, std::move(cells));
-    const TriangleSurface s = boundary_surface(tet);
+    const Surface s = boundary_surface(tet);
     EXPECT_EQ(s.triangles.size(), 4u);
     EXPECT_NEAR(enclosed_volume(s), 1.0 / 6.0, 1e-16);
 }

@@ -46,8 +46,8 @@ std::vector<glm::dvec3> cube_corners() {
 }
 
 /// The unit cube's surface, 12 triangles counter-clockwise seen from outside.
-TriangleSurface cube_surface() {
-    TriangleSurface s;
+Surface cube_surface() {
+    Surface s;
     s.positions = cube_corners();
     const Index quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 4, 7, 3}, {1, 2, 6, 5}};
     for (const auto& q : quads) {
@@ -340,7 +340,7 @@ TEST(TetgenSurface, QualityCubeFillsTheCube) {
     double high = 0;
     for (Index c = 0; c < mesh.topology.n_cells(); ++c) high = std::max(high, tet_volume(mesh, c));
     EXPECT_LE(high, 0.01 + 1e-15);
-    const TriangleSurface boundary = boundary_surface(mesh);
+    const Surface boundary = boundary_surface(mesh);
     EXPECT_NEAR(boundary.area(), 6.0, 1e-12);
     // Outward: the divergence theorem gives the volume back from the boundary triangles.
     double v = 0;
@@ -360,7 +360,7 @@ TEST(TetgenSurface, WithoutQualityTheCubeIsFiveOrSixTetrahedra) {
 }
 
 TEST(TetgenSurface, SelfIntersectingSurfaceIsAnError) {
-    TriangleSurface a = cube_surface(), b = cube_surface();
+    Surface a = cube_surface(), b = cube_surface();
     for (auto& p : b.positions) p += glm::dvec3(0.5, 0.25, 0.125);
     for (auto t : b.triangles) {
         for (auto& v : t) v += 8;

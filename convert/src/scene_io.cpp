@@ -10,6 +10,7 @@
 #include "polyvol/convert/gmsh.hpp"
 #include "polyvol/convert/medit.hpp"
 #include "polyvol/convert/off.hpp"
+#include "polyvol/convert/surface_io.hpp"
 #include "polyvol/convert/tetgen_files.hpp"
 #include "polyvol/convert/vtk_legacy.hpp"
 #include "polyvol/convert/vtk_xml.hpp"
@@ -47,7 +48,7 @@ struct FormatInfo {
     FileFormat format;
     std::string_view name;
 };
-constexpr std::array<FormatInfo, 9> formats{{{FileFormat::plot3d, "plot3d"},
+constexpr std::array<FormatInfo, 10> formats{{{FileFormat::plot3d, "plot3d"},
                                              {FileFormat::vtk_legacy, "vtk"},
                                              {FileFormat::vtu, "vtu"},
                                              {FileFormat::vts, "vts"},
@@ -55,8 +56,10 @@ constexpr std::array<FormatInfo, 9> formats{{{FileFormat::plot3d, "plot3d"},
                                              {FileFormat::gmsh, "gmsh"},
                                              {FileFormat::tetgen, "tetgen"},
                                              {FileFormat::off, "off"},
-                                             {FileFormat::medit, "medit"}}};
-constexpr std::array<std::string_view, 9> names{"plot3d", "vtk", "vtu", "vts", "vtm", "gmsh", "tetgen", "off", "medit"};
+                                             {FileFormat::medit, "medit"},
+                                             {FileFormat::surface, "surface"}}};
+constexpr std::array<std::string_view, 10> names{"plot3d", "vtk",    "vtu", "vts",   "vtm",
+                                                 "gmsh",   "tetgen", "off", "medit", "surface"};
 
 /// The first bytes of a file (up to n).
 std::string head(const std::string& path, std::size_t n) {
@@ -100,7 +103,9 @@ std::optional<FileFormat> format_from_extension(const std::string& path) {
     if (ext == ".vtm") return FileFormat::vtm;
     if (ext == ".msh") return FileFormat::gmsh;
     if (ext == ".node" || ext == ".ele" || ext == ".face") return FileFormat::tetgen;
-    if (ext == ".off") return FileFormat::off;
+    if (ext == ".obj" || ext == ".ply" || ext == ".stl") return FileFormat::surface;
+    // .off is both a surface and a tetrahedral format: the counts line tells them apart.
+    if (ext == ".off") return std::filesystem::exists(path) && is_surface_off(path) ? FileFormat::surface : FileFormat::off;
     if (ext == ".mesh" || ext == ".meshb") return FileFormat::medit;
     return std::nullopt;
 }
@@ -109,11 +114,12 @@ void check_magic(const std::string& path, FileFormat format) {
     auto expect = [&](bool ok, const std::string& what) {
         if (!ok)
             throw Error::at_byte("the file does not start like a " + std::string(format_name(format)) + " file (" + what +
-                                     "); force another format with --format",
+                                     "); force another format with --from",
                                  path, 0);
     };
     switch (format) {
         case FileFormat::plot3d:
+        case FileFormat::surface:  // OpenMesh checks its own formats
         case FileFormat::tetgen: return;  // no signature
         case FileFormat::off: {
             std::string h = head(path, 64);
@@ -171,7 +177,7 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
         const std::string& main_file = parts[0];
         const auto format = options.format ? options.format : format_from_extension(main_file);
         if (!format)
-            throw Error("unknown file format (by extension); force one with --format", main_file);
+            throw Error("unknown file format (by extension); force one with --from", main_file);
         check_magic(main_file, *format);
         switch (*format) {
             case FileFormat::plot3d: {
@@ -217,6 +223,13 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
                 if (parts.size() > 2) throw Error("a Medit mesh takes one solution file", main_file);
                 scene.add(read_medit(main_file, parts.size() == 2 ? parts[1] : std::string()));
                 break;
+            case FileFormat::surface: {
+                only_one_file(parts, "surface");
+                Surface s = read_surface(main_file);
+                s.name = std::filesystem::path(main_file).stem().string();
+                scene.add_surface(std::move(s));
+                break;
+            }
         }
     }
     return scene;
@@ -280,6 +293,10 @@ void write_grid(const Grid& grid, const std::string& path, FileFormat format, co
         case FileFormat::tetgen: return write_tetgen(grid, path, options);
         case FileFormat::medit: return write_medit(grid, path, options);
         case FileFormat::plot3d: return write_plot3d_grids(std::span<const Grid>(&grid, 1), path, options);
+        case FileFormat::surface: {
+            const Surface s = boundary_surface(grid);
+            return write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
+        }
         case FileFormat::off: break;
     }
     throw Error("writing " + std::string(format_name(format)) + " files is not supported here", path);

@@ -79,13 +79,6 @@ void triangulate_from_smallest(std::span<const Index> poly, Out&& out) {
 
 }  // namespace
 
-double TriangleSurface::area() const {
-    double a = 0.0;
-    for (const auto& t : triangles)
-        a += 0.5 * glm::length(glm::cross(positions[t[1]] - positions[t[0]], positions[t[2]] - positions[t[0]]));
-    return a;
-}
-
 bool has_surface_extension(const std::string& path) {
     const std::string e = lower_extension(path);
     return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl";
@@ -114,7 +107,7 @@ bool is_surface_off(const std::string& path) {
     throw Error("no OFF count line found", path);
 }
 
-TriangleSurface read_surface(const std::string& path) {
+Surface read_surface(const std::string& path) {
     if (!has_surface_extension(path))
         throw Error("not a surface file (.off .obj .ply .stl expected)", path);
     if (!std::filesystem::exists(path)) throw Error("cannot open the file: it does not exist", path);
@@ -132,7 +125,7 @@ TriangleSurface read_surface(const std::string& path) {
     if (messages.find("complex") != std::string::npos)
         throw Error("the surface is not a manifold; OpenMesh dropped faces: " + messages, path);
 
-    TriangleSurface s;
+    Surface s;
     s.positions.reserve(mesh.n_vertices());
     for (const auto v : mesh.vertices()) {
         const auto& p = mesh.point(v);
@@ -178,7 +171,8 @@ void write_surface(const std::string& path, std::span<const glm::dvec3> position
     tmp_name.append(target.extension().string());
     const auto tmp = target.parent_path() / tmp_name;
     OpenMesh::IO::Options opt;
-    if (binary) opt += OpenMesh::IO::Options::Binary;
+    const std::string ext = lower_extension(path);
+    if (binary && (ext == ".stl" || ext == ".ply")) opt += OpenMesh::IO::Options::Binary;  // OFF/OBJ: text only
     bool ok = false;
     {
         CaptureOmerr capture;
@@ -197,7 +191,7 @@ void write_surface(const std::string& path, std::span<const glm::dvec3> position
     }
 }
 
-TriangleSurface boundary_surface(const Grid& grid) {
+Surface boundary_surface(const Grid& grid) {
     const Topology& t = grid.topology;
     std::vector<Index> new_index(t.n_vertices(), invalid_index);
     std::vector<std::array<Index, 3>> triangles;
@@ -208,7 +202,7 @@ TriangleSurface boundary_surface(const Grid& grid) {
         for (Index v : vs) new_index[v] = 0;
         triangulate_from_smallest(vs, [&](Index a, Index b, Index c) { triangles.push_back({a, b, c}); });
     }
-    TriangleSurface s;
+    Surface s;
     Index next = 0;
     for (Index v = 0; v < t.n_vertices(); ++v)
         if (new_index[v] != invalid_index) {

@@ -275,7 +275,7 @@ wire::Message make_delaunay_request(std::span<const glm::dvec3> points, std::spa
     return m;
 }
 
-wire::Message make_surface_request(const TriangleSurface& surface, const TetgenOptions& options) {
+wire::Message make_surface_request(const Surface& surface, const TetgenOptions& options) {
     if (surface.triangles.size() < 4 || surface.positions.size() < 4)
         throw Error("a closed surface needs at least 4 points and 4 triangles, not " +
                     std::to_string(surface.positions.size()) + " and " + std::to_string(surface.triangles.size()));
@@ -444,7 +444,7 @@ Grid delaunay_tetrahedralize(std::span<const glm::dvec3> points, std::span<const
     return refined;
 }
 
-Grid tetrahedralize_surface(const TriangleSurface& surface, const TetgenOptions& options, std::string name) {
+Grid tetrahedralize_surface(const Surface& surface, const TetgenOptions& options, std::string name) {
     const auto response = run_tetgen_helper(make_surface_request(surface, options), options);
     return grid_from_tetgen_response(response, std::move(name), {});
 }

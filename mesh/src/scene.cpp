@@ -15,6 +15,11 @@ Grid& Scene::add(Grid grid) {
     return grids_.back();
 }
 
+Surface& Scene::add_surface(Surface surface) {
+    surfaces_.push_back(std::move(surface));
+    return surfaces_.back();
+}
+
 const Grid* Scene::find(std::string_view name) const {
     for (const auto& g : grids_)
         if (g.name == name) return &g;

@@ -33,14 +33,14 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
     SceneCache& c = impl_->cache;
     const RenderSetup& s = impl_->setup;
     const auto& grids = scene.grids();
-    if (grids.size() + s.surfaces.size() > 65535) throw Error("too many grids and surfaces to render");
+    if (grids.size() + scene.surfaces().size() > 65535) throw Error("too many grids and surfaces to render");
     if (s.walls.size() > grids.size()) throw Error("wall flags given for more grids than the scene has");
     c.n_grids = grids.size();
     const bool cell_constant = s.cell_data == CellData::constant_per_cell;
 
     std::size_t n_faces = 0, n_vertices = 0;
     for (const Grid& g : grids) n_faces += g.topology.n_faces(), n_vertices += g.n_vertices();
-    for (const Surface& sf : s.surfaces) n_faces += sf.triangles.size(), n_vertices += sf.positions.size();
+    for (const Surface& sf : scene.surfaces()) n_faces += sf.triangles.size(), n_vertices += sf.positions.size();
     if (n_vertices >= invalid_index || n_faces >= invalid_index) throw Error("scene too large to render");
     c.n_vertices = static_cast<Index>(n_vertices);
     c.tri_begin.reserve(n_faces + 1);
@@ -115,8 +115,8 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         c.parts.push_back(p);
         vbase += g.n_vertices();
     }
-    for (std::size_t si = 0; si < s.surfaces.size(); ++si) {
-        const Surface& sf = s.surfaces[si];
+    for (std::size_t si = 0; si < scene.surfaces().size(); ++si) {
+        const Surface& sf = scene.surfaces()[si];
         Part p;
         p.positions = sf.positions;
         p.vertex_begin = vbase;

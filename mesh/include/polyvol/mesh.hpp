@@ -6,7 +6,7 @@
 /// - CellType and its descriptor tables (VTK vertex order, outward local faces).
 /// - Topology: faces stored once, half-faces 2f / 2f+1, boundary, vertex-neighbour CSR.
 /// - PropertySet: named typed arrays per vertex, face and cell.
-/// - Grid (unstructured or curvilinear block), make_curvilinear_grid, Scene.
+/// - Grid (unstructured or curvilinear block), make_curvilinear_grid, Surface, Scene.
 #include "polyvol/mesh/cell_types.hpp"
 #include "polyvol/mesh/error.hpp"
 #include "polyvol/mesh/grid.hpp"
@@ -14,4 +14,5 @@
 #include "polyvol/mesh/properties.hpp"
 #include "polyvol/mesh/ragged_array.hpp"
 #include "polyvol/mesh/scene.hpp"
+#include "polyvol/mesh/surface.hpp"
 #include "polyvol/mesh/topology.hpp"

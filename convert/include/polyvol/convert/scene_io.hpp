@@ -29,9 +29,11 @@ enum class FileFormat {
     tetgen,      ///< .node + .ele (+ .face)
     off,         ///< .off tetrahedra (read only)
     medit,       ///< .mesh .meshb (+ .sol .solb)
+    surface,     ///< .obj .ply .stl, and .off with three counts: an opaque surface of the scene
+                 ///< (read), a grid's boundary surface (write); through OpenMesh
 };
 
-/// Lower-case name used by --format and in messages: "plot3d", "vtk", "vtu", ...
+/// Lower-case name used by --from, --format and in messages: "plot3d", "vtk", "vtu", ...
 std::string_view format_name(FileFormat f);
 /// The format of a --format name, or std::nullopt.
 std::optional<FileFormat> format_from_name(std::string_view name);

@@ -10,16 +10,10 @@
 #include <glm/vec3.hpp>
 
 #include "polyvol/mesh/grid.hpp"
+#include "polyvol/mesh/surface.hpp"
 
 namespace polyvol {
 
-/// A triangle surface over its own points. (Not polyvol::Surface, the renderer's.)
-struct TriangleSurface {
-    std::vector<glm::dvec3> positions;           ///< n_points x 3, in the file's units
-    std::vector<std::array<Index, 3>> triangles; ///< counter-clockwise seen from outside
-
-    double area() const;
-};
 
 /// Reads a surface by its extension (.off .obj .ply .stl, ASCII or binary) with OpenMesh;
 /// polygons with more than three corners are split into triangles from their smallest
@@ -27,7 +21,7 @@ struct TriangleSurface {
 /// OpenMesh's messages (omerr) are captured for the error while reading; those streams are
 /// process-wide, so do not read surfaces from several threads at once.
 /// Throws polyvol::Error naming the file when it cannot be read or has no triangles.
-TriangleSurface read_surface(const std::string& path);
+Surface read_surface(const std::string& path);
 
 /// Writes triangles over positions by the extension (.off .obj .ply .stl; STL and PLY
 /// binary when `binary`), through a temporary file renamed into place. Throws
@@ -48,6 +42,6 @@ bool is_surface_off(const std::string& path);
 /// order). A quad is split along the diagonal through its smallest grid vertex index, a
 /// larger polygon fanned from that vertex, as the tetrahedral split does, so the surface of
 /// a grid and of its tetrahedral split agree.
-TriangleSurface boundary_surface(const Grid& grid);
+Surface boundary_surface(const Grid& grid);
 
 }  // namespace polyvol

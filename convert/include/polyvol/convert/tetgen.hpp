@@ -60,7 +60,7 @@ tetgen_wire::Message make_delaunay_request(std::span<const glm::dvec3> points,
                                            const TetgenOptions& options);
 /// Step 1: a closed-surface request (-p). Throws polyvol::Error on an empty surface or an
 /// index out of range.
-tetgen_wire::Message make_surface_request(const TriangleSurface& surface, const TetgenOptions& options);
+tetgen_wire::Message make_surface_request(const Surface& surface, const TetgenOptions& options);
 
 /// Step 2: runs the helper on a request (files in a private temporary directory), enforcing
 /// options.time_limit_seconds. Every failure is a polyvol::Error: helper missing or not
@@ -84,7 +84,7 @@ Grid delaunay_tetrahedralize(std::span<const glm::dvec3> points, std::span<const
                              const TetgenOptions& options = {}, std::string name = "delaunay");
 
 /// The three steps: a (quality) tetrahedral mesh of the inside of a closed triangle surface.
-Grid tetrahedralize_surface(const TriangleSurface& surface, const TetgenOptions& options = {},
+Grid tetrahedralize_surface(const Surface& surface, const TetgenOptions& options = {},
                             std::string name = "surface");
 
 }  // namespace polyvol

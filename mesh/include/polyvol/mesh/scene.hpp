@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// The grids of one picture; several may overlap in space.
+/// The grids of one picture (several may overlap in space) and its opaque surfaces.
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "polyvol/mesh/grid.hpp"
+#include "polyvol/mesh/surface.hpp"
 
 namespace polyvol {
 
@@ -21,8 +22,14 @@ public:
     Grid& grid(std::string_view name);
     const Grid* find(std::string_view name) const;
 
+    /// Opaque surfaces (bodies, walls) drawn with the grids.
+    Surface& add_surface(Surface surface);
+    std::vector<Surface>& surfaces() { return surfaces_; }
+    const std::vector<Surface>& surfaces() const { return surfaces_; }
+
 private:
     std::vector<Grid> grids_;
+    std::vector<Surface> surfaces_;
 };
 
 }  // namespace polyvol

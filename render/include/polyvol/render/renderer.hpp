@@ -77,7 +77,7 @@ struct RenderSetup {
     CellData cell_data = CellData::average_to_vertices;
     /// Per grid (scene order): one flag per face, 1 = opaque wall. Missing or empty: none.
     std::vector<std::vector<std::uint8_t>> walls;
-    std::vector<Surface> surfaces;
+    // Opaque surface meshes come from Scene::surfaces().
 };
 
 struct RenderOptions {

@@ -9,16 +9,9 @@
 #include <glm/vec3.hpp>
 
 #include "polyvol/mesh/grid.hpp"
+#include "polyvol/mesh/surface.hpp"
 
 namespace polyvol {
-
-/// An opaque triangle mesh drawn with the volume (a body surface, say). Simply shaded.
-struct Surface {
-    std::string name;
-    std::vector<glm::dvec3> positions;         ///< grid units
-    std::vector<std::array<Index, 3>> triangles;
-    glm::dvec3 rgb{0.8, 0.8, 0.8};
-};
 
 /// One flag per face of a curvilinear block (1 = opaque wall) marking the boundary faces
 /// on one block face, named as in PLOT3D with 1-based indices: "k=1", "i=40", "j=max",
