@@ -33,7 +33,15 @@ cmake --build "$build" --parallel "$(nproc)"
 
 case "$mode" in
   main)
-    "$build/cli/polyvol" info examples/data/bluntfinxyz.bin+examples/data/bluntfinq.bin
+    # The NASA blunt fin: what it is, then rendered full and decimated (paper's features
+    # strategy, 4 boundaries) with the shipped transfer function, to two PNG files.
+    fin=examples/data/bluntfinxyz.bin+examples/data/bluntfinq.bin
+    tf=examples/data/bluntfin_density_tf.json
+    mkdir -p out
+    "$build/cli/polyvol" info "$fin"
+    "$build/cli/polyvol" render "$fin" --tf "$tf" --size 500x500 --out out/bluntfin_full.png
+    "$build/cli/polyvol" render "$fin" --tf "$tf" --size 500x500 --decimate features --buckets 4 \
+      --out out/bluntfin_decimated.png
     ;;
   test)
     ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 600
