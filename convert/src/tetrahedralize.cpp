@@ -27,14 +27,11 @@ CellArrays block_tetrahedra(std::array<Index, 3> dims) {
     const auto [ni, nj, nk] = dims;
     std::vector<Index> tets;
     if (ni >= 2 && nj >= 2 && nk >= 2) tets.reserve(std::size_t(ni - 1) * (nj - 1) * (nk - 1) * 20);
-    auto at = [&](Index i, Index j, Index k) { return i + ni * (j + nj * k); };
     for (Index k = 0; k + 1 < nk; ++k)
         for (Index j = 0; j + 1 < nj; ++j)
             for (Index i = 0; i + 1 < ni; ++i) {
-                const Index hex[8] = {at(i, j, k),         at(i + 1, j, k),     at(i + 1, j + 1, k),
-                                      at(i, j + 1, k),     at(i, j, k + 1),     at(i + 1, j, k + 1),
-                                      at(i + 1, j + 1, k + 1), at(i, j + 1, k + 1)};
-                append_split(hex, (i + j + k) % 2 == 1, tets);
+                const auto hex = block_hexahedron(dims, i, j, k);
+                append_split(hex.data(), (i + j + k) % 2 == 1, tets);
             }
     CellArrays cells;
     cells.type.assign(tets.size() / 4, CellType::tetrahedron);
@@ -201,13 +198,10 @@ CellArrays block_tetrahedra_kuhn(std::array<Index, 3> dims) {
     const auto [ni, nj, nk] = dims;
     std::vector<Index> tets;
     if (ni >= 2 && nj >= 2 && nk >= 2) tets.reserve(std::size_t(ni - 1) * (nj - 1) * (nk - 1) * 24);
-    auto at = [&](Index i, Index j, Index k) { return i + ni * (j + nj * k); };
     for (Index k = 0; k + 1 < nk; ++k)
         for (Index j = 0; j + 1 < nj; ++j)
             for (Index i = 0; i + 1 < ni; ++i) {
-                const Index hex[8] = {at(i, j, k),         at(i + 1, j, k),         at(i + 1, j + 1, k),
-                                      at(i, j + 1, k),     at(i, j, k + 1),         at(i + 1, j, k + 1),
-                                      at(i + 1, j + 1, k + 1), at(i, j + 1, k + 1)};
+                const auto hex = block_hexahedron(dims, i, j, k);
                 for (const auto& t : kuhn)
                     for (int c : t) tets.push_back(hex[c]);
             }

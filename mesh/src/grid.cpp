@@ -73,21 +73,18 @@ Grid make_curvilinear_grid(std::string name, std::array<Index, 3> dims,
         throw Error("curvilinear block '" + name + "': " + std::to_string(iblank.size()) +
                     " IBLANK values for " + std::to_string(n) + " points");
 
-    auto at = [&](Index i, Index j, Index k) { return i + ni * (j + nj * k); };
     std::vector<Index> hex;
     hex.reserve(std::size_t(ni - 1) * (nj - 1) * (nk - 1) * 8);
     for (Index k = 0; k + 1 < nk; ++k)
         for (Index j = 0; j + 1 < nj; ++j)
             for (Index i = 0; i + 1 < ni; ++i) {
-                const Index c[8] = {at(i, j, k),         at(i + 1, j, k),     at(i + 1, j + 1, k),
-                                    at(i, j + 1, k),     at(i, j, k + 1),     at(i + 1, j, k + 1),
-                                    at(i + 1, j + 1, k + 1), at(i, j + 1, k + 1)};
+                const auto c = block_hexahedron(dims, i, j, k);
                 if (!iblank.empty()) {
                     bool blanked = false;
                     for (Index v : c) blanked = blanked || iblank[v] == 0;
                     if (blanked) continue;
                 }
-                hex.insert(hex.end(), c, c + 8);
+                hex.insert(hex.end(), c.begin(), c.end());
             }
     CellArrays cells;
     cells.type.assign(hex.size() / 8, CellType::hexahedron);

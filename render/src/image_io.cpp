@@ -3,46 +3,16 @@
 
 #include <png.h>
 
+#include <bit>
 #include <cstdio>
-#include <filesystem>
-#include <random>
 #include <vector>
 
+#include "polyvol/mesh/atomic_file.hpp"
 #include "polyvol/mesh/error.hpp"
 
 namespace polyvol {
 
 namespace {
-
-/// Opens PATH.tmp-XXXXXX beside `path`, lets `fill` write it, closes and renames it over
-/// `path`; on any failure the temporary file is removed and `path` is left untouched.
-template <class Fill>
-void write_atomically(const std::string& path, Fill&& fill) {
-    std::random_device rd;
-    char suffix[16];
-    std::snprintf(suffix, sizeof suffix, ".tmp-%06x", static_cast<unsigned>(rd() & 0xffffffu));
-    const std::string tmp = path + suffix;
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw Error("cannot open for writing", path);
-    try {
-        fill(f);
-        if (std::fflush(f) != 0 || std::ferror(f)) throw Error("write failed", path);
-    } catch (...) {
-        std::fclose(f);
-        std::remove(tmp.c_str());
-        throw;
-    }
-    if (std::fclose(f) != 0) {
-        std::remove(tmp.c_str());
-        throw Error("write failed", path);
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw Error("cannot rename the temporary file into place: " + ec.message(), path);
-    }
-}
 
 struct PngWriteContext {
     std::string error;
@@ -102,7 +72,7 @@ void write_png(const std::string& path, int width, int height, int channels,
     std::vector<png_bytep> rows(static_cast<std::size_t>(height));
     for (std::size_t y = 0; y < rows.size(); ++y)
         rows[y] = const_cast<png_bytep>(data.data() + y * row_bytes);
-    write_atomically(path, [&](std::FILE* f) {
+    write_file_atomically(path, [&](std::FILE* f) {
         PngWriteContext ctx;
         if (!png_encode(f, width, height, color_types[channels - 1], bit_depth, rows.data(), &ctx))
             throw Error("PNG encoding failed: " + (ctx.error.empty() ? std::string("libpng") : ctx.error),
@@ -117,7 +87,7 @@ void write_pfm(const std::string& path, int width, int height, int channels,
     const std::size_t row = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
     if (data.size() != row * static_cast<std::size_t>(height))
         throw Error("PFM data has the wrong size", path);
-    write_atomically(path, [&](std::FILE* f) {
+    write_file_atomically(path, [&](std::FILE* f) {
         // A negative scale says little-endian; PFM stores the bottom row first.
         const bool little = std::endian::native == std::endian::little;
         std::fprintf(f, "%s\n%d %d\n%s\n", channels == 1 ? "Pf" : "PF", width, height,

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "polyvol/mesh/atomic_file.hpp"
 #include "polyvol/mesh/error.hpp"
 
 namespace polyvol {
@@ -18,10 +19,6 @@ namespace polyvol {
 /// The whole file's bytes. Throws polyvol::Error naming the file when it cannot be read.
 std::vector<std::uint8_t> read_file_bytes(const std::string& path);
 
-/// Writes through `fill` into PATH.tmp-XXXX beside `path`, then renames it over `path`.
-/// If `fill` throws, the temporary file is removed and `path` is left untouched.
-void write_file_atomically(const std::string& path,
-                           const std::function<void(std::FILE*)>& fill);
 
 enum class Endian { little, big };
 inline constexpr Endian native_endian =

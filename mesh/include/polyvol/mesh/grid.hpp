@@ -67,6 +67,14 @@ public:
 std::optional<ValueRange> value_range(std::span<const double> values);
 std::optional<ValueRange> magnitude_range(std::span<const glm::dvec3> values);
 
+/// The corners, in VTK hexahedron order, of hexahedron (i, j, k) of a block of dims points
+/// (i fastest): the one place that orders a block's cells.
+constexpr std::array<Index, 8> block_hexahedron(std::array<Index, 3> dims, Index i, Index j, Index k) {
+    const auto at = [&](Index a, Index b, Index c) { return a + dims[0] * (b + dims[1] * c); };
+    return {at(i, j, k),     at(i + 1, j, k),     at(i + 1, j + 1, k),     at(i, j + 1, k),
+            at(i, j, k + 1), at(i + 1, j, k + 1), at(i + 1, j + 1, k + 1), at(i, j + 1, k + 1)};
+}
+
 /// A curvilinear block of dims (ni, nj, nk) points, i fastest, as hexahedra in VTK order.
 /// iblank (empty, or one per point): 0 blanks a point; a hexahedron with a blanked corner is
 /// left out of the grid, so its faces next to the hole become boundary faces. Every other
