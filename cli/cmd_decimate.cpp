@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bucket_choice.hpp"
 #include "commands.hpp"
 #include "histogram_plot.hpp"
 #include "polyvol/convert/polydata.hpp"
@@ -24,16 +25,9 @@ namespace {
 
 struct DecimateArgs {
     SceneOptions scene;
-    std::string strategy;
-    int buckets = 0;
-    bool buckets_given = false;
-    std::vector<double> boundaries;
+    BucketChoice buckets;  ///< .strategy is --strategy
     std::string tf;
-    std::vector<int> use;
-    double target = 0.0;
-    bool target_given = false;
     std::string field;
-    std::vector<std::string> keep;
     double tolerance = 0.01;
     bool tolerance_given = false;
     bool split_tets = false;
@@ -51,27 +45,9 @@ struct Prepared {
 
 /// Option combinations, checked before any file is read.
 void check_args(const DecimateArgs& a, bool local) {
-    const bool counted = !local && strategy_takes_count(parse_strategy(a.strategy));
-    if (a.target_given) check_target(a.target);
-    if (a.buckets_given && a.buckets < 1)
-        throw Error("--buckets must be at least 1, got " + std::to_string(a.buckets));
-    if (counted && !a.buckets_given && !a.target_given)
-        throw Error("--strategy " + a.strategy + " needs --buckets N or --target FRACTION");
-    if (a.buckets_given && a.target_given) throw Error("give --buckets or --target, not both");
-    if (!counted && a.buckets_given)
-        throw Error("--buckets goes with uniform-range, uniform-histogram, curvature or features");
-    if (a.target_given && !counted)
-        throw Error("--target needs a strategy with a bucket count (uniform-range, uniform-histogram, "
-                    "curvature, features)");
-    if (a.strategy == "user" && a.boundaries.empty()) throw Error("--strategy user needs --boundaries v,...");
-    if (a.strategy != "user" && !a.boundaries.empty()) throw Error("--boundaries goes with --strategy user");
-    if (a.strategy == "user") check_boundaries(a.boundaries, "--boundaries");
-    if (a.strategy == "tf" && a.tf.empty()) throw Error("--strategy tf needs --tf FILE");
-    if (a.strategy != "tf" && !a.tf.empty()) throw Error("--tf goes with --strategy tf");
-    if (local && !a.use.empty()) throw Error("--use thins bucket boundaries; the local method has none");
+    a.buckets.check("--strategy", !a.tf.empty());
+    if (a.buckets.strategy != "tf" && !a.tf.empty()) throw Error("--tf goes with --strategy tf");
     if (!local && a.tolerance_given) throw Error("--tolerance goes with --strategy local");
-    if (a.target_given && !a.use.empty())
-        throw Error("--use and --target do not combine: thinning would change the rate the search reached");
     auto ext = [](const std::string& path) {
         std::string e = std::filesystem::path(path).extension().string();
         for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -116,10 +92,9 @@ void write_kept_faces(const std::string& path, const std::vector<Prepared>& grid
 double percent(double fraction) { return 100.0 * fraction; }
 
 void run(const DecimateArgs& a) {
-    const bool local = a.strategy == "local";
+    const bool local = a.buckets.strategy == "local";
     check_args(a, local);
-    std::vector<ImportanceRegion> regions;
-    for (const auto& k : a.keep) regions.push_back(parse_region(k));
+    const std::vector<ImportanceRegion> regions = a.buckets.regions();
 
     std::optional<TransferFunction> tf;
     if (!a.tf.empty()) tf = read_transfer_function(a.tf);
@@ -150,31 +125,14 @@ void run(const DecimateArgs& a) {
     for (const auto& p : grids) spans.emplace_back(p.values);
     const Histogram hist = make_histogram(std::span<const std::span<const double>>(spans));
 
-    std::vector<double> boundaries;
-    std::optional<int> n_used;
-    std::optional<TargetResult> target;
-    double search_seconds = 0.0;
-    if (!local) {
-        const Strategy s = parse_strategy(a.strategy);
-        if (a.target_given) {
-            const auto t0 = std::chrono::steady_clock::now();
-            const auto [lo, hi] = target_range(s);
-            target = find_target(
-                a.target, lo, hi, [&](int n) { return strategy_boundaries(s, hist, n); },
-                [&](std::span<const double> b) { return decimation(run_rule(grids, b)); });
-            boundaries = target->boundaries;
-            n_used = target->n;
-            search_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        } else if (strategy_takes_count(s)) {
-            boundaries = strategy_boundaries(s, hist, a.buckets);
-            n_used = a.buckets;
-        } else if (s == Strategy::transfer_function) {
-            boundaries = transfer_function_boundaries(control_point_values(*tf));
-        } else {
-            boundaries = user_boundaries(a.boundaries);
-        }
-        if (!a.use.empty()) boundaries = thin_boundaries(boundaries, a.use);
-    }
+    ChosenBoundaries chosen;
+    if (!local)
+        chosen = choose_boundaries(a.buckets, hist, tf ? control_point_values(*tf) : std::vector<double>{},
+                                   [&](std::span<const double> b) { return decimation(run_rule(grids, b)); });
+    const std::vector<double>& boundaries = chosen.boundaries;
+    const std::optional<int>& n_used = chosen.n;
+    const std::optional<TargetResult>& target = chosen.target;
+    const double search_seconds = chosen.search_seconds;
 
     // The decimation itself: buckets and the rule (or the local fits). Run twice and timed
     // both times: the first run also pays for starting the thread pool.
@@ -208,7 +166,7 @@ void run(const DecimateArgs& a) {
             for (const auto& p : tf->opacity_points()) top = std::max(top, p.extinction);
             for (const auto& p : tf->opacity_points()) curve.emplace_back(p.value, top > 0 ? p.extinction / top : 0.0);
         }
-        write_histogram_plot(a.plot, hist, boundaries, field + ", " + a.strategy, curve);
+        write_histogram_plot(a.plot, hist, boundaries, field + ", " + a.buckets.strategy, curve);
     }
 
     std::size_t nv = 0, nv_kept = 0;
@@ -225,7 +183,7 @@ void run(const DecimateArgs& a) {
                           {"faces", masks[g].n_faces()},
                           {"faces_kept", masks[g].faces_kept},
                           {"decimation", masks[g].decimation()}});
-        json j = {{"strategy", a.strategy},
+        json j = {{"strategy", a.buckets.strategy},
                   {"field", field},
                   {"decimation", dec},
                   {"vertex_decimation", vdec},
@@ -237,7 +195,7 @@ void run(const DecimateArgs& a) {
         if (n_used) j["buckets"] = *n_used;
         if (local) j["tolerance"] = a.tolerance;
         if (target)
-            j["target"] = {{"wanted", a.target}, {"reached", target->reached}, {"buckets", target->n},
+            j["target"] = {{"wanted", a.buckets.target}, {"reached", target->reached}, {"buckets", target->n},
                            {"evaluations", target->evaluations}, {"seconds", search_seconds}};
         std::cout << j.dump(2) << "\n";
         return;
@@ -249,8 +207,8 @@ void run(const DecimateArgs& a) {
                     m.n_faces(), m.faces_kept, percent(m.decimation()));
     }
     if (target)
-        std::printf("target %.1f%%: reached %.1f%% with %s %d\n", percent(a.target), percent(target->reached),
-                    a.strategy.c_str(), target->n);
+        std::printf("target %.1f%%: reached %.1f%% with %s %d\n", percent(a.buckets.target), percent(target->reached),
+                    a.buckets.strategy.c_str(), target->n);
     std::printf("decimation %.1f%% of faces, %.1f%% of vertices, in %.3f ms", percent(dec), percent(vdec),
                 seconds * 1e3);
     if (!local) {
@@ -266,29 +224,22 @@ void add_decimate_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("decimate", "Decimate a scene by bucket boundaries (or the local baseline)");
     auto a = std::make_shared<DecimateArgs>();
     a->scene.add_to(*cmd);
-    cmd->add_option("--strategy", a->strategy,
+    cmd->add_option("--strategy", a->buckets.strategy,
                     "uniform-range, uniform-histogram (N buckets), curvature, features (N boundaries), "
                     "tf (a boundary per transfer-function control point), user (--boundaries), or local "
                     "(the paper's local-linearity baseline)")
         ->required()
         ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local"}));
-    cmd->add_option("--buckets", a->buckets, "N: buckets (uniform strategies) or boundaries (curvature, features)");
-    cmd->add_option("--boundaries", a->boundaries, "Bucket boundaries for --strategy user, ascending")->delimiter(',');
+    a->buckets.add_to(*cmd);
     cmd->add_option("--tf", a->tf, "Transfer function file (polyvol or ParaView JSON) for --strategy tf");
-    cmd->add_option("--use", a->use, "Keep only these boundaries (indices from 0, comma-separated)")->delimiter(',');
-    cmd->add_option("--target", a->target, "Wanted fraction of faces removed (0..1): searches N");
     cmd->add_option("--field", a->field, "Vertex field (default: the transfer function's, else density)");
-    cmd->add_option("--keep", a->keep,
-                    "Importance region kept whole: box:x0,y0,z0,x1,y1,z1 or sphere:cx,cy,cz,r, "
-                    "optionally GRID@ first (repeatable)");
     cmd->add_option("--tolerance", a->tolerance, "Local baseline: residual limit relative to the field's range");
     cmd->add_flag("--tetrahedra", a->split_tets, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");
     cmd->add_flag("--json", a->json, "Print one JSON object");
     cmd->add_option("--out", a->out, "Write the kept faces with the field as polydata (.vtk or .vtp)");
     cmd->add_option("--plot", a->plot, "Plot the raw and smoothed histogram with the boundaries (.png or .svg)");
     cmd->callback([a, cmd] {
-        a->buckets_given = cmd->count("--buckets") > 0;
-        a->target_given = cmd->count("--target") > 0;
+        a->buckets.note_given(*cmd);
         a->tolerance_given = cmd->count("--tolerance") > 0;
         run(*a);
     });

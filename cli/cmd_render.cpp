@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
+#include "bucket_choice.hpp"
 #include "commands.hpp"
 #include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
@@ -48,15 +49,7 @@ struct RenderArgs {
     int threads = 0;
     std::string out;
     bool json = false;
-    // Decimation.
-    std::string decimate;
-    int buckets = 0;
-    bool buckets_given = false;
-    std::vector<double> boundaries;
-    std::vector<int> use;
-    double target = 0.0;
-    bool target_given = false;
-    std::vector<std::string> keep;
+    BucketChoice decimate;  ///< .strategy is --decimate; "" renders everything
 };
 
 glm::dvec3 vec3_of(const std::vector<double>& v, const char* what) {
@@ -119,36 +112,15 @@ struct Decimation {
 
 Decimation run_decimation(const RenderArgs& a, Scene& scene, const std::string& field,
                           const TransferFunction* tf) {
-    const Strategy s = parse_strategy(a.decimate);
-    const bool counted = strategy_takes_count(s);
-    if (counted && !a.buckets_given && !a.target_given)
-        throw Error("--decimate " + a.decimate + " needs --buckets N or --target FRACTION");
-    if (!counted && (a.buckets_given || a.target_given))
-        throw Error("--buckets and --target go with uniform-range, uniform-histogram, curvature or features");
-    if (s == Strategy::user && a.boundaries.empty()) throw Error("--decimate user needs --boundaries v,...");
-    if (s == Strategy::transfer_function && !tf) throw Error("--decimate tf needs --tf FILE (x-ray has none)");
-    if (a.target_given) check_target(a.target);
-    std::vector<ImportanceRegion> regions;
-    for (const auto& k : a.keep) regions.push_back(parse_region(k));
+    const std::vector<ImportanceRegion> regions = a.decimate.regions();
     const Histogram hist = make_histogram(scene, field);
-    Decimation d;
     auto all_masks = [&](std::span<const double> b) { return decimate(scene, field, b, regions); };
-    if (a.target_given) {
-        const auto [lo, hi] = target_range(s);
-        const TargetResult t = find_target(
-            a.target, lo, hi, [&](int n) { return strategy_boundaries(s, hist, n); },
-            [&](std::span<const double> b) { return decimation(all_masks(b)); });
-        d.boundaries = t.boundaries;
-        d.buckets = t.n;
-    } else if (counted) {
-        d.boundaries = strategy_boundaries(s, hist, a.buckets);
-        d.buckets = a.buckets;
-    } else if (s == Strategy::transfer_function) {
-        d.boundaries = transfer_function_boundaries(control_point_values(*tf));
-    } else {
-        d.boundaries = user_boundaries(a.boundaries);
-    }
-    if (!a.use.empty()) d.boundaries = thin_boundaries(d.boundaries, a.use);
+    const ChosenBoundaries chosen =
+        choose_boundaries(a.decimate, hist, tf ? control_point_values(*tf) : std::vector<double>{},
+                          [&](std::span<const double> b) { return decimation(all_masks(b)); });
+    Decimation d;
+    d.boundaries = chosen.boundaries;
+    d.buckets = chosen.n;
     const auto t0 = std::chrono::steady_clock::now();
     d.masks = all_masks(d.boundaries);
     d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -164,6 +136,7 @@ void run(const RenderArgs& a) {
     if (a.frames < 1) throw Error("--frames must be at least 1");
     if (a.view.size() != 2) throw Error("--view needs AZIMUTH,ELEVATION in degrees");
     if (a.out.empty() && !a.json) throw Error("give --out image.png (or --json for timings only)");
+    a.decimate.check("--decimate", !a.tf.empty());
     std::optional<tbb::global_control> threads;
     if (a.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(a.threads));
 
@@ -195,11 +168,9 @@ void run(const RenderArgs& a) {
     Renderer renderer(scene, setup);
 
     std::optional<Decimation> dec;
-    if (!a.decimate.empty()) {
+    if (!a.decimate.strategy.empty()) {
         dec = run_decimation(a, scene, field, tf ? &*tf : nullptr);
         for (std::size_t g = 0; g < scene.size(); ++g) renderer.set_face_active(g, dec->masks[g].face_active);
-    } else if (a.buckets_given || a.target_given || !a.boundaries.empty() || !a.use.empty() || !a.keep.empty()) {
-        throw Error("--buckets, --target, --boundaries, --use and --keep go with --decimate STRATEGY");
     }
 
     RenderOptions opt;
@@ -301,7 +272,7 @@ void run(const RenderArgs& a) {
             for (std::size_t g = 0; g < scene.size(); ++g)
                 grids.push_back({{"name", scene.grids()[g].name}, {"faces", dec->masks[g].n_faces()},
                                  {"faces_kept", dec->masks[g].faces_kept}, {"decimation", dec->masks[g].decimation()}});
-            j["decimation"] = {{"strategy", a.decimate},
+            j["decimation"] = {{"strategy", a.decimate.strategy},
                                {"fraction", decimation(dec->masks)},
                                {"boundaries", dec->boundaries},
                                {"seconds", dec->seconds},
@@ -315,7 +286,7 @@ void run(const RenderArgs& a) {
         std::printf("%s: field %s (%s)\n", scene.grids()[g].name.c_str(), field.c_str(), renderer.field_association(g).c_str());
     if (tf)
         for (const auto& n : tf->notes()) std::printf("transfer function: %s\n", n.c_str());
-    if (dec) std::printf("decimation %s: %.1f%% of faces removed\n", a.decimate.c_str(), 100.0 * decimation(dec->masks));
+    if (dec) std::printf("decimation %s: %.1f%% of faces removed\n", a.decimate.strategy.c_str(), 100.0 * decimation(dec->masks));
     std::printf("%d x %d, %d frame%s: median %.2f ms a frame (setup %.2f ms)\n", width, height, a.frames,
                 a.frames > 1 ? "s" : "", 1e3 * median(frame_seconds), 1e3 * renderer.setup_seconds());
     std::printf("faces %zu: drawn %zu, culled inactive %zu, behind %zu, outside %zu, no pixel centre %zu\n", st.faces,
@@ -363,16 +334,11 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--out", a->out, "Image file (.png; x-ray also .pfm); frames get _000, _001, ...");
     cmd->add_flag("--json", a->json, "Print one JSON object with timings and statistics");
     auto* d = cmd->add_option_group("Decimation", "Decimate before rendering (polyvol decimate's strategies)");
-    d->add_option("--decimate", a->decimate, "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user")
+    d->add_option("--decimate", a->decimate.strategy, "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user")
         ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user"}));
-    d->add_option("--buckets", a->buckets, "N: buckets (uniform strategies) or boundaries (curvature, features)");
-    d->add_option("--boundaries", a->boundaries, "Bucket boundaries for --decimate user")->delimiter(',');
-    d->add_option("--use", a->use, "Keep only these boundaries (indices from 0)")->delimiter(',');
-    d->add_option("--target", a->target, "Wanted fraction of faces removed: searches N");
-    d->add_option("--keep", a->keep, "Importance region: box:x0,y0,z0,x1,y1,z1 or sphere:cx,cy,cz,r (repeatable)");
+    a->decimate.add_to(*d);
     cmd->callback([a, cmd] {
-        a->buckets_given = cmd->count("--buckets") > 0;
-        a->target_given = cmd->count("--target") > 0;
+        a->decimate.note_given(*cmd);
         run(*a);
     });
 }
