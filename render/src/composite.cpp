@@ -54,11 +54,13 @@ PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* 
     PixelResult out;
     RayAccumulator acc;
     auto F = [&](std::size_t i) -> const Fragment& { return frag[static_cast<std::uint32_t>(order[i])]; };
+    double last_s = std::nan("");  // no segment yet: compares unequal to every value
+    std::size_t last_i = 0;
     auto add_segment = [&](double s0, double s1, double length) {
         ++s.segments;
         if (P.xray) {
             out.xray += xray_segment(P.ramp, s0, s1, length);
-        } else if (integrate_segment(*P.tf, s0, s1, length, acc) == 0) {
+        } else if (integrate_segment_fast(*P.tf, P.tf_pieces, s0, s1, length, acc, last_s, last_i) == 0) {
             ++s.segments_transparent;
         }
     };
@@ -179,12 +181,12 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
     const int x0 = tx * tile_size, y0 = ty * tile_size;
     const int x1 = std::min(frame.camera.width, x0 + tile_size);
     const int y1 = std::min(frame.camera.height, y0 + tile_size);
-    const std::size_t n = s.raw.size();
+    const std::size_t n = s.raw_count;
     s.fragments += n;
     // Counting sort of the fragments by pixel.
     constexpr std::size_t tile_pixels = tile_size * tile_size;
     s.pixel_start.assign(tile_pixels + 1, 0);
-    for (const Fragment& f : s.raw) ++s.pixel_start[f.pixel + 1u];
+    for (std::size_t i = 0; i < n; ++i) ++s.pixel_start[s.raw[i].pixel + 1u];
     for (std::size_t i = 0; i < tile_pixels; ++i) s.pixel_start[i + 1] += s.pixel_start[i];
     s.keys.resize(n);
     // keys[pixel_start[p] ..] = (depth, index into raw) for the fragments of pixel p.

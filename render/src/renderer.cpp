@@ -41,7 +41,7 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
     tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
         TileScratch& s = F.scratch.local();
         for (int tile = r.begin(); tile != r.end(); ++tile) {
-            s.raw.clear();
+            s.raw_count = 0;
             if (F.tile_start[static_cast<std::size_t>(tile)] != F.tile_start[static_cast<std::size_t>(tile) + 1])
                 rasterize_tile(F, tile, s);
             composite_tile(R.cache, F, P, tile, s, image, xray);
@@ -94,6 +94,7 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
     if (tf.knots().empty()) throw Error("transfer function has no control points");
     ShadeParams P = base_params(*impl_, options);
     P.tf = &tf;
+    P.tf_pieces.build(tf);
     return run_frame(*impl_, camera, P, &out, nullptr);
 }
 

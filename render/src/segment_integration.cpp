@@ -25,21 +25,24 @@ constexpr double sub_depth = 0.5;      // optical depth of one 4-node sub-piece
 constexpr double deep = 40.0;          // e^-40: nothing past this counts
 constexpr int max_sub = 96;
 
-/// e^x - 1 for x in [-0.5, 0.5] by its Taylor series to x^10 (Horner): relative error below
-/// 0.5^10 / 11! < 3e-11, no library call in the hot loop.
+/// e^x - 1 for x in [-0.5, 0.5] by its Taylor series to x^11, evaluated by Estrin's scheme
+/// (four dependent multiply-adds instead of Horner's eleven): truncation below
+/// 0.5^11 / 12! < 3e-12 relative, no library call in the hot loop.
 inline double expm1_small(double x) {
-    double p = 1.0 / 39916800.0;  // 1/11!
-    p = p * x + 1.0 / 3628800.0;
-    p = p * x + 1.0 / 362880.0;
-    p = p * x + 1.0 / 40320.0;
-    p = p * x + 1.0 / 5040.0;
-    p = p * x + 1.0 / 720.0;
-    p = p * x + 1.0 / 120.0;
-    p = p * x + 1.0 / 24.0;
-    p = p * x + 1.0 / 6.0;
-    p = p * x + 0.5;
-    p = p * x + 1.0;
-    return p * x;
+    const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    const double a0 = 1.0 + x * (1.0 / 2.0), a1 = 1.0 / 6.0 + x * (1.0 / 24.0);
+    const double a2 = 1.0 / 120.0 + x * (1.0 / 720.0), a3 = 1.0 / 5040.0 + x * (1.0 / 40320.0);
+    const double a4 = 1.0 / 362880.0 + x * (1.0 / 3628800.0), a5 = 1.0 / 39916800.0;
+    const double b0 = a0 + a1 * x2, b1 = a2 + a3 * x2, b2 = a4 + a5 * x2;
+    return x * ((b0 + b1 * x4) + b2 * x8);
+}
+
+/// e^x - 1 for x in [-0.01, 0.01] to x^6: truncation below 0.01^6 / 7! < 2e-16 relative.
+inline double expm1_tiny(double x) {
+    const double x2 = x * x;
+    const double a0 = 1.0 + x * (1.0 / 2.0), a1 = 1.0 / 6.0 + x * (1.0 / 24.0);
+    const double a2 = 1.0 / 120.0 + x * (1.0 / 720.0);
+    return x * (a0 + x2 * (a1 + x2 * a2));
 }
 
 /// The optical depth tau(t) = sigma0 t + (sigma1 - sigma0) t^2 / (2 L).
@@ -123,7 +126,9 @@ void integrate_linear_piece(double sigma0, double sigma1, const glm::dvec3& c0,
     if (sigma0 <= 0.0 && sigma1 <= 0.0) return;
     const double tau_total = 0.5 * (sigma0 + sigma1) * length;
     const Depth tau{sigma0, (sigma1 - sigma0) / (2.0 * length)};
-    const double em1 = tau_total <= sub_depth ? expm1_small(-tau_total) : std::expm1(-tau_total);
+    const double em1 = tau_total <= small_depth ? expm1_tiny(-tau_total)
+                       : tau_total <= sub_depth ? expm1_small(-tau_total)
+                                                : std::expm1(-tau_total);
     const double one_minus_t = -em1;
     glm::dvec3 emission = c1 * one_minus_t;
     if (c1 != c0) emission += (c1 - c0) * (integral_expm1(tau, length, tau_total, em1) / length);
