@@ -60,7 +60,6 @@ public:
         return a;
     }
 
-    void reserve(std::size_t rows, std::size_t values) { values_.reserve(values); (void)rows; }
     const std::vector<Index>& values() const { return values_; }
     std::vector<Index>& values() { return values_; }
     bool is_uniform() const { return offsets_.empty(); }
