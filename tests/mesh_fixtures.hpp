@@ -54,6 +54,15 @@ inline Grid two_pentagonal_prisms() {
     return Grid("prisms", std::move(p), std::move(cells));
 }
 
+/// A curvilinear block of ni x nj x nk points with cells of 1 x 0.5 x 2.
+inline Grid stretched_block(Index ni, Index nj, Index nk) {
+    std::vector<glm::dvec3> p;
+    for (Index k = 0; k < nk; ++k)
+        for (Index j = 0; j < nj; ++j)
+            for (Index i = 0; i < ni; ++i) p.push_back({double(i), double(j) * 0.5, double(k) * 2.0});
+    return make_curvilinear_grid("block", {ni, nj, nk}, std::move(p));
+}
+
 /// Newell normal of a polygon.
 inline glm::dvec3 newell_normal(const std::vector<glm::dvec3>& q) {
     glm::dvec3 n(0.0);

@@ -4,20 +4,13 @@
 
 #include <glm/geometric.hpp>
 
+#include "mesh_fixtures.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/tetrahedralize.hpp"
 
 using namespace polyvol;
 
 namespace {
-
-Grid unit_block(Index ni, Index nj, Index nk) {
-    std::vector<glm::dvec3> p;
-    for (Index k = 0; k < nk; ++k)
-        for (Index j = 0; j < nj; ++j)
-            for (Index i = 0; i < ni; ++i) p.push_back({double(i), double(j) * 0.5, double(k) * 2.0});
-    return make_curvilinear_grid("block", {ni, nj, nk}, std::move(p));
-}
 
 double tet_volume(const Grid& g, CellHandle c) {
     const auto v = g.topology.cell_vertices(c);
@@ -28,7 +21,7 @@ double tet_volume(const Grid& g, CellHandle c) {
 }  // namespace
 
 TEST(BlockTetrahedra, ConformingAndPositive) {
-    const Grid block = unit_block(4, 3, 3);  // 3 x 2 x 2 hexahedra
+    const Grid block = fixtures::stretched_block(4, 3, 3);  // 3 x 2 x 2 hexahedra
     const Grid tets = split_to_tetrahedra(block);
     const Topology& t = tets.topology;
     EXPECT_EQ(t.n_cells(), 60u);
@@ -50,7 +43,7 @@ TEST(BlockTetrahedra, ConformingAndPositive) {
 TEST(BlockTetrahedra, CellArraysMatchTheGridSplit) {
     const CellArrays cells = block_tetrahedra({3, 3, 3});
     EXPECT_EQ(cells.size(), 40u);
-    const Grid split = split_to_tetrahedra(unit_block(3, 3, 3));
+    const Grid split = split_to_tetrahedra(fixtures::stretched_block(3, 3, 3));
     EXPECT_EQ(cells.vertices.values(), split.topology.cells().vertices.values());
 }
 

@@ -18,14 +18,6 @@ using namespace polyvol;
 
 namespace {
 
-Grid unit_block(Index ni, Index nj, Index nk) {
-    std::vector<glm::dvec3> p;
-    for (Index k = 0; k < nk; ++k)
-        for (Index j = 0; j < nj; ++j)
-            for (Index i = 0; i < ni; ++i) p.push_back({double(i), double(j) * 0.5, double(k) * 2.0});
-    return make_curvilinear_grid("block", {ni, nj, nk}, std::move(p));
-}
-
 double tet_volume(const Grid& g, Index c) {
     const auto v = g.topology.cell_vertices(CellHandle(c));
     const auto& p = g.positions;
@@ -106,7 +98,7 @@ const std::vector<glm::dvec3> hex_corners = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0
 // ---- curvilinear blocks: Kuhn ----
 
 TEST(KuhnSplit, BlockIsConformingAndPositive) {
-    const Grid block = unit_block(4, 3, 3);  // 3 x 2 x 2 hexahedra
+    const Grid block = fixtures::stretched_block(4, 3, 3);  // 3 x 2 x 2 hexahedra
     const Grid tets = split_to_tetrahedra(block, HexSplit::six);
     EXPECT_EQ(tets.topology.n_cells(), 72u);
     expect_conforming(block, tets);
@@ -120,7 +112,7 @@ TEST(KuhnSplit, BlockIsConformingAndPositive) {
 }
 
 TEST(KuhnSplit, CellArraysMatchTheGridSplitAndTheSmallestVertexRule) {
-    const Grid block = unit_block(3, 4, 2);
+    const Grid block = fixtures::stretched_block(3, 4, 2);
     const CellArrays kuhn = block_tetrahedra_kuhn({3, 4, 2});
     EXPECT_EQ(kuhn.size(), 6u * 2 * 3 * 1);
     EXPECT_EQ(kuhn.vertices.values(), split_to_tetrahedra(block, HexSplit::six).topology.cells().vertices.values());
@@ -133,7 +125,7 @@ TEST(KuhnSplit, CellArraysMatchTheGridSplitAndTheSmallestVertexRule) {
 }
 
 TEST(KuhnSplit, FiveSplitIsUnchangedAndCarriesCellFields) {
-    Grid block = unit_block(3, 3, 3);
+    Grid block = fixtures::stretched_block(3, 3, 3);
     block.cell_properties.add("id", std::vector<std::int32_t>{0, 1, 2, 3, 4, 5, 6, 7});
     const Grid five = split_to_tetrahedra(block, HexSplit::five);
     EXPECT_EQ(five.topology.cells().vertices.values(), block_tetrahedra({3, 3, 3}).vertices.values());
@@ -219,7 +211,7 @@ TEST(SmallestVertexRule, EveryNumberingOfAWedgeAndAPyramid) {
 // ---- unstructured meshes ----
 
 TEST(SmallestVertexRule, ShuffledHexahedralMeshIsConforming) {
-    const Grid block = unit_block(5, 4, 4);  // 4 x 3 x 3 hexahedra
+    const Grid block = fixtures::stretched_block(5, 4, 4);  // 4 x 3 x 3 hexahedra
     std::mt19937 rng(11);
     for (int trial = 0; trial < 20; ++trial) {
         // The same hexahedra, vertices numbered at random: the face diagonals vary.
