@@ -15,6 +15,7 @@
 
 #include "bucket_choice.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"
@@ -204,7 +205,9 @@ void run(const RenderArgs& a) {
     std::vector<FrameStats> stats;
     std::vector<XrayImage> xrays;
     Image image;
+    Progress progress("rendering frame", static_cast<std::size_t>(a.frames));
     for (int f = 0; f < a.frames; ++f) {
+        progress.step(static_cast<std::size_t>(f) + 1);
         const Camera cam = camera_for(f);
         FrameStats st;
         if (xray) {
