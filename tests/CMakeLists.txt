@@ -15,7 +15,12 @@ function(polyvol_add_test name)
     add_dependencies(${name} polyvol)
     target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(POLYVOL_SANITIZE)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+                         "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 set(mesh polyvol::mesh)

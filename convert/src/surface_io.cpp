@@ -33,32 +33,40 @@ std::string lower_extension(const std::string& path) {
     return e;
 }
 
+/// OpenMesh's omerr redirected, once, into a buffer of ours. Once: OpenMesh's
+/// multiplex_streambuf::disconnect() never frees the target that connect() allocated, so
+/// connecting per read would leak every time. The buffer lives as long as omerr does.
+std::ostringstream& omerr_buffer() {
+    static std::ostringstream* const buffer = [] {
+        auto* b = new std::ostringstream;
+        omerr().disconnect(std::cerr);
+        omerr().connect(*b);
+        return b;
+    }();
+    return *buffer;
+}
+
 /// OpenMesh reports problems (faces it drops as non-manifold, unreadable lines) on omerr;
 /// catch them for polyvol's error instead of letting them scroll by.
 class CaptureOmerr {
 public:
     CaptureOmerr() {
-        omerr().disconnect(std::cerr);
-        omerr().connect(text_);
+        omerr_buffer().str("");
         omlog().disable();  // "[OBJWriter] : write file" and such
     }
     ~CaptureOmerr() {
         omerr().flush();
-        omerr().disconnect(text_);
-        omerr().connect(std::cerr);
+        omerr_buffer().str("");
         omlog().enable();
     }
     CaptureOmerr(const CaptureOmerr&) = delete;
     CaptureOmerr& operator=(const CaptureOmerr&) = delete;
     std::string text() {
         omerr().flush();
-        std::string s = text_.str();
+        std::string s = omerr_buffer().str();
         while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
         return s;
     }
-
-private:
-    std::ostringstream text_;
 };
 
 /// Rows of a polygon split into triangles from its smallest index (quads along the diagonal

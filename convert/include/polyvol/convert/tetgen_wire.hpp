@@ -142,6 +142,7 @@ public:
                                   std::to_string(n) + " values",
                               at_);
         out.resize(static_cast<std::size_t>(n));
+        if (n == 0) return;  // memcpy from or to a null pointer is undefined even for 0 bytes
         std::memcpy(out.data(), bytes_.data() + at_, static_cast<std::size_t>(n) * sizeof(T));
         at_ += static_cast<std::size_t>(n) * sizeof(T);
     }
