@@ -110,11 +110,13 @@ void run(const DecimateArgs& a) {
             tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
         scene = std::move(tets);
     }
+    // Whole curvilinear blocks use their implicit 26-neighbourhood; everything else the CSR
+    // (and the local fits always).
+    prepare_neighbours(scene);
     std::vector<Prepared> grids;
     for (Grid& g : scene.grids()) {
-        // Whole curvilinear blocks use their implicit 26-neighbourhood; everything else the CSR.
         const bool implicit = uses_implicit_neighbours(g);
-        if (local || !implicit) g.topology.build_vertex_neighbours();
+        if (local) g.topology.build_vertex_neighbours();
         Prepared p{&g, field_values(g, field), {}};
         p.options.keep = regions_for(regions, g.name);
         p.options.positions = g.positions;

@@ -114,6 +114,7 @@ struct Decimation {
 Decimation run_decimation(const RenderArgs& a, Scene& scene, const std::string& field,
                           const TransferFunction* tf) {
     const std::vector<ImportanceRegion> regions = a.decimate.regions();
+    prepare_neighbours(scene);
     const Histogram hist = make_histogram(scene, field);
     auto all_masks = [&](std::span<const double> b) { return decimate(scene, field, b, regions); };
     const ChosenBoundaries chosen =

@@ -78,3 +78,18 @@ TEST(CliRender, Failures) {
     EXPECT_EQ(run_cli("render " + bluntfin_spec() + " --xray 0,1 --wall q=1 --json").code, 2);
     EXPECT_EQ(run_cli("render " + bluntfin_spec() + " --xray 0,1 --buckets 4 --json").code, 2);
 }
+
+TEST(CliRender, DecimatesUnstructuredGridsLikeTheDecimateCommand) {
+    // Tetrahedral grids need the neighbour lists the blocks' implicit 26-neighbourhood spares;
+    // render and decimate must remove exactly the same faces.
+    const std::string tf = data("bluntfin_density_tf.json");
+    const auto r = run_cli("render " + bluntfin_spec() + " --tf " + tf +
+                           " --tetrahedra --size 40x40 --decimate tf --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto d = run_cli("decimate " + bluntfin_spec() + " --tetrahedra --strategy tf --tf " + tf + " --json");
+    ASSERT_EQ(d.code, 0) << d.err;
+    const auto rj = nlohmann::json::parse(r.out), dj = nlohmann::json::parse(d.out);
+    EXPECT_EQ(rj["faces"], 381548);
+    EXPECT_EQ(rj["decimation"]["fraction"], dj["decimation"]);
+    EXPECT_EQ(rj["faces_culled"]["inactive"], dj["grids"][0]["faces"].get<int>() - dj["grids"][0]["faces_kept"].get<int>());
+}

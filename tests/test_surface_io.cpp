@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "error_of.hpp"
 #include "polyvol/convert/csv_points.hpp"
 #include "polyvol/convert/surface_io.hpp"
 
@@ -42,14 +43,6 @@ double enclosed_volume(const Surface& s) {
     return v;
 }
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
 
 const char* cube_off =
     "OFF\n"

@@ -11,6 +11,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "error_of.hpp"
 #include "polyvol/convert/surface_io.hpp"
 #include "polyvol/convert/tetgen.hpp"
 
@@ -65,14 +66,6 @@ std::string fake_helper(const std::string& name, const std::string& body) {
     return path.string();
 }
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
 
 }  // namespace
 

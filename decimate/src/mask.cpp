@@ -232,6 +232,11 @@ bool uses_implicit_neighbours(const Grid& g) {
            std::size_t(g.topology.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
 }
 
+void prepare_neighbours(Scene& scene) {
+    for (Grid& g : scene.grids())
+        if (!uses_implicit_neighbours(g)) g.topology.build_vertex_neighbours();
+}
+
 Mask decimate(const Grid& grid, std::string_view field, std::span<const double> boundaries,
               std::span<const ImportanceRegion> keep) {
     const auto values = field_values(grid, field);

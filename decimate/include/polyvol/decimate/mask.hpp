@@ -85,6 +85,10 @@ Mask decimate(const Topology& topology, std::span<const double> values,
 /// all its (ni-1)(nj-1)(nk-1) hexahedra (no IBLANK holes). Otherwise it needs the CSR.
 bool uses_implicit_neighbours(const Grid& grid);
 
+/// Builds the vertex-neighbour CSR of every grid of the scene that needs it (all but whole
+/// curvilinear blocks), so the Grid and Scene forms of decimate() can run on it.
+void prepare_neighbours(Scene& scene);
+
 /// One grid: the field by name, the grid's positions, the regions whose `grid` is empty
 /// or this grid's name, and the implicit neighbourhood when uses_implicit_neighbours().
 Mask decimate(const Grid& grid, std::string_view field, std::span<const double> boundaries,
