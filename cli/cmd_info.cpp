@@ -92,7 +92,8 @@ void add_info_command(CLI::App& app) {
         Scene scene = scene_options->load();
         nlohmann::json grids = nlohmann::json::array();
         for (Grid& g : scene.grids()) {
-            g.topology.build_vertex_neighbours();  // counted in "bytes": decimation needs them
+            // Counted in "bytes": unstructured decimation needs them (whole blocks could do without).
+            g.topology.build_vertex_neighbours();
             grids.push_back(describe(g));
         }
         nlohmann::json surfaces = nlohmann::json::array();
