@@ -14,6 +14,7 @@ option(POLYVOL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(POLYVOL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(POLYVOL_BUILD_EXAMPLES "Build the examples" ON)
 option(POLYVOL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(POLYVOL_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/run.sh)" OFF)
 
 find_package(glm REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -29,6 +30,15 @@ if(POLYVOL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(POLYVOL_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "POLYVOL_BUILD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage for libFuzzer in all our code; the fuzz targets add the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(mesh)
 add_subdirectory(convert)
@@ -36,6 +46,9 @@ add_subdirectory(render)
 add_subdirectory(decimate)
 
 add_subdirectory(cli)
+if(POLYVOL_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Before the examples: the test suite runs each of them.
 if(POLYVOL_BUILD_TESTS)

@@ -45,6 +45,8 @@ void report(benchmark::State& state, const FrameStats& st) {
     state.counters["culled_outside"] = static_cast<double>(st.culled_outside);
     state.counters["fragments"] = static_cast<double>(st.fragments);
     state.counters["segments"] = static_cast<double>(st.segments);
+    state.counters["segments_transparent"] = static_cast<double>(st.segments_transparent);
+    state.counters["rays_terminated"] = static_cast<double>(st.rays_terminated);
 }
 
 /// args: tetrahedra (0/1), decimated (0/1), x-ray (0/1)

@@ -51,9 +51,6 @@ $PY "$HERE/make_block_vtk.py" block.vtk "$N"
 sync
 
 # meshio: read, write with the options matching the input's format and encoding.
-# Its Gmsh 4.1 writer needs a physical tag for every tagged entity (KeyError
-# 'gmsh:physical' otherwise); polyvol's volume entity has none, so the geometrical tag
-# is reused as the physical one before writing.
 cat >meshio_rw.py <<'EOF'
 import sys
 import meshio
@@ -62,9 +59,6 @@ m = meshio.read(src)
 if fmt == "vtu":
     meshio.write(dst, m, file_format="vtu", binary=True, compression="zlib")
 elif fmt == "gmsh":
-    cd = m.cell_data
-    if "gmsh:geometrical" in cd and "gmsh:physical" not in cd:
-        cd["gmsh:physical"] = cd["gmsh:geometrical"]
     meshio.write(dst, m, file_format="gmsh", binary=True)
 elif fmt == "vtk":
     meshio.write(dst, m, file_format="vtk42", binary=True)

@@ -56,10 +56,16 @@ def place_camera(cam, bounds, az_deg, el_deg, zoom):
     cam.SetParallelScale(radius / zoom)  # half the view height: the bounding sphere fills it
 
 
-def time_mapper(grid, mapper_name, prop, size, frames, field, png=None):
+def time_mapper(grid, mapper_name, prop, size, frames, field, png=None, integrator=None):
     grid.GetPointData().SetActiveScalars(field)
     mapper = getattr(vtk, mapper_name)()
     mapper.SetInputData(grid)
+    if integrator:
+        # Default (None): vtkUnstructuredGridPreIntegration, a table of segments pre-integrated
+        # at quantised front / back scalars and lengths (fast, approximate). The linear
+        # integrator integrates each segment's linear scalar like polyvol (exact for a
+        # piecewise-linear transfer function, up to its own tolerances).
+        mapper.SetRayIntegrator(getattr(vtk, integrator)())
     # Full resolution every frame: no sample-distance adjustment to meet a frame rate.
     mapper.AutoAdjustSampleDistancesOff()
     mapper.SetImageSampleDistance(1.0)
@@ -103,6 +109,9 @@ def main():
     ap.add_argument("--size", type=int, default=500)
     ap.add_argument("--frames", type=int, default=5)
     ap.add_argument("--png", help="write each mapper's last frame to PNG-<mapper>-<mesh>.png")
+    ap.add_argument("--linear", action="store_true",
+                    help="also time the ray caster with vtkUnstructuredGridLinearRayIntegrator")
+    ap.add_argument("--only", help="run only mappers whose name contains this (e.g. RayCast)")
     args = ap.parse_args()
     prop = volume_property(read_tf(args.tf))
     print("VTK", vtk.vtkVersion.GetVTKVersion())
@@ -112,15 +121,22 @@ def main():
     if args.tets:
         runs.append(("tetrahedra", args.tets, "vtkUnstructuredGridVolumeZSweepMapper"))
         runs.append(("tetrahedra", args.tets, "vtkUnstructuredGridVolumeRayCastMapper"))
-    for mesh, path, mapper in runs:
+        if args.linear:
+            runs.append(("tetrahedra", args.tets, "vtkUnstructuredGridVolumeRayCastMapper",
+                         "vtkUnstructuredGridLinearRayIntegrator"))
+    for mesh, path, mapper, *integrator in runs:
+        integrator = integrator[0] if integrator else None
+        if args.only and args.only not in mapper:
+            continue
         reader = vtk.vtkXMLUnstructuredGridReader()
         reader.SetFileName(path)
         reader.Update()
         grid = reader.GetOutput()
-        png = f"{args.png}-{mapper}-{mesh}.png" if args.png else None
-        med, best = time_mapper(grid, mapper, prop, args.size, args.frames, args.field, png)
-        print(f"{mapper} {mesh} ({grid.GetNumberOfCells()} cells) {args.size}x{args.size}: "
-              f"median {med * 1e3:.0f} ms, best {best * 1e3:.0f} ms over {args.frames} frames")
+        label = mapper + (f"+{integrator}" if integrator else "")
+        png = f"{args.png}-{label}-{mesh}.png" if args.png else None
+        med, best = time_mapper(grid, mapper, prop, args.size, args.frames, args.field, png, integrator)
+        print(f"{label} {mesh} ({grid.GetNumberOfCells()} cells) {args.size}x{args.size}: "
+              f"median {med * 1e3:.0f} ms, best {best * 1e3:.0f} ms over {args.frames} frames", flush=True)
 
 
 if __name__ == "__main__":

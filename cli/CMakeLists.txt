@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 add_executable(polyvol
   main.cpp
+  memory_option.cpp
   scene_options.cpp
   bucket_choice.cpp
   histogram_plot.cpp

@@ -3,6 +3,8 @@
 
 #include <chrono>
 
+#include "option_error.hpp"
+
 namespace polyvol::cli {
 
 void BucketChoice::add_to(CLI::App& cmd) {
@@ -28,7 +30,8 @@ void BucketChoice::check(const std::string& flag, bool has_tf) const {
     }
     const bool local = strategy == "local";
     const bool counted = !local && strategy_takes_count(parse_strategy(strategy));
-    if (target_given) check_target(target);
+    if (target_given) naming_option("--target", [&] { check_target(target); });
+    (void)regions();  // a bad --keep fails before any file is read
     if (buckets_given && buckets < 1) throw Error("--buckets must be at least 1, got " + std::to_string(buckets));
     if (counted && !buckets_given && !target_given)
         throw Error(flag + " " + strategy + " needs --buckets N or --target FRACTION");
@@ -49,7 +52,7 @@ void BucketChoice::check(const std::string& flag, bool has_tf) const {
 
 std::vector<ImportanceRegion> BucketChoice::regions() const {
     std::vector<ImportanceRegion> out;
-    for (const auto& k : keep) out.push_back(parse_region(k));
+    for (const auto& k : keep) out.push_back(naming_option("--keep", [&] { return parse_region(k); }));
     return out;
 }
 

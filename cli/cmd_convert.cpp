@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // polyvol convert IN... OUT: read a scene, write it in the format OUT's extension names.
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -26,13 +27,14 @@ struct ConvertOptions {
     bool json = false;
 };
 
-nlohmann::json summary(const Grid& g) {
+nlohmann::json summary(const MeshView& g) {
+    std::array<std::size_t, n_cell_types> counts{};
+    for (CellType t : g.cells.type) ++counts[static_cast<std::size_t>(t)];
     nlohmann::json cells = nlohmann::json::object();
-    const auto counts = g.topology.cell_type_counts();
     for (int c = 0; c < n_cell_types; ++c)
         if (counts[c]) cells[std::string(cell_type_name(static_cast<CellType>(c)))] = counts[c];
     return {{"name", g.name},
-            {"vertices", g.n_vertices()},
+            {"vertices", g.positions.size()},
             {"cells", cells},
             {"vertex_fields", g.vertex_properties.names()},
             {"cell_fields", g.cell_properties.names()}};
@@ -53,12 +55,23 @@ void run(ConvertOptions& o) {
     w.vtk_header_bytes = o.vtk_header;
     w.vtk_appended = !o.vtk_inline;
 
-    const Scene scene = o.input.load();
-    write_scene(scene, out, *format, w);
+    // Meshes pass through without faces, which only PLOT3D and surface output need.
+    Scene scene;
+    std::vector<MeshData> meshes;
+    std::vector<MeshView> views;
+    if (*format == FileFormat::plot3d || *format == FileFormat::surface) {
+        scene = o.input.load();
+        write_scene(scene, out, *format, w);
+        views = std::vector<MeshView>(scene.grids().begin(), scene.grids().end());
+    } else {
+        meshes = load_meshes(o.input.inputs, o.input.load_options());
+        views = std::vector<MeshView>(meshes.begin(), meshes.end());
+        write_meshes(views, out, *format, w);
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.json) {
         nlohmann::json grids = nlohmann::json::array();
-        for (const Grid& g : scene.grids()) grids.push_back(summary(g));
+        for (const MeshView& g : views) grids.push_back(summary(g));
         std::cout << nlohmann::json{{"inputs", inputs},
                                     {"output", out},
                                     {"format", std::string(format_name(*format))},
@@ -69,9 +82,9 @@ void run(ConvertOptions& o) {
                   << "\n";
     } else {
         std::size_t cells = 0, vertices = 0;
-        for (const Grid& g : scene.grids()) cells += g.topology.n_cells(), vertices += g.n_vertices();
+        for (const MeshView& g : views) cells += g.n_cells(), vertices += g.positions.size();
         std::printf("wrote %s (%s): %zu grid%s, %zu vertices, %zu cells\n", out.c_str(),
-                    std::string(format_name(*format)).c_str(), scene.size(), scene.size() == 1 ? "" : "s", vertices, cells);
+                    std::string(format_name(*format)).c_str(), views.size(), views.size() == 1 ? "" : "s", vertices, cells);
     }
 }
 

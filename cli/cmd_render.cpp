@@ -3,6 +3,8 @@
 // function or x-ray through a grey ramp, optionally decimated first; timings as JSON.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -15,10 +17,12 @@
 
 #include "bucket_choice.hpp"
 #include "commands.hpp"
+#include "option_error.hpp"
 #include "progress.hpp"
 #include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"
+#include "polyvol/render/memory_estimate.hpp"
 #include "scene_options.hpp"
 
 namespace polyvol::cli {
@@ -37,6 +41,7 @@ struct RenderArgs {
     double zoom = 1.0;
     bool perspective = false;
     double fov = 30.0;
+    double near = 0.0;
     std::vector<double> eye, centre, up;
     std::string size = "500x500";
     std::vector<double> background;
@@ -138,6 +143,15 @@ void run(const RenderArgs& a) {
     if (a.frames < 1) throw Error("--frames must be at least 1");
     if (a.view.size() != 2) throw Error("--view needs AZIMUTH,ELEVATION in degrees");
     if (a.out.empty() && !a.json) throw Error("give --out image.png (or --json for timings only)");
+    const auto [width, height] = naming_option("--size", [&] { return parse_image_size(a.size); });
+    if (!std::isfinite(a.view[0]) || !std::isfinite(a.view[1])) throw Error("--view needs finite AZIMUTH,ELEVATION in degrees");
+    if (!a.out.empty()) {
+        // write_png / write_xray write what they are asked to whatever the name says.
+        const std::string ext = std::filesystem::path(a.out).extension().string();
+        if (ext != ".png" && !(xray && ext == ".pfm"))
+            throw Error("--out " + a.out + ": the image is written as .png" + std::string(xray ? " or .pfm" : "") +
+                        ", not '" + ext + "'");
+    }
     a.decimate.check("--decimate", !a.tf.empty());
     std::optional<tbb::global_control> threads;
     if (a.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(a.threads));
@@ -163,10 +177,14 @@ void run(const RenderArgs& a) {
     }
     const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
+    // Before the renderer's cache and buffers: a size or scene that cannot fit fails here.
+    check_memory(estimate_render_bytes(scene, width, height, xray && !a.out.empty() ? a.frames : 1),
+                 "rendering " + std::to_string(width) + " x " + std::to_string(height) +
+                     (xray && a.frames > 1 ? " x " + std::to_string(a.frames) + " frames" : ""));
     RenderSetup setup;
     setup.field = field;
     setup.cell_data = a.cell_data == "constant" ? CellData::constant_per_cell : CellData::average_to_vertices;
-    setup.walls = wall_flags(scene, a.walls);
+    setup.walls = naming_option("--wall", [&] { return wall_flags(scene, a.walls); });
     Renderer renderer(scene, setup);
 
     std::optional<Decimation> dec;
@@ -181,7 +199,6 @@ void run(const RenderArgs& a) {
     opt.termination_opacity = a.termination;
     if (!a.background.empty()) opt.background = vec3_of(a.background, "--background");
 
-    const auto [width, height] = parse_image_size(a.size);
     Bounds bounds = scene.grids()[0].bounds();
     for (const Grid& g : scene.grids()) {
         const Bounds b = g.bounds();
@@ -199,6 +216,7 @@ void run(const RenderArgs& a) {
             c.up = a.up.empty() ? glm::dvec3(0, 1, 0) : vec3_of(a.up, "--up");
             if (proj == Projection::orthographic) c.ortho_height = 2.0 * 0.5 * glm::length(bounds.max - bounds.min) / a.zoom;
         }
+        c.near_distance = a.near;
         return c;
     };
 
@@ -257,6 +275,8 @@ void run(const RenderArgs& a) {
                     {"behind", st.culled_behind},
                     {"outside", st.culled_outside},
                     {"no_pixel_centre", st.culled_no_pixel}}},
+                  {"faces_clipped", st.faces_clipped},
+                  {"cap_triangles", st.cap_triangles},
                   {"triangles_drawn", st.triangles_drawn},
                   {"fragments", st.fragments},
                   {"fragments_all_frames", fragments},
@@ -321,6 +341,10 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--zoom", a->zoom, "1 fits the bounding sphere; 2 shows half as much")->check(CLI::PositiveNumber);
     cmd->add_flag("--perspective", a->perspective, "Perspective projection (default orthographic)");
     cmd->add_option("--fov", a->fov, "Perspective vertical field of view, degrees")->check(CLI::Range(1.0, 170.0));
+    cmd->add_option("--near", a->near,
+                    "Near plane, grid units in front of the eye: rays start there and faces crossing it are clipped "
+                    "(default: 1e-3 of the eye-centre distance in perspective, the eye plane in orthographic)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--eye", a->eye, "Camera position x,y,z (replaces --view)")->delimiter(',');
     cmd->add_option("--centre", a->centre, "Point looked at x,y,z (default: the scene's centre)")->delimiter(',');
     cmd->add_option("--up", a->up, "Up direction x,y,z (default 0,1,0)")->delimiter(',');

@@ -3,12 +3,14 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "memory_option.hpp"
 #include "polyvol/mesh/error.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"polyvol: convert, decimate and render irregular CFD volumes"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "polyvol 0.1.0");
+    polyvol::cli::add_memory_option(app);
     polyvol::cli::add_info_command(app);
     polyvol::cli::add_convert_command(app);
     polyvol::cli::add_decimate_command(app);

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 add_library(polyvol_convert
   src/file_io.cpp
+  src/mesh_data.cpp
   src/plot3d.cpp
   src/plot3d_layout.cpp
   src/plot3d_stream.cpp
@@ -16,7 +17,8 @@ target_sources(polyvol_convert PRIVATE
   src/vtk_xml_codec.cpp
   src/fields.cpp
   src/vtk_legacy.cpp)
-target_link_libraries(polyvol_convert PRIVATE ZLIB::ZLIB)
+find_package(TBB REQUIRED)
+target_link_libraries(polyvol_convert PRIVATE ZLIB::ZLIB TBB::tbb)
 find_package(EXPAT REQUIRED)
 target_sources(polyvol_convert PRIVATE src/vtk_xml.cpp)
 target_link_libraries(polyvol_convert PRIVATE EXPAT::EXPAT)

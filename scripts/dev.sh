@@ -2,7 +2,10 @@
 # SPDX-License-Identifier: MIT
 # Set-up, build and run on a fresh Debian 12 machine.
 #   scripts/dev.sh main   install what is missing, build (Release), run the main job
-#   scripts/dev.sh test   install what is missing, build (Release), run the whole test suite
+#   scripts/dev.sh test   install what is missing, build (Release), run the whole test suite;
+#                         then build it again with AddressSanitizer and UndefinedBehaviorSanitizer
+#                         (RelWithDebInfo at -O1, in "<build>-asan") and run it there too
+#                         (POLYVOL_SKIP_SANITIZE=1 skips that second pass)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -45,6 +48,17 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 600
+    if [ "${POLYVOL_SKIP_SANITIZE:-0}" != 1 ]; then
+      # The same suite under ASan + UBSan: any report fails its test (UBSan does not recover;
+      # LeakSanitizer's suppressions, tests/lsan.supp, cover third-party code only).
+      asan=${POLYVOL_ASAN_BUILD_DIR:-$build-asan}
+      cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+        -DPOLYVOL_SANITIZE=ON -DPOLYVOL_BUILD_BENCH=OFF
+      cmake --build "$asan" --parallel "$(nproc)"
+      ASAN_OPTIONS=detect_leaks=1 \
+        UBSAN_OPTIONS=print_stacktrace=1 \
+        ctest --test-dir "$asan" --output-on-failure --parallel "$(nproc)" --timeout 900
+    fi
     ;;
   *)
     echo "usage: scripts/dev.sh main|test" >&2

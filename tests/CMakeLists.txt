@@ -30,6 +30,7 @@ set(convert polyvol::mesh polyvol::convert)
 polyvol_add_test(test_mesh_topology test_mesh_topology.cpp LIBS ${mesh})
 polyvol_add_test(test_mesh_properties test_mesh_properties.cpp LIBS ${mesh})
 polyvol_add_test(test_curvilinear test_curvilinear.cpp LIBS ${mesh})
+polyvol_add_test(test_stress_mesh test_stress_mesh.cpp LIBS ${mesh})
 
 # Files in and out (convert/): PLOT3D, one executable per mesh format, the pairwise round
 # trip, tetrahedral splits, surfaces, TetGen through its helper.
@@ -58,6 +59,7 @@ polyvol_add_test(test_decimate_strategies test_decimate_strategies.cpp LIBS ${de
 polyvol_add_test(test_decimate_mask test_decimate_mask.cpp LIBS ${decimate})
 polyvol_add_test(test_decimate_target test_decimate_target.cpp LIBS ${decimate})
 polyvol_add_test(test_decimate_baseline test_decimate_baseline.cpp LIBS ${decimate})
+polyvol_add_test(test_stress_decimate test_stress_decimate.cpp LIBS ${decimate})
 
 # The renderer; render_reference.cpp is the slow independent ray marcher it is held to.
 set(render ${convert} polyvol::render TBB::tbb)
@@ -68,6 +70,11 @@ polyvol_add_test(test_render_camera test_render_camera.cpp LIBS ${render})
 polyvol_add_test(test_render_raster test_render_raster.cpp render_reference.cpp LIBS ${render})
 polyvol_add_test(test_render_overlap test_render_overlap.cpp render_reference.cpp LIBS ${render})
 polyvol_add_test(test_render_xray test_render_xray.cpp render_reference.cpp LIBS ${render})
+# Issue #7's numerical stress suite: degenerate meshes, scales, rays, fields, cameras.
+polyvol_add_test(test_stress_render test_stress_render.cpp render_reference.cpp LIBS ${render})
+if(POLYVOL_SANITIZE)
+  target_compile_definitions(test_stress_render PRIVATE POLYVOL_TEST_SANITIZED=1)  # smaller big cases
+endif()
 
 # The command line, end to end.
 polyvol_add_test(test_cli test_cli.cpp CLI)
@@ -79,3 +86,8 @@ if(TARGET polyvol-tetgen)
   add_dependencies(test_tetrahedralize_cli polyvol-tetgen)
   target_compile_definitions(test_tetrahedralize_cli PRIVATE POLYVOL_HAVE_TETGEN=1)
 endif()
+
+# Robustness: every command's clear failures (one table), and the inputs fuzzing found.
+polyvol_add_test(test_cli_errors test_cli_errors.cpp CLI)
+polyvol_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ${convert} polyvol::render)
+target_compile_definitions(test_fuzz_regressions PRIVATE POLYVOL_FUZZ_CRASHES="${PROJECT_SOURCE_DIR}/fuzz/crashes")

@@ -63,6 +63,38 @@ inline Grid stretched_block(Index ni, Index nj, Index nk) {
     return make_curvilinear_grid("block", {ni, nj, nk}, std::move(p));
 }
 
+/// The unit cube as one hexahedron (VTK order).
+inline Grid unit_hex() {
+    CellArrays cells;
+    cells.add(CellType::hexahedron, {0, 1, 2, 3, 4, 5, 6, 7});
+    return Grid("hex", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
+                std::move(cells));
+}
+
+/// A hexahedron [0, 1]^3 beside two of half its height ([1, 2] x [0, 1] x [0, 0.5] and
+/// [1, 2] x [0, 1] x [0.5, 1]): the big cell's x = 1 face meets two small faces and the
+/// hanging vertices 10 and 11 (non-conforming). 16 vertices, 17 faces, 16 on the boundary.
+inline Grid non_conforming_hexes() {
+    std::vector<glm::dvec3> p = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1},
+                                 {0, 1, 1}, {2, 0, 0}, {2, 1, 0}, {1, 0, 0.5}, {1, 1, 0.5}, {2, 0, 0.5},
+                                 {2, 1, 0.5}, {2, 0, 1}, {2, 1, 1}};
+    CellArrays cells;
+    cells.add(CellType::hexahedron, {0, 1, 2, 3, 4, 5, 6, 7});
+    cells.add(CellType::hexahedron, {1, 8, 9, 2, 10, 12, 13, 11});
+    cells.add(CellType::hexahedron, {10, 12, 13, 11, 5, 14, 15, 6});
+    return Grid("non-conforming", std::move(p), std::move(cells));
+}
+
+/// Every position mirrored x -> -x: each cell keeps its vertex order, so every one is
+/// turned inside out, consistently (the topology accepts it; the volumes are negative).
+inline Grid mirrored(const Grid& g) {
+    Grid m(g.name + "-mirrored", g.positions, g.topology.cells());
+    for (auto& p : m.positions) p.x = -p.x;
+    for (const auto& [name, array] : g.vertex_properties.all())
+        if (const auto* d = std::get_if<std::vector<double>>(&array)) m.vertex_properties.add(name, *d);
+    return m;
+}
+
 /// Newell normal of a polygon.
 inline glm::dvec3 newell_normal(const std::vector<glm::dvec3>& q) {
     glm::dvec3 n(0.0);

@@ -40,6 +40,7 @@ bool clip_tet(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3 p[4], c
     clip(a.y, b.y);
     clip(a.z, b.z);
     clip(1.0 - a.x - a.y - a.z, -(b.x + b.y + b.z));
+    lo = std::max(lo, 0.0);  // the ray starts at its origin: the eye, or the orthographic eye plane
     if (!(hi > lo)) return false;
     auto value = [&](double t) {
         const glm::dvec3 l = a + t * b;
@@ -73,7 +74,8 @@ struct RayResult {
     double xray = 0.0;
 };
 
-RayResult march(const ReferenceScene& scene, const glm::dvec3& o, const glm::dvec3& d,
+/// The ray o + t d for t >= t_start (where it meets the camera's near plane).
+RayResult march(const ReferenceScene& scene, const glm::dvec3& o, const glm::dvec3& d, double t_start,
                 const TransferFunction* tf, const XrayRamp* ramp, const ReferenceOptions& opt,
                 double step) {
     RayResult r;
@@ -89,7 +91,11 @@ RayResult march(const ReferenceScene& scene, const glm::dvec3& o, const glm::dve
                                      grid.positions[cv[3]]};
             const double v[4] = {vals[cv[0]], vals[cv[1]], vals[cv[2]], vals[cv[3]]};
             Interval iv;
-            if (clip_tet(o, d, p, v, iv)) {
+            if (clip_tet(o, d, p, v, iv) && iv.t1 > t_start) {
+                if (iv.t0 < t_start) {  // the ray starts inside this tetrahedron
+                    iv.v0 += (iv.v1 - iv.v0) * (t_start - iv.t0) / (iv.t1 - iv.t0);
+                    iv.t0 = t_start;
+                }
                 hits[g].push_back(iv);
                 t_min = std::min(t_min, iv.t0);
                 t_max = std::max(t_max, iv.t1);
@@ -101,7 +107,7 @@ RayResult march(const ReferenceScene& scene, const glm::dvec3& o, const glm::dve
     glm::dvec3 wall_rgb(0.0);
     for (std::size_t i = 0; i < scene.opaque.size(); ++i) {
         double t, c;
-        if (hit_triangle(o, d, scene.opaque[i], t, c) && t < t_wall) t_wall = t, wall_cos = c, wall_rgb = scene.opaque_rgb[i];
+        if (hit_triangle(o, d, scene.opaque[i], t, c) && t >= t_start && t < t_wall) t_wall = t, wall_cos = c, wall_rgb = scene.opaque_rgb[i];
     }
     const double t_end = std::min(t_max, t_wall);
     if (t_end > t_min) {
@@ -190,7 +196,7 @@ void for_each_ray(const Camera& camera, Out&& out) {
         for (int x = 0; x < camera.width; ++x) {
             glm::dvec3 o, d;
             f.ray(x + 0.5, y + 0.5, o, d);
-            out(x, y, o, d);
+            out(x, y, o, d, f.near_ray_offset(d));
         }
 }
 
@@ -201,8 +207,8 @@ Image reference_render(const ReferenceScene& scene, const Camera& camera, const 
     Image im;
     im.resize(camera.width, camera.height);
     const double step = scene_extent(scene) / options.steps;
-    for_each_ray(camera, [&](int x, int y, const glm::dvec3& o, const glm::dvec3& d) {
-        const RayResult r = march(scene, o, d, &tf, nullptr, options, step);
+    for_each_ray(camera, [&](int x, int y, const glm::dvec3& o, const glm::dvec3& d, double t_start) {
+        const RayResult r = march(scene, o, d, t_start, &tf, nullptr, options, step);
         const glm::dvec3 c = r.color + r.transmittance * options.background;
         float* p = im.pixel(x, y);
         p[0] = static_cast<float>(c.x), p[1] = static_cast<float>(c.y), p[2] = static_cast<float>(c.z);
@@ -216,9 +222,9 @@ XrayImage reference_xray(const ReferenceScene& scene, const Camera& camera, cons
     XrayImage im;
     im.resize(camera.width, camera.height);
     const double step = scene_extent(scene) / options.steps;
-    for_each_ray(camera, [&](int x, int y, const glm::dvec3& o, const glm::dvec3& d) {
+    for_each_ray(camera, [&](int x, int y, const glm::dvec3& o, const glm::dvec3& d, double t_start) {
         im.value[static_cast<std::size_t>(y) * im.width + x] =
-            static_cast<float>(march(scene, o, d, nullptr, &ramp, options, step).xray);
+            static_cast<float>(march(scene, o, d, t_start, nullptr, &ramp, options, step).xray);
     });
     return im;
 }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Test-only reference for the renderer: a slow ray marcher that shares nothing with the
-/// fast renderer's geometry code. Per pixel it intersects its ray with every tetrahedron
+/// fast renderer's geometry code. Per pixel it intersects its ray (from the eye, or from the
+/// orthographic eye plane, forward only) with every tetrahedron
 /// (barycentric coordinates along the ray), steps finely along the ray, interpolates the
 /// field inside the tetrahedron holding each sample, combines overlapping grids, and
 /// integrates emission-absorption numerically (midpoint rule, exact per step for constant

@@ -3,6 +3,7 @@
 // errors with their position, and round trips.
 #include <gtest/gtest.h>
 
+#include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/vtk_legacy.hpp"
 #include "test_format_util.hpp"
 
@@ -191,6 +192,57 @@ TEST(VtkLegacy, Errors) {
         const std::string p = write_file("e7.vtk", "not vtk\n");
         expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 1, "not a VTK legacy file");
     }
+}
+
+// A POLYDATA file is an opaque surface: a quad (split from its smallest vertex) and a
+// triangle strip (every other triangle turned), all facing +z; vertices and lines skipped.
+const char* polydata = R"(# vtk DataFile Version 3.0
+a quad and a strip
+ASCII
+DATASET POLYDATA
+POINTS 6 float
+0 0 0  1 0 0  1 1 0  0 1 0  2 0 0  2 1 0
+VERTICES 1 2
+1 0
+LINES 1 3
+2 0 4
+POLYGONS 1 5
+4 3 0 1 2
+TRIANGLE_STRIPS 1 5
+4 1 4 2 5
+CELL_DATA 4
+SCALARS c float 1
+LOOKUP_TABLE default
+1 2 3 4
+)";
+
+TEST(VtkLegacy, PolydataIsASurface) {
+    const std::string p = write_file("quad_strip.vtk", polydata);
+    EXPECT_TRUE(is_vtk_polydata(p));
+    const Surface s = read_vtk_polydata(p);
+    EXPECT_EQ(s.name, "quad_strip");
+    ASSERT_EQ(s.positions.size(), 6u);
+    using T = std::array<Index, 3>;
+    EXPECT_EQ(s.triangles, (std::vector<T>{{0, 1, 2}, {0, 2, 3}, {1, 4, 2}, {2, 4, 5}}));
+    for (const T& t : s.triangles) {  // counter-clockwise seen from +z
+        const glm::dvec3 a = s.positions[t[0]], b = s.positions[t[1]], c = s.positions[t[2]];
+        EXPECT_GT((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x), 0.0);
+    }
+    EXPECT_DOUBLE_EQ(s.area(), 2.0);
+
+    const std::string spec[1] = {p};  // in a scene: a surface, no grid
+    const Scene scene = load_scene(spec);
+    EXPECT_EQ(scene.size(), 0u);
+    ASSERT_EQ(scene.surfaces().size(), 1u);
+    EXPECT_EQ(scene.surfaces()[0].triangles.size(), 4u);
+
+    const std::string vol = write_file("not_poly.vtk", std::string(four_cells));
+    EXPECT_FALSE(is_vtk_polydata(vol));
+    expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 4, "POLYDATA file is a surface");
+    std::string bad = polydata;
+    bad.replace(bad.find("4 3 0 1 2"), 9, "4 3 0 1 6");
+    const std::string pb = write_file("poly_bad.vtk", bad);
+    expect_error_at([&] { read_vtk_polydata(pb); }, pb, Error::Where::line, 12, "point 6 of only 6");
 }
 
 TEST(VtkLegacy, RoundTripAsciiAndBinaryExact) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Cameras: frames, projection, rays, orbit views, image sizes.
 #include <cmath>
+#include <numbers>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -85,4 +86,21 @@ TEST(Camera, ParsesImageSizes) {
     EXPECT_EQ(parse_image_size("640X480"), (std::array<int, 2>{640, 480}));
     for (const char* bad : {"500", "x500", "500x", "0x10", "10x-1", "5x5x5", "axb", "99999x10"})
         EXPECT_THROW(parse_image_size(bad), Error) << bad;
+}
+
+TEST(Camera, NearPlane) {
+    Camera c;
+    c.eye = {0, 0, 4};
+    c.centre = {0, 0, 0};
+    EXPECT_EQ(camera_frame(c).near, 0.0);  // orthographic: the eye plane
+    c.projection = Projection::perspective;
+    EXPECT_DOUBLE_EQ(camera_frame(c).near, 4e-3);  // 1e-3 of the eye-centre distance
+    c.near_distance = 0.5;
+    const CameraFrame f = camera_frame(c);
+    EXPECT_EQ(f.near, 0.5);
+    // A ray 60 degrees off the axis meets the near plane twice as far out.
+    const double off = 60.0 * std::numbers::pi / 180.0;
+    EXPECT_NEAR(f.near_ray_offset(std::sin(off) * f.right + std::cos(off) * f.forward), 1.0, 1e-12);
+    c.near_distance = -1.0;
+    EXPECT_THROW(camera_frame(c), Error);
 }

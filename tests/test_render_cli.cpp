@@ -93,3 +93,25 @@ TEST(CliRender, DecimatesUnstructuredGridsLikeTheDecimateCommand) {
     EXPECT_EQ(rj["decimation"]["fraction"], dj["decimation"]);
     EXPECT_EQ(rj["faces_culled"]["inactive"], dj["grids"][0]["faces"].get<int>() - dj["grids"][0]["faces_kept"].get<int>());
 }
+
+// A camera inside the fin: faces crossing the near plane are clipped and the cut cells
+// capped, not culled; a near plane beyond the whole scene culls every face as behind it.
+TEST(CliRender, NearPlaneClipsInsideTheVolume) {
+    const std::string common = "render " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") +
+                               " --size 64x64 --perspective --eye 9,4,2.5 --centre -2,1,1 --json";
+    const auto inside = run_cli(common);
+    ASSERT_EQ(inside.code, 0) << inside.err;
+    const auto j = nlohmann::json::parse(inside.out);
+    EXPECT_GT(j["faces_clipped"].get<double>(), 0);
+    EXPECT_GT(j["cap_triangles"].get<double>(), 0);
+    EXPECT_GT(j["fragments"].get<double>(), 0);
+
+    const auto beyond = run_cli(common + " --near 1e6");
+    ASSERT_EQ(beyond.code, 0) << beyond.err;
+    const auto k = nlohmann::json::parse(beyond.out);
+    EXPECT_EQ(k["faces_drawn"], 0);
+    EXPECT_EQ(k["faces_culled"]["behind"], k["faces"]);
+    EXPECT_EQ(k["fragments"], 0);
+
+    EXPECT_EQ(run_cli(common + " --near -1").code, 2);
+}

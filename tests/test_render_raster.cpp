@@ -229,3 +229,52 @@ TEST(RenderRaster, SameImageWhateverTheThreadCount) {
         EXPECT_EQ(std::memcmp(images[i].rgba.data(), images[0].rgba.data(), images[0].rgba.size() * sizeof(float)), 0);
     }
 }
+
+TEST(RenderRaster, NearPlaneAndGuardBandClippingLeaveNoCracks) {
+    // A ground plane of 512 triangles, 1000 units wide, seen from 0.5 above it: it passes
+    // under the eye, so the near plane cuts it, and its far corners project far beyond the
+    // guard band. Every pixel whose ray (from the near plane on) meets the plane is covered
+    // exactly once, across every clipped shared edge.
+    Surface ground;
+    ground.name = "ground";
+    const int n = 16;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) ground.positions.push_back({-500.0 + 1000.0 * i / n, -500.0 + 1000.0 * j / n, 0.0});
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const Index a = static_cast<Index>(j * (n + 1) + i), b = a + 1, c = a + n + 1, d = c + 1;
+            ground.triangles.push_back({a, b, d});
+            ground.triangles.push_back({a, d, c});
+        }
+    Scene scene;
+    scene.add_surface(std::move(ground));
+    Renderer r(scene, {});
+    Camera cam;
+    cam.projection = Projection::perspective;
+    cam.eye = {0.31, 0.17, 0.5};
+    cam.centre = {0.9, 3.0, -0.4};
+    cam.up = {0, 0, 1};
+    cam.fov_y_degrees = 80.0;
+    cam.width = cam.height = 48;
+    cam.near_distance = 0.2;  // cuts the plane well inside the view
+    Image im;
+    const FrameStats st = r.render(cam, constant_tf, {}, im);
+    EXPECT_GT(st.faces_clipped, 0u);
+    EXPECT_EQ(st.cap_triangles, 0u);  // surfaces have no inside
+    const CameraFrame f = camera_frame(cam);
+    std::size_t want_covered = 0, wrong = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+            glm::dvec3 o, d;
+            f.ray(x + 0.5, y + 0.5, o, d);
+            const double t = d.z < 0.0 ? -o.z / d.z : -1.0;
+            const glm::dvec3 p = o + t * d;
+            const bool hit = t >= f.near_ray_offset(d) && std::abs(p.x) < 500.0 && std::abs(p.y) < 500.0;
+            want_covered += hit;
+            wrong += hit != (im.pixel(x, y)[3] == 1.0f);
+        }
+    EXPECT_GT(want_covered, 300u);
+    EXPECT_LT(want_covered, 48u * 48u - 300u);  // the near plane's cut and the horizon are in view
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_EQ(st.fragments, want_covered);  // no pixel covered twice
+}

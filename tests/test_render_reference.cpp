@@ -214,3 +214,67 @@ TEST(RenderReference, IblankHoleInConcaveBlock) {
         EXPECT_LT(compare(fast, reference_render(ref, cam, tf), hexahedra ? "iblank hex" : "iblank tet"), 1e-3);
     }
 }
+
+TEST(RenderReference, CameraInsideTetrahedralBlock) {
+    // The eye inside the block: faces crossing the near plane are clipped, and the cells it
+    // cuts give caps that start the rays inside the grid with the scalar of the near plane.
+    Scene scene;
+    scene.add(split_to_tetrahedra(make_block({5, 5, 5}, {0, 0, 0}, {1, 1, 1}, 0.3, wavy)));
+    Renderer r(scene, {});
+    ReferenceScene ref;
+    ref.grids.push_back(ref_of(scene.grids()[0]));
+    const auto tf = test_tf();
+    Camera cam;
+    cam.projection = Projection::perspective;
+    cam.eye = {0.46, 0.53, 0.61};
+    cam.centre = {0.52, 0.41, 0.0};
+    cam.fov_y_degrees = 75.0;
+    cam.width = cam.height = 48;
+    for (double near : {0.0, 0.15}) {  // automatic (1e-3 of the eye-centre distance), and deep in the block
+        cam.near_distance = near;
+        Image fast;
+        const FrameStats st = r.render(cam, tf, exact_options(), fast);
+        EXPECT_GT(st.cap_triangles, 0u);
+        EXPECT_GT(st.faces_clipped, 0u);
+        EXPECT_GT(st.culled_behind, 0u);
+        EXPECT_EQ(st.faces_drawn + st.culled_inactive + st.culled_behind + st.culled_outside + st.culled_no_pixel,
+                  st.faces);
+        EXPECT_LT(compare(fast, reference_render(ref, cam, tf), near == 0.0 ? "inside, perspective" : "inside, near 0.15"),
+                  1e-3);
+        XrayImage xf;
+        r.render_xray(cam, {0.3, 0.8}, exact_options(), xf);
+        EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, {0.3, 0.8}), "inside, x-ray"), 1e-3);
+    }
+    // Orthographic, the eye plane through the middle of the block.
+    Camera ortho;
+    ortho.eye = {0.5, 0.5, 0.45};
+    ortho.centre = {0.55, 0.45, -1.0};
+    ortho.ortho_height = 1.3;
+    ortho.width = ortho.height = 48;
+    Image fast;
+    const FrameStats st = r.render(ortho, tf, exact_options(), fast);
+    EXPECT_GT(st.cap_triangles, 0u);
+    EXPECT_LT(compare(fast, reference_render(ref, ortho, tf), "inside, orthographic"), 1e-3);
+}
+
+TEST(RenderReference, CameraInsideHexahedralBlock) {
+    // Hexahedra with a linear field (exact against the tetrahedra the reference marches):
+    // caps of cut hexahedra, whose cross-sections have up to six corners.
+    Scene scene;
+    scene.add(make_block({5, 4, 6}, {0, 0, 0}, {1, 0.8, 1.2}, 0.0, linear_field));
+    const Grid tets = split_to_tetrahedra(scene.grids()[0]);
+    Renderer r(scene, {});
+    ReferenceScene ref;
+    ref.grids.push_back(ref_of(tets));
+    const auto tf = test_tf();
+    Camera cam;
+    cam.projection = Projection::perspective;
+    cam.eye = {0.37, 0.44, 0.71};
+    cam.centre = {0.6, 0.3, 0.0};
+    cam.fov_y_degrees = 70.0;
+    cam.width = cam.height = 48;
+    Image fast;
+    const FrameStats st = r.render(cam, tf, exact_options(), fast);
+    EXPECT_GT(st.cap_triangles, 0u);
+    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "inside hex"), 1e-3);
+}

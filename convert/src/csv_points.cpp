@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <set>
+#include <cmath>
 #include <string_view>
 
 #include "polyvol/convert/file_io.hpp"
@@ -144,9 +145,18 @@ PointSet read_node_points(const std::string& path) {
         if (!counts) {
             if (w.size() < 2 || v[1] != 3.0 || v[0] < 0)
                 throw Error::at_line("the first line must be '<points> 3 [<attributes> [<markers>]]'", path, number);
-            n = static_cast<std::size_t>(v[0]);
-            n_attr = w.size() > 2 ? static_cast<std::size_t>(v[2]) : 0;
-            n_markers = w.size() > 3 ? static_cast<std::size_t>(v[3]) : 0;
+            // Whole numbers no larger than the file could hold, before anything is sized by them.
+            auto count_of = [&](std::size_t k, const char* what, double most) {
+                const double c = v[k];
+                if (!(c >= 0 && c <= most && c == std::floor(c)))
+                    throw Error::at_line(std::string(what) + " " + std::string(w[k]) +
+                                             " is not a whole number from 0 to " + std::to_string(std::size_t(most)),
+                                         path, number);
+                return static_cast<std::size_t>(c);
+            };
+            n = count_of(0, "point count", static_cast<double>(bytes.size()));
+            n_attr = w.size() > 2 ? count_of(2, "attribute count", 1000) : 0;
+            n_markers = w.size() > 3 ? count_of(3, "marker count", 1000) : 0;
             set.values.resize(n_attr);
             for (std::size_t k = 0; k < n_attr; ++k)
                 set.names.push_back(comment_names.size() == n_attr ? comment_names[k] : "attribute_" + std::to_string(k));

@@ -21,10 +21,10 @@ bool fits_int32(const std::vector<double>& v) {
 
 }  // namespace
 
-void attach_fields(Grid& g, std::vector<FileField>& fields, const std::string& file,
-                   std::span<const std::size_t> cell_of_grid_cell) {
+void attach_fields(PropertySet& vertex_properties, PropertySet& cell_properties, std::vector<FileField>& fields,
+                   const std::string& file, std::span<const std::size_t> cell_of_grid_cell) {
     for (FileField& f : fields) {
-        PropertySet& set = f.on_cells ? g.cell_properties : g.vertex_properties;
+        PropertySet& set = f.on_cells ? cell_properties : vertex_properties;
         const std::size_t nc = static_cast<std::size_t>(f.n_components);
         if (f.on_cells && !cell_of_grid_cell.empty()) {
             std::vector<double> picked(cell_of_grid_cell.size() * nc);
@@ -74,7 +74,7 @@ std::vector<std::size_t> unblanked_cells(std::array<Index, 3> dims, std::span<co
     return kept;
 }
 
-std::vector<OutField> out_fields(const Grid& g, std::span<const std::string> selected, const std::string& path) {
+std::vector<OutField> out_fields(const MeshView& g, std::span<const std::string> selected, const std::string& path) {
     for (const std::string& name : selected)
         if (!g.vertex_properties.contains(name) && !g.cell_properties.contains(name))
             throw Error("grid '" + g.name + "' has no vertex or cell field '" + name + "'", path);

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/mesh/grid.hpp"
 
 namespace polyvol::detail {
@@ -26,8 +27,12 @@ struct FileField {
 /// 3 -> glm::dvec3, any other count -> one scalar property per component "name_k".
 /// `cell_of_grid_cell`, when not empty, gives for each grid cell its index among the file's
 /// cells (files whose cells the reader skipped or split). Counts were checked by the reader.
-void attach_fields(Grid& g, std::vector<FileField>& fields, const std::string& file,
-                   std::span<const std::size_t> cell_of_grid_cell = {});
+void attach_fields(PropertySet& vertex_properties, PropertySet& cell_properties, std::vector<FileField>& fields,
+                   const std::string& file, std::span<const std::size_t> cell_of_grid_cell = {});
+inline void attach_fields(Grid& g, std::vector<FileField>& fields, const std::string& file,
+                          std::span<const std::size_t> cell_of_grid_cell = {}) {
+    attach_fields(g.vertex_properties, g.cell_properties, fields, file, cell_of_grid_cell);
+}
 
 /// Indices, among the (ni-1)(nj-1)(nk-1) hexahedra of a block, of those that IBLANK keeps
 /// (none of their corners is 0), as make_curvilinear_grid keeps them; empty when iblank is.
@@ -52,6 +57,6 @@ struct OutField {
 
 /// The vertex then cell properties `selected` names (all when empty); a name no property
 /// has is an error naming `path`.
-std::vector<OutField> out_fields(const Grid& g, std::span<const std::string> selected, const std::string& path);
+std::vector<OutField> out_fields(const MeshView& g, std::span<const std::string> selected, const std::string& path);
 
 }  // namespace polyvol::detail

@@ -1,10 +1,18 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/file_io.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <cstring>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "polyvol/mesh/memory.hpp"
 
 namespace polyvol {
 
@@ -15,6 +23,10 @@ std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
     // read is still read to its end.
     std::error_code ec;
     const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > memory_limit()) {
+        std::fclose(f);
+        check_memory(size, "reading the file whole", path);
+    }
     std::vector<std::uint8_t> bytes(ec ? 0 : static_cast<std::size_t>(size));
     std::size_t n = bytes.empty() ? 0 : std::fread(bytes.data(), 1, bytes.size(), f);
     bytes.resize(n);
@@ -26,5 +38,44 @@ std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
     return bytes;
 }
 
+MappedFile::MappedFile(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) throw Error(std::string("cannot open: ") + std::strerror(errno), path);
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+        // MAP_POPULATE maps the whole file at once instead of faulting page by page.
+        void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+        if (p != MAP_FAILED) {
+            ::madvise(p, static_cast<std::size_t>(st.st_size), MADV_SEQUENTIAL);
+            data_ = static_cast<const std::uint8_t*>(p);
+            size_ = static_cast<std::size_t>(st.st_size);
+            mapped_ = true;
+        }
+    }
+    ::close(fd);
+    if (!mapped_) {
+        copy_ = read_file_bytes(path);
+        data_ = copy_.data();
+        size_ = copy_.size();
+    }
+}
+
+MappedFile::MappedFile(MappedFile&& o) noexcept
+    : data_(o.data_), size_(o.size_), mapped_(o.mapped_), copy_(std::move(o.copy_)) {
+    if (!mapped_) data_ = copy_.data();
+    o.data_ = nullptr, o.size_ = 0, o.mapped_ = false;
+}
+
+void MappedFile::drop_before(std::size_t offset) const {
+    if (!mapped_) return;
+    static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    const std::size_t n = std::min(offset, size_) / page * page;
+    // A private, read-only file mapping: dropped pages are read back from the file.
+    if (n) ::madvise(const_cast<std::uint8_t*>(data_), n, MADV_DONTNEED);
+}
+
+MappedFile::~MappedFile() {
+    if (mapped_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
+}
 
 }  // namespace polyvol

@@ -60,9 +60,9 @@ int element_nodes(long type) {
 
 class GmshReader {
 public:
-    GmshReader(std::vector<std::uint8_t> bytes, std::string file)
+    GmshReader(MappedFile bytes, std::string file)
         : bytes_(std::move(bytes)), file_(std::move(file)), tc_(bytes_, file_) {}
-    Grid read();
+    MeshData read();
 
 private:
     void read_format();
@@ -91,10 +91,20 @@ private:
             tc_.fail(std::string(what) + " count " + std::to_string(n) + " exceeds what the file can hold");
         return static_cast<std::size_t>(n);
     }
+    /// fail_node(k, message) raises the error of the element's k-th node.
+    template <class FailNode>
     void add_element(long type, std::uint64_t tag, const std::uint64_t* nodes, std::int32_t physical,
-                     std::int32_t geometrical, const std::function<void(std::size_t, const std::string&)>& fail_node);
+                     std::int32_t geometrical, FailNode&& fail_node);
+    /// Room for `n` more elements of `nv` vertices, grown geometrically (blocks come one by one).
+    void reserve_elements(std::size_t n, std::size_t nv) {
+        auto grow = [](auto& v, std::size_t more) {
+            if (v.size() + more > v.capacity()) detail::reserve_huge(v, std::max(v.size() + more, 2 * v.capacity()));
+        };
+        grow(cells_.type, n), grow(cells_.vertices.values(), n * nv);
+        grow(physical_, n), grow(geometrical_, n), grow(element_tags_, n);
+    }
 
-    std::vector<std::uint8_t> bytes_;
+    MappedFile bytes_;
     std::string file_;
     TextCursor tc_;
     int version_ = 0;  // 22 or 41
@@ -250,13 +260,15 @@ void GmshReader::read_nodes() {
         const std::size_t n = count(read_size(c), 8 * 3, "node");
         read_size(c);
         read_size(c);
-        positions_.reserve(n);
-        node_tags_.reserve(n);
+        detail::reserve_huge(positions_, n);
+        detail::reserve_huge(node_tags_, n);
         std::vector<double> xyz;
         for (std::size_t b = 0; b < n_blocks; ++b) {
             const int dim = c.read<std::int32_t>("an entity dimension");
             c.read<std::int32_t>("an entity tag");
             const int parametric = c.read<std::int32_t>("a parametric flag");
+            // The parametric coordinates per node are as many as the entity's dimension.
+            if (parametric && (dim < 0 || dim > 3)) c.fail("entity dimension " + std::to_string(dim) + "; 0 to 3 expected");
             const std::size_t nb = count(read_size(c), 8 * 3, "node");
             if (node_tags_.size() + nb > n) c.fail("node blocks hold more nodes than the header's " + std::to_string(n));
             const std::size_t first = node_tags_.size();
@@ -275,14 +287,16 @@ void GmshReader::read_nodes() {
         }
         if (positions_.size() != n) c.fail("node blocks hold " + std::to_string(positions_.size()) + " nodes; the header says " + std::to_string(n));
         tc_.seek(c.offset());
+        bytes_.drop_before(c.offset());
     }
     if (positions_.size() >= invalid_index) tc_.fail("too many nodes");
     nodes_.build(node_tags_);
     expect_end("Nodes");
 }
 
+template <class FailNode>
 void GmshReader::add_element(long type, std::uint64_t tag, const std::uint64_t* nodes, std::int32_t physical,
-                             std::int32_t geometrical, const std::function<void(std::size_t, const std::string&)>& fail_node) {
+                             std::int32_t geometrical, FailNode&& fail_node) {
     const auto ft = detail::from_gmsh_code(type);
     if (!ft) {
         ++skipped_;
@@ -400,15 +414,24 @@ void GmshReader::read_elements() {
             total += ne;
             if (total > n) c.fail("element blocks hold more elements than the header's " + std::to_string(n));
             const std::size_t per = 1 + std::size_t(nn);
-            block.resize(ne * per);
-            const std::size_t at = c.offset();
-            if (size_bytes_ == 8) c.read_array<std::uint64_t>(block.size(), block.data(), "an element block");
-            else c.read_array<std::uint32_t>(block.size(), block.data(), "an element block");
+            if (ne * per > c.remaining() / std::size_t(size_bytes_)) c.skip(ne * per * std::size_t(size_bytes_));  // fails: ends early
             const auto ph = volume_physical_.find(entity);
             const std::int32_t physical = dim == 3 && ph != volume_physical_.end() ? ph->second : 0;
-            for (std::size_t e = 0; e < ne; ++e)
-                add_element(type, block[e * per], block.data() + e * per + 1, physical, entity,
-                            [&](std::size_t k, const std::string& m) { c.fail(m, at + (e * per + 1 + k) * std::size_t(size_bytes_)); });
+            if (detail::from_gmsh_code(type)) reserve_elements(ne, std::size_t(nn));
+            // The block in bulk, a chunk at a time: no copy of the whole block, and the
+            // file's pages go once parsed.
+            constexpr std::size_t chunk = 65536;
+            block.resize(std::min(ne, chunk) * per);
+            for (std::size_t e0 = 0; e0 < ne; e0 += chunk) {
+                const std::size_t m = std::min(chunk, ne - e0);
+                const std::size_t at = c.offset();
+                if (size_bytes_ == 8) c.read_array<std::uint64_t>(m * per, block.data(), "an element block");
+                else c.read_array<std::uint32_t>(m * per, block.data(), "an element block");
+                for (std::size_t e = 0; e < m; ++e)
+                    add_element(type, block[e * per], block.data() + e * per + 1, physical, entity,
+                                [&](std::size_t k, const std::string& msg) { c.fail(msg, at + (e * per + 1 + k) * std::size_t(size_bytes_)); });
+                bytes_.drop_before(c.offset());
+            }
         }
         if (total != n) c.fail("element blocks hold " + std::to_string(total) + " elements; the header says " + std::to_string(n));
         tc_.seek(c.offset());
@@ -485,7 +508,7 @@ void GmshReader::read_data(bool on_cells) {
     fields_.push_back(std::move(f));
 }
 
-Grid GmshReader::read() {
+MeshData GmshReader::read() {
     read_format();
     while (!tc_.at_end()) {
         const std::string_view t = tc_.token();
@@ -503,29 +526,36 @@ Grid GmshReader::read() {
     if (skipped_)
         std::fprintf(stderr, "polyvol: %s: %zu points, lines and surface elements skipped\n", file_.c_str(), skipped_);
     const bool any_physical = std::any_of(physical_.begin(), physical_.end(), [](std::int32_t p) { return p != 0; });
-    Grid g = detail::make_grid_from_file(file_, detail::file_stem(file_), std::move(positions_), std::move(cells_));
-    detail::add_property_from_file(file_, g.cell_properties, "gmsh:geometrical", std::move(geometrical_));
-    if (any_physical) detail::add_property_from_file(file_, g.cell_properties, "gmsh:physical", std::move(physical_));
-    detail::attach_fields(g, fields_, file_);
-    return g;
+    MeshData m;
+    m.name = detail::file_stem(file_);
+    m.positions = std::move(positions_);
+    m.cells = std::move(cells_);
+    m.vertex_properties.set_n_entities(m.positions.size());
+    m.cell_properties.set_n_entities(m.cells.size());
+    detail::add_property_from_file(file_, m.cell_properties, "gmsh:geometrical", std::move(geometrical_));
+    if (any_physical) detail::add_property_from_file(file_, m.cell_properties, "gmsh:physical", std::move(physical_));
+    detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_);
+    return m;
 }
 
 // ---- writing
 
 class GmshWriter {
 public:
-    GmshWriter(const Grid& g, const std::string& path, const WriteOptions& o)
+    GmshWriter(const MeshView& g, const std::string& path, const WriteOptions& o)
         : g_(g), path_(path), binary_(o.encoding != Encoding::ascii), v41_(o.gmsh_version == 41) {
         if (o.gmsh_version != 41 && o.gmsh_version != 22)
             throw Error("Gmsh version must be 41 or 22, not " + std::to_string(o.gmsh_version), path);
         for (auto& f : detail::out_fields(g, o.fields, path))
             if (f.name != "gmsh:physical" && f.name != "gmsh:geometrical") fields_.push_back(f);
-        const std::size_t nc = g.topology.n_cells();
+        const std::size_t nc = g.n_cells();
         const auto* ph = g.cell_properties.find<std::int32_t>("gmsh:physical");
         const auto* ge = g.cell_properties.find<std::int32_t>("gmsh:geometrical");
-        physical_ = ph ? *ph : std::vector<std::int32_t>(nc, 0);
+        // Without physical groups the volume gets group 1: readers such as meshio need one
+        // for every entity that has elements.
+        physical_ = ph ? *ph : std::vector<std::int32_t>(nc, 1);
         geometrical_ = ge ? *ge : std::vector<std::int32_t>(nc, 1);
-        for (CellType t : g.topology.cells().type)
+        for (CellType t : g.cells.type)
             if (t == CellType::polyhedron) throw Error("Gmsh files have no polyhedra; grid '" + g.name + "' has some", path);
         // MSH 2.2 numbers nodes and elements with int32; 4.1 uses size_t.
         constexpr std::size_t int32_max = 2147483647;
@@ -534,36 +564,42 @@ public:
     }
 
     void write() {
-        b_.text(v41_ ? (binary_ ? "$MeshFormat\n4.1 1 8\n" : "$MeshFormat\n4.1 0 8\n")
-                     : (binary_ ? "$MeshFormat\n2.2 1 8\n" : "$MeshFormat\n2.2 0 8\n"));
-        if (binary_) b_.value<std::int32_t>(1), b_.byte('\n');
-        b_.text("$EndMeshFormat\n");
-        if (v41_) write41();
-        else write22();
-        for (const auto& f : fields_) write_view(f);
-        b_.write_to(path_);
+        detail::ByteBuffer::stream_to(path_, [&](detail::ByteBuffer& b) {
+            b_ = &b;
+            write_all();
+        });
     }
 
 private:
+    void write_all() {
+        b_->text(v41_ ? (binary_ ? "$MeshFormat\n4.1 1 8\n" : "$MeshFormat\n4.1 0 8\n")
+                     : (binary_ ? "$MeshFormat\n2.2 1 8\n" : "$MeshFormat\n2.2 0 8\n"));
+        if (binary_) b_->value<std::int32_t>(1), b_->byte('\n');
+        b_->text("$EndMeshFormat\n");
+        if (v41_) write41();
+        else write22();
+        for (const auto& f : fields_) write_view(f);
+    }
+
     void num(double v) {
-        b_.number(v);
+        b_->number(v);
     }
     void write22() {
         const std::size_t n = g_.positions.size();
-        b_.text("$Nodes\n" + std::to_string(n) + "\n");
+        b_->text("$Nodes\n" + std::to_string(n) + "\n");
         for (std::size_t i = 0; i < n; ++i) {
             const auto& p = g_.positions[i];
             if (binary_) {
-                b_.value(static_cast<std::int32_t>(i + 1));
-                b_.value(p.x), b_.value(p.y), b_.value(p.z);
+                b_->value(static_cast<std::int32_t>(i + 1));
+                b_->value(p.x), b_->value(p.y), b_->value(p.z);
             } else {
-                b_.number(i + 1), b_.byte(' '), num(p.x), b_.byte(' '), num(p.y), b_.byte(' '), num(p.z), b_.byte('\n');
+                b_->number(i + 1), b_->byte(' '), num(p.x), b_->byte(' '), num(p.y), b_->byte(' '), num(p.z), b_->byte('\n');
             }
         }
-        if (binary_) b_.byte('\n');
-        b_.text("$EndNodes\n");
-        const CellArrays& cells = g_.topology.cells();
-        b_.text("$Elements\n" + std::to_string(cells.size()) + "\n");
+        if (binary_) b_->byte('\n');
+        b_->text("$EndNodes\n");
+        const CellArrays& cells = g_.cells;
+        b_->text("$Elements\n" + std::to_string(cells.size()) + "\n");
         std::size_t c = 0;
         while (c < cells.size()) {
             // Binary elements go in blocks of one type: consecutive cells of the same type.
@@ -572,47 +608,47 @@ private:
             const CellType t = cells.type[c];
             const int nv = descriptor(t).n_vertices;
             if (binary_) {
-                b_.value<std::int32_t>(detail::gmsh_code(t));
-                b_.value(static_cast<std::int32_t>(e - c));
-                b_.value<std::int32_t>(2);
+                b_->value<std::int32_t>(detail::gmsh_code(t));
+                b_->value(static_cast<std::int32_t>(e - c));
+                b_->value<std::int32_t>(2);
             }
             for (std::size_t k = c; k < e; ++k) {
                 Index out[8];
                 detail::from_vtk_order(detail::vtk_from_gmsh, t, cells.vertices[k].data(), out);
                 if (binary_) {
-                    b_.value(static_cast<std::int32_t>(k + 1));
-                    b_.value(physical_[k]);
-                    b_.value(geometrical_[k]);
-                    for (int v = 0; v < nv; ++v) b_.value(static_cast<std::int32_t>(out[v] + 1));
+                    b_->value(static_cast<std::int32_t>(k + 1));
+                    b_->value(physical_[k]);
+                    b_->value(geometrical_[k]);
+                    for (int v = 0; v < nv; ++v) b_->value(static_cast<std::int32_t>(out[v] + 1));
                 } else {
-                    b_.number(k + 1), b_.byte(' '), b_.number(detail::gmsh_code(t)), b_.text(" 2 ");
-                    b_.number(physical_[k]), b_.byte(' '), b_.number(geometrical_[k]);
-                    for (int v = 0; v < nv; ++v) b_.byte(' '), b_.number(out[v] + 1);
-                    b_.byte('\n');
+                    b_->number(k + 1), b_->byte(' '), b_->number(detail::gmsh_code(t)), b_->text(" 2 ");
+                    b_->number(physical_[k]), b_->byte(' '), b_->number(geometrical_[k]);
+                    for (int v = 0; v < nv; ++v) b_->byte(' '), b_->number(out[v] + 1);
+                    b_->byte('\n');
                 }
             }
             c = e;
         }
-        if (binary_) b_.byte('\n');
-        b_.text("$EndElements\n");
+        if (binary_) b_->byte('\n');
+        b_->text("$EndElements\n");
     }
 
     void size(std::uint64_t v) {
-        if (binary_) b_.value(v);
-        else b_.number(v);
+        if (binary_) b_->value(v);
+        else b_->number(v);
     }
     void i32(std::int32_t v) {
-        if (binary_) b_.value(v);
-        else b_.number(v);
+        if (binary_) b_->value(v);
+        else b_->number(v);
     }
     void sep(char c = ' ') {
-        if (!binary_) b_.byte(c);
+        if (!binary_) b_->byte(c);
     }
 
     void write41() {
         // Volume entities: one per distinct (geometrical, physical) pair. A geometrical tag
         // that comes with several physical tags gets fresh entity tags for all but the first.
-        const CellArrays& cells = g_.topology.cells();
+        const CellArrays& cells = g_.cells;
         std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> entity_of;
         std::map<std::int32_t, int> uses;
         std::int32_t next = 1;
@@ -624,14 +660,14 @@ private:
             if (it == entity_of.end()) it = entity_of.emplace(key, uses[key.first]++ == 0 ? key.first : next++).first;
             entity[c] = it->second;
         }
-        b_.text("$Entities\n");
+        b_->text("$Entities\n");
         size(0), sep(), size(0), sep(), size(0), sep(), size(entity_of.size()), sep('\n');
-        const Bounds box = g_.bounds();
+        const Bounds box = g_.bounds();  // of the whole grid: one box serves every entity
         for (const auto& [key, tag] : entity_of) {
             i32(tag);
             for (double v : {box.min.x, box.min.y, box.min.z, box.max.x, box.max.y, box.max.z}) {
                 sep();
-                if (binary_) b_.value(v);
+                if (binary_) b_->value(v);
                 else num(v);
             }
             sep();
@@ -639,23 +675,31 @@ private:
             else size(0);
             sep(), size(0), sep('\n');
         }
-        if (binary_) b_.byte('\n');
-        b_.text("$EndEntities\n");
+        if (binary_) b_->byte('\n');
+        b_->text("$EndEntities\n");
 
         const std::size_t n = g_.positions.size();
         const std::int32_t node_entity = entity_of.empty() ? 1 : entity_of.begin()->second;
-        b_.text("$Nodes\n");
+        b_->text("$Nodes\n");
         size(n ? 1 : 0), sep(), size(n), sep(), size(n ? 1 : 0), sep(), size(n), sep('\n');
         if (n) {
             i32(3), sep(), i32(node_entity), sep(), i32(0), sep(), size(n), sep('\n');
-            for (std::size_t i = 0; i < n; ++i) size(i + 1), sep('\n');
-            for (const auto& p : g_.positions) {
-                if (binary_) b_.value(p.x), b_.value(p.y), b_.value(p.z);
-                else num(p.x), b_.byte(' '), num(p.y), b_.byte(' '), num(p.z), b_.byte('\n');
+            if (binary_) {  // tags 1..n, then the coordinates, in bulk
+                std::vector<std::uint64_t> tags(std::min<std::size_t>(n, 8192));
+                for (std::size_t i0 = 0; i0 < n; i0 += tags.size()) {
+                    const std::size_t m = std::min(tags.size(), n - i0);
+                    for (std::size_t i = 0; i < m; ++i) tags[i] = i0 + i + 1;
+                    b_->raw(tags.data(), m * sizeof(std::uint64_t));
+                }
+                b_->values<double>(std::span(&g_.positions[0].x, 3 * n));
+            } else {
+                for (std::size_t i = 0; i < n; ++i) size(i + 1), sep('\n');
+                for (const auto& p : g_.positions)
+                    num(p.x), b_->byte(' '), num(p.y), b_->byte(' '), num(p.z), b_->byte('\n');
             }
         }
-        if (binary_) b_.byte('\n');
-        b_.text("$EndNodes\n");
+        if (binary_) b_->byte('\n');
+        b_->text("$EndNodes\n");
 
         // Element blocks: consecutive cells of one entity and type.
         std::vector<std::pair<std::size_t, std::size_t>> blocks;
@@ -665,12 +709,28 @@ private:
             blocks.push_back({c, e});
             c = e;
         }
-        b_.text("$Elements\n");
+        b_->text("$Elements\n");
         size(blocks.size()), sep(), size(cells.size()), sep(), size(cells.size() ? 1 : 0), sep(), size(cells.size()), sep('\n');
         for (const auto& [c, e] : blocks) {
             const CellType t = cells.type[c];
             const int nv = descriptor(t).n_vertices;
             i32(3), sep(), i32(entity[c]), sep(), i32(detail::gmsh_code(t)), sep(), size(e - c), sep('\n');
+            if (binary_) {  // rows of tag + nodes, a chunk of elements at a time
+                const std::size_t per = 1 + std::size_t(nv);
+                std::vector<std::uint64_t> rows(std::min<std::size_t>(e - c, 4096) * per);
+                for (std::size_t k0 = c; k0 < e; k0 += rows.size() / per) {
+                    const std::size_t m = std::min(rows.size() / per, e - k0);
+                    for (std::size_t k = 0; k < m; ++k) {
+                        Index out[8];
+                        detail::from_vtk_order(detail::vtk_from_gmsh, t, cells.vertices[k0 + k].data(), out);
+                        std::uint64_t* r = rows.data() + k * per;
+                        r[0] = k0 + k + 1;
+                        for (int v = 0; v < nv; ++v) r[1 + v] = std::uint64_t(out[v]) + 1;
+                    }
+                    b_->raw(rows.data(), m * per * sizeof(std::uint64_t));
+                }
+                continue;
+            }
             for (std::size_t k = c; k < e; ++k) {
                 Index out[8];
                 detail::from_vtk_order(detail::vtk_from_gmsh, t, cells.vertices[k].data(), out);
@@ -679,45 +739,45 @@ private:
                 sep('\n');
             }
         }
-        if (binary_) b_.byte('\n');
-        b_.text("$EndElements\n");
+        if (binary_) b_->byte('\n');
+        b_->text("$EndElements\n");
     }
 
     void write_view(const detail::OutField& f) {
         const int nc = f.n_components;
-        b_.text(f.on_cells ? "$ElementData\n" : "$NodeData\n");
+        b_->text(f.on_cells ? "$ElementData\n" : "$NodeData\n");
         std::string name = f.name;
         std::replace(name.begin(), name.end(), '"', '\'');
-        b_.text("1\n\"" + name + "\"\n1\n0\n3\n0\n" + std::to_string(nc) + "\n" + std::to_string(f.n) + "\n");
+        b_->text("1\n\"" + name + "\"\n1\n0\n3\n0\n" + std::to_string(nc) + "\n" + std::to_string(f.n) + "\n");
         for (std::size_t i = 0; i < f.n; ++i) {
             if (binary_) {
-                b_.value(static_cast<std::int32_t>(i + 1));
-                for (int k = 0; k < nc; ++k) b_.value(f.component(i, k));
+                b_->value(static_cast<std::int32_t>(i + 1));
+                for (int k = 0; k < nc; ++k) b_->value(f.component(i, k));
             } else {
-                b_.number(i + 1);
-                for (int k = 0; k < nc; ++k) b_.byte(' '), num(f.component(i, k));
-                b_.byte('\n');
+                b_->number(i + 1);
+                for (int k = 0; k < nc; ++k) b_->byte(' '), num(f.component(i, k));
+                b_->byte('\n');
             }
         }
-        if (binary_) b_.byte('\n');
-        b_.text(f.on_cells ? "$EndElementData\n" : "$EndNodeData\n");
+        if (binary_) b_->byte('\n');
+        b_->text(f.on_cells ? "$EndElementData\n" : "$EndNodeData\n");
     }
 
-    const Grid& g_;
+    const MeshView& g_;
     std::string path_;
     bool binary_, v41_;
     std::vector<detail::OutField> fields_;
     std::vector<std::int32_t> physical_, geometrical_;
-    detail::ByteBuffer b_;
+    detail::ByteBuffer* b_ = nullptr;  ///< the output, while write() runs
 };
 
 }  // namespace
 
-Grid read_gmsh(const std::string& path) {
-    return GmshReader(read_file_bytes(path), path).read();
-}
+MeshData read_gmsh_data(const std::string& path) { return GmshReader(MappedFile(path), path).read(); }
 
-void write_gmsh(const Grid& grid, const std::string& path, const WriteOptions& options) {
+Grid read_gmsh(const std::string& path) { return to_grid(read_gmsh_data(path), path); }
+
+void write_gmsh(const MeshView& grid, const std::string& path, const WriteOptions& options) {
     GmshWriter(grid, path, options).write();
 }
 

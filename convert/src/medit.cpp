@@ -406,11 +406,11 @@ const char* keyword_name(int code) {
 
 }  // namespace
 
-void write_medit(const Grid& g, const std::string& path, const WriteOptions& options) {
+void write_medit(const MeshView& g, const std::string& path, const WriteOptions& options) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     const bool binary = ext == ".meshb" || (ext != ".mesh" && options.encoding != Encoding::ascii);
-    const CellArrays& cells = g.topology.cells();
+    const CellArrays& cells = g.cells;
     for (CellType t : cells.type)
         if (t == CellType::polyhedron) throw Error("Medit files have no polyhedra; grid '" + g.name + "' has some", path);
     const auto fields = detail::out_fields(g, options.fields, path);

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "plot3d_layout.hpp"
+#include "polyvol/mesh/memory.hpp"
 
 namespace polyvol {
 
@@ -203,16 +204,34 @@ Plot3dFileReport detect_plot3d_layout(const std::string& path, Plot3dFileKind ki
     return open_file(path, kind, options).report;
 }
 
+namespace {
+
+/// What reading the blocks of `h` will hold, before reading them: positions, IBLANK, the Q
+/// file's 11 stored and derived values a point, and the topology's ~6 faces a point.
+std::uint64_t estimate_bytes(const Header& h, bool with_q) {
+    const std::uint64_t per_point = sizeof(glm::dvec3) + sizeof(std::int32_t) + (with_q ? 11 * sizeof(double) : 0) +
+                                    6 * 8 * sizeof(Index);
+    std::uint64_t points = 0;
+    for (const auto& b : h.blocks) points = saturating_add(points, b.points);
+    return saturating_mul(points, per_point);
+}
+
+}  // namespace
+
 Plot3dData read_plot3d_data(const std::string& grid_path, const std::string& q_path,
                             std::span<const std::string> function_paths, const Plot3dOptions& options) {
     Plot3dData data;
     std::vector<Block> blocks;
+    const bool has_q = !q_path.empty();
     {
         OpenFile f = open_file(grid_path, Plot3dFileKind::grid, options);
+        check_memory(estimate_bytes(f.detection.header, has_q),
+                     "the grid's " + plot3d::describe_blocks(f.detection.header, 3) + " points" +
+                         (has_q ? " with their Q fields" : "") + " and faces",
+                     grid_path);
         blocks = read_grid_file(f);
         data.files.push_back(std::move(f.report));
     }
-    const bool has_q = !q_path.empty();
     if (has_q) {
         OpenFile f = open_file(q_path, Plot3dFileKind::q, options);
         read_q_file(f, blocks, grid_path);

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include "polyvol/convert/gmsh.hpp"
 #include "polyvol/convert/medit.hpp"
@@ -170,9 +171,19 @@ void check_magic(const std::string& path, FileFormat format) {
     }
 }
 
-Scene load_scene(std::span<const std::string> specs, const LoadOptions& options) {
-    Scene scene;
-    for (const std::string& spec : specs) {
+namespace {
+
+/// Where load_spec puts what it reads: grids from readers that build faces, meshes (no
+/// faces) from those that can leave them out, and opaque surfaces.
+struct SpecSink {
+    std::function<void(Grid)> grid;
+    std::function<void(MeshData, const std::string& file)> mesh;
+    std::function<void(Surface)> surface;
+};
+
+/// The one dispatch from a spec to its reader, for load_scene and load_meshes.
+void load_spec(const std::string& spec, const LoadOptions& options, const SpecSink& sink) {
+    {
         const auto parts = split_spec(spec);
         const std::string& main_file = parts[0];
         const auto format = options.format ? options.format : format_from_extension(main_file);
@@ -188,51 +199,81 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
                     else if (q.empty()) q = parts[i];
                     else throw Error("a PLOT3D grid takes one Q file; a second one is given", parts[i]);
                 }
-                for (Grid& g : read_plot3d(main_file, q, functions, options.plot3d)) scene.add(std::move(g));
+                for (Grid& g : read_plot3d(main_file, q, functions, options.plot3d)) sink.grid(std::move(g));
                 break;
             }
             case FileFormat::vtk_legacy:
                 only_one_file(parts, "VTK");
-                scene.add(read_vtk_legacy(main_file));
+                if (is_vtk_polydata(main_file)) sink.surface(read_vtk_polydata(main_file));  // an opaque surface
+                else sink.mesh(read_vtk_legacy_data(main_file), main_file);
                 break;
             case FileFormat::vtu:
             case FileFormat::vts:
                 only_one_file(parts, "VTK XML");
-                scene.add(read_vtk_xml(main_file));
+                sink.mesh(read_vtk_xml_data(main_file), main_file);
                 break;
             case FileFormat::vtm:
                 only_one_file(parts, "VTK multi-block");
-                for (Grid& g : read_vtm(main_file)) scene.add(std::move(g));
+                for (MeshData& m : read_vtm_data(main_file)) sink.mesh(std::move(m), main_file);
                 break;
             case FileFormat::gmsh:
                 only_one_file(parts, "Gmsh");
-                scene.add(read_gmsh(main_file));
+                sink.mesh(read_gmsh_data(main_file), main_file);
                 break;
             case FileFormat::tetgen:
                 // "a.node+a.ele" names the pair explicitly; either one alone finds the other.
                 for (std::size_t i = 1; i < parts.size(); ++i)
                     if (std::filesystem::path(parts[i]).replace_extension() != std::filesystem::path(main_file).replace_extension())
                         throw Error("TetGen files of one mesh share their base name; " + parts[i] + " does not", main_file);
-                scene.add(read_tetgen(main_file));
+                sink.grid(read_tetgen(main_file));
                 break;
             case FileFormat::off:
                 only_one_file(parts, "OFF");
-                scene.add(read_off_tetrahedra(main_file));
+                sink.grid(read_off_tetrahedra(main_file));
                 break;
             case FileFormat::medit:
                 if (parts.size() > 2) throw Error("a Medit mesh takes one solution file", main_file);
-                scene.add(read_medit(main_file, parts.size() == 2 ? parts[1] : std::string()));
+                sink.grid(read_medit(main_file, parts.size() == 2 ? parts[1] : std::string()));
                 break;
             case FileFormat::surface: {
                 only_one_file(parts, "surface");
                 Surface s = read_surface(main_file);
                 s.name = std::filesystem::path(main_file).stem().string();
-                scene.add_surface(std::move(s));
+                sink.surface(std::move(s));
                 break;
             }
         }
     }
+}
+
+}  // namespace
+
+Scene load_scene(std::span<const std::string> specs, const LoadOptions& options) {
+    Scene scene;
+    const SpecSink sink{[&](Grid g) { scene.add(std::move(g)); },
+                        [&](MeshData m, const std::string& file) { scene.add(to_grid(std::move(m), file)); },
+                        [&](Surface s) { scene.add_surface(std::move(s)); }};
+    for (const std::string& spec : specs) load_spec(spec, options, sink);
     return scene;
+}
+
+std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options) {
+    std::vector<MeshData> meshes;
+    auto add = [&](MeshData m) {  // names made unique as Scene::add makes them
+        auto taken = [&](const std::string& n) {
+            return std::any_of(meshes.begin(), meshes.end(), [&](const MeshData& o) { return o.name == n; });
+        };
+        if (taken(m.name)) {
+            const std::string base = m.name;
+            for (int n = 2; taken(m.name = base + "~" + std::to_string(n)); ++n) {}
+        }
+        meshes.push_back(std::move(m));
+    };
+    const SpecSink sink{[&](Grid g) { add(to_mesh_data(std::move(g))); },
+                        [&](MeshData m, const std::string&) { add(std::move(m)); },
+                        [](Surface) {}};
+    for (const std::string& spec : specs) load_spec(spec, options, sink);
+    return meshes;
 }
 
 namespace {
@@ -283,33 +324,46 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
 
 }  // namespace
 
-void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options) {
+void write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
+                  const WriteOptions& options) {
+    if (format == FileFormat::vtm) return write_vtm(meshes, path, options);
+    if (meshes.size() != 1)
+        throw Error("the scene has " + std::to_string(meshes.size()) + " grids; a " + std::string(format_name(format)) +
+                        " file holds one (write .vtm for several)",
+                    path);
+    if (format == FileFormat::plot3d || format == FileFormat::surface)
+        throw Error("writing " + std::string(format_name(format)) + " files needs the grids' faces (write_scene)", path);
+    const MeshView& g = meshes[0];
     switch (format) {
-        case FileFormat::vtk_legacy: return write_vtk_legacy(grid, path, options);
-        case FileFormat::vtu: return write_vtu(grid, path, options);
-        case FileFormat::vts: return write_vts(grid, path, options);
-        case FileFormat::vtm: return write_vtm(std::span<const Grid>(&grid, 1), path, options);
-        case FileFormat::gmsh: return write_gmsh(grid, path, options);
-        case FileFormat::tetgen: return write_tetgen(grid, path, options);
-        case FileFormat::medit: return write_medit(grid, path, options);
-        case FileFormat::plot3d: return write_plot3d_grids(std::span<const Grid>(&grid, 1), path, options);
-        case FileFormat::surface: {
-            const Surface s = boundary_surface(grid);
-            return write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
-        }
+        case FileFormat::vtk_legacy: return write_vtk_legacy(g, path, options);
+        case FileFormat::vtu: return write_vtu(g, path, options);
+        case FileFormat::vts: return write_vts(g, path, options);
+        case FileFormat::gmsh: return write_gmsh(g, path, options);
+        case FileFormat::tetgen: return write_tetgen(g, path, options);
+        case FileFormat::medit: return write_medit(g, path, options);
+        case FileFormat::vtm:
+        case FileFormat::plot3d:
+        case FileFormat::surface:
         case FileFormat::off: break;
     }
     throw Error("writing " + std::string(format_name(format)) + " files is not supported here", path);
 }
 
+void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options) {
+    if (format == FileFormat::plot3d) return write_plot3d_grids(std::span<const Grid>(&grid, 1), path, options);
+    if (format == FileFormat::surface) {
+        const Surface s = boundary_surface(grid);
+        return write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
+    }
+    const MeshView view(grid);
+    write_meshes(std::span<const MeshView>(&view, 1), path, format, options);
+}
+
 void write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options) {
-    if (format == FileFormat::vtm) return write_vtm(scene.grids(), path, options);
     if (format == FileFormat::plot3d) return write_plot3d_grids(scene.grids(), path, options);
-    if (scene.size() != 1)
-        throw Error("the scene has " + std::to_string(scene.size()) + " grids; a " + std::string(format_name(format)) +
-                        " file holds one (write .vtm for several)",
-                    path);
-    write_grid(scene.grids()[0], path, format, options);
+    if (format == FileFormat::surface && scene.size() == 1) return write_grid(scene.grids()[0], path, format, options);
+    const std::vector<MeshView> views(scene.grids().begin(), scene.grids().end());
+    write_meshes(views, path, format, options);
 }
 
 }  // namespace polyvol

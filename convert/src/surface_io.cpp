@@ -7,8 +7,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
@@ -16,6 +20,8 @@
 #include <glm/geometric.hpp>
 
 #include "polyvol/convert/file_io.hpp"
+
+#include "byte_buffer.hpp"
 
 namespace polyvol {
 
@@ -69,8 +75,6 @@ public:
     }
 };
 
-/// Rows of a polygon split into triangles from its smallest index (quads along the diagonal
-/// through it), keeping the polygon's orientation.
 /// ": messages", or nothing. (Not `": " + s`: GCC 12 warns falsely, -Wrestrict.)
 std::string colon_then(const std::string& messages) {
     std::string s;
@@ -78,11 +82,127 @@ std::string colon_then(const std::string& messages) {
     return s;
 }
 
-template <class Out>
-void triangulate_from_smallest(std::span<const Index> poly, Out&& out) {
-    const std::size_t n = poly.size();
-    const std::size_t s = static_cast<std::size_t>(std::min_element(poly.begin(), poly.end()) - poly.begin());
-    for (std::size_t i = 1; i + 1 < n; ++i) out(poly[s], poly[(s + i) % n], poly[(s + i + 1) % n]);
+/// OpenMesh's PLY reader trusts the header: a "property" line before any "element" line
+/// crashes it (OpenMesh 9.0, found by fuzz/fuzz_surface). The header is checked here first:
+/// "ply", then known keywords only, every property after an element, up to "end_header".
+void check_ply_header(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    const auto file_size = std::filesystem::file_size(path);
+    std::string line;
+    std::uint64_t number = 0;
+    bool element_seen = false;
+    while (std::getline(in, line)) {
+        ++number;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        std::istringstream words(line);
+        std::string keyword;
+        words >> keyword;
+        if (number == 1) {
+            if (keyword != "ply") throw Error::at_line("a PLY file starts with 'ply'", path, 1);
+            continue;
+        }
+        if (keyword == "end_header") return;
+        if (keyword == "element") {
+            element_seen = true;
+            // OpenMesh reserves by the count: no more elements than the file has bytes.
+            std::string name;
+            double count = -1;
+            words >> name >> count;
+            if (!(count >= 0 && count <= double(file_size)))
+                throw Error::at_line("element count of '" + line.substr(0, 60) + "' exceeds the file's " +
+                                         std::to_string(file_size) + " bytes", path, number);
+        } else if (keyword == "property") {
+            if (!element_seen) throw Error::at_line("a PLY property before any element", path, number);
+            // An unknown type makes OpenMesh 9.0 loop on its error message (a hang).
+            static const std::set<std::string> types = {"char",  "uchar",  "short",  "ushort", "int",    "uint",
+                                                        "float", "double", "int8",   "uint8",  "int16",  "uint16",
+                                                        "int32", "uint32", "float32", "float64"};
+            std::vector<std::string> w;
+            for (std::string t; words >> t;) w.push_back(t);
+            const bool list = !w.empty() && w[0] == "list";
+            const std::size_t n_types = list ? 2 : 1, first = list ? 1 : 0;
+            bool ok = w.size() == first + n_types + 1;
+            for (std::size_t k = first; ok && k < first + n_types; ++k) ok = types.count(w[k]) > 0;
+            if (!ok) throw Error::at_line("bad PLY property line '" + line.substr(0, 60) + "'", path, number);
+        } else if (keyword == "format") {
+            std::string format, version;
+            words >> format >> version;
+            if ((format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") ||
+                version != "1.0")
+                throw Error::at_line("bad PLY format line '" + line.substr(0, 60) + "'", path, number);
+        } else if (keyword != "comment" && keyword != "obj_info") {
+            throw Error::at_line("unknown PLY header line '" + line.substr(0, 40) + "'", path, number);
+        }
+    }
+    throw Error::at_line("the PLY header has no end_header", path, number);
+}
+
+/// A text OFF surface's counts (vertices, faces) are checked against the file's size before
+/// OpenMesh reserves memory by them (a 70-byte file claiming 4e7 vertices, fuzz_surface).
+void check_off_counts(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    const auto file_size = std::filesystem::file_size(path);
+    std::string line;
+    std::uint64_t number = 0;
+    bool keyword_seen = false;
+    // OpenMesh reads the counts as the next tokens, on any line: (dimension for nOFF,)
+    // vertices, faces, edges.
+    std::size_t left = 3;
+    while (left > 0 && std::getline(in, line)) {
+        ++number;
+        if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+        std::istringstream words(line);
+        std::vector<std::string> w;
+        for (std::string t; words >> t;) w.push_back(t);
+        if (w.empty()) continue;
+        if (!keyword_seen && std::isalpha(static_cast<unsigned char>(w[0][0]))) {
+            keyword_seen = true;
+            if (std::find(w.begin(), w.end(), "BINARY") != w.end()) return;  // OpenMesh's binary OFF
+            if (w[0].find('n') != std::string::npos) ++left;
+            w.erase(w.begin());  // "OFF 8 6 12" on one line is allowed
+        }
+        keyword_seen = true;
+        for (std::size_t k = 0; k < w.size() && left > 0; ++k, --left) {
+            char* end = nullptr;
+            const double c = std::strtod(w[k].c_str(), &end);
+            if (end != w[k].c_str() && !(c >= 0 && c <= double(file_size)))
+                throw Error::at_line("OFF count " + w[k] + " exceeds the file's " + std::to_string(file_size) +
+                                         " bytes", path, number);
+        }
+    }
+}
+
+// OpenMesh's ASCII OFF reader loops over a face's corner count as read, so a face line
+// claiming billions of corners hangs it. Walk the tokens the way it does (header line,
+// three counts, per vertex three coordinates [three normals] and the rest of the line,
+// per face a count and that many indices [and a colour line]) and refuse such a count.
+void check_off_faces(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string header;
+    std::getline(in, header);
+    if (header.find("BINARY") != std::string::npos) return;
+    const auto off_at = header.find("OFF");
+    const std::string prefix = header.substr(0, off_at == std::string::npos ? 0 : off_at);
+    const bool normals = prefix.find('N') != std::string::npos;
+    const bool face_colour = prefix.find('C') != std::string::npos;
+    std::uint64_t vertices = 0, faces = 0, edges = 0;
+    if (!(in >> vertices >> faces >> edges)) return;  // OpenMesh fails on its own
+    std::string token, rest;
+    for (std::uint64_t v = 0; v < vertices && in; ++v) {
+        for (int c = 0; c < (normals ? 6 : 3); ++c) in >> token;
+        std::getline(in, rest);
+    }
+    for (std::uint64_t f = 0; f < faces && in; ++f) {
+        const auto at = static_cast<std::uint64_t>(std::max<std::streamoff>(in.tellg(), 0));
+        std::uint64_t corners = 0;
+        if (!(in >> corners)) return;
+        if (corners > vertices)
+            throw Error::at_byte("OFF face " + std::to_string(f) + " claims " + std::to_string(corners) +
+                                     " corners, more than the file's " + std::to_string(vertices) + " vertices",
+                                 path, at);
+        for (std::uint64_t c = 0; c < corners && in; ++c) in >> token;
+        if (face_colour) std::getline(in, rest);
+    }
 }
 
 }  // namespace
@@ -119,6 +239,11 @@ Surface read_surface(const std::string& path) {
     if (!has_surface_extension(path))
         throw Error("not a surface file (.off .obj .ply .stl expected)", path);
     if (!std::filesystem::exists(path)) throw Error("cannot open the file: it does not exist", path);
+    if (lower_extension(path) == ".ply") check_ply_header(path);
+    if (lower_extension(path) == ".off") {
+        check_off_counts(path);
+        check_off_faces(path);
+    }
     PolyMesh mesh;
     OpenMesh::IO::Options opt;
     bool ok = false;
@@ -143,7 +268,7 @@ Surface read_surface(const std::string& path) {
     for (const auto f : mesh.faces()) {
         poly.clear();
         for (const auto v : mesh.fv_range(f)) poly.push_back(static_cast<Index>(v.idx()));
-        triangulate_from_smallest(std::span<const Index>(poly), [&](Index a, Index b, Index c) {
+        detail::triangulate_from_smallest(std::span<const Index>(poly), [&](Index a, Index b, Index c) {
             s.triangles.push_back({a, b, c});
         });
     }
@@ -208,7 +333,7 @@ Surface boundary_surface(const Grid& grid) {
         // Half-face 2f, the stored order, is outward from the one cell on a boundary face.
         const auto vs = t.face_vertices(FaceHandle(f));
         for (Index v : vs) new_index[v] = 0;
-        triangulate_from_smallest(vs, [&](Index a, Index b, Index c) { triangles.push_back({a, b, c}); });
+        detail::triangulate_from_smallest(vs, [&](Index a, Index b, Index c) { triangles.push_back({a, b, c}); });
     }
     Surface s;
     Index next = 0;

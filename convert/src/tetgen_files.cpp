@@ -196,10 +196,10 @@ Grid read_tetgen(const std::string& path) {
     return g;
 }
 
-void write_tetgen(const Grid& g, const std::string& path, const WriteOptions& options) {
+void write_tetgen(const MeshView& g, const std::string& path, const WriteOptions& options) {
     const std::string node_path = with_extension(path, ".node");
     const std::string ele_path = with_extension(path, ".ele");
-    for (CellType t : g.topology.cells().type)
+    for (CellType t : g.cells.type)
         if (t != CellType::tetrahedron) throw Error("TetGen files hold tetrahedra only; grid '" + g.name + "' has other cells", path);
     const auto fields = detail::out_fields(g, options.fields, path);
     auto comment = [&](bool on_cells, std::size_t& width) {
@@ -235,7 +235,7 @@ void write_tetgen(const Grid& g, const std::string& path, const WriteOptions& op
     }
     detail::ByteBuffer eb;
     eb.text(comment(true, width));
-    const CellArrays& cells = g.topology.cells();
+    const CellArrays& cells = g.cells;
     eb.text(std::to_string(cells.size()) + " 4 " + std::to_string(width) + "\n");
     for (std::size_t c = 0; c < cells.size(); ++c) {
         eb.number(c + 1);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/vtk_legacy.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -90,12 +92,18 @@ struct ArrayPos {
 
 class LegacyReader {
 public:
-    LegacyReader(std::span<const std::uint8_t> bytes, std::string file)
-        : bytes_(bytes), file_(file), tc_(bytes, file) {}
+    LegacyReader(const MappedFile& bytes, std::string file)
+        : map_(bytes), bytes_(bytes), file_(file), tc_(bytes_, file) {}
 
-    Grid read();
+    MeshData read();
+    /// A POLYDATA file's polygons and triangle strips as triangles; vertices and lines are
+    /// read past.
+    Surface read_surface();
 
 private:
+    /// Everything up to the end of the file, into the members below.
+    void parse();
+    void read_polydata_cells(std::string_view keyword);
     template <class T>
     std::vector<T> values(VType t, std::size_t n, const char* what, ArrayPos* pos = nullptr);
     [[noreturn]] void fail_value(const ArrayPos& pos, std::size_t i, const std::string& msg) const;
@@ -129,6 +137,7 @@ private:
     void read_cells();
     void skip_metadata();
 
+    const MappedFile& map_;
     std::span<const std::uint8_t> bytes_;
     std::string file_;
     TextCursor tc_;
@@ -139,10 +148,15 @@ private:
     bool have_points_ = false;
     std::optional<std::array<Index, 3>> dims_;
     bool structured_ = false;
+    bool polydata_ = false;
+    std::optional<TextCursor> dataset_at_;  // at the POLYDATA token, to name it in errors
+    std::size_t polydata_cells_ = 0;  // VERTICES, LINES, POLYGONS and TRIANGLE_STRIPS: what CELL_DATA counts
+    std::vector<std::array<Index, 3>> triangles_;
     // Cells as in the file: either the legacy list (count, ids...) or offsets + connectivity.
     std::size_t n_cells_ = 0;
     bool have_cells_ = false;
-    std::vector<std::int64_t> cell_list_, cell_offsets_, cell_conn_, cell_types_;
+    std::vector<std::int32_t> cell_list_, cell_types_;
+    std::vector<std::int64_t> cell_offsets_, cell_conn_;
     ArrayPos cell_list_pos_, cell_conn_pos_, cell_types_pos_;
     // Data sections.
     enum class Section { none, points, cells } section_ = Section::none;
@@ -155,7 +169,9 @@ template <class T>
 std::vector<T> LegacyReader::values(VType t, std::size_t n, const char* what, ArrayPos* pos) {
     if (n > tc_.size() - std::min(tc_.size(), tc_.offset()))
         tc_.fail(std::string("file ends early: ") + std::to_string(n) + " " + what + " announced");
-    std::vector<T> out(n);
+    std::vector<T> out;
+    detail::reserve_huge(out, n);
+    out.resize(n);
     if (binary_) {
         if (t == VType::bit || t == VType::string)
             tc_.fail(std::string("binary ") + (t == VType::bit ? "bit" : "string") + " arrays are not supported");
@@ -176,6 +192,7 @@ std::vector<T> LegacyReader::values(VType t, std::size_t n, const char* what, Ar
             default: break;
         }
         tc_.seek(bc.offset());
+        map_.drop_before(bc.offset());  // parsed: the array's copy is all that is needed now
         return out;
     }
     if (t == VType::string) tc_.fail("string arrays are not supported");
@@ -230,7 +247,7 @@ void LegacyReader::read_cells() {
                 tc_.fail("cell offset " + std::to_string(c + 1) + " (" + std::to_string(cell_offsets_[c + 1]) +
                          ") is out of order or past the connectivity's end");
     } else {
-        cell_list_ = values<std::int64_t>(VType::i32, size, "cell list", &cell_list_pos_);
+        cell_list_ = values<std::int32_t>(VType::i32, size, "cell list", &cell_list_pos_);
     }
     have_cells_ = true;
 }
@@ -315,7 +332,49 @@ void LegacyReader::read_field(bool in_data_section) {
     }
 }
 
-Grid LegacyReader::read() {
+void LegacyReader::read_polydata_cells(std::string_view keyword) {
+    read_cells();
+    polydata_cells_ += n_cells_;
+    const bool strips = iequals(keyword, "TRIANGLE_STRIPS");
+    const bool keep = strips || iequals(keyword, "POLYGONS");
+    const bool legacy_list = cell_offsets_.empty();
+    const ArrayPos& ids_pos = legacy_list ? cell_list_pos_ : cell_conn_pos_;
+    const std::string what = std::string(keyword) + " cell ";
+    std::vector<Index> row;
+    std::size_t pos = 0;
+    for (std::size_t c = 0; keep && c < n_cells_; ++c) {
+        std::size_t begin = 0, count = 0;
+        if (legacy_list) {
+            if (pos >= cell_list_.size() || cell_list_[pos] < 0 || std::size_t(cell_list_[pos]) > cell_list_.size() - pos - 1)
+                fail_value(ids_pos, std::min(pos, cell_list_.size() - 1), what + std::to_string(c) + " runs past the end of its list");
+            count = static_cast<std::size_t>(cell_list_[pos]);
+            begin = pos + 1;
+            pos = begin + count;
+        } else {
+            begin = static_cast<std::size_t>(cell_offsets_[c]);
+            count = static_cast<std::size_t>(cell_offsets_[c + 1] - cell_offsets_[c]);
+        }
+        row.resize(count);
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::int64_t v = legacy_list ? cell_list_[begin + k] : cell_conn_[begin + k];
+            if (v < 0 || std::uint64_t(v) >= positions_.size())
+                fail_value(ids_pos, begin + k, what + std::to_string(c) + " uses point " + std::to_string(v) + " of only " +
+                                                   std::to_string(positions_.size()));
+            row[k] = static_cast<Index>(v);
+        }
+        if (count < 3) fail_value(ids_pos, begin, what + std::to_string(c) + " has " + std::to_string(count) + " points, fewer than 3");
+        if (strips) {  // every other triangle of a strip turns the other way
+            for (std::size_t k = 2; k < count; ++k)
+                triangles_.push_back(k % 2 ? std::array{row[k - 1], row[k - 2], row[k]} : std::array{row[k - 2], row[k - 1], row[k]});
+        } else {
+            detail::triangulate_from_smallest(row, [&](Index a, Index b, Index d) { triangles_.push_back({a, b, d}); });
+        }
+    }
+    cell_list_ = {}, cell_offsets_ = {}, cell_conn_ = {};
+    have_cells_ = false;
+}
+
+void LegacyReader::parse() {
     // Header: "# vtk DataFile Version x.y", a title line, ASCII | BINARY.
     const std::string_view first = tc_.rest_of_line();
     constexpr std::string_view magic = "# vtk DataFile Version";
@@ -334,10 +393,9 @@ Grid LegacyReader::read() {
     if (!iequals(tc_.token("DATASET"), "DATASET")) tc_.fail_at_token("expected DATASET");
     const std::string_view kind = tc_.token("a data set type");
     if (iequals(kind, "STRUCTURED_GRID")) structured_ = true;
-    else if (iequals(kind, "POLYDATA"))
-        tc_.fail_at_token("a POLYDATA file is a surface; polyvol reads volume meshes (UNSTRUCTURED_GRID, STRUCTURED_GRID)");
+    else if (iequals(kind, "POLYDATA")) polydata_ = true, dataset_at_ = tc_;
     else if (!iequals(kind, "UNSTRUCTURED_GRID"))
-        tc_.fail_at_token("data set type '" + std::string(kind) + "' is not supported (UNSTRUCTURED_GRID, STRUCTURED_GRID)");
+        tc_.fail_at_token("data set type '" + std::string(kind) + "' is not supported (UNSTRUCTURED_GRID, STRUCTURED_GRID, POLYDATA)");
 
     while (!tc_.at_end()) {
         const std::string_view kw = tc_.token();
@@ -349,6 +407,7 @@ Grid LegacyReader::read() {
             const auto xyz = values<double>(t, 3 * n, "point coordinates", &pos);
             for (std::size_t i = 0; i < xyz.size(); ++i)
                 if (!std::isfinite(xyz[i])) fail_value(pos, i, "point " + std::to_string(i / 3) + " has a non-finite coordinate");
+            detail::reserve_huge(positions_, n);
             positions_.resize(n);
             for (std::size_t i = 0; i < n; ++i) positions_[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
             have_points_ = true;
@@ -356,18 +415,23 @@ Grid LegacyReader::read() {
             std::array<Index, 3> d{};
             for (auto& x : d) x = tc_.number<Index>("a dimension");
             dims_ = d;
-        } else if (iequals(kw, "CELLS")) {
+        } else if (polydata_ && (iequals(kw, "POLYGONS") || iequals(kw, "TRIANGLE_STRIPS") || iequals(kw, "VERTICES") ||
+                                 iequals(kw, "LINES"))) {
+            read_polydata_cells(kw);
+        } else if (!polydata_ && iequals(kw, "CELLS")) {
             read_cells();
         } else if (iequals(kw, "CELL_TYPES")) {
             const std::size_t n = count_token("cell count");
             header_done();
-            cell_types_ = values<std::int64_t>(VType::i32, n, "cell types", &cell_types_pos_);
+            cell_types_ = values<std::int32_t>(VType::i32, n, "cell types", &cell_types_pos_);
         } else if (iequals(kw, "POINT_DATA") || iequals(kw, "CELL_DATA")) {
             const bool cells = iequals(kw, "CELL_DATA");
             section_count_ = tc_.number<std::size_t>("a count");
             std::size_t expect = 0;
             if (cells) {
-                if (structured_) {
+                if (polydata_) {
+                    expect = polydata_cells_;
+                } else if (structured_) {
                     if (!dims_) tc_.fail_at_token("CELL_DATA before DIMENSIONS");
                     expect = std::size_t((*dims_)[0] - ((*dims_)[0] > 0)) * ((*dims_)[1] - ((*dims_)[1] > 0)) *
                              ((*dims_)[2] - ((*dims_)[2] > 0));
@@ -402,7 +466,23 @@ Grid LegacyReader::read() {
         }
     }
     if (!have_points_) tc_.fail("no POINTS in the file");
+}
 
+Surface LegacyReader::read_surface() {
+    parse();
+    if (!polydata_) tc_.fail("not a POLYDATA file");
+    if (triangles_.empty()) tc_.fail("the POLYDATA file has no POLYGONS or TRIANGLE_STRIPS");
+    Surface s;
+    s.name = detail::file_stem(file_);
+    s.positions = std::move(positions_);
+    s.triangles = std::move(triangles_);
+    return s;
+}
+
+MeshData LegacyReader::read() {
+    parse();
+    if (polydata_)
+        dataset_at_->fail_at_token("a POLYDATA file is a surface (an opaque surface of a scene), not a volume mesh");
     const std::string name = detail::file_stem(file_);
     if (structured_) {
         if (!dims_) tc_.fail("STRUCTURED_GRID without DIMENSIONS");
@@ -426,7 +506,7 @@ Grid LegacyReader::read() {
         const std::vector<std::size_t> kept = detail::unblanked_cells(*dims_, iblank);
         detail::attach_fields(g, fields_, file_, kept);
         for (const auto& [n, v] : attributes_) g.attributes[n] = v;
-        return g;
+        return to_mesh_data(std::move(g));
     }
 
     if (!have_cells_) tc_.fail("no CELLS in the file");
@@ -434,192 +514,263 @@ Grid LegacyReader::read() {
         tc_.fail("CELL_TYPES has " + std::to_string(cell_types_.size()) + " entries for " + std::to_string(n_cells_) +
                  " cells");
     CellArrays cells;
-    cells.type.reserve(n_cells_);
+    detail::reserve_huge(cells.type, n_cells_);
+    detail::reserve_huge(cells.vertices.values(), cell_offsets_.empty() ? cell_list_.size() : cell_conn_.size());
     const std::size_t n_points = positions_.size();
     std::size_t quadratic = 0;
     std::size_t pos = 0;  // running position in the legacy cell list
     const bool legacy_list = cell_offsets_.empty();
-    const std::vector<std::int64_t>& ids = legacy_list ? cell_list_ : cell_conn_;
     const ArrayPos& ids_pos = legacy_list ? cell_list_pos_ : cell_conn_pos_;
     std::vector<Index> row;
     std::vector<std::vector<Index>> poly_faces;
-    for (std::size_t c = 0; c < n_cells_; ++c) {
-        std::size_t begin = 0, count = 0;
-        if (legacy_list) {
-            if (pos >= ids.size()) fail_value(ids_pos, ids.size() - 1, "the cell list ends before cell " + std::to_string(c));
-            if (ids[pos] < 0 || std::size_t(ids[pos]) > ids.size() - pos - 1)
-                fail_value(ids_pos, pos, "cell " + std::to_string(c) + " claims " + std::to_string(ids[pos]) +
-                                             " entries, past the end of the cell list");
-            count = static_cast<std::size_t>(ids[pos]);
-            begin = pos + 1;
-            pos = begin + count;
-        } else {
-            begin = static_cast<std::size_t>(cell_offsets_[c]);
-            count = static_cast<std::size_t>(cell_offsets_[c + 1] - cell_offsets_[c]);
-        }
-        const auto ft = detail::from_vtk_code(cell_types_[c]);
-        if (!ft)
-            fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " has VTK cell type " +
-                                               std::to_string(cell_types_[c]) +
-                                               ", which is no volume cell polyvol reads (10, 12, 13, 14, 42; "
-                                               "quadratic 24-27, 29, 32)");
-        auto check_id = [&](std::size_t at) {
-            if (ids[at] < 0 || std::uint64_t(ids[at]) >= n_points)
-                fail_value(ids_pos, at, "cell " + std::to_string(c) + " uses point " + std::to_string(ids[at]) +
-                                            " of only " + std::to_string(n_points));
-            return static_cast<Index>(ids[at]);
-        };
-        if (ft->type == CellType::polyhedron) {
-            if (!legacy_list) tc_.fail("polyhedra in VTK 5.1 files (FACES sections) are not read yet");
-            // n_faces, then per face: n, ids...
-            std::size_t q = begin, end = begin + count;
-            if (count == 0) fail_value(ids_pos, begin - 1, "polyhedron " + std::to_string(c) + " has no faces");
-            const std::int64_t nf = ids[q++];
-            poly_faces.clear();
-            for (std::int64_t f = 0; f < nf; ++f) {
-                if (q >= end || ids[q] < 3 || std::size_t(ids[q]) > end - q - 1)
-                    fail_value(ids_pos, std::min(q, ids.size() - 1), "polyhedron " + std::to_string(c) + " face " + std::to_string(f) + " overruns its cell");
-                const std::size_t nv = static_cast<std::size_t>(ids[q++]);
-                std::vector<Index> face(nv);
-                for (std::size_t k = 0; k < nv; ++k) face[k] = check_id(q + k);
-                q += nv;
-                poly_faces.push_back(std::move(face));
+    // Legacy lists are int32 in the file and kept so (half the memory); 5.1 connectivity
+    // may be int64.
+    auto build = [&](const auto& ids) {
+        for (std::size_t c = 0; c < n_cells_; ++c) {
+            std::size_t begin = 0, count = 0;
+            if (legacy_list) {
+                if (pos >= ids.size()) fail_value(ids_pos, ids.size() - 1, "the cell list ends before cell " + std::to_string(c));
+                if (ids[pos] < 0 || std::size_t(ids[pos]) > ids.size() - pos - 1)
+                    fail_value(ids_pos, pos, "cell " + std::to_string(c) + " claims " + std::to_string(ids[pos]) +
+                                                 " entries, past the end of the cell list");
+                count = static_cast<std::size_t>(ids[pos]);
+                begin = pos + 1;
+                pos = begin + count;
+            } else {
+                begin = static_cast<std::size_t>(cell_offsets_[c]);
+                count = static_cast<std::size_t>(cell_offsets_[c + 1] - cell_offsets_[c]);
             }
-            cells.add_polyhedron(poly_faces);
-            continue;
+            const auto ft = detail::from_vtk_code(cell_types_[c]);
+            if (!ft)
+                fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " has VTK cell type " +
+                                                   std::to_string(cell_types_[c]) +
+                                                   ", which is no volume cell polyvol reads (10, 12, 13, 14, 42; "
+                                                   "quadratic 24-27, 29, 32)");
+            auto check_id = [&](std::size_t at) {
+                if (ids[at] < 0 || std::uint64_t(ids[at]) >= n_points)
+                    fail_value(ids_pos, at, "cell " + std::to_string(c) + " uses point " + std::to_string(ids[at]) +
+                                                " of only " + std::to_string(n_points));
+                return static_cast<Index>(ids[at]);
+            };
+            if (ft->type == CellType::polyhedron) {
+                if (!legacy_list) tc_.fail("polyhedra in VTK 5.1 files (FACES sections) are not read yet");
+                // n_faces, then per face: n, ids...
+                std::size_t q = begin, end = begin + count;
+                if (count == 0) fail_value(ids_pos, begin - 1, "polyhedron " + std::to_string(c) + " has no faces");
+                const std::int64_t nf = ids[q++];
+                poly_faces.clear();
+                for (std::int64_t f = 0; f < nf; ++f) {
+                    if (q >= end || ids[q] < 3 || std::size_t(ids[q]) > end - q - 1)
+                        fail_value(ids_pos, std::min(q, ids.size() - 1), "polyhedron " + std::to_string(c) + " face " + std::to_string(f) + " overruns its cell");
+                    const std::size_t nv = static_cast<std::size_t>(ids[q++]);
+                    std::vector<Index> face(nv);
+                    for (std::size_t k = 0; k < nv; ++k) face[k] = check_id(q + k);
+                    q += nv;
+                    poly_faces.push_back(std::move(face));
+                }
+                cells.add_polyhedron(poly_faces);
+                continue;
+            }
+            if (count != std::size_t(ft->n_nodes))
+                fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " of VTK type " + std::to_string(cell_types_[c]) +
+                                                   " has " + std::to_string(count) + " points, not " +
+                                                   std::to_string(ft->n_nodes));
+            quadratic += ft->quadratic;
+            const int nv = descriptor(ft->type).n_vertices;
+            row.resize(static_cast<std::size_t>(nv));
+            for (int k = 0; k < nv; ++k) row[k] = check_id(begin + static_cast<std::size_t>(k));
+            cells.add(ft->type, row);
         }
-        if (count != std::size_t(ft->n_nodes))
-            fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " of VTK type " + std::to_string(cell_types_[c]) +
-                                               " has " + std::to_string(count) + " points, not " +
-                                               std::to_string(ft->n_nodes));
-        quadratic += ft->quadratic;
-        const int nv = descriptor(ft->type).n_vertices;
-        row.resize(static_cast<std::size_t>(nv));
-        for (int k = 0; k < nv; ++k) row[k] = check_id(begin + static_cast<std::size_t>(k));
-        cells.add(ft->type, row);
-    }
+    };
+    if (legacy_list) build(cell_list_);
+    else build(cell_conn_);
     detail::note_quadratic_cells(file_, quadratic);
-    Grid g = detail::make_grid_from_file(file_, name, std::move(positions_), std::move(cells));
-    detail::attach_fields(g, fields_, file_);
-    for (const auto& [n, v] : attributes_) g.attributes[n] = v;
-    return g;
+    cell_list_ = {}, cell_conn_ = {}, cell_offsets_ = {};  // before the fields take their memory
+    MeshData m;
+    m.name = name;
+    m.positions = std::move(positions_);
+    m.cells = std::move(cells);
+    m.vertex_properties.set_n_entities(m.positions.size());
+    m.cell_properties.set_n_entities(m.cells.size());
+    detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_);
+    for (const auto& [n, v] : attributes_) m.attributes[n] = v;
+    return m;
 }
 
 // ---- writing
 
 void put_values(detail::ByteBuffer& b, bool binary, std::size_t n, int nc, const detail::OutField& f) {
+    if (binary) {
+        if (f.integers) b.values<std::int32_t>(std::span(f.integers, n), Endian::big);
+        else if (f.scalars) b.values<double>(std::span(f.scalars, n), Endian::big);
+        else b.values<double>(std::span(n ? &f.vectors[0].x : nullptr, 3 * n), Endian::big);
+        b.byte('\n');
+        return;
+    }
     for (std::size_t i = 0; i < n; ++i)
         for (int k = 0; k < nc; ++k) {
-            if (binary) {
-                if (f.integers) b.value(f.integers[i], Endian::big);
-                else b.value(f.component(i, k), Endian::big);
-            } else {
-                if (f.integers) b.number(f.integers[i]);
-                else b.number(f.component(i, k));
-                b.byte(k + 1 == nc ? '\n' : ' ');
-            }
+            if (f.integers) b.number(f.integers[i]);
+            else b.number(f.component(i, k));
+            b.byte(k + 1 == nc ? '\n' : ' ');
         }
-    if (binary) b.byte('\n');
 }
 
 }  // namespace
 
-Grid read_vtk_legacy(const std::string& path) {
-    const auto bytes = read_file_bytes(path);
+MeshData read_vtk_legacy_data(const std::string& path) {
+    const MappedFile bytes(path);
     return LegacyReader(bytes, path).read();
 }
 
-void write_vtk_legacy(const Grid& g, const std::string& path, const WriteOptions& options) {
+Grid read_vtk_legacy(const std::string& path) { return to_grid(read_vtk_legacy_data(path), path); }
+
+Surface read_vtk_polydata(const std::string& path) {
+    const MappedFile bytes(path);
+    return LegacyReader(bytes, path).read_surface();
+}
+
+bool is_vtk_polydata(const std::string& path) {
+    const MappedFile bytes(path);
+    // The DATASET line is the fourth: after the version, the title and ASCII | BINARY.
+    std::string_view head(reinterpret_cast<const char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 1024));
+    for (int line = 0; line < 3 && !head.empty(); ++line) {
+        const std::size_t nl = head.find('\n');
+        head = nl == std::string_view::npos ? std::string_view() : head.substr(nl + 1);
+    }
+    while (!head.empty() && (head.front() == ' ' || head.front() == '\t' || head.front() == '\r' || head.front() == '\n'))
+        head.remove_prefix(1);
+    if (head.size() < 7 || !iequals(head.substr(0, 7), "DATASET")) return false;
+    head.remove_prefix(7);
+    while (!head.empty() && (head.front() == ' ' || head.front() == '\t')) head.remove_prefix(1);
+    return head.size() >= 8 && iequals(head.substr(0, 8), "POLYDATA");
+}
+
+void write_vtk_legacy(const MeshView& g, const std::string& path, const WriteOptions& options) {
     const bool binary = options.encoding != Encoding::ascii;
     const auto fields = detail::out_fields(g, options.fields, path);
-    const Topology& t = g.topology;
-    const auto [ni, nj, nk] = g.dims;
-    const bool structured = g.kind == GridKind::curvilinear &&
-                            std::size_t(t.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
-    detail::ByteBuffer b;
-    b.text("# vtk DataFile Version 3.0\n");
-    std::string title = g.name.empty() ? std::string("polyvol") : g.name;
-    for (char& c : title)
-        if (c == '\n' || c == '\r') c = ' ';
-    b.text(title.substr(0, 255) + "\n");
-    b.text(binary ? "BINARY\n" : "ASCII\n");
-    b.text(structured ? "DATASET STRUCTURED_GRID\n" : "DATASET UNSTRUCTURED_GRID\n");
-    if (!g.attributes.empty()) {
-        b.text("FIELD FieldData " + std::to_string(g.attributes.size()) + "\n");
-        for (const auto& [name, v] : g.attributes) {
-            b.text(encode_name(name) + " 1 1 double\n");
-            if (binary) b.value(v, Endian::big);
-            else b.number(v);
-            b.byte('\n');
-        }
-    }
-    if (structured)
-        b.text("DIMENSIONS " + std::to_string(ni) + " " + std::to_string(nj) + " " + std::to_string(nk) + "\n");
-    b.text("POINTS " + std::to_string(g.positions.size()) + " double\n");
-    for (const auto& p : g.positions) {
-        for (int k = 0; k < 3; ++k) {
-            if (binary) b.value(p[k], Endian::big);
-            else b.number(p[k]), b.byte(k == 2 ? '\n' : ' ');
-        }
-    }
-    if (binary) b.byte('\n');
+    // Not a structured binding: a lambda below uses them, which clang before 16 refuses.
+    const auto ni = g.dims[0], nj = g.dims[1], nk = g.dims[2];
+    const bool structured = g.is_complete_block();
+    const CellArrays& cells = g.cells;
+    // The CELLS list size (count + ids per cell; polyhedra: total, faces, per face count +
+    // ids) is in the header, so it is counted before anything is written.
+    std::size_t list_size = 0;
     if (!structured) {
-        const CellArrays& cells = t.cells();
-        std::vector<std::int32_t> list;
         std::size_t poly = 0, poly_row = 0;
         for (std::size_t c = 0; c < cells.size(); ++c) {
-            if (cells.type[c] == CellType::polyhedron) {
-                const Index nf = cells.polyhedron_face_count[poly++];
-                const std::size_t at = list.size();
-                list.push_back(0);
-                list.push_back(static_cast<std::int32_t>(nf));
-                for (Index f = 0; f < nf; ++f) {
-                    const auto fv = cells.polyhedron_faces[poly_row++];
-                    list.push_back(static_cast<std::int32_t>(fv.size()));
-                    for (Index v : fv) list.push_back(static_cast<std::int32_t>(v));
-                }
-                list[at] = static_cast<std::int32_t>(list.size() - at - 1);
-            } else {
-                const auto cv = cells.vertices[c];
-                list.push_back(static_cast<std::int32_t>(cv.size()));
-                for (Index v : cv) list.push_back(static_cast<std::int32_t>(v));
+            if (cells.type[c] != CellType::polyhedron) {
+                list_size += 1 + cells.vertices.row_size(c);
+                continue;
             }
-            if (list.size() > std::size_t(std::numeric_limits<std::int32_t>::max()))
-                throw Error("too many cell entries for a legacy VTK file; write .vtu", path);
+            const Index nf = cells.polyhedron_face_count[poly++];
+            list_size += 2;
+            for (Index f = 0; f < nf; ++f) list_size += 1 + cells.polyhedron_faces.row_size(poly_row++);
         }
-        b.text("CELLS " + std::to_string(cells.size()) + " " + std::to_string(list.size()) + "\n");
+        if (list_size > std::size_t(std::numeric_limits<std::int32_t>::max()))
+            throw Error("too many cell entries for a legacy VTK file; write .vtu", path);
+    }
+    detail::ByteBuffer::stream_to(path, [&](detail::ByteBuffer& b) {
+        b.text("# vtk DataFile Version 3.0\n");
+        std::string title = g.name.empty() ? std::string("polyvol") : g.name;
+        for (char& c : title)
+            if (c == '\n' || c == '\r') c = ' ';
+        b.text(title.substr(0, 255) + "\n");
+        b.text(binary ? "BINARY\n" : "ASCII\n");
+        b.text(structured ? "DATASET STRUCTURED_GRID\n" : "DATASET UNSTRUCTURED_GRID\n");
+        if (!g.attributes.empty()) {
+            b.text("FIELD FieldData " + std::to_string(g.attributes.size()) + "\n");
+            for (const auto& [name, v] : g.attributes) {
+                b.text(encode_name(name) + " 1 1 double\n");
+                if (binary) b.value(v, Endian::big);
+                else b.number(v);
+                b.byte('\n');
+            }
+        }
+        if (structured)
+            b.text("DIMENSIONS " + std::to_string(ni) + " " + std::to_string(nj) + " " + std::to_string(nk) + "\n");
+        b.text("POINTS " + std::to_string(g.positions.size()) + " double\n");
         if (binary) {
-            for (std::int32_t v : list) b.value(v, Endian::big);
+            b.values<double>(std::span(g.positions.empty() ? nullptr : &g.positions[0].x, 3 * g.positions.size()), Endian::big);
             b.byte('\n');
         } else {
-            std::size_t q = 0;
-            for (std::size_t c = 0; c < cells.size(); ++c) {
-                const std::size_t n = static_cast<std::size_t>(list[q]);
-                for (std::size_t k = 0; k <= n; ++k) b.number(list[q + k]), b.byte(k == n ? '\n' : ' ');
-                q += n + 1;
+            for (const auto& p : g.positions)
+                for (int k = 0; k < 3; ++k) b.number(p[k]), b.byte(k == 2 ? '\n' : ' ');
+        }
+        if (!structured) {
+            b.text("CELLS " + std::to_string(cells.size()) + " " + std::to_string(list_size) + "\n");
+            // One row of the list at a time, in big-endian int32 or as a text line.
+            std::vector<std::int32_t> row;
+            auto put_row = [&] {
+                if (binary) {
+                    b.values<std::int32_t>(std::span<const std::int32_t>(row), Endian::big);
+                } else {
+                    for (std::size_t k = 0; k < row.size(); ++k) b.number(row[k]), b.byte(k + 1 == row.size() ? '\n' : ' ');
+                }
+            };
+            std::size_t poly = 0, poly_row = 0;
+            if (binary && cells.polyhedron_face_count.empty() && cells.vertices.is_uniform() && !cells.vertices.empty()) {
+                // One cell type: the rows are the fixed count and the ids; written a chunk at a time.
+                const std::size_t per = cells.vertices.row_size(0);
+                const std::vector<Index>& ids = cells.vertices.values();
+                constexpr std::size_t chunk = 4096;
+                const auto big = [](std::int32_t v) { return native_endian == Endian::big ? v : byteswap_value(v); };
+                row.resize(chunk * (per + 1));
+                for (std::size_t c0 = 0; c0 < cells.size(); c0 += chunk) {
+                    const std::size_t n = std::min(chunk, cells.size() - c0);
+                    for (std::size_t c = 0; c < n; ++c) {
+                        std::int32_t* r = row.data() + c * (per + 1);
+                        r[0] = big(static_cast<std::int32_t>(per));
+                        for (std::size_t k = 0; k < per; ++k) r[1 + k] = big(static_cast<std::int32_t>(ids[(c0 + c) * per + k]));
+                    }
+                    b.raw(row.data(), n * (per + 1) * sizeof(std::int32_t));
+                }
+                row.clear();
+            } else {
+                for (std::size_t c = 0; c < cells.size(); ++c) {
+                    row.clear();
+                    if (cells.type[c] == CellType::polyhedron) {
+                        const Index nf = cells.polyhedron_face_count[poly++];
+                        row.push_back(0);
+                        row.push_back(static_cast<std::int32_t>(nf));
+                        for (Index f = 0; f < nf; ++f) {
+                            const auto fv = cells.polyhedron_faces[poly_row++];
+                            row.push_back(static_cast<std::int32_t>(fv.size()));
+                            for (Index v : fv) row.push_back(static_cast<std::int32_t>(v));
+                        }
+                        row[0] = static_cast<std::int32_t>(row.size() - 1);
+                    } else {
+                        const auto cv = cells.vertices[c];
+                        row.push_back(static_cast<std::int32_t>(cv.size()));
+                        for (Index v : cv) row.push_back(static_cast<std::int32_t>(v));
+                    }
+                    put_row();
+                }
+            }
+            if (binary) b.byte('\n');
+            b.text("CELL_TYPES " + std::to_string(cells.size()) + "\n");
+            std::vector<std::int32_t> codes(cells.size());
+            for (std::size_t c = 0; c < cells.size(); ++c) codes[c] = detail::vtk_code(cells.type[c]);
+            if (binary) {
+                b.values<std::int32_t>(std::span<const std::int32_t>(codes), Endian::big);
+                b.byte('\n');
+            } else {
+                for (std::int32_t code : codes) b.number(code), b.byte('\n');
             }
         }
-        b.text("CELL_TYPES " + std::to_string(cells.size()) + "\n");
-        for (CellType ct : cells.type) {
-            if (binary) b.value(static_cast<std::int32_t>(detail::vtk_code(ct)), Endian::big);
-            else b.number(detail::vtk_code(ct)), b.byte('\n');
-        }
-        if (binary) b.byte('\n');
-    }
-    for (bool on_cells : {false, true}) {
-        bool first = true;
-        for (const detail::OutField& f : fields) {
-            if (f.on_cells != on_cells) continue;
-            if (first) {
-                b.text(std::string(on_cells ? "CELL_DATA " : "POINT_DATA ") + std::to_string(f.n) + "\n");
-                first = false;
+        for (bool on_cells : {false, true}) {
+            bool first = true;
+            for (const detail::OutField& f : fields) {
+                if (f.on_cells != on_cells) continue;
+                if (first) {
+                    b.text(std::string(on_cells ? "CELL_DATA " : "POINT_DATA ") + std::to_string(f.n) + "\n");
+                    first = false;
+                }
+                if (f.n_components == 3) b.text("VECTORS " + encode_name(f.name) + " double\n");
+                else b.text("SCALARS " + encode_name(f.name) + (f.integers ? " int 1\n" : " double 1\n") + "LOOKUP_TABLE default\n");
+                put_values(b, binary, f.n, f.n_components, f);
             }
-            if (f.n_components == 3) b.text("VECTORS " + encode_name(f.name) + " double\n");
-            else b.text("SCALARS " + encode_name(f.name) + (f.integers ? " int 1\n" : " double 1\n") + "LOOKUP_TABLE default\n");
-            put_values(b, binary, f.n, f.n_components, f);
         }
-    }
-    b.write_to(path);
+    });
 }
 
 }  // namespace polyvol

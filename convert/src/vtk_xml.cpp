@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/vtk_xml.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <expat.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -178,7 +181,7 @@ std::uint64_t parse_count(const XmlNode& n, const char* key, const std::string& 
 
 class XmlReader {
 public:
-    XmlReader(std::vector<std::uint8_t> bytes, std::string file)
+    XmlReader(MappedFile bytes, std::string file)
         : bytes_(std::move(bytes)), file_(std::move(file)), doc_(bytes_, file_) {
         const XmlNode& r = doc_.root();
         if (r.name != "VTKFile") throw Error::at_line("not a VTK XML file (the root is <" + r.name + ">)", file_, r.line);
@@ -192,6 +195,9 @@ public:
             else if (!c->empty())
                 throw Error::at_line("compressor " + *c + " is not supported (only vtkZLibDataCompressor)", file_, r.line);
         }
+        // The document holds the XML and its inline data now; only appended data is read
+        // from the file again.
+        bytes_.drop_before(doc_.appended_start == std::string::npos ? bytes_.size() : doc_.appended_start);
     }
 
     const XmlDoc& doc() const { return doc_; }
@@ -237,7 +243,7 @@ private:
     void payload(const XmlNode& da, std::span<const std::uint8_t> p, std::size_t at, std::size_t n_bytes,
                  std::vector<std::uint8_t>& out) const;
 
-    std::vector<std::uint8_t> bytes_;
+    MappedFile bytes_;
     std::string file_;
     XmlDoc doc_;
     Endian endian_ = Endian::little;
@@ -276,16 +282,26 @@ void XmlReader::payload(const XmlNode& da, std::span<const std::uint8_t> p, std:
     std::uint64_t packed = 0;
     for (auto& s : sizes) s = word(), packed += s;
     if (total > 1040 * packed + 1024) bad("compressed data claims more bytes than zlib can produce from it", 0);
+    detail::reserve_huge(out, n_bytes);
     out.resize(n_bytes);
-    std::size_t src = c.offset(), dst = 0;
+    // Where each block starts, checked; then the blocks (independent zlib streams) are
+    // inflated in parallel, and the first corrupt one is reported.
+    std::vector<std::size_t> starts(nb);
+    std::size_t src = c.offset();
     for (std::uint64_t b = 0; b < nb; ++b) {
-        const std::size_t raw = b + 1 == nb ? n_bytes - dst : bs;
         if (sizes[b] > p.size() - src) bad("compressed block " + std::to_string(b) + " runs past the end of the data", src);
-        if (!detail::zlib_uncompress(p.subspan(src, sizes[b]), std::span(out).subspan(dst, raw)))
-            bad("corrupt zlib data in block " + std::to_string(b), src);
+        starts[b] = src;
         src += sizes[b];
-        dst += raw;
     }
+    std::atomic<std::size_t> first_bad{nb};
+    tbb::parallel_for(std::size_t(0), std::size_t(nb), [&](std::size_t b) {
+        const std::size_t dst = b * bs, raw = b + 1 == nb ? n_bytes - dst : bs;
+        if (!detail::zlib_uncompress(p.subspan(starts[b], sizes[b]), std::span(out).subspan(dst, raw))) {
+            std::size_t seen = first_bad.load();
+            while (b < seen && !first_bad.compare_exchange_weak(seen, b)) {}
+        }
+    });
+    if (const std::size_t b = first_bad.load(); b < nb) bad("corrupt zlib data in block " + std::to_string(b), starts[b]);
 }
 
 template <class T>
@@ -353,6 +369,7 @@ std::vector<T> XmlReader::values(const XmlNode& da, std::size_t n) const {
     } else {
         fail(da, "unknown DataArray format \"" + *format + "\"");
     }
+    detail::reserve_huge(out, n);
     out.resize(n);
     convert_raw(t, raw.data(), n, endian_, out.data());
     return out;
@@ -438,7 +455,7 @@ std::vector<FileField> join_fields(std::vector<std::vector<FileField>>& pieces, 
     return out;
 }
 
-Grid read_unstructured(const XmlReader& r) {
+MeshData read_unstructured(const XmlReader& r) {
     const XmlDoc& doc = r.doc();
     const XmlNode* grid = doc.child(doc.root(), "UnstructuredGrid");
     if (!grid) r.fail(doc.root(), "no <UnstructuredGrid> element");
@@ -475,6 +492,8 @@ Grid read_unstructured(const XmlReader& r) {
                 if (offsets[c + 1] < offsets[c]) r.fail(*off_n, "cell offsets decrease at cell " + std::to_string(c));
             if (offsets[0] != 0 || n_conn < 0) r.fail(*off_n, "bad cell offsets");
             const auto conn = r.values<std::int64_t>(*conn_n, static_cast<std::size_t>(n_conn));
+            detail::reserve_huge(cells.type, cells.type.size() + nc);
+            detail::reserve_huge(cells.vertices.values(), cells.vertices.values().size() + conn.size());
             const XmlNode* faces_n = named_array(doc, *cn, "faces");
             const XmlNode* faceoff_n = named_array(doc, *cn, "faceoffsets");
             std::vector<std::int64_t> faces, faceoffsets;
@@ -538,10 +557,15 @@ Grid read_unstructured(const XmlReader& r) {
     if (piece_fields.empty()) r.fail(*grid, "<UnstructuredGrid> has no <Piece>");
     detail::note_quadratic_cells(r.file(), quadratic);
     auto fields = join_fields(piece_fields, r.file());
-    Grid g = detail::make_grid_from_file(r.file(), detail::file_stem(r.file()), std::move(positions), std::move(cells));
-    detail::attach_fields(g, fields, r.file());
-    read_field_data(r, *grid, g.attributes);
-    return g;
+    MeshData m;
+    m.name = detail::file_stem(r.file());
+    m.positions = std::move(positions);
+    m.cells = std::move(cells);
+    m.vertex_properties.set_n_entities(m.positions.size());
+    m.cell_properties.set_n_entities(m.cells.size());
+    detail::attach_fields(m.vertex_properties, m.cell_properties, fields, r.file());
+    read_field_data(r, *grid, m.attributes);
+    return m;
 }
 
 std::array<std::int64_t, 6> parse_extent(const XmlReader& r, const XmlNode& n, const char* key) {
@@ -655,7 +679,7 @@ void write_arrays(detail::VtkXmlDataWriter& w, std::string& xml, const std::vect
     xml += on_cells ? "      </CellData>\n" : "      </PointData>\n";
 }
 
-void write_field_data(detail::VtkXmlDataWriter& w, std::string& xml, const Grid& g) {
+void write_field_data(detail::VtkXmlDataWriter& w, std::string& xml, const MeshView& g) {
     if (g.attributes.empty()) return;
     xml += "    <FieldData>\n";
     for (const auto& [name, v] : g.attributes) {
@@ -667,7 +691,7 @@ void write_field_data(detail::VtkXmlDataWriter& w, std::string& xml, const Grid&
     xml += "    </FieldData>\n";
 }
 
-void write_points(detail::VtkXmlDataWriter& w, std::string& xml, const Grid& g) {
+void write_points(detail::VtkXmlDataWriter& w, std::string& xml, const MeshView& g) {
     xml += "      <Points>\n";
     w.data_array<double>(xml, "        ", "Points", 3,
                          std::span(g.positions.empty() ? nullptr : &g.positions[0].x, g.positions.size() * 3));
@@ -675,55 +699,74 @@ void write_points(detail::VtkXmlDataWriter& w, std::string& xml, const Grid& g) 
 }
 
 void finish(detail::VtkXmlDataWriter& w, std::string& xml, const std::string& path) {
-    detail::ByteBuffer b;
-    b.text(xml);
-    w.append_section(b);
-    b.text("</VTKFile>\n");
-    b.write_to(path);
-}
-
-bool complete_block(const Grid& g) {
-    const auto [ni, nj, nk] = g.dims;
-    return g.kind == GridKind::curvilinear && ni >= 2 && nj >= 2 && nk >= 2 &&
-           std::size_t(g.topology.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
+    detail::ByteBuffer::stream_to(path, [&](detail::ByteBuffer& b) {
+        b.text(xml);
+        xml = {};
+        w.append_section(b);
+        b.text("</VTKFile>\n");
+    });
 }
 
 }  // namespace
 
-Grid read_vtk_xml(const std::string& path) {
-    XmlReader r(read_file_bytes(path), path);
+MeshData read_vtk_xml_data(const std::string& path) {
+    XmlReader r(MappedFile(path), path);
     const std::string t = r.type();
     if (t == "UnstructuredGrid") return read_unstructured(r);
+    if (t == "StructuredGrid") return to_mesh_data(read_structured(r));
+    r.fail(r.doc().root(), "VTK XML type \"" + t + "\" is not read (UnstructuredGrid, StructuredGrid)");
+}
+
+Grid read_vtk_xml(const std::string& path) {
+    XmlReader r(MappedFile(path), path);
+    const std::string t = r.type();
+    if (t == "UnstructuredGrid") return to_grid(read_unstructured(r), path);
     if (t == "StructuredGrid") return read_structured(r);
     r.fail(r.doc().root(), "VTK XML type \"" + t + "\" is not read (UnstructuredGrid, StructuredGrid)");
 }
 
-std::vector<Grid> read_vtm(const std::string& path) {
-    XmlReader r(read_file_bytes(path), path);
+namespace {
+
+/// The blocks of a .vtm, each read by `read_block(file, extension)`.
+template <class Mesh, class ReadBlock>
+std::vector<Mesh> read_vtm_blocks(const std::string& path, ReadBlock&& read_block) {
+    XmlReader r(MappedFile(path), path);
     if (r.type() != "vtkMultiBlockDataSet")
         r.fail(r.doc().root(), "not a multi-block file (VTKFile type \"" + r.type() + "\")");
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-    std::vector<Grid> grids;
+    std::vector<Mesh> grids;
     for (const XmlNode& n : r.doc().nodes) {  // document order flattens nested blocks
         if (n.name != "DataSet") continue;
         const std::string* file = n.attr("file");
         if (!file || file->empty()) continue;  // an empty block
         const std::string sub = (dir / *file).string();
         std::string ext = std::filesystem::path(sub).extension().string();
-        Grid g;
-        if (ext == ".vtk") g = read_vtk_legacy(sub);
-        else if (ext == ".vtu" || ext == ".vts") g = read_vtk_xml(sub);
-        else r.fail(n, "block file " + *file + " is not .vtu, .vts or .vtk");
+        if (ext != ".vtk" && ext != ".vtu" && ext != ".vts") r.fail(n, "block file " + *file + " is not .vtu, .vts or .vtk");
+        Mesh g = read_block(sub, ext);
         if (const std::string* name = n.attr("name"); name && !name->empty()) g.name = *name;
         grids.push_back(std::move(g));
     }
     return grids;
 }
 
-void write_vtu(const Grid& g, const std::string& path, const WriteOptions& options) {
+}  // namespace
+
+std::vector<Grid> read_vtm(const std::string& path) {
+    return read_vtm_blocks<Grid>(path, [](const std::string& file, const std::string& ext) {
+        return ext == ".vtk" ? read_vtk_legacy(file) : read_vtk_xml(file);
+    });
+}
+
+std::vector<MeshData> read_vtm_data(const std::string& path) {
+    return read_vtm_blocks<MeshData>(path, [](const std::string& file, const std::string& ext) {
+        return ext == ".vtk" ? read_vtk_legacy_data(file) : read_vtk_xml_data(file);
+    });
+}
+
+void write_vtu(const MeshView& g, const std::string& path, const WriteOptions& options) {
     const auto fields = detail::out_fields(g, options.fields, path);
     detail::VtkXmlDataWriter w(options);
-    const CellArrays& cells = g.topology.cells();
+    const CellArrays& cells = g.cells;
     std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\"" + w.file_attributes() +
                       ">\n  <UnstructuredGrid>\n";
     write_field_data(w, xml, g);
@@ -732,17 +775,17 @@ void write_vtu(const Grid& g, const std::string& path, const WriteOptions& optio
     write_arrays(w, xml, fields, false);
     write_arrays(w, xml, fields, true);
     write_points(w, xml, g);
-    std::vector<std::int64_t> conn(cells.vertices.values().begin(), cells.vertices.values().end());
-    std::vector<std::int64_t> offsets(cells.size());
     std::vector<std::uint8_t> types(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) types[c] = static_cast<std::uint8_t>(detail::vtk_code(cells.type[c]));
     std::vector<std::int64_t> faces, faceoffsets;
     const bool has_poly = !cells.polyhedron_face_count.empty();
-    std::size_t poly = 0, poly_row = 0;
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-        offsets[c] = static_cast<std::int64_t>(cells.vertices.row_begin(c) + cells.vertices.row_size(c));
-        types[c] = static_cast<std::uint8_t>(detail::vtk_code(cells.type[c]));
-        if (!has_poly) continue;
-        if (cells.type[c] == CellType::polyhedron) {
+    if (has_poly) {
+        std::size_t poly = 0, poly_row = 0;
+        for (std::size_t c = 0; c < cells.size(); ++c) {
+            if (cells.type[c] != CellType::polyhedron) {
+                faceoffsets.push_back(-1);
+                continue;
+            }
             const Index nf = cells.polyhedron_face_count[poly++];
             faces.push_back(nf);
             for (Index f = 0; f < nf; ++f) {
@@ -751,13 +794,30 @@ void write_vtu(const Grid& g, const std::string& path, const WriteOptions& optio
                 faces.insert(faces.end(), fv.begin(), fv.end());
             }
             faceoffsets.push_back(static_cast<std::int64_t>(faces.size()));
-        } else {
-            faceoffsets.push_back(-1);
         }
     }
     xml += "      <Cells>\n";
-    w.data_array<std::int64_t>(xml, "        ", "connectivity", 1, conn);
-    w.data_array<std::int64_t>(xml, "        ", "offsets", 1, offsets);
+    // Connectivity and offsets as Int32 when every value fits (half the bytes to write and
+    // compress; VTK and meshio read either), Int64 otherwise.
+    const std::vector<Index>& ids = cells.vertices.values();
+    const auto write_cells = [&]<class I>() {
+        std::vector<I> offsets(cells.size());
+        for (std::size_t c = 0; c < cells.size(); ++c)
+            offsets[c] = static_cast<I>(cells.vertices.row_begin(c) + cells.vertices.row_size(c));
+        if constexpr (std::is_same_v<I, std::int32_t>) {
+            static_assert(sizeof(Index) == sizeof(std::int32_t));
+            w.data_array<std::int32_t>(xml, "        ", "connectivity", 1,
+                                       std::span(reinterpret_cast<const std::int32_t*>(ids.data()), ids.size()));
+        } else {
+            const std::vector<std::int64_t> conn(ids.begin(), ids.end());
+            w.data_array<std::int64_t>(xml, "        ", "connectivity", 1, conn);
+        }
+        w.data_array<I>(xml, "        ", "offsets", 1, offsets);
+    };
+    const bool int32 = ids.size() <= std::size_t(std::numeric_limits<std::int32_t>::max()) &&
+                       g.positions.size() <= std::size_t(std::numeric_limits<std::int32_t>::max());
+    if (int32) write_cells.template operator()<std::int32_t>();
+    else write_cells.template operator()<std::int64_t>();
     w.data_array<std::uint8_t>(xml, "        ", "types", 1, types);
     if (has_poly) {
         w.data_array<std::int64_t>(xml, "        ", "faces", 1, faces);
@@ -767,8 +827,8 @@ void write_vtu(const Grid& g, const std::string& path, const WriteOptions& optio
     finish(w, xml, path);
 }
 
-void write_vts(const Grid& g, const std::string& path, const WriteOptions& options) {
-    if (!complete_block(g))
+void write_vts(const MeshView& g, const std::string& path, const WriteOptions& options) {
+    if (!g.is_complete_block())
         throw Error("grid '" + g.name + "' is not a curvilinear block with all its cells; write it as .vtu", path);
     const auto fields = detail::out_fields(g, options.fields, path);
     detail::VtkXmlDataWriter w(options);
@@ -787,6 +847,11 @@ void write_vts(const Grid& g, const std::string& path, const WriteOptions& optio
 }
 
 void write_vtm(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
+    const std::vector<MeshView> views(grids.begin(), grids.end());
+    write_vtm(std::span<const MeshView>(views), path, options);
+}
+
+void write_vtm(std::span<const MeshView> grids, const std::string& path, const WriteOptions& options) {
     const std::filesystem::path p(path);
     const std::string stem = p.stem().string();
     const std::filesystem::path dir = p.parent_path() / stem;
@@ -796,11 +861,11 @@ void write_vtm(std::span<const Grid> grids, const std::string& path, const Write
     std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\">\n"
                       "  <vtkMultiBlockDataSet>\n";
     for (std::size_t i = 0; i < grids.size(); ++i) {
-        const Grid& g = grids[i];
+        const MeshView& g = grids[i];
         std::string safe = g.name;
         for (char& c : safe)
             if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
-        const bool block = complete_block(g);
+        const bool block = g.is_complete_block();
         const std::string file = std::to_string(i) + "_" + safe + (block ? ".vts" : ".vtu");
         if (block) write_vts(g, (dir / file).string(), options);
         else write_vtu(g, (dir / file).string(), options);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "vtk_xml_codec.hpp"
 
+#include <tbb/parallel_for.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -134,9 +135,11 @@ void VtkXmlDataWriter::encode(std::span<const std::uint8_t> raw, std::vector<std
         return;
     }
     const std::size_t nb = (raw.size() + zlib_block - 1) / zlib_block;
+    // The blocks are independent zlib streams: compressed in parallel, written in order.
     std::vector<std::vector<std::uint8_t>> blocks(nb);
-    for (std::size_t b = 0; b < nb; ++b)
+    tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
         blocks[b] = zlib_compress(raw.subspan(b * zlib_block, std::min(zlib_block, raw.size() - b * zlib_block)));
+    });
     put_header_word(nb, out);
     put_header_word(zlib_block, out);
     put_header_word(nb == 0 ? 0 : raw.size() - (nb - 1) * zlib_block, out);

@@ -87,7 +87,11 @@ std::vector<double> uniform_range_boundaries(double min, double max, int n_bucke
         throw Error("uniform by range: the range [" + std::to_string(min) + ", " + std::to_string(max) +
                     "] is not a finite interval");
     std::vector<double> b;
-    for (int k = 1; k < n_buckets; ++k) b.push_back(min + (max - min) * k / n_buckets);
+    // A range wider than the largest double is stepped by (max / N - min / N) instead.
+    const bool finite_width = std::isfinite(max - min);
+    for (int k = 1; k < n_buckets; ++k)
+        b.push_back(finite_width ? min + (max - min) * k / n_buckets
+                                 : min + (max / n_buckets - min / n_buckets) * k);
     return sorted_unique(std::move(b));
 }
 
@@ -96,7 +100,6 @@ std::vector<double> uniform_histogram_boundaries(const Histogram& h, int n_bucke
     const double total = std::accumulate(h.smoothed.begin(), h.smoothed.end(), 0.0);
     std::vector<double> b;
     if (!(total > 0.0)) return b;
-    const double w = h.bin_width();
     int i = 0;
     double before = 0.0;  // mass of bins 0 .. i-1
     for (int k = 1; k < n_buckets; ++k) {
@@ -107,7 +110,7 @@ std::vector<double> uniform_histogram_boundaries(const Histogram& h, int n_bucke
             ++i;
         }
         const double frac = h.smoothed[i] > 0.0 ? std::clamp((target - before) / h.smoothed[i], 0.0, 1.0) : 1.0;
-        b.push_back(h.min + (i + frac) * w);
+        b.push_back(h.value_at(i + frac));
     }
     return sorted_unique(std::move(b));
 }

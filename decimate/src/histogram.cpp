@@ -12,9 +12,29 @@ namespace {
 constexpr int kernel_radius = 12;
 }  // namespace
 
+namespace {
+/// (v - min) / (max - min), on halves when max - min overflows (a range wider than the
+/// largest double, e.g. -1e308 .. 1e308); halving is exact but for denormals, hence only then.
+double fraction_of_range(double v, double min, double max) {
+    const double range = max - min;
+    if (std::isfinite(range)) return (v - min) / range;
+    return (0.5 * v - 0.5 * min) / (0.5 * max - 0.5 * min);
+}
+}  // namespace
+
+double Histogram::bin_width() const {
+    const double range = max - min;
+    return std::isfinite(range) ? range / histogram_bins : (0.5 * max - 0.5 * min) / (0.5 * histogram_bins);
+}
+
+double Histogram::value_at(double x) const {
+    if (std::isfinite(max - min)) return min + x * bin_width();
+    return 2.0 * (0.5 * min + x / histogram_bins * (0.5 * max - 0.5 * min));  // see bin_width
+}
+
 int Histogram::bin_of(double v) const {
     if (!(max > min)) return 0;
-    const double t = (v - min) / (max - min) * histogram_bins;
+    const double t = fraction_of_range(v, min, max) * histogram_bins;
     if (!(t > 0.0)) return 0;
     if (t >= histogram_bins - 1) return histogram_bins - 1;
     return static_cast<int>(t);
@@ -37,7 +57,9 @@ std::array<double, histogram_bins> smooth_histogram(std::span<const double, hist
     return out;
 }
 
-Histogram make_histogram(std::span<const std::span<const double>> arrays) {
+namespace {
+
+Histogram histogram_of(std::span<const std::span<const double>> arrays, const std::string& no_finite_value) {
     Histogram h;
     bool any = false;
     for (auto values : arrays)
@@ -46,7 +68,7 @@ Histogram make_histogram(std::span<const std::span<const double>> arrays) {
             h.max = any ? std::max(h.max, r->max) : r->max;
             any = true;
         }
-    if (!any) throw Error("histogram: the field has no finite value");
+    if (!any) throw Error(no_finite_value);
     for (auto values : arrays)
         for (double v : values) {
             if (!std::isfinite(v)) continue;
@@ -55,6 +77,12 @@ Histogram make_histogram(std::span<const std::span<const double>> arrays) {
         }
     h.smoothed = smooth_histogram(h.raw);
     return h;
+}
+
+}  // namespace
+
+Histogram make_histogram(std::span<const std::span<const double>> arrays) {
+    return histogram_of(arrays, "histogram: the field has no finite value");
 }
 
 Histogram make_histogram(std::span<const double> values) {
@@ -79,7 +107,8 @@ std::vector<double> field_values(const Grid& grid, std::string_view field) {
 
 Histogram make_histogram(const Grid& grid, std::string_view field) {
     const auto values = field_values(grid, field);
-    return make_histogram(values);
+    const std::span<const double> one[1] = {values};
+    return histogram_of(one, "grid '" + grid.name + "': field '" + std::string(field) + "' has no finite value");
 }
 
 Histogram make_histogram(const Scene& scene, std::string_view field) {
@@ -87,7 +116,7 @@ Histogram make_histogram(const Scene& scene, std::string_view field) {
     for (const Grid& g : scene.grids()) fields.push_back(field_values(g, field));
     std::vector<std::span<const double>> spans(fields.begin(), fields.end());
     if (spans.empty()) throw Error("histogram: the scene has no grid");
-    return make_histogram(spans);
+    return histogram_of(spans, "field '" + std::string(field) + "' has no finite value in any grid of the scene");
 }
 
 }  // namespace polyvol

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "polyvol/mesh/error.hpp"
+#include "polyvol/mesh/memory.hpp"
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -223,6 +224,12 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         if (!uniform) slot_offsets = std::move(offsets);
         if (n_slots >= invalid_index / 2)
             throw Error("mesh too large: " + std::to_string(n_slots) + " cell faces");
+        // Per cell face: its bucket record, its half-face slot, about half a face (four
+        // vertex indices, two half-face cells, an offset); per vertex a bucket start and a flag.
+        const std::uint64_t estimate = saturating_add(saturating_mul(n_slots, sizeof(FaceRecord) + 4 * sizeof(Index)),
+                                                      saturating_mul(n_vertices, sizeof(Index) + 1));
+        check_memory(estimate, "the faces of " + std::to_string(cells.size()) + " cells over " +
+                                   std::to_string(n_vertices) + " vertices");
     }
 
     // Bucket the cell faces of up to four vertices by smallest vertex (a counting sort);

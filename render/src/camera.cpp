@@ -34,6 +34,10 @@ void CameraFrame::ray(double px, double py, glm::dvec3& origin, glm::dvec3& dire
     }
 }
 
+double CameraFrame::near_ray_offset(const glm::dvec3& direction) const {
+    return near / glm::dot(direction, forward);
+}
+
 CameraFrame camera_frame(const Camera& c) {
     if (c.width <= 0 || c.height <= 0 || c.width > 16384 || c.height > 16384)
         throw Error("image size must be 1 to 16384 pixels a side");
@@ -59,6 +63,9 @@ CameraFrame camera_frame(const Camera& c) {
         f.scale_y = c.height / c.ortho_height;
     }
     f.scale_x = f.scale_y;  // square pixels
+    if (!(c.near_distance >= 0.0) || !std::isfinite(c.near_distance)) throw Error("near distance must be >= 0");
+    f.near = c.near_distance;
+    if (f.perspective && !(f.near > 0.0)) f.near = 1e-3 * dist;
     return f;
 }
 
@@ -90,7 +97,9 @@ Camera orbit_camera(const Bounds& b, double az_deg, double el_deg, double zoom, 
         c.eye = centre + dir * dist;
     } else {
         c.ortho_height = view_height;
-        c.eye = centre + dir * (2.0 * radius + 1.0);
+        // Relative to the radius, not a fixed unit: depths are floats measured from the eye,
+        // so a 1e-9 grid seen from 1 unit away would have no depth resolution left.
+        c.eye = centre + dir * (3.0 * radius);
     }
     return c;
 }

@@ -10,9 +10,11 @@ namespace polyvol::render_detail {
 
 namespace {
 
-/// Sort key: depth (clamped at 0, so its float bits order as numbers) then arrival order.
-inline std::uint64_t sort_key(float depth, std::uint32_t index) {
-    const float d = depth > 0.0f ? depth : 0.0f;
+/// Sort key: depth (clamped at the near plane, so its float bits order as numbers and a
+/// near-plane cap, set up first, precedes what rounding put a hair in front of it) then
+/// arrival order.
+inline std::uint64_t sort_key(float depth, float near, std::uint32_t index) {
+    const float d = depth > near ? depth : near;
     return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(d)) << 32) | index;
 }
 
@@ -47,6 +49,65 @@ struct PixelResult {
     double xray = 0.0;
 };
 
+/// walk() for the common case, one grid and no surfaces, colour: the span between
+/// consecutive fragments is one segment of that grid. Each fragment's value is looked up in
+/// the transfer function once and shared by the segment ending there and the one starting
+/// there (with vertex data the value in front of a face is the value behind it).
+PixelResult walk_one_grid(const ShadeParams& P, const Fragment* frag, const std::uint64_t* order, std::size_t n,
+                          double length_scale, TileScratch& s) {
+    const TransferFunction& tf = *P.tf;
+    const TfPieces& pieces = P.tf_pieces;
+    // The accumulator stays in registers: the rare library calls get a copy (integrate_piece).
+    RayAccumulator acc;
+    int inside = 0;
+    double z_prev = 0.0;
+    TfSample start;              // the value behind the previous fragment
+    bool start_sampled = false;  // start.interval, sigma, rgb are valid
+    std::size_t segments = 0, transparent = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Fragment& f = frag[static_cast<std::uint32_t>(order[i])];
+        const double z = f.depth;
+        TfSample end;
+        bool end_sampled = false;
+        if (inside > 0 && z > z_prev && (!std::isfinite(start.value) || !std::isfinite(f.front))) {
+            ++segments;  // missing data: transparent, as in walk() (render/README.md)
+            ++transparent;
+        } else if (inside > 0 && z > z_prev) {
+            ++segments;
+            if (!start_sampled) start = sample_tf(tf, pieces, start.value);
+            end = sample_tf(tf, pieces, f.front);
+            end_sampled = true;
+            if (integrate_sampled_segment(pieces, start, end, (z - z_prev) * length_scale, acc) == 0) ++transparent;
+        }
+        if (f.flags & frag_opaque) {
+            acc.color += acc.transmittance * static_cast<double>(f.back) * P.opaque_rgb[f.part];
+            acc.transmittance = 0.0;
+            ++s.rays_terminated;
+            break;
+        }
+        if (f.flags & frag_enter) ++inside;
+        else if ((f.flags & frag_exit) && inside > 0) --inside;
+        z_prev = z;
+        if (end_sampled && f.back == f.front) {
+            start = end;
+            start_sampled = true;
+        } else {
+            start.value = f.back;
+            start_sampled = false;
+        }
+        if (acc.transmittance <= P.termination_transmittance) {
+            ++s.rays_terminated;
+            break;
+        }
+    }
+    s.segments += segments;
+    s.segments_transparent += transparent;
+    PixelResult out;
+    out.color = acc.color;
+    out.transmittance = acc.transmittance;
+    return out;
+}
+
 /// Walks the sorted fragments `frag[order[i]]` of one pixel. `length_scale` turns depth
 /// differences into distances along the ray.
 PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* frag,
@@ -54,13 +115,16 @@ PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* 
     PixelResult out;
     RayAccumulator acc;
     auto F = [&](std::size_t i) -> const Fragment& { return frag[static_cast<std::uint32_t>(order[i])]; };
-    double last_s = std::nan("");  // no segment yet: compares unequal to every value
-    std::size_t last_i = 0;
     auto add_segment = [&](double s0, double s1, double length) {
         ++s.segments;
-        if (P.xray) {
+        // A non-finite end (missing data, or NaN from interpolating it) makes the span
+        // transparent: documented in render/README.md.
+        if (!std::isfinite(s0) || !std::isfinite(s1)) {
+            ++s.segments_transparent;
+        } else if (P.xray) {
             out.xray += xray_segment(P.ramp, s0, s1, length);
-        } else if (integrate_segment_fast(*P.tf, P.tf_pieces, s0, s1, length, acc, last_s, last_i) == 0) {
+        } else if (integrate_sampled_segment(P.tf_pieces, sample_tf(*P.tf, P.tf_pieces, s0),
+                                             sample_tf(*P.tf, P.tf_pieces, s1), length, acc) == 0) {
             ++s.segments_transparent;
         }
     };
@@ -138,9 +202,15 @@ PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* 
                 } else {  // sum of media
                     s.s0.clear();
                     s.s1.clear();
-                    for (std::uint16_t g : s.active) s.s0.push_back(value_at(g, z_prev)), s.s1.push_back(value_at(g, z));
+                    bool finite = true;
+                    for (std::uint16_t g : s.active) {
+                        s.s0.push_back(value_at(g, z_prev)), s.s1.push_back(value_at(g, z));
+                        finite = finite && std::isfinite(s.s0.back()) && std::isfinite(s.s1.back());
+                    }
                     ++s.segments;
-                    if (P.xray) {
+                    if (!finite) {
+                        ++s.segments_transparent;
+                    } else if (P.xray) {
                         for (std::size_t m = 0; m < s.s0.size(); ++m) out.xray += xray_segment(P.ramp, s.s0[m], s.s1[m], length);
                     } else {
                         integrate_media_segment(*P.tf, s.s0, s.s1, length, acc);
@@ -190,13 +260,15 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
     for (std::size_t i = 0; i < tile_pixels; ++i) s.pixel_start[i + 1] += s.pixel_start[i];
     s.keys.resize(n);
     // keys[pixel_start[p] ..] = (depth, index into raw) for the fragments of pixel p.
+    const float near = std::max(0.0f, static_cast<float>(frame.camera.near));
     std::uint32_t cursor[tile_pixels];
     std::copy(s.pixel_start.begin(), s.pixel_start.end() - 1, cursor);
     for (std::uint32_t i = 0; i < n; ++i) {
         const Fragment& f = s.raw[i];
-        s.keys[cursor[f.pixel]++] = sort_key(f.depth, i);
+        s.keys[cursor[f.pixel]++] = sort_key(f.depth, near, i);
     }
     const CameraFrame& cam = frame.camera;
+    const bool one_grid_colour = !P.xray && cache.parts.size() <= 1;
     for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
             const std::size_t p = static_cast<std::size_t>((y - y0) * tile_size + (x - x0));
@@ -210,7 +282,8 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
                     const double v = (0.5 * cam.height - (y + 0.5)) / cam.scale_y;
                     scale = std::sqrt(1.0 + u * u + v * v);
                 }
-                r = walk(cache, P, s.raw.data(), s.keys.data() + b, e - b, scale, s);
+                r = one_grid_colour ? walk_one_grid(P, s.raw.data(), s.keys.data() + b, e - b, scale, s)
+                                    : walk(cache, P, s.raw.data(), s.keys.data() + b, e - b, scale, s);
             }
             if (image) {
                 float* px = image->pixel(x, y);

@@ -11,6 +11,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include "integration_kernels.hpp"
 #include "polyvol/render/renderer.hpp"
 
 namespace polyvol::render_detail {
@@ -28,6 +29,7 @@ enum FragFlag : std::uint8_t { frag_enter = 1, frag_exit = 2, frag_opaque = 4 };
 /// One volume grid or opaque surface ("part") of the scene.
 struct Part {
     std::span<const glm::dvec3> positions;
+    const Topology* topology = nullptr;  // grids: for near-plane caps (cell cross-sections)
     Index vertex_begin = 0;
     Index face_begin = 0;
     Index face_end = 0;
@@ -41,6 +43,7 @@ struct SceneCache {
     std::vector<Part> parts;      // grids first (scene order), then surfaces
     std::size_t n_grids = 0;
     std::vector<std::string> association;  // per grid
+    std::vector<std::size_t> nonfinite;    // per grid: NaN or infinite values of the field
     // Per face (all parts, in order): its triangles tri_begin[f] .. tri_begin[f + 1].
     std::vector<Index> tri_begin;
     std::vector<std::uint16_t> face_part;
@@ -51,15 +54,19 @@ struct SceneCache {
     std::vector<std::array<float, 2>> face_side_value;
     std::vector<std::array<Index, 3>> tris;  // global vertex indices, the face's orientation
     std::vector<float> vertex_value;          // per global vertex (0 on surfaces)
+    /// Cell-constant data: per grid, the value of each cell (near-plane caps). Else empty.
+    std::vector<std::vector<float>> cell_value;
     Index n_vertices = 0;
     double setup_seconds = 0.0;
 };
+
+enum VertexState : std::uint8_t { vertex_ok = 0, vertex_behind = 1, vertex_beyond_guard = 2 };
 
 struct ProjectedVertex {
     std::int32_t x, y;   // screen position, 1/subpixel pixel
     float depth;         // along the view direction, grid units
     float inv_depth;     // 1 / depth (perspective)
-    std::uint8_t state;  // 0 ok, 1 behind the eye, 2 beyond the guard band
+    std::uint8_t state;  // VertexState: behind the near plane, or beyond the guard band
 };
 
 /// A triangle ready to rasterise, counter-clockwise on screen (y down: positive area).
@@ -88,7 +95,6 @@ struct Fragment {
 struct TileScratch {
     std::vector<Fragment> raw;      // pooled: only the first raw_count are this tile's
     std::size_t raw_count = 0;
-    std::vector<Fragment> sorted;
     std::vector<std::uint32_t> pixel_start;
     std::vector<std::uint64_t> keys;
     std::vector<std::int32_t> next_same;   // next fragment of the same part
@@ -102,6 +108,7 @@ struct TileScratch {
 
 struct CullCounts {
     std::size_t drawn = 0, inactive = 0, behind = 0, outside = 0, no_pixel = 0, triangles = 0;
+    std::size_t clipped = 0, cap_triangles = 0;
 };
 
 /// Per-frame pooled buffers.
@@ -109,11 +116,16 @@ struct Frame {
     CameraFrame camera;
     int tiles_x = 0, tiles_y = 0;
     std::vector<ProjectedVertex> vertices;
+    /// Per part: vertices behind the near plane this frame (a grid with some behind and some
+    /// in front gets near-plane caps).
+    std::vector<std::size_t> part_behind;
+    std::vector<std::vector<TriSetup>> cap_tris;     // per grid and chunk of cells
     std::vector<std::vector<TriSetup>> chunk_tris;  // per chunk of faces
     std::vector<CullCounts> chunk_counts;
     std::vector<TriSetup> tris;                      // all drawn triangles, in face order
     std::vector<std::uint32_t> tile_start;           // tiles + 1
     std::vector<std::uint32_t> tile_tris;            // triangle indices, per tile in order
+    std::vector<std::uint32_t> bin_offset;           // binning: per block of triangles and tile
     tbb::enumerable_thread_specific<TileScratch> scratch;
 };
 
@@ -143,44 +155,78 @@ struct TfPieces {
     }
 };
 
-/// integrate_segment (segment_integration.hpp) with its common case inlined: both ends in one
-/// transfer-function piece. A clear piece costs a table look-up; optical depth up to 0.01
-/// (most segments of a fine grid) is integrated here by the same cubic Taylor series as
-/// integrate_linear_piece, without a division; everything else goes to the library
-/// functions. Returns the number of pieces with extinction, as integrate_segment does.
-/// `last_s` / `last_i`: the previous segment's end value and its interval, reused when this
-/// segment starts at that value (consecutive segments of a ray usually do).
-inline int integrate_segment_fast(const TransferFunction& tf, const TfPieces& pieces, double s0, double s1,
-                                  double length, RayAccumulator& acc, double& last_s, std::size_t& last_i) {
-    if (!(length > 0.0)) return 0;
-    const std::size_t i0 = s0 == last_s ? last_i : tf.interval_of(s0), i1 = tf.interval_of(s1);
-    last_s = s1;
-    last_i = i1;
-    if (i0 != i1) return integrate_segment(tf, s0, s1, length, acc);
-    const TfPieces::Piece& p = pieces.piece[i0];
-    if (p.clear) return 0;
-    const double u0 = s0 - p.lo, u1 = s1 - p.lo;
-    const double a = p.sigma + p.dsigma * u0, b = p.sigma + p.dsigma * u1;  // extinction at the ends
-    if (a <= 0.0 && b <= 0.0) return 0;
-    const glm::dvec3 c0 = p.rgb + p.drgb * u0, c1 = p.rgb + p.drgb * u1;
-    const double L = length;
-    const double tau_total = 0.5 * (a + b) * L;
-    if (!(tau_total <= 0.01)) {  // segment_integration.cpp's small_depth
-        integrate_linear_piece(a, b, c0, c1, L, acc);
-        return 1;
+/// The transfer function at one scalar value: its interval (TransferFunction::interval_of)
+/// and the extinction and colour there.
+struct TfSample {
+    double value = 0.0;
+    std::size_t interval = 0;
+    double sigma = 0.0;
+    glm::dvec3 rgb{0.0};
+};
+
+inline TfSample sample_tf(const TransferFunction& tf, const TfPieces& pieces, double s) {
+    TfSample out;
+    out.value = s;
+    out.interval = tf.interval_of(s);
+    const TfPieces::Piece& p = pieces.piece[out.interval];
+    const double u = s - p.lo;
+    out.sigma = p.sigma + p.dsigma * u;
+    out.rgb = p.rgb + p.drgb * u;
+    return out;
+}
+
+/// One linear piece (extinction a -> b, colour c0 -> c1, length L), inline when shallow.
+inline void integrate_piece(double a, double b, const glm::dvec3& c0, const glm::dvec3& c1, double L,
+                            RayAccumulator& acc) {
+    if (!integrate_shallow_piece(a, b, c0, c1, L, acc)) {
+        RayAccumulator deep = acc;  // a copy: acc's address must not escape the hot loop
+        integrate_linear_piece(a, b, c0, c1, L, deep);
+        acc = deep;
     }
-    // 1 - T = -(e^-tau - 1) to tau^6 (relative truncation below 2e-16 at tau <= 0.01).
-    const double x = -tau_total, x2 = x * x;
-    const double em1 = x * ((1.0 + x * 0.5) + x2 * ((1.0 / 6.0 + x * (1.0 / 24.0)) + x2 * (1.0 / 120.0 + x * (1.0 / 720.0))));
-    // (1 / L) integral_0^L (e^-tau - 1) dt with tau = a t + H t^2 / L, cubic Taylor series.
-    const double H = 0.5 * (b - a);
-    const double j1 = L * (a * 0.5 + H * (1.0 / 3.0));
-    const double j2 = L * L * (a * a * (1.0 / 3.0) + a * H * 0.5 + H * H * 0.2);
-    const double j3 = L * L * L * (a * a * a * 0.25 + a * a * H * 0.6 + a * H * H * 0.5 + H * H * H * (1.0 / 7.0));
-    const double mean_em1 = -j1 + j2 * 0.5 - j3 * (1.0 / 6.0);
-    const glm::dvec3 emission = c1 * (-em1) + (c1 - c0) * mean_em1;
-    acc.color += acc.transmittance * emission;
-    acc.transmittance *= 1.0 + em1;
+}
+
+/// integrate_segment for a segment whose ends lie in different intervals, inline: split
+/// where the scalar crosses the knots between them, in the order the segment meets them.
+/// Returns the number of pieces with extinction.
+inline int integrate_split_segment(const TfPieces& pieces, const TfSample& s0, const TfSample& s1, double length,
+                                   RayAccumulator& acc) {
+    // Knot k is where piece k + 1 starts: value lo, extinction sigma, colour rgb.
+    const TfPieces::Piece* knot = pieces.piece.data() + 1;
+    const double t_per_value = length / (s1.value - s0.value);
+    double t_prev = 0.0, sigma = s0.sigma;
+    glm::dvec3 rgb = s0.rgb;
+    int n = 0;
+    auto piece_to = [&](double t, double sigma_next, const glm::dvec3& rgb_next) {
+        const double L = t - t_prev;
+        if ((sigma > 0.0 || sigma_next > 0.0) && L > 0.0) {
+            integrate_piece(sigma, sigma_next, rgb, rgb_next, L, acc);
+            ++n;
+        }
+        t_prev = t;
+        sigma = sigma_next;
+        rgb = rgb_next;
+    };
+    if (s1.interval > s0.interval) {
+        for (std::size_t k = s0.interval; k < s1.interval; ++k)
+            piece_to((knot[k].lo - s0.value) * t_per_value, knot[k].sigma, knot[k].rgb);
+    } else {
+        for (std::size_t k = s0.interval; k-- > s1.interval;)
+            piece_to((knot[k].lo - s0.value) * t_per_value, knot[k].sigma, knot[k].rgb);
+    }
+    piece_to(length, s1.sigma, s1.rgb);
+    return n;
+}
+
+/// integrate_segment (segment_integration.hpp) from the samples at its ends, with its
+/// common case inline: both ends in one transfer-function piece (a clear piece costs a
+/// table look-up) of optical depth <= 0.5 (integration_kernels.hpp, the same kernels as the
+/// library). Returns the number of pieces with extinction, as integrate_segment does.
+inline int integrate_sampled_segment(const TfPieces& pieces, const TfSample& s0, const TfSample& s1, double length,
+                                     RayAccumulator& acc) {
+    if (!(length > 0.0)) return 0;
+    if (s0.interval != s1.interval) return integrate_split_segment(pieces, s0, s1, length, acc);
+    if (pieces.piece[s1.interval].clear || (s0.sigma <= 0.0 && s1.sigma <= 0.0)) return 0;
+    integrate_piece(s0.sigma, s1.sigma, s0.rgb, s1.rgb, length, acc);
     return 1;
 }
 
@@ -199,6 +245,9 @@ struct ShadeParams {
 
 // projection.cpp
 void project_vertices(const SceneCache& cache, Frame& frame);
+/// Culls faces and sets up their triangles; faces crossing the near plane or the guard band
+/// are clipped, and grids cut by the near plane get caps (their cells' cross-sections at
+/// the near plane, fragments that enter the grid there), first in frame.tris.
 CullCounts cull_and_setup(const SceneCache& cache, Frame& frame);
 // binning.cpp
 void bin_triangles(Frame& frame);

@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Per frame: project every vertex once, then cull faces and set up their triangles.
+// Per frame: project every vertex once, then cull faces and set up their triangles. Faces
+// crossing the near plane or the guard band are clipped (in camera space, values
+// interpolated exactly along the clipped edges), and a grid the near plane cuts gets caps:
+// the cross-sections of its cut cells, which enter the grid on the near plane, so rays from
+// an eye inside a grid start inside it with the scalar of the near plane.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -12,44 +17,317 @@
 namespace polyvol::render_detail {
 
 namespace {
+
 constexpr Index face_chunk = 8192;  // fixed, so the triangle order never depends on threads
+constexpr Index cell_chunk = 8192;
+// Clipping keeps screen coordinates within half the guard band, so clip points rounded to
+// the subpixel grid stay well inside it.
+constexpr double clip_guard_pixels = 0.5 * guard_pixels;
+constexpr int max_clip_vertices = 16;  // a triangle clipped by 5 planes has at most 8
+
+/// A point in camera space (x right, y up, z along forward; grid units) with its value.
+struct CameraPoint {
+    double x, y, z, value;
+    Index vertex;  // the global vertex it is, or invalid_index for a clip point
+};
+
+inline CameraPoint camera_point(const CameraFrame& cam, const glm::dvec3& p, double value, Index vertex) {
+    const glm::dvec3 d = p - cam.eye;
+    return {glm::dot(d, cam.right), glm::dot(d, cam.up), glm::dot(d, cam.forward), value, vertex};
 }
+
+/// Screen position in subpixels, unrounded. project_vertices and the clipper share it, so a
+/// vertex and a clip point go through the same arithmetic.
+inline void screen_of(const CameraFrame& cam, double x, double y, double z, double& sx, double& sy) {
+    const double k = cam.perspective ? 1.0 / z : 1.0;
+    sx = (0.5 * cam.width + x * k * cam.scale_x) * static_cast<double>(subpixel);
+    sy = (0.5 * cam.height - y * k * cam.scale_y) * static_cast<double>(subpixel);
+}
+
+/// The clip planes: 0 the near plane, 1-4 the sides of the (half) guard band. On screen
+/// x / w in (x_lo, x_hi) and y / w in (y_lo, y_hi), w = z (perspective) or 1.
+struct ClipPlanes {
+    double near, x_lo, x_hi, y_lo, y_hi;
+    bool perspective;
+
+    explicit ClipPlanes(const CameraFrame& cam)
+        : near(cam.near),
+          x_lo((-clip_guard_pixels - 0.5 * cam.width) / cam.scale_x),
+          x_hi((clip_guard_pixels - 0.5 * cam.width) / cam.scale_x),
+          y_lo((0.5 * cam.height - clip_guard_pixels) / cam.scale_y),
+          y_hi((0.5 * cam.height + clip_guard_pixels) / cam.scale_y),
+          perspective(cam.perspective) {}
+
+    /// >= 0 keeps the point.
+    double value(int plane, const CameraPoint& p) const {
+        const double w = perspective ? p.z : 1.0;
+        switch (plane) {
+            case 0: return p.z - near;
+            case 1: return x_hi * w - p.x;
+            case 2: return p.x - x_lo * w;
+            case 3: return y_hi * w - p.y;
+            default: return p.y - y_lo * w;
+        }
+    }
+};
+
+/// The point where the edge from `in` (kept) to `out` (clipped) meets the plane. Always
+/// interpolated from the kept end, so the two triangles of a shared edge (and a cap built
+/// on it) get the same bits.
+inline CameraPoint cut(const CameraPoint& in, const CameraPoint& out, double d_in, double d_out) {
+    const double t = d_in / (d_in - d_out);
+    return {in.x + (out.x - in.x) * t, in.y + (out.y - in.y) * t, in.z + (out.z - in.z) * t,
+            in.value + (out.value - in.value) * t, invalid_index};
+}
+
+/// Sutherland-Hodgman: clips the convex polygon poly[0, n) by the planes in `plane_mask`;
+/// returns the new vertex count (poly holds them).
+int clip_polygon(const ClipPlanes& planes, unsigned plane_mask, CameraPoint* poly, int n) {
+    CameraPoint tmp[max_clip_vertices];
+    for (int k = 0; k < 5 && n > 0; ++k) {
+        if (!(plane_mask & (1u << k))) continue;
+        double d[max_clip_vertices];
+        for (int i = 0; i < n; ++i) d[i] = planes.value(k, poly[i]);
+        int m = 0;
+        for (int i = 0; i < n; ++i) {
+            const int j = i + 1 == n ? 0 : i + 1;
+            if (d[i] >= 0.0) tmp[m++] = poly[i];
+            if ((d[i] >= 0.0) != (d[j] >= 0.0))
+                tmp[m++] = d[i] >= 0.0 ? cut(poly[i], poly[j], d[i], d[j]) : cut(poly[j], poly[i], d[j], d[i]);
+        }
+        std::copy(tmp, tmp + m, poly);
+        n = m;
+    }
+    return n;
+}
+
+/// What a triangle needs on screen.
+struct ScreenVertex {
+    std::int32_t x, y;
+    float depth, inv_depth, value;
+};
+
+ScreenVertex screen_vertex(const CameraFrame& cam, const std::vector<ProjectedVertex>& projected,
+                           const std::vector<float>& vertex_value, const CameraPoint& p) {
+    if (p.vertex != invalid_index) {
+        const ProjectedVertex& v = projected[p.vertex];
+        return {v.x, v.y, v.depth, v.inv_depth, vertex_value[p.vertex]};
+    }
+    double sx, sy;
+    screen_of(cam, p.x, p.y, p.z, sx, sy);
+    return {static_cast<std::int32_t>(std::lround(sx)), static_cast<std::int32_t>(std::lround(sy)),
+            static_cast<float>(p.z), static_cast<float>(1.0 / p.z), static_cast<float>(p.value)};
+}
+
+/// The face-level attributes of a triangle.
+struct TriangleKind {
+    std::uint16_t part = 0;
+    std::uint8_t face_flags = 0;  // FaceFlag bits
+    bool cap = false;             // enters its grid whatever its orientation
+    bool cell_constant = false;
+    std::array<float, 2> side_value{0.0f, 0.0f};  // cell-constant values, sides 0 and 1
+    float shade = 0.0f;                           // opaque faces
+};
+
+enum class SetupResult { drawn, outside, no_pixel };
+
+/// One screen triangle to `out`. `orientation` (+1 / -1) is the sign its screen area must
+/// have (a clipped piece keeps its face's; snapping may flip a sliver, which is dropped); 0
+/// takes either.
+SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
+                           const CameraFrame& cam, std::vector<TriSetup>& out) {
+    const std::int64_t W = cam.width, H = cam.height;
+    const std::int64_t half = subpixel / 2;
+    const std::int64_t minx = std::min({v[0]->x, v[1]->x, v[2]->x});
+    const std::int64_t maxx = std::max({v[0]->x, v[1]->x, v[2]->x});
+    const std::int64_t miny = std::min({v[0]->y, v[1]->y, v[2]->y});
+    const std::int64_t maxy = std::max({v[0]->y, v[1]->y, v[2]->y});
+    if (maxx < 0 || maxy < 0 || minx >= W * subpixel || miny >= H * subpixel) return SetupResult::outside;
+    // Pixel centres (p + 1/2) inside the bounding box.
+    auto ceil_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); };
+    auto floor_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
+    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_div(minx - half, subpixel));
+    const std::int64_t px1 = std::min<std::int64_t>(W - 1, floor_div(maxx - half, subpixel));
+    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - half, subpixel));
+    const std::int64_t py1 = std::min<std::int64_t>(H - 1, floor_div(maxy - half, subpixel));
+    if (px0 > px1 || py0 > py1) return SetupResult::no_pixel;
+    const std::int64_t area = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
+                              (std::int64_t(v[1]->y) - v[0]->y) * (std::int64_t(v[2]->x) - v[0]->x);
+    if (area == 0 || (orientation > 0 && area < 0) || (orientation < 0 && area > 0)) return SetupResult::no_pixel;
+    // With y down, a negative area is counter-clockwise as the viewer sees it: the viewer
+    // sees the outside of the face's side-0 cell, so the ray goes from side 1 into side 0.
+    const bool into_side0 = area < 0;
+    const bool persp = cam.perspective;
+    TriSetup s;
+    const int order[3] = {0, into_side0 ? 2 : 1, into_side0 ? 1 : 2};  // make area > 0
+    for (int k = 0; k < 3; ++k) {
+        const ScreenVertex& pv = *v[order[k]];
+        s.x[k] = pv.x;
+        s.y[k] = pv.y;
+        s.depth[k] = persp ? pv.inv_depth : pv.depth;
+        s.value[k] = persp ? pv.value * pv.inv_depth : pv.value;
+    }
+    s.part = kind.part;
+    s.flags = 0;
+    s.interpolate = 1;
+    s.front = s.back = 0.0f;
+    if (kind.cap) {
+        s.flags = frag_enter;
+    } else {
+        if (kind.cell_constant) {
+            s.front = into_side0 ? kind.side_value[1] : kind.side_value[0];
+            s.back = into_side0 ? kind.side_value[0] : kind.side_value[1];
+            s.interpolate = 0;
+        }
+        if (kind.face_flags & face_opaque) {
+            // The ray ends here: `back` carries the shade instead of a scalar.
+            s.flags = frag_opaque;
+            s.back = kind.shade;
+        } else if (kind.face_flags & face_boundary) {
+            s.flags = into_side0 ? frag_enter : frag_exit;
+        }
+    }
+    s.px0 = static_cast<std::int16_t>(px0);
+    s.px1 = static_cast<std::int16_t>(px1);
+    s.py0 = static_cast<std::int16_t>(py0);
+    s.py1 = static_cast<std::int16_t>(py1);
+    out.push_back(s);
+    return SetupResult::drawn;
+}
+
+/// Clips the polygon (camera space) by `plane_mask` and sets up its fan. Returns whether a
+/// triangle was drawn; `outside` is cleared when a piece overlaps the image.
+bool setup_clipped(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes, unsigned plane_mask,
+                   CameraPoint* poly, int n, int orientation, const TriangleKind& kind, bool& outside,
+                   std::vector<TriSetup>& out) {
+    n = clip_polygon(planes, plane_mask, poly, n);
+    if (n < 3) return false;
+    ScreenVertex sv[max_clip_vertices];
+    for (int i = 0; i < n; ++i) sv[i] = screen_vertex(frame.camera, frame.vertices, cache.vertex_value, poly[i]);
+    bool any = false;
+    for (int i = 1; i + 1 < n; ++i) {
+        const ScreenVertex* v[3] = {&sv[0], &sv[i], &sv[i + 1]};
+        const SetupResult r = setup_triangle(v, orientation, kind, frame.camera, out);
+        if (r != SetupResult::outside) outside = false;
+        any |= r == SetupResult::drawn;
+    }
+    return any;
+}
+
+/// The sign the screen area of a triangle has, from camera space (valid behind the eye too):
+/// perspective, which side of its plane the eye is on; orthographic, its normal's z.
+int screen_orientation(const CameraPoint* p, bool perspective) {
+    double det;
+    if (perspective) {
+        det = p[0].x * (p[1].y * p[2].z - p[1].z * p[2].y) - p[0].y * (p[1].x * p[2].z - p[1].z * p[2].x) +
+              p[0].z * (p[1].x * p[2].y - p[1].y * p[2].x);
+    } else {
+        det = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+    }
+    // Screen y points down: the screen area has the opposite sign.
+    return det > 0.0 ? -1 : (det < 0.0 ? 1 : 0);
+}
+
+/// Caps of grid `part`'s cells in [c_begin, c_end) that the near plane cuts: each cell's
+/// cross-section, bounded by where its (triangulated) faces cross the plane, fanned from its
+/// centroid. Cross-section corners come from cut() on the same edges the face clipper cuts.
+void build_caps(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes, std::size_t part,
+                Index c_begin, Index c_end, std::vector<TriSetup>& out) {
+    const Part& P = cache.parts[part];
+    const Topology& topo = *P.topology;
+    const CameraFrame& cam = frame.camera;
+    const bool cell_constant = P.cell_constant;
+    auto behind = [&](Index global) { return frame.vertices[global].state == vertex_behind; };
+    TriangleKind kind;
+    kind.part = static_cast<std::uint16_t>(part);
+    kind.cap = true;
+    std::vector<CameraPoint> corners;
+    for (Index c = c_begin; c < c_end; ++c) {
+        const auto cv = topo.cell_vertices(CellHandle(c));
+        std::size_t n_behind = 0;
+        for (Index v : cv) n_behind += behind(P.vertex_begin + v);
+        if (n_behind == 0 || n_behind == cv.size()) continue;
+        corners.clear();
+        for (Index h : topo.cell_halffaces(CellHandle(c))) {
+            const Index f = P.face_begin + (h >> 1);
+            for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
+                const auto& tri = cache.tris[t];
+                for (int e = 0; e < 3; ++e) {
+                    const Index a = tri[e], b = tri[(e + 1) % 3];
+                    if (behind(a) == behind(b)) continue;
+                    const Index in = behind(a) ? b : a, outv = behind(a) ? a : b;
+                    const CameraPoint pi = camera_point(cam, P.positions[in - P.vertex_begin], cache.vertex_value[in], in);
+                    const CameraPoint po =
+                        camera_point(cam, P.positions[outv - P.vertex_begin], cache.vertex_value[outv], outv);
+                    const CameraPoint p = cut(pi, po, planes.value(0, pi), planes.value(0, po));
+                    bool seen = false;
+                    for (const CameraPoint& q : corners) seen |= q.x == p.x && q.y == p.y;
+                    if (!seen) corners.push_back(p);
+                }
+            }
+        }
+        if (corners.size() < 3) continue;
+        CameraPoint centre{0.0, 0.0, 0.0, 0.0, invalid_index};
+        for (const CameraPoint& q : corners) centre.x += q.x, centre.y += q.y, centre.z += q.z, centre.value += q.value;
+        const double inv = 1.0 / static_cast<double>(corners.size());
+        centre.x *= inv, centre.y *= inv, centre.z *= inv, centre.value *= inv;
+        std::sort(corners.begin(), corners.end(), [&](const CameraPoint& a, const CameraPoint& b) {
+            return std::atan2(a.y - centre.y, a.x - centre.x) < std::atan2(b.y - centre.y, b.x - centre.x);
+        });
+        if (cell_constant) {
+            const float value = cache.cell_value[part][c];
+            centre.value = value;
+            for (CameraPoint& q : corners) q.value = value;
+        }
+        bool outside = true;
+        for (std::size_t i = 0; i < corners.size(); ++i) {
+            CameraPoint poly[max_clip_vertices] = {centre, corners[i], corners[(i + 1) % corners.size()]};
+            for (int k = 0; k < 3; ++k) poly[k].vertex = invalid_index;
+            setup_clipped(cache, frame, planes, 0x1eu, poly, 3, 0, kind, outside, out);
+        }
+    }
+}
+
+}  // namespace
 
 void project_vertices(const SceneCache& cache, Frame& frame) {
     frame.vertices.resize(cache.n_vertices);
+    frame.part_behind.assign(cache.parts.size(), 0);
     const CameraFrame& cam = frame.camera;
     const double guard = guard_pixels * static_cast<double>(subpixel);
-    for (const Part& part : cache.parts) {
+    for (std::size_t pi = 0; pi < cache.parts.size(); ++pi) {
+        const Part& part = cache.parts[pi];
         const std::size_t n = part.positions.size();
         ProjectedVertex* out = frame.vertices.data() + part.vertex_begin;
+        std::atomic<std::size_t> n_behind{0};
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            std::size_t behind = 0;
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                const glm::dvec3 d = part.positions[i] - cam.eye;
-                const double x = glm::dot(d, cam.right), y = glm::dot(d, cam.up), z = glm::dot(d, cam.forward);
+                const CameraPoint p = camera_point(cam, part.positions[i], 0.0, invalid_index);
                 ProjectedVertex& v = out[i];
-                v.depth = static_cast<float>(z);
-                v.state = 0;
-                // Orthographic rays start on the eye plane; perspective needs a little room.
-                const double near = cam.perspective ? 1e-6 * std::max(1.0, std::abs(z)) : 0.0;
-                if (!(z > near)) {
-                    v.state = 1;
+                v.depth = static_cast<float>(p.z);
+                v.state = vertex_ok;
+                if (!(p.z >= cam.near)) {  // the clipper's plane 0 keeps z - near >= 0
+                    v.state = vertex_behind;
                     v.x = v.y = 0;
                     v.inv_depth = 0.0f;
+                    ++behind;
                     continue;
                 }
-                const double k = cam.perspective ? 1.0 / z : 1.0;
-                const double sx = (0.5 * cam.width + x * k * cam.scale_x) * static_cast<double>(subpixel);
-                const double sy = (0.5 * cam.height - y * k * cam.scale_y) * static_cast<double>(subpixel);
-                v.inv_depth = static_cast<float>(1.0 / z);
+                double sx, sy;
+                screen_of(cam, p.x, p.y, p.z, sx, sy);
+                v.inv_depth = static_cast<float>(1.0 / p.z);
                 if (!(std::abs(sx) < guard && std::abs(sy) < guard)) {
-                    v.state = 2;
+                    v.state = vertex_beyond_guard;
                     v.x = v.y = 0;
                     continue;
                 }
                 v.x = static_cast<std::int32_t>(std::lround(sx));
                 v.y = static_cast<std::int32_t>(std::lround(sy));
             }
+            if (behind) n_behind += behind;
         });
+        frame.part_behind[pi] = n_behind.load();
     }
 }
 
@@ -60,9 +338,8 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
     frame.chunk_counts.assign(n_chunks, CullCounts{});
     const CameraFrame& cam = frame.camera;
     const bool persp = cam.perspective;
-    const std::int64_t W = cam.width, H = cam.height;
-    const std::int64_t half = subpixel / 2;
     const bool cell_constant = !cache.face_side_value.empty();
+    const ClipPlanes planes(cam);
 
     tbb::parallel_for(tbb::blocked_range<Index>(0, n_chunks, 1), [&](const tbb::blocked_range<Index>& r) {
         for (Index chunk = r.begin(); chunk != r.end(); ++chunk) {
@@ -75,63 +352,25 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
                     ++cc.inactive;
                     continue;
                 }
-                const std::uint16_t part = cache.face_part[f];
-                const Part& P = cache.parts[part];
-                const std::uint8_t fflags = cache.face_flags[f];
-                bool behind = false, outside = true, any = false;
+                TriangleKind kind;
+                kind.part = cache.face_part[f];
+                const Part& P = cache.parts[kind.part];
+                kind.face_flags = cache.face_flags[f];
+                kind.cell_constant = cell_constant && P.cell_constant;
+                if (kind.cell_constant) kind.side_value = cache.face_side_value[f];
+                bool all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
+                bool outside = true, any = false, clipped = false;
                 const std::size_t before = out.size();
                 for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
                     const auto& tri = cache.tris[t];
                     const ProjectedVertex* v[3] = {&frame.vertices[tri[0]], &frame.vertices[tri[1]],
                                                    &frame.vertices[tri[2]]};
-                    if (v[0]->state | v[1]->state | v[2]->state) {
-                        if ((v[0]->state | v[1]->state | v[2]->state) & 1) behind = true;
-                        continue;
-                    }
-                    const std::int64_t minx = std::min({v[0]->x, v[1]->x, v[2]->x});
-                    const std::int64_t maxx = std::max({v[0]->x, v[1]->x, v[2]->x});
-                    const std::int64_t miny = std::min({v[0]->y, v[1]->y, v[2]->y});
-                    const std::int64_t maxy = std::max({v[0]->y, v[1]->y, v[2]->y});
-                    if (maxx < 0 || maxy < 0 || minx >= W * subpixel || miny >= H * subpixel) continue;
-                    outside = false;
-                    // Pixel centres (p + 1/2) inside the bounding box.
-                    auto ceil_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); };
-                    auto floor_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
-                    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_div(minx - half, subpixel));
-                    const std::int64_t px1 = std::min<std::int64_t>(W - 1, floor_div(maxx - half, subpixel));
-                    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - half, subpixel));
-                    const std::int64_t py1 = std::min<std::int64_t>(H - 1, floor_div(maxy - half, subpixel));
-                    if (px0 > px1 || py0 > py1) continue;
-                    const std::int64_t area = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
-                                              (std::int64_t(v[1]->y) - v[0]->y) * (std::int64_t(v[2]->x) - v[0]->x);
-                    if (area == 0) continue;
-                    // With y down, a negative area is counter-clockwise as the viewer sees it:
-                    // the viewer sees the outside of the face's side-0 cell, so the ray goes
-                    // from side 1 into side 0.
-                    const bool into_side0 = area < 0;
-                    TriSetup s;
-                    const int order[3] = {0, into_side0 ? 2 : 1, into_side0 ? 1 : 2};  // make area > 0
-                    for (int k = 0; k < 3; ++k) {
-                        const ProjectedVertex& pv = *v[order[k]];
-                        const float val = cache.vertex_value[tri[order[k]]];
-                        s.x[k] = pv.x;
-                        s.y[k] = pv.y;
-                        s.depth[k] = persp ? pv.inv_depth : pv.depth;
-                        s.value[k] = persp ? val * pv.inv_depth : val;
-                    }
-                    s.part = part;
-                    s.flags = 0;
-                    s.interpolate = 1;
-                    s.front = s.back = 0.0f;
-                    if (cell_constant && P.cell_constant) {
-                        const auto& sv = cache.face_side_value[f];
-                        s.front = into_side0 ? sv[1] : sv[0];
-                        s.back = into_side0 ? sv[0] : sv[1];
-                        s.interpolate = 0;
-                    }
-                    if (fflags & face_opaque) {
-                        // The ray ends here: `back` carries the shade instead of a scalar.
-                        s.flags = frag_opaque;
+                    const unsigned states = v[0]->state | v[1]->state | v[2]->state;
+                    const bool tri_behind =
+                        v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind;
+                    all_behind &= tri_behind;
+                    if (tri_behind) continue;
+                    if (kind.face_flags & face_opaque) {
                         const glm::dvec3 a = P.positions[tri[0] - P.vertex_begin];
                         const glm::dvec3 b = P.positions[tri[1] - P.vertex_begin];
                         const glm::dvec3 c = P.positions[tri[2] - P.vertex_begin];
@@ -140,21 +379,35 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
                         glm::dvec3 view = cam.forward;
                         if (persp) view = glm::normalize((a + b + c) / 3.0 - cam.eye);
                         const double cosang = len > 0.0 ? std::abs(glm::dot(n, view)) / len : 1.0;
-                        s.back = static_cast<float>(0.25 + 0.75 * cosang);
-                    } else if (fflags & face_boundary) {
-                        s.flags = into_side0 ? frag_enter : frag_exit;
+                        kind.shade = static_cast<float>(0.25 + 0.75 * cosang);
                     }
-                    s.px0 = static_cast<std::int16_t>(px0);
-                    s.px1 = static_cast<std::int16_t>(px1);
-                    s.py0 = static_cast<std::int16_t>(py0);
-                    s.py1 = static_cast<std::int16_t>(py1);
-                    out.push_back(s);
-                    any = true;
+                    if (states == vertex_ok) {
+                        const ScreenVertex sv[3] = {{v[0]->x, v[0]->y, v[0]->depth, v[0]->inv_depth, cache.vertex_value[tri[0]]},
+                                                    {v[1]->x, v[1]->y, v[1]->depth, v[1]->inv_depth, cache.vertex_value[tri[1]]},
+                                                    {v[2]->x, v[2]->y, v[2]->depth, v[2]->inv_depth, cache.vertex_value[tri[2]]}};
+                        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
+                        const SetupResult res = setup_triangle(svp, 0, kind, cam, out);
+                        if (res != SetupResult::outside) outside = false;
+                        any |= res == SetupResult::drawn;
+                        continue;
+                    }
+                    // Behind the near plane or beyond the guard band: clip in camera space.
+                    CameraPoint poly[max_clip_vertices];
+                    for (int k = 0; k < 3; ++k)
+                        poly[k] = camera_point(cam, P.positions[tri[k] - P.vertex_begin], cache.vertex_value[tri[k]], tri[k]);
+                    const int orientation = screen_orientation(poly, persp);
+                    if (orientation == 0) continue;  // seen edge-on
+                    const unsigned mask = (states & vertex_behind) ? 0x1fu : 0x1eu;
+                    if (setup_clipped(cache, frame, planes, mask, poly, 3, orientation, kind, outside, out)) {
+                        any = true;
+                        clipped = true;
+                    }
                 }
                 if (any) {
                     ++cc.drawn;
+                    cc.clipped += clipped;
                     cc.triangles += out.size() - before;
-                } else if (behind) {
+                } else if (all_behind) {
                     ++cc.behind;
                 } else if (outside) {
                     ++cc.outside;
@@ -164,6 +417,24 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
             }
         }
     });
+    // Near-plane caps of the grids the near plane cuts, ahead of every face's triangles: at
+    // equal depth their entry then sorts first.
+    frame.cap_tris.clear();
+    for (std::size_t g = 0; g < cache.n_grids; ++g) {
+        const Part& P = cache.parts[g];
+        if (frame.part_behind[g] == 0 || frame.part_behind[g] == P.positions.size() || !P.topology) continue;
+        const Index n_cells = P.topology->n_cells();
+        const Index n_cell_chunks = (n_cells + cell_chunk - 1) / cell_chunk;
+        const std::size_t first = frame.cap_tris.size();
+        frame.cap_tris.resize(first + n_cell_chunks);
+        tbb::parallel_for(tbb::blocked_range<Index>(0, n_cell_chunks, 1), [&](const tbb::blocked_range<Index>& r) {
+            for (Index chunk = r.begin(); chunk != r.end(); ++chunk) {
+                std::vector<TriSetup>& out = frame.cap_tris[first + chunk];
+                out.clear();
+                build_caps(cache, frame, planes, g, chunk * cell_chunk, std::min(n_cells, (chunk + 1) * cell_chunk), out);
+            }
+        });
+    }
     CullCounts total;
     std::size_t n_tris = 0;
     for (const auto& cc : frame.chunk_counts) {
@@ -173,14 +444,22 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
         total.outside += cc.outside;
         total.no_pixel += cc.no_pixel;
         total.triangles += cc.triangles;
+        total.clipped += cc.clipped;
     }
+    for (const auto& ct : frame.cap_tris) total.cap_triangles += ct.size();
     for (const auto& ct : frame.chunk_tris) n_tris += ct.size();
-    frame.tris.resize(n_tris);
-    std::size_t at = 0;
-    for (const auto& ct : frame.chunk_tris) {
-        std::copy(ct.begin(), ct.end(), frame.tris.begin() + static_cast<std::ptrdiff_t>(at));
-        at += ct.size();
-    }
+    frame.tris.resize(total.cap_triangles + n_tris);
+    // Caps, then faces, in chunk order; the chunks are copied in parallel.
+    std::vector<const std::vector<TriSetup>*> lists;
+    std::vector<std::size_t> at{0};
+    for (const auto* group : {&frame.cap_tris, &frame.chunk_tris})
+        for (const auto& ct : *group) {
+            lists.push_back(&ct);
+            at.push_back(at.back() + ct.size());
+        }
+    tbb::parallel_for(std::size_t{0}, lists.size(), [&](std::size_t i) {
+        std::copy(lists[i]->begin(), lists[i]->end(), frame.tris.begin() + static_cast<std::ptrdiff_t>(at[i]));
+    });
     return total;
 }
 

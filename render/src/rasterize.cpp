@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Per tile: the fragments of its triangles at pixel centres, with exact integer coverage.
 #include <algorithm>
+#include <bit>
+#include <cstddef>
+#include <cstring>
 
 #include "frame.hpp"
 
@@ -18,10 +21,27 @@ inline bool owns_edge(std::int64_t dx, std::int64_t dy) { return dy > 0 || (dy =
 
 namespace {
 
+// Fragments are assembled as four 32-bit lanes (depth, front, back, part | flags | pixel)
+// and written with one 16-byte store: GCC/Clang vector extensions, portable SIMD.
+using f32x4 = float __attribute__((vector_size(16)));
+using u32x4 = std::uint32_t __attribute__((vector_size(16)));
+static_assert(sizeof(Fragment) == 16 && offsetof(Fragment, part) == 12 && offsetof(Fragment, pixel) == 15);
+
+/// The last lane of a fragment: part, flags and pixel as the Fragment's bytes hold them.
+inline std::uint32_t fragment_tail(std::uint16_t part, std::uint8_t flags, std::uint8_t pixel) {
+    Fragment f{};
+    f.part = part;
+    f.flags = flags;
+    f.pixel = pixel;
+    std::uint32_t tail;
+    std::memcpy(&tail, reinterpret_cast<const unsigned char*>(&f) + 12, 4);
+    return tail;
+}
+
 /// One triangle clipped to the tile's pixel range [x0, x1] x [y0, y1], appended at `out`;
-/// returns the new end. `out` has room for the whole range. PERSP and INTERP are template
-/// flags so the per-pixel loop carries no branch on them.
-template <bool PERSP, bool INTERP>
+/// returns the new end. `out` has room for the whole range. PERSP is a template flag so the
+/// per-pixel loop carries no branch on it.
+template <bool PERSP>
 Fragment* raster_triangle(const TriSetup& t, int x0, int x1, int y0, int y1, int tile_x0, int tile_y0,
                           Fragment* out) {
     // Edge i is opposite vertex i: E_i(p) = cross(b - a, p - a) for edge a -> b.
@@ -52,33 +72,34 @@ Fragment* raster_triangle(const TriSetup& t, int x0, int x1, int y0, int y1, int
     };
     double d0, dx, dy, v0 = 0.0, vx = 0.0, vy = 0.0;
     plane(t.depth, d0, dx, dy);
-    if constexpr (INTERP) plane(t.value, v0, vx, vy);
-    Fragment f;
-    f.front = t.front;
-    f.back = t.back;
-    f.part = t.part;
-    f.flags = t.flags;
+    if (t.interpolate) plane(t.value, v0, vx, vy);
     const bool opaque = (t.flags & frag_opaque) != 0;
+    // Lanes: depth plane, front, back. Constant lanes (cell data, an opaque shade) have step 0.
+    const f32x4 step_x = {static_cast<float>(dx), static_cast<float>(vx), opaque ? 0.0f : static_cast<float>(vx), 0.0f};
+    const u32x4 keep_planes = {~0u, ~0u, ~0u, 0u};
+    const u32x4 next_pixel = {0u, 0u, 0u, fragment_tail(0, 0, 1)};
     for (int y = y0; y <= y1; ++y) {
         const std::int64_t ry = y - y0;
         std::int64_t e0 = Eb[0] + B[0] * ry, e1 = Eb[1] + B[1] * ry, e2 = Eb[2] + B[2] * ry;
-        const double drow = d0 + dy * static_cast<double>(ry);
         const double vrow = v0 + vy * static_cast<double>(ry);
-        const std::uint8_t row_pixel = static_cast<std::uint8_t>((y - tile_y0) * tile_size - tile_x0);
+        const float front = t.interpolate ? static_cast<float>(vrow) : t.front;
+        const float back = opaque || !t.interpolate ? t.back : front;
+        const f32x4 row = {static_cast<float>(d0 + dy * static_cast<double>(ry)), front, back, 0.0f};
+        u32x4 tail = {0u, 0u, 0u,
+                      fragment_tail(t.part, t.flags, static_cast<std::uint8_t>((y - tile_y0) * tile_size + x0 - tile_x0))};
+        float rx = 0.0f;
         // Branch-free: every centre of the box is written, kept only when covered (the
         // coverage pattern of tiny triangles defeats branch prediction).
-        for (int x = x0; x <= x1; ++x, e0 += A[0], e1 += A[1], e2 += A[2]) {
+        for (int x = x0; x <= x1; ++x, e0 += A[0], e1 += A[1], e2 += A[2], rx += 1.0f, tail += next_pixel) {
             const bool covered = (e0 | e1 | e2) >= 0;
-            const double rx = static_cast<double>(x - x0);
-            const double d = drow + dx * rx;
-            if constexpr (INTERP) {
-                const double v = vrow + vx * rx;
-                f.front = static_cast<float>(PERSP ? v / d : v);
-                f.back = opaque ? t.back : f.front;
+            f32x4 q = row + step_x * rx;
+            if constexpr (PERSP) {
+                // The planes hold 1 / depth and value / depth.
+                const float depth = 1.0f / q[0];
+                q = f32x4{depth, q[1] * depth, opaque ? q[2] : q[2] * depth, 0.0f};
             }
-            f.depth = static_cast<float>(PERSP ? 1.0 / d : d);
-            f.pixel = static_cast<std::uint8_t>(row_pixel + x);
-            *out = f;
+            const u32x4 bits = (std::bit_cast<u32x4>(q) & keep_planes) | tail;
+            std::memcpy(static_cast<void*>(out), &bits, sizeof bits);
             out += covered;
         }
     }
@@ -109,11 +130,9 @@ std::size_t rasterize_tile(const Frame& frame, int tile, TileScratch& s) {
         Fragment* out = s.raw.data() + n;
         Fragment* end;
         if (persp)
-            end = t.interpolate ? raster_triangle<true, true>(t, x0, x1, y0, y1, tile_x0, tile_y0, out)
-                                : raster_triangle<true, false>(t, x0, x1, y0, y1, tile_x0, tile_y0, out);
+            end = raster_triangle<true>(t, x0, x1, y0, y1, tile_x0, tile_y0, out);
         else
-            end = t.interpolate ? raster_triangle<false, true>(t, x0, x1, y0, y1, tile_x0, tile_y0, out)
-                                : raster_triangle<false, false>(t, x0, x1, y0, y1, tile_x0, tile_y0, out);
+            end = raster_triangle<false>(t, x0, x1, y0, y1, tile_x0, tile_y0, out);
         n = static_cast<std::size_t>(end - s.raw.data());
     }
     s.raw_count = n;

@@ -56,6 +56,8 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
     st.culled_outside = cc.outside;
     st.culled_no_pixel = cc.no_pixel;
     st.triangles_drawn = cc.triangles;
+    st.faces_clipped = cc.clipped;
+    st.cap_triangles = cc.cap_triangles;
     st.tiles = static_cast<std::size_t>(n_tiles);
     for (int i = 0; i < n_tiles; ++i)
         if (F.tile_start[static_cast<std::size_t>(i)] == F.tile_start[static_cast<std::size_t>(i) + 1]) ++st.tiles_empty;

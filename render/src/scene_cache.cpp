@@ -2,8 +2,12 @@
 // The view-independent cache: triangles of every face, the field per vertex, the mask.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
 
 #include "frame.hpp"
+#include "polyvol/mesh/cell_volume.hpp"
 #include "polyvol/mesh/error.hpp"
 
 namespace polyvol {
@@ -12,16 +16,38 @@ using namespace render_detail;
 
 namespace {
 
-/// Appends face f's triangles: a fan from its smallest vertex index, keeping its order.
-void split_face(std::span<const Index> fv, Index vertex_begin, std::vector<std::array<Index, 3>>& tris) {
+/// Appends face f's triangles: a fan from its smallest vertex index, keeping its order
+/// (reversed when `reversed`).
+void split_face(std::span<const Index> fv, Index vertex_begin, bool reversed,
+                std::vector<std::array<Index, 3>>& tris) {
     const std::size_t n = fv.size();
     if (n < 3) return;
     std::size_t k = 0;
     for (std::size_t i = 1; i < n; ++i)
         if (fv[i] < fv[k]) k = i;
-    for (std::size_t i = 1; i + 1 < n; ++i)
-        tris.push_back({vertex_begin + fv[k], vertex_begin + fv[(k + i) % n],
-                        vertex_begin + fv[(k + i + 1) % n]});
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+        const Index b = vertex_begin + fv[(k + i) % n], c = vertex_begin + fv[(k + i + 1) % n];
+        tris.push_back({vertex_begin + fv[k], reversed ? c : b, reversed ? b : c});
+    }
+}
+
+/// Counts the non-finite values (missing data, drawn transparent); throws on a finite value
+/// that a float cannot hold, which would otherwise turn into an infinity, i.e. missing data.
+std::size_t check_values(const Grid& g, const std::string& field, std::span<const double> values,
+                         const char* entity) {
+    std::size_t nonfinite = 0;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const double v = values[i];
+        if (!std::isfinite(v)) {
+            ++nonfinite;
+        } else if (std::abs(v) > std::numeric_limits<float>::max()) {
+            char text[32];
+            std::snprintf(text, sizeof text, "%g", v);
+            throw Error("grid '" + g.name + "': field '" + field + "' has the value " + text + " at " + entity + " " +
+                        std::to_string(i) + ", beyond the renderer's float range (+-3.4e+38)");
+        }
+    }
+    return nonfinite;
 }
 
 }  // namespace
@@ -56,6 +82,7 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         const Topology& t = g.topology;
         Part p;
         p.positions = g.positions;
+        p.topology = &g.topology;
         p.vertex_begin = vbase;
         p.face_begin = static_cast<Index>(c.face_part.size());
         if (g.positions.size() != g.n_vertices())
@@ -73,6 +100,9 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         }
         // A vertex field is used as it is; "constant per cell" applies to cell fields only.
         p.cell_constant = cell_constant && cprop;
+        c.cell_value.emplace_back();
+        if (p.cell_constant)
+            for (double v : *cprop) c.cell_value.back().push_back(static_cast<float>(v));
         std::vector<double> vertex_values;
         if (vprop && !p.cell_constant) {
             vertex_values = *vprop;
@@ -87,6 +117,8 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
                 if (count[v]) vertex_values[v] /= count[v];
             c.association.push_back(p.cell_constant ? "cell, constant per cell" : "cell, averaged to vertices");
         }
+        c.nonfinite.push_back(p.cell_constant ? check_values(g, s.field, *cprop, "cell")
+                                              : check_values(g, s.field, vertex_values, "vertex"));
         for (double v : vertex_values) c.vertex_value.push_back(static_cast<float>(v));
 
         const std::vector<std::uint8_t>* walls = gi < s.walls.size() && !s.walls[gi].empty() ? &s.walls[gi] : nullptr;
@@ -95,7 +127,12 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
                         std::to_string(t.n_faces()) + " faces");
         for (Index f = 0; f < t.n_faces(); ++f) {
             c.tri_begin.push_back(static_cast<Index>(c.tris.size()));
-            split_face(t.face_vertices(FaceHandle(f)), vbase, c.tris);
+            // A face is stored outward from its side-0 cell; when that cell is inverted (a
+            // mirrored, left-handed grid) outward is the other way, and the renderer's
+            // entry/exit test (boundary faces) and the cell sides (cell data) need it right.
+            const CellHandle side0 = t.incident_cell(halfface(FaceHandle(f), 0));
+            const bool reversed = (t.is_boundary(FaceHandle(f)) || p.cell_constant) && is_inverted(g, side0);
+            split_face(t.face_vertices(FaceHandle(f)), vbase, reversed, c.tris);
             c.face_part.push_back(static_cast<std::uint16_t>(gi));
             std::uint8_t flags = t.is_boundary(FaceHandle(f)) ? face_boundary : 0;
             if (walls && (*walls)[f]) flags |= face_opaque;
@@ -153,6 +190,7 @@ const std::string& Renderer::field_association(std::size_t grid) const {
     return impl_->cache.association.at(grid);
 }
 double Renderer::setup_seconds() const { return impl_->cache.setup_seconds; }
+std::size_t Renderer::nonfinite_values(std::size_t grid) const { return impl_->cache.nonfinite.at(grid); }
 
 void Renderer::set_face_active(std::size_t grid, std::span<const std::uint8_t> face_active) {
     SceneCache& c = impl_->cache;

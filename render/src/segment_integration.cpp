@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "integration_kernels.hpp"
+
 namespace polyvol {
 
 namespace {
@@ -14,36 +16,10 @@ constexpr double gl4_x[4] = {-0.86113631159405258, -0.33998104358485626, 0.33998
 constexpr double gl4_w[4] = {0.34785484513745386, 0.65214515486254614, 0.65214515486254614,
                              0.34785484513745386};
 
-// 5-point Gauss-Lobatto on [-1, 1]: nodes +-1 (weight 1/10), +-sqrt(3/7) (49/90), 0 (32/45).
-constexpr double lobatto5_x = 0.65465367070797714;
-constexpr double lobatto5_end = 1.0 / 10.0;
-constexpr double lobatto5_inner = 49.0 / 90.0;
-constexpr double lobatto5_mid = 32.0 / 45.0;
-
-constexpr double small_depth = 0.01;   // a cubic Taylor series up to this optical depth
-constexpr double sub_depth = 0.5;      // optical depth of one 4-node sub-piece
+using render_detail::expm1_small;
+using render_detail::sub_depth;
 constexpr double deep = 40.0;          // e^-40: nothing past this counts
 constexpr int max_sub = 96;
-
-/// e^x - 1 for x in [-0.5, 0.5] by its Taylor series to x^11, evaluated by Estrin's scheme
-/// (four dependent multiply-adds instead of Horner's eleven): truncation below
-/// 0.5^11 / 12! < 3e-12 relative, no library call in the hot loop.
-inline double expm1_small(double x) {
-    const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-    const double a0 = 1.0 + x * (1.0 / 2.0), a1 = 1.0 / 6.0 + x * (1.0 / 24.0);
-    const double a2 = 1.0 / 120.0 + x * (1.0 / 720.0), a3 = 1.0 / 5040.0 + x * (1.0 / 40320.0);
-    const double a4 = 1.0 / 362880.0 + x * (1.0 / 3628800.0), a5 = 1.0 / 39916800.0;
-    const double b0 = a0 + a1 * x2, b1 = a2 + a3 * x2, b2 = a4 + a5 * x2;
-    return x * ((b0 + b1 * x4) + b2 * x8);
-}
-
-/// e^x - 1 for x in [-0.01, 0.01] to x^6: truncation below 0.01^6 / 7! < 2e-16 relative.
-inline double expm1_tiny(double x) {
-    const double x2 = x * x;
-    const double a0 = 1.0 + x * (1.0 / 2.0), a1 = 1.0 / 6.0 + x * (1.0 / 24.0);
-    const double a2 = 1.0 / 120.0 + x * (1.0 / 720.0);
-    return x * (a0 + x2 * (a1 + x2 * a2));
-}
 
 /// The optical depth tau(t) = sigma0 t + (sigma1 - sigma0) t^2 / (2 L).
 struct Depth {
@@ -78,24 +54,8 @@ double for_each_subpiece(const Depth& tau, double length, double tau_total, F&& 
     return ta;
 }
 
-/// integral_0^L (e^-tau(t) - 1) dt; em1_total = e^-tau(L) - 1.
-double integral_expm1(const Depth& tau, double length, double tau_total, double em1_total) {
-    if (tau_total <= small_depth) {
-        // e^-tau - 1 = -tau + tau^2/2 - tau^3/6 + O(tau^4), each power of the quadratic
-        // tau = a t + h t^2 integrated exactly; the rest is below tau^4 L / 24.
-        const double a = tau.a, H = tau.h * length, L = length;
-        const double L2 = L * L;
-        const double i1 = L2 * (a * 0.5 + H * (1.0 / 3.0));
-        const double i2 = L2 * L * (a * a * (1.0 / 3.0) + a * H * 0.5 + H * H * 0.2);
-        const double i3 = L2 * L2 * (a * a * a * 0.25 + a * a * H * 0.6 + a * H * H * 0.5 + H * H * H * (1.0 / 7.0));
-        return -i1 + i2 * 0.5 - i3 * (1.0 / 6.0);
-    }
-    if (tau_total <= sub_depth) {
-        // 5-point Gauss-Lobatto: the end values are known (0 and em1_total): three new nodes.
-        const double m = 0.5 * length, r = 0.5 * length;
-        return r * (lobatto5_end * em1_total + lobatto5_mid * expm1_small(-tau(m)) +
-                    lobatto5_inner * (expm1_small(-tau(m - r * lobatto5_x)) + expm1_small(-tau(m + r * lobatto5_x))));
-    }
+/// integral_0^L (e^-tau(t) - 1) dt for a piece deeper than sub_depth.
+double integral_expm1_deep(const Depth& tau, double length, double tau_total) {
     // Sub-pieces of equal optical depth `step`: sub-piece k starts at optical depth k step,
     // so e^-tau(t) = e^-(k step) e^-(tau(t) - k step) with the second factor's exponent in
     // [0, step], step <= 0.5: one library exponential for the whole piece.
@@ -124,16 +84,14 @@ void integrate_linear_piece(double sigma0, double sigma1, const glm::dvec3& c0,
                             const glm::dvec3& c1, double length, RayAccumulator& acc) {
     if (!(length > 0.0)) return;
     if (sigma0 <= 0.0 && sigma1 <= 0.0) return;
+    if (render_detail::integrate_shallow_piece(sigma0, sigma1, c0, c1, length, acc)) return;
     const double tau_total = 0.5 * (sigma0 + sigma1) * length;
     const Depth tau{sigma0, (sigma1 - sigma0) / (2.0 * length)};
-    const double em1 = tau_total <= small_depth ? expm1_tiny(-tau_total)
-                       : tau_total <= sub_depth ? expm1_small(-tau_total)
-                                                : std::expm1(-tau_total);
-    const double one_minus_t = -em1;
-    glm::dvec3 emission = c1 * one_minus_t;
-    if (c1 != c0) emission += (c1 - c0) * (integral_expm1(tau, length, tau_total, em1) / length);
+    const double em1 = std::expm1(-tau_total);
+    glm::dvec3 emission = c1 * -em1;
+    if (c1 != c0) emission += (c1 - c0) * (integral_expm1_deep(tau, length, tau_total) / length);
     acc.color += acc.transmittance * emission;
-    acc.transmittance *= 1.0 - one_minus_t;
+    acc.transmittance *= 1.0 + em1;
 }
 
 int integrate_segment(const TransferFunction& tf, double s0, double s1, double length,

@@ -222,14 +222,22 @@ TransferFunction parse_transfer_function(std::string_view json_text, const std::
         j = nlohmann::json::parse(json_text.begin(), json_text.end());
     } catch (const nlohmann::json::parse_error& e) {
         throw Error::at_byte(std::string("not valid JSON: ") + e.what(), source, e.byte);
+    } catch (const nlohmann::json::exception& e) {
+        // e.g. out_of_range 406: a number too large for a double
+        throw Error(std::string("not valid JSON: ") + e.what(), source);
     }
     if (j.is_array()) {
         if (j.empty() || !j[0].is_object()) throw Error("expected a colour map object", source);
         j = j[0];
     }
     if (!j.is_object()) throw Error("expected a JSON object", source);
-    if (j.contains("RGBPoints")) return parse_paraview(j, source, options);
-    return parse_polyvol(j, source, options);
+    try {
+        if (j.contains("RGBPoints")) return parse_paraview(j, source, options);
+        return parse_polyvol(j, source, options);
+    } catch (const nlohmann::json::exception& e) {
+        // A value of the wrong JSON type that the checks above did not foresee.
+        throw Error(std::string("unexpected JSON: ") + e.what(), source);
+    }
 }
 
 TransferFunction read_transfer_function(const std::string& path,

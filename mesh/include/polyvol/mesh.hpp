@@ -7,7 +7,9 @@
 /// - Topology: faces stored once, half-faces 2f / 2f+1, boundary, vertex-neighbour CSR.
 /// - PropertySet: named typed arrays per vertex, face and cell.
 /// - Grid (unstructured or curvilinear block), make_curvilinear_grid, Surface, Scene.
+/// - cell_volume, check_cell_volumes: signed volumes, flat and inverted cells.
 #include "polyvol/mesh/cell_types.hpp"
+#include "polyvol/mesh/cell_volume.hpp"
 #include "polyvol/mesh/error.hpp"
 #include "polyvol/mesh/grid.hpp"
 #include "polyvol/mesh/handles.hpp"

@@ -19,6 +19,34 @@ namespace polyvol {
 /// The whole file's bytes. Throws polyvol::Error naming the file when it cannot be read.
 std::vector<std::uint8_t> read_file_bytes(const std::string& path);
 
+/// The whole file's bytes, mapped read-only rather than copied: readers of large meshes
+/// parse the page cache in place (no fresh buffer to fault in, no copy). Reads the file
+/// into memory where it cannot be mapped (a pipe, an empty file). Throws polyvol::Error
+/// naming the file when it cannot be read.
+class MappedFile {
+public:
+    explicit MappedFile(const std::string& path);
+    MappedFile(MappedFile&& o) noexcept;
+    MappedFile& operator=(MappedFile&&) = delete;
+    MappedFile(const MappedFile&) = delete;
+    ~MappedFile();
+
+    const std::uint8_t* data() const { return data_; }
+    std::size_t size() const { return size_; }
+    const std::uint8_t* begin() const { return data_; }
+    const std::uint8_t* end() const { return data_ + size_; }
+    /// Lets the pages before `offset` go from the process's memory (a reader that has
+    /// parsed them); reading them again maps them again from the file, so nothing changes
+    /// but the resident size.
+    void drop_before(std::size_t offset) const;
+
+private:
+    const std::uint8_t* data_ = nullptr;
+    std::size_t size_ = 0;
+    bool mapped_ = false;
+    std::vector<std::uint8_t> copy_;  ///< when not mapped
+};
+
 
 enum class Endian { little, big };
 inline constexpr Endian native_endian =

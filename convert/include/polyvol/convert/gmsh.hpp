@@ -3,6 +3,7 @@
 /// Gmsh meshes (.msh), MSH 2.2 and 4.1, ASCII and binary (either byte order).
 #include <string>
 
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/convert/write_options.hpp"
 #include "polyvol/mesh/grid.hpp"
 
@@ -19,11 +20,14 @@ namespace polyvol {
 /// view that leaves out some nodes or elements has NaN there; of several time steps of one
 /// view the last is kept. Binary element blocks are read block by block in bulk.
 Grid read_gmsh(const std::string& path);
+/// The same, without faces (see mesh_data.hpp).
+MeshData read_gmsh_data(const std::string& path);
 
 /// Writes MSH 4.1 (options.gmsh_version 41: $Entities, one volume entity per distinct
 /// geometrical/physical pair) or 2.2 (tags per element), ASCII or binary. The int32 cell
-/// properties "gmsh:physical" and "gmsh:geometrical" become tags (0 and 1 when missing);
-/// other properties become $NodeData and $ElementData views.
-void write_gmsh(const Grid& grid, const std::string& path, const WriteOptions& options = {});
+/// properties "gmsh:physical" and "gmsh:geometrical" become tags (1 and 1 when missing:
+/// one physical group, which meshio needs to read the file back); other properties become
+/// $NodeData and $ElementData views.
+void write_gmsh(const MeshView& grid, const std::string& path, const WriteOptions& options = {});
 
 }  // namespace polyvol

@@ -4,6 +4,7 @@
 /// solution files .sol and .solb.
 #include <string>
 
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/convert/write_options.hpp"
 #include "polyvol/mesh/grid.hpp"
 
@@ -25,6 +26,6 @@ Grid read_medit(const std::string& mesh_path, const std::string& sol_path = "");
 /// beside it (".sol" or ".solb"). Cells go out grouped by type in the order types first
 /// appear, so a grid whose types are not contiguous comes back reordered. The int32 fields
 /// "medit:ref" become references (0 when missing). Polyhedra are an error.
-void write_medit(const Grid& grid, const std::string& path, const WriteOptions& options = {});
+void write_medit(const MeshView& grid, const std::string& path, const WriteOptions& options = {});
 
 }  // namespace polyvol

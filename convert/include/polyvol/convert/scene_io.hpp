@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/convert/plot3d.hpp"
 #include "polyvol/convert/write_options.hpp"
 #include "polyvol/mesh/scene.hpp"
@@ -55,6 +56,16 @@ void check_magic(const std::string& path, FileFormat format);
 
 /// Reads every spec into one scene. Throws polyvol::Error naming the file at fault.
 Scene load_scene(std::span<const std::string> specs, const LoadOptions& options = {});
+
+/// Reads every spec as meshes without faces (what `polyvol convert` passes through), named
+/// as load_scene names its grids; surfaces are left out. Formats whose readers build a Grid
+/// (PLOT3D, TetGen, Medit, OFF, .vts blocks) give up its faces afterwards.
+std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options = {});
+
+/// Writes meshes: several into one .vtm, one into any volume format but PLOT3D and surfaces
+/// (they need Grids: use write_scene); several in a one-grid format are an error.
+void write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
+                  const WriteOptions& options = {});
 
 /// Writes one grid in `format` (see each format's writer for what it carries).
 void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options = {});

@@ -4,6 +4,7 @@
 /// attributes), .face (boundary triangles with markers).
 #include <string>
 
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/convert/write_options.hpp"
 #include "polyvol/mesh/grid.hpp"
 
@@ -21,6 +22,6 @@ Grid read_tetgen(const std::string& path);
 /// Writes "<base>.node" and "<base>.ele" for a tetrahedral grid (other cells are an error),
 /// numbered from 1; vertex fields as node attributes, cell fields as element attributes
 /// (vectors as three), named in the comment described above. `path` is the .node or .ele.
-void write_tetgen(const Grid& grid, const std::string& path, const WriteOptions& options = {});
+void write_tetgen(const MeshView& grid, const std::string& path, const WriteOptions& options = {});
 
 }  // namespace polyvol

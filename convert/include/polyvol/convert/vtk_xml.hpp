@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/convert/write_options.hpp"
 #include "polyvol/mesh/grid.hpp"
 
@@ -17,21 +18,26 @@ namespace polyvol {
 /// Errors name the file and the line of the element at fault, or the byte offset of bad
 /// appended data.
 Grid read_vtk_xml(const std::string& path);
+/// The same, without faces (see mesh_data.hpp).
+MeshData read_vtk_xml_data(const std::string& path);
 
 /// Reads a .vtm multi-block file: every DataSet it names (.vtu, .vts, .vtk legacy; paths
 /// relative to the .vtm), nested blocks flattened in document order; a grid is named by its
 /// DataSet's name attribute, or its file's stem.
 std::vector<Grid> read_vtm(const std::string& path);
+std::vector<MeshData> read_vtm_data(const std::string& path);
 
 /// Writes an unstructured grid as .vtu (a curvilinear block as hexahedra): Float64 points
-/// and fields, Int32 integer fields, Int64 connectivity and offsets, UInt8 types.
-void write_vtu(const Grid& grid, const std::string& path, const WriteOptions& options = {});
+/// and fields, Int32 integer fields, Int32 connectivity and offsets (Int64 when the counts
+/// need it), UInt8 types. zlib blocks are compressed in parallel.
+void write_vtu(const MeshView& grid, const std::string& path, const WriteOptions& options = {});
 
 /// Writes a curvilinear block with all its cells as .vts; other grids are an error.
-void write_vts(const Grid& grid, const std::string& path, const WriteOptions& options = {});
+void write_vts(const MeshView& grid, const std::string& path, const WriteOptions& options = {});
 
 /// Writes a .vtm naming one file per grid, written into the directory "<stem>/" beside it
 /// (.vts for complete curvilinear blocks, .vtu otherwise).
 void write_vtm(std::span<const Grid> grids, const std::string& path, const WriteOptions& options = {});
+void write_vtm(std::span<const MeshView> grids, const std::string& path, const WriteOptions& options = {});
 
 }  // namespace polyvol

@@ -18,6 +18,8 @@ inline constexpr double histogram_sigma = 2.82;  ///< in bins
 struct Histogram {
     /// Data range [min, max] of the finite values; bin i covers
     /// [min + i w, min + (i + 1) w) with w = (max - min) / 256, the last bin closed at max.
+    /// A range wider than the largest double (-1e308 .. 1e308) is measured on halves, so w
+    /// and the bins stay finite.
     double min = 0.0;
     double max = 0.0;
     /// Finite values counted (non-finite ones are skipped).
@@ -25,9 +27,11 @@ struct Histogram {
     std::array<double, histogram_bins> raw{};       ///< counts per bin
     std::array<double, histogram_bins> smoothed{};  ///< see smooth_histogram()
 
-    double bin_width() const { return (max - min) / histogram_bins; }
+    double bin_width() const;
     /// The value a strategy gives a boundary "at bin i": the bin's centre.
-    double bin_centre(int i) const { return min + (i + 0.5) * bin_width(); }
+    double bin_centre(int i) const { return value_at(i + 0.5); }
+    /// The value at a fractional bin position x (0 = min, 256 = max): min + x w.
+    double value_at(double x) const;
     /// Bin of a finite value: floor((v - min) / w), clamped to 0..255; 0 when max == min.
     int bin_of(double v) const;
 };
@@ -40,7 +44,8 @@ struct Histogram {
 std::array<double, histogram_bins> smooth_histogram(std::span<const double, histogram_bins> raw,
                                                     double sigma = histogram_sigma);
 
-/// Histogram of the finite values; throws polyvol::Error when there is none.
+/// Histogram of the finite values (NaN and infinities are skipped: missing data); throws
+/// polyvol::Error when there is none (the Grid and Scene forms name the grid and field).
 Histogram make_histogram(std::span<const double> values);
 /// Histogram over the values of several arrays together (a scene's grids), one range.
 Histogram make_histogram(std::span<const std::span<const double>> arrays);

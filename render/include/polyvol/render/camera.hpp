@@ -23,6 +23,11 @@ struct Camera {
     double fov_y_degrees = 30.0;
     /// Orthographic: height of the view in grid units (the width follows the aspect).
     double ortho_height = 2.0;
+    /// Rays start on the near plane, this far in front of the eye along the view direction
+    /// (grid units); faces crossing it are clipped there. Perspective needs it positive and
+    /// takes 1e-3 of the eye-centre distance when it is 0; orthographic rays start on the
+    /// plane through the eye when it is 0.
+    double near_distance = 0.0;
     int width = 500;
     int height = 500;
 };
@@ -40,13 +45,18 @@ struct CameraFrame {
     double scale_y = 1.0;
     int width = 0;
     int height = 0;
+    /// Distance of the near plane from the eye along `forward` (grid units): rays start there.
+    double near = 0.0;
 
     /// Screen position (pixels, x right, y down) and depth along `forward` of a point.
     /// Perspective depth <= 0 means the point is behind the eye.
     glm::dvec3 project(const glm::dvec3& p) const;
     /// The ray through a point of the image (pixels): origin and unit direction. Orthographic
-    /// rays start on the plane through `eye` perpendicular to `forward`.
+    /// origins are on the plane through `eye` perpendicular to `forward`; either way the ray
+    /// starts where it meets the near plane, origin + direction * near_ray_offset(direction).
     void ray(double px, double py, glm::dvec3& origin, glm::dvec3& direction) const;
+    /// The distance along a ray of unit `direction` from its origin to the near plane.
+    double near_ray_offset(const glm::dvec3& direction) const;
 };
 
 /// Throws polyvol::Error for a degenerate camera (eye at centre, up along the view, bad size).

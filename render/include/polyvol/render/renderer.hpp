@@ -40,9 +40,14 @@
 /// The image does not depend on the thread count: tiles are independent and each does its
 /// work in a fixed order.
 ///
-/// Limits: a face with a vertex behind the eye (perspective) or behind the orthographic eye
-/// plane is culled, not clipped, so the eye belongs outside the volume; a face with a vertex
-/// more than 65,536 pixels off the image is culled as outside. One Renderer renders one
+/// Near plane: rays start on it (CameraFrame::near). Faces crossing it, or with a vertex more
+/// than 65,536 pixels off the image (the guard band that keeps edge functions exact), are
+/// clipped in camera space (to the near plane and to 32,768 pixels around the image), values
+/// interpolated along the cut edges; faces entirely behind it are culled. A grid the near plane
+/// cuts gets caps: the cross-section of each cut cell, bounded by where the cell's triangulated
+/// faces cross the plane and fanned from its centroid, as fragments that enter the grid, so an
+/// eye inside a grid sees the grid from the near plane on, with the scalar interpolated there
+/// (exact for tetrahedra).  One Renderer renders one
 /// frame at a time (its buffers are pooled across frames); use one Renderer per thread that
 /// renders.
 #include <cstdint>
@@ -96,10 +101,12 @@ struct FrameStats {
     std::size_t faces = 0;
     std::size_t faces_drawn = 0;
     std::size_t culled_inactive = 0;   ///< off in the decimation mask
-    std::size_t culled_behind = 0;     ///< a vertex behind the eye (or the orthographic eye plane)
+    std::size_t culled_behind = 0;     ///< entirely behind the near plane
+    std::size_t faces_clipped = 0;     ///< of faces_drawn: clipped at the near plane or the guard band
     std::size_t culled_outside = 0;    ///< bounding box off the image
     std::size_t culled_no_pixel = 0;   ///< zero area, or its bounding box holds no pixel centre
     std::size_t triangles_drawn = 0;
+    std::size_t cap_triangles = 0;     ///< near-plane caps: cross-sections of the cells it cuts
     std::size_t fragments = 0;
     std::size_t tiles = 0;
     std::size_t tiles_empty = 0;
@@ -115,7 +122,8 @@ struct FrameStats {
 class Renderer {
 public:
     /// Caches triangles and scalars of `scene`, which must outlive the renderer. Throws
-    /// polyvol::Error when a grid lacks the field or a wall array has the wrong size.
+    /// polyvol::Error when a grid lacks the field, a finite value of it is beyond the float
+    /// range the renderer keeps scalars in (|v| > 3.4e38), or a wall array has the wrong size.
     Renderer(const Scene& scene, RenderSetup setup);
     ~Renderer();
     Renderer(Renderer&&) noexcept;
@@ -128,6 +136,10 @@ public:
     const std::string& field_association(std::size_t grid) const;
     /// Seconds spent building the cache.
     double setup_seconds() const;
+    /// Values of grid g's field that are NaN or infinite (per vertex; per cell with cell
+    /// data kept constant per cell). They mark missing data: the spans of a ray that begin
+    /// or end on a face with such a value are transparent (see render/README.md).
+    std::size_t nonfinite_values(std::size_t grid) const;
 
     /// The decimation mask of grid g: one flag per face (1 = draw); empty draws all faces.
     void set_face_active(std::size_t grid, std::span<const std::uint8_t> face_active);

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// A grid as files hold it: points, cells and fields, without faces. `polyvol convert`
+/// passes meshes through in this form, so it never builds the face topology (about 84 bytes
+/// and most of the reading time a tetrahedron) that it would not use. Everything else reads
+/// Grids, which readers make from MeshData with to_grid.
+#include <array>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "polyvol/mesh/grid.hpp"
+
+namespace polyvol {
+
+struct MeshData {
+    std::string name;
+    GridKind kind = GridKind::unstructured;
+    std::array<Index, 3> dims{0, 0, 0};  ///< points (ni, nj, nk) of a curvilinear block
+    /// positions: n_vertices x 3, in the file's units.
+    std::vector<glm::dvec3> positions;
+    CellArrays cells;  ///< checked by the reader: vertex counts, indices in range
+    PropertySet vertex_properties{"vertex", "vertices"};
+    PropertySet cell_properties{"cell", "cells"};
+    std::map<std::string, double, std::less<>> attributes;
+};
+
+/// The Grid of a MeshData: builds its faces; topology errors are raised naming `file`.
+Grid to_grid(MeshData mesh, const std::string& file);
+
+/// A MeshData from a Grid (for readers that make Grids): positions and properties are
+/// moved, the cells copied.
+MeshData to_mesh_data(Grid grid);
+
+/// What a writer reads of a grid, from a Grid or a MeshData alike (no copies).
+struct MeshView {
+    MeshView(const Grid& g)
+        : name(g.name), kind(g.kind), dims(g.dims), positions(g.positions), cells(g.topology.cells()),
+          vertex_properties(g.vertex_properties), cell_properties(g.cell_properties), attributes(g.attributes) {}
+    MeshView(const MeshData& m)
+        : name(m.name), kind(m.kind), dims(m.dims), positions(m.positions), cells(m.cells),
+          vertex_properties(m.vertex_properties), cell_properties(m.cell_properties), attributes(m.attributes) {}
+
+    const std::string& name;
+    GridKind kind;
+    std::array<Index, 3> dims;
+    std::span<const glm::dvec3> positions;
+    const CellArrays& cells;
+    const PropertySet& vertex_properties;
+    const PropertySet& cell_properties;
+    const std::map<std::string, double, std::less<>>& attributes;
+
+    std::size_t n_cells() const { return cells.size(); }
+    /// A curvilinear block that still has all its (ni-1)(nj-1)(nk-1) cells.
+    bool is_complete_block() const {
+        const auto [ni, nj, nk] = dims;
+        return kind == GridKind::curvilinear && ni >= 2 && nj >= 2 && nk >= 2 &&
+               cells.size() == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
+    }
+    Bounds bounds() const;
+};
+
+}  // namespace polyvol

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#include "polyvol/convert/mesh_data.hpp"
+
+#include <limits>
+
+#include <glm/common.hpp>
+
+#include "byte_buffer.hpp"
+
+namespace polyvol {
+
+Grid to_grid(MeshData m, const std::string& file) {
+    Grid g = detail::make_grid_from_file(file, std::move(m.name), std::move(m.positions), std::move(m.cells));
+    g.kind = m.kind;
+    g.dims = m.dims;
+    g.vertex_properties = std::move(m.vertex_properties);
+    g.cell_properties = std::move(m.cell_properties);
+    g.attributes = std::move(m.attributes);
+    return g;
+}
+
+MeshData to_mesh_data(Grid g) {
+    MeshData m;
+    m.name = std::move(g.name);
+    m.kind = g.kind;
+    m.dims = g.dims;
+    m.positions = std::move(g.positions);
+    m.cells = g.topology.cells();
+    m.vertex_properties = std::move(g.vertex_properties);
+    m.cell_properties = std::move(g.cell_properties);
+    m.attributes = std::move(g.attributes);
+    return m;
+}
+
+Bounds MeshView::bounds() const {
+    if (positions.empty()) return {};
+    Bounds b{glm::dvec3(std::numeric_limits<double>::infinity()), glm::dvec3(-std::numeric_limits<double>::infinity())};
+    for (const auto& p : positions) {
+        b.min = glm::min(b.min, p);
+        b.max = glm::max(b.max, p);
+    }
+    return b;
+}
+
+}  // namespace polyvol

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Signed cell volumes and a check for flat and inverted cells. The topology kernel is
+/// combinatorial: it rejects a face two cells use the same way round, but a cell alone
+/// turned inside out (or a whole mirrored, left-handed grid) and cells of no volume pass it.
+/// This is the geometric check on top of it.
+#include "polyvol/mesh/grid.hpp"
+
+namespace polyvol {
+
+/// Signed volume of cell c (grid units cubed): positive when its faces, as the cell lists
+/// them, point out of it. Each face is cut into a fan from its smallest vertex index (the
+/// renderer's cut), and the tetrahedra from the cell's vertex centroid to those triangles
+/// are summed, so non-planar quads are measured as the renderer draws them.
+double cell_volume(const Grid& grid, CellHandle c);
+
+/// How many cells have positive, zero ("flat": |volume| <= flat_tolerance * d^3, d the
+/// diagonal of the cell's bounding box) and negative volume, and the first of each kind.
+struct CellVolumeCheck {
+    std::size_t positive = 0;
+    std::size_t flat = 0;
+    std::size_t inverted = 0;
+    Index first_flat = invalid_index;
+    Index first_inverted = invalid_index;
+    double total = 0.0;  ///< sum of the signed volumes
+};
+
+inline constexpr double default_flat_tolerance = 1e-12;
+
+CellVolumeCheck check_cell_volumes(const Grid& grid, double flat_tolerance = default_flat_tolerance);
+
+/// Whether cell c is inverted: volume below -flat_tolerance * d^3 (see check_cell_volumes).
+bool is_inverted(const Grid& grid, CellHandle c, double flat_tolerance = default_flat_tolerance);
+
+}  // namespace polyvol
