@@ -85,6 +85,62 @@ TEST(Medit, AsciiEveryCellTypeWithSolution) {
     EXPECT_EQ(c[3], -8.0);
 }
 
+// Vertex orders confirmed by other programs' published files and code, not by polyvol:
+// - Hexahedra as in the published hexahexa_2x2x2.mesh (J. Burkardt's Medit data after
+//   P. Frey's MEDIT report; github.com/sandialabs/sibl geo/data/mesh/hexahexa_2x2x2.mesh):
+//   bottom (i,j) (i+1,j) (i+1,j+1) (i,j+1) counter-clockwise seen from above, then the top;
+//   its boundary Quadrilaterals face outwards ("1 4 5 2" on z = 0).
+// - Prisms as Mmg reads them (github.com/MmgTools/mmg, src/mmg3d/mmg3d.h MMG5_idir_pr
+//   {0,1,2} {3,5,4} {1,4,5,2} {0,2,5,3} {0,3,4,1}, faces oriented as its tetrahedron faces
+//   MMG5_idir, which point out of a tetrahedron with MMG5_orvol > 0): triangle (0,1,2)
+//   clockwise seen from (3,4,5) above it.
+// - Tetrahedra with (1-0)x(2-0).(3-0) > 0: Mmg's MMG5_orvol > 0 (src/common; its readers
+//   swap vertices 2 and 3 of a tetrahedron of negative volume, "BAD ORIENTATION").
+// Pyramids are not in this fixture: no published source here confirms their order.
+// Each is VTK's order, so every cell must come out with positive volume and the shared
+// faces must pair up with opposite orientations (else the topology kernel rejects them).
+const char* published_order_mesh = R"(MeshVersionFormatted 1
+Dimension 3
+Vertices
+24
+0 0 0 1  1 0 0 1  2 0 0 1  0 1 0 1  1 1 0 1  2 1 0 1
+0 0 1 1  1 0 1 1  2 0 1 1  0 1 1 1  1 1 1 1  2 1 1 1
+4 0 0 2  5 0 0 2  5 1 0 2  4 1 0 2  4 0 1 2  5 0 1 2  5 1 1 2  4 1 1 2
+7 0 0 3  8 0 0 3  7 1 0 3  7 0 1 3
+Quadrilaterals
+2
+1 4 5 2 1
+2 5 6 3 1
+Hexahedra
+2
+1 2 5 4 7 8 11 10 1
+2 3 6 5 8 9 12 11 1
+Prisms
+2
+13 16 15 17 20 19 2
+13 15 14 17 19 18 2
+Tetrahedra
+1
+21 22 23 24 3
+End
+)";
+
+TEST(Medit, PublishedVertexOrdersGivePositiveVolumes) {
+    const std::string p = write_file("published_order.mesh", published_order_mesh);
+    const Grid g = read_medit(p);
+    ASSERT_EQ(g.n_vertices(), 24u);
+    ASSERT_EQ(g.topology.n_cells(), 5u);
+    const CellType expect[] = {CellType::hexahedron, CellType::hexahedron, CellType::wedge, CellType::wedge,
+                               CellType::tetrahedron};
+    for (Index c = 0; c < 5; ++c) EXPECT_EQ(g.topology.cell_type(CellHandle(c)), expect[c]) << c;
+    test::expect_positive_volumes(g);
+    const double volume[] = {1.0, 1.0, 0.5, 0.5, 1.0 / 6};
+    for (Index c = 0; c < 5; ++c) EXPECT_DOUBLE_EQ(test::cell_volume(g, c), volume[c]) << c;
+    // 6 + 6 - 1 shared quad, 5 + 5 - 1 shared quad, 4.
+    EXPECT_EQ(g.topology.n_faces(), 24u);
+    EXPECT_EQ(g.cell_properties.get<std::int32_t>("medit:ref"), (std::vector<std::int32_t>{1, 1, 2, 2, 3}));
+}
+
 // .meshb version 2 (int32 indices, float64 reals) built by hand: keyword, position of the
 // next keyword, count, lines.
 std::vector<std::uint8_t> meshb_v2(bool big_endian) {

@@ -5,6 +5,7 @@
 
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/vtk_legacy.hpp"
+#include "polyvol/mesh/cell_volume.hpp"
 #include "test_format_util.hpp"
 
 namespace {
@@ -101,6 +102,139 @@ CELL_TYPES 1
     const auto v = g.topology.cell_vertices(CellHandle(0));
     EXPECT_EQ(std::vector<Index>(v.begin(), v.end()), (std::vector<Index>{0, 1, 2, 3}));
     EXPECT_EQ(g.n_vertices(), 10u);  // mid-edge nodes stay as (unused) vertices
+}
+
+// Version 5.1 with a polyhedron: VTK 9's vtkUnstructuredGridWriter (WriteCellsAndFaces)
+// writes a polyhedron's face stream (n_faces, then per face n and its ids) as the cell's
+// range of CONNECTIVITY; there are no separate face sections in legacy files. A
+// tetrahedron, then a unit cube as one polyhedron with outward faces.
+const char* v51_polyhedron = R"(# vtk DataFile Version 5.1
+vtk output
+ASCII
+DATASET UNSTRUCTURED_GRID
+POINTS 12 float
+0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1
+2 0 0 3 0 0 2 1 0 2 0 1
+CELLS 3 35
+OFFSETS vtktypeint64
+0 4 35
+CONNECTIVITY vtktypeint64
+8 9 10 11
+6 4 0 3 2 1 4 4 5 6 7 4 0 1 5 4 4 1 2 6 5 4 2 3 7 6 4 3 0 4 7
+CELL_TYPES 2
+10
+42
+
+POINT_DATA 12
+SCALARS p double 1
+LOOKUP_TABLE default
+0 1 2 3 4 5 6 7 8 9 10 11
+)";
+
+void expect_tet_and_cube(const Grid& g) {
+    ASSERT_EQ(g.n_vertices(), 12u);
+    ASSERT_EQ(g.topology.n_cells(), 2u);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(0)), CellType::tetrahedron);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(1)), CellType::polyhedron);
+    EXPECT_EQ(g.topology.n_faces(), 10u);  // 4 + 6, none shared
+    const auto& cells = g.topology.cells();
+    EXPECT_EQ(cells.polyhedron_face_count, (std::vector<Index>{6}));
+    EXPECT_EQ(cells.polyhedron_faces.values(),
+              (std::vector<Index>{0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 1, 2, 6, 5, 2, 3, 7, 6, 3, 0, 4, 7}));
+    const auto cube = g.topology.cell_vertices(CellHandle(1));
+    std::vector<Index> cv(cube.begin(), cube.end());
+    std::sort(cv.begin(), cv.end());
+    EXPECT_EQ(cv, (std::vector<Index>{0, 1, 2, 3, 4, 5, 6, 7}));
+    EXPECT_NEAR(cell_volume(g, CellHandle(0)), 1.0 / 6, 1e-12);
+    EXPECT_NEAR(cell_volume(g, CellHandle(1)), 1.0, 1e-12);
+    const CellVolumeCheck check = check_cell_volumes(g);
+    EXPECT_EQ(check.positive, 2u);
+    const auto& p = g.vertex_properties.get<double>("p");
+    ASSERT_EQ(p.size(), 12u);
+    for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(p[i], double(i));
+}
+
+TEST(VtkLegacy, Version51PolyhedronAscii) {
+    const std::string path = write_file("v51_poly.vtk", v51_polyhedron);
+    expect_tet_and_cube(read_vtk_legacy(path));
+}
+
+// The same file in BINARY, byte by byte: big-endian int64 offsets and connectivity.
+test::Bytes v51_polyhedron_binary(const std::vector<std::int64_t>& conn, std::size_t* conn_at = nullptr) {
+    test::Bytes b;
+    b.endian = Endian::big;
+    b.text("# vtk DataFile Version 5.1\nvtk output\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 12 float\n");
+    b.put_all<float>({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1});
+    b.put_all<float>({2, 0, 0, 3, 0, 0, 2, 1, 0, 2, 0, 1});
+    b.text("\nCELLS 3 " + std::to_string(conn.size()) + "\nOFFSETS vtktypeint64\n");
+    b.put_all<std::int64_t>({0, 4, std::int64_t(conn.size())});
+    b.text("\nCONNECTIVITY vtktypeint64\n");
+    if (conn_at) *conn_at = b.b.size();
+    for (std::int64_t v : conn) b.put(v);
+    b.text("\nCELL_TYPES 2\n").put_all<std::int32_t>({10, 42});
+    b.text("\nPOINT_DATA 12\nSCALARS p double 1\nLOOKUP_TABLE default\n");
+    for (int i = 0; i < 12; ++i) b.put(double(i));
+    b.text("\n");
+    return b;
+}
+
+const std::vector<std::int64_t> tet_cube_conn{8, 9, 10, 11, 6, 4, 0, 3, 2, 1, 4, 4, 5, 6, 7, 4, 0, 1,
+                                              5, 4, 4, 1, 2, 6, 5, 4, 2, 3, 7, 6, 4, 3, 0, 4, 7};
+
+TEST(VtkLegacy, Version51PolyhedronBinary) {
+    const std::string path = write_file("v51_poly_bin.vtk", v51_polyhedron_binary(tet_cube_conn).b);
+    expect_tet_and_cube(read_vtk_legacy(path));
+}
+
+TEST(VtkLegacy, Version51PolyhedronErrors) {
+    const auto ascii = [](const std::string& from, const std::string& to) {
+        std::string s = v51_polyhedron;
+        const std::size_t at = s.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        s.replace(at, from.size(), to);
+        return s;
+    };
+    {  // the last face claims 5 points where 4 follow: line 13 holds the cube's face stream
+        const std::string p = write_file("v51_e1.vtk", ascii("4 3 0 4 7\n", "5 3 0 4 7\n"));
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 13, "face 5 claims 5 points");
+    }
+    {  // a face stream shorter than its cell's offsets say
+        const std::string p = write_file("v51_e2.vtk", ascii("4 3 0 4 7\n", "3 3 0 4 7\n"));
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 13, "faces use 30 of its 31 entries");
+    }
+    {  // 7 faces announced, 6 given
+        const std::string p = write_file("v51_e3.vtk", ascii("\n6 4 0 3", "\n7 4 0 3"));
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 13, "ends before its face 6 of 7");
+    }
+    {  // more faces announced than 31 entries can hold
+        const std::string p = write_file("v51_e3b.vtk", ascii("\n6 4 0 3", "\n8 4 0 3"));
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 13, "claims 8 faces");
+    }
+    {  // offsets out of order, on line 10
+        const std::string p = write_file("v51_e4.vtk", ascii("0 4 35\n", "0 36 35\n"));
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 10, "cell offset 1 (36)");
+    }
+    {  // the last offset short of the connectivity
+        std::string s = ascii("CELLS 3 35", "CELLS 3 36");
+        s.replace(s.find("4 3 0 4 7\n"), 10, "4 3 0 4 7 0\n");
+        const std::string p = write_file("v51_e5.vtk", s);
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 10, "last cell offset (35)");
+    }
+    {  // binary: the byte offset of the bad face count (entry 30: the last face's count)
+        std::vector<std::int64_t> conn = tet_cube_conn;
+        conn[30] = 9;
+        std::size_t at = 0;
+        const test::Bytes b = v51_polyhedron_binary(conn, &at);
+        const std::string p = write_file("v51_e6.vtk", b.b);
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::byte, at + 30 * 8, "face 5 claims 9 points");
+    }
+    {  // binary: a point id past the points
+        std::vector<std::int64_t> conn = tet_cube_conn;
+        conn[33] = 12;
+        std::size_t at = 0;
+        const std::string p = write_file("v51_e7.vtk", v51_polyhedron_binary(conn, &at).b);
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::byte, at + 33 * 8, "point 12 of only 12");
+    }
 }
 
 TEST(VtkLegacy, StructuredGridAscii) {

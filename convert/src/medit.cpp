@@ -299,6 +299,13 @@ Grid read_medit(const std::string& mesh_path, const std::string& sol_path) {
                                std::to_string(positions.size()) + " (numbered from 1)");
                     corners[k] = static_cast<Index>(nodes[k] - 1);
                 }
+                // Medit's local orders are VTK's (the table is the identity). Confirmed for
+                // hexahedra by the published hexahexa_2x2x2.mesh (J. Burkardt after P. Frey's
+                // MEDIT report; github.com/sandialabs/sibl geo/data/mesh/), for tetrahedra and
+                // prisms by Mmg's face tables MMG5_idir / MMG5_idir_pr (github.com/MmgTools/mmg
+                // src/mmg3d/mmg3d.h, outward for MMG5_orvol > 0), for tetrahedra and hexahedra
+                // by Gmsh's GModel::readMESH copying them unchanged (Geo/GModelIO_MESH.cpp).
+                // Pyramids: assumed, no published source found (tests/test_format_medit.cpp).
                 detail::to_vtk_order(detail::vtk_from_medit, vk->type, corners, vtk);
                 cells.add(vk->type, std::span<const Index>(vtk, std::size_t(nv)));
                 cell_ref.push_back(static_cast<std::int32_t>(s.integer("a reference")));

@@ -125,7 +125,10 @@ Grid read_tetgen(const std::string& path) {
     if (!tc.at_end()) tc.fail("more than the " + std::to_string(n) + " points announced");
     columns_to_fields(attribute_names(node_bytes, n_attr, "attribute_"), attr, n, false, fields);
 
-    // .ele: <n> <nodes per tetrahedron> <attributes>, then <i> <nodes...> [attributes]
+    // .ele: <n> <nodes per tetrahedron> <attributes>, then <i> <nodes...> [attributes].
+    // The first four nodes are the corners in VTK's order, (1-0)x(2-0).(3-0) > 0: TetGen's
+    // own output says so; convert/tetgen_helper copies tetgenio::tetrahedronlist unchanged
+    // and tests/test_tetgen.cpp asserts every tetrahedron TetGen makes has positive volume.
     if (!std::filesystem::exists(ele_path)) throw Error("no " + ele_path + " beside the .node file: no tetrahedra", node_path);
     const auto ele_bytes = read_file_bytes(ele_path);
     TextCursor te(ele_bytes, ele_path, '#');

@@ -157,7 +157,7 @@ private:
     bool have_cells_ = false;
     std::vector<std::int32_t> cell_list_, cell_types_;
     std::vector<std::int64_t> cell_offsets_, cell_conn_;
-    ArrayPos cell_list_pos_, cell_conn_pos_, cell_types_pos_;
+    ArrayPos cell_list_pos_, cell_offsets_pos_, cell_conn_pos_, cell_types_pos_;
     // Data sections.
     enum class Section { none, points, cells } section_ = Section::none;
     std::size_t section_count_ = 0;
@@ -234,18 +234,23 @@ void LegacyReader::read_cells() {
         const VType ot = type_token();
         header_done();
         if (n_cells_ == 0) tc_.fail("CELLS with OFFSETS needs at least one offset");
-        cell_offsets_ = values<std::int64_t>(ot, n_cells_, "cell offsets");
+        cell_offsets_ = values<std::int64_t>(ot, n_cells_, "cell offsets", &cell_offsets_pos_);
         if (!next_is("CONNECTIVITY")) tc_.fail("expected CONNECTIVITY after OFFSETS");
         tc_.token();
         const VType ct = type_token();
         header_done();
         cell_conn_ = values<std::int64_t>(ct, size, "cell connectivity", &cell_conn_pos_);
         --n_cells_;
-        if (cell_offsets_[0] != 0) tc_.fail("cell offsets must start at 0");
+        if (cell_offsets_[0] != 0) fail_value(cell_offsets_pos_, 0, "cell offsets must start at 0");
         for (std::size_t c = 0; c < n_cells_; ++c)
             if (cell_offsets_[c + 1] < cell_offsets_[c] || cell_offsets_[c + 1] > std::int64_t(size))
-                tc_.fail("cell offset " + std::to_string(c + 1) + " (" + std::to_string(cell_offsets_[c + 1]) +
-                         ") is out of order or past the connectivity's end");
+                fail_value(cell_offsets_pos_, c + 1,
+                           "cell offset " + std::to_string(c + 1) + " (" + std::to_string(cell_offsets_[c + 1]) +
+                               ") is out of order or past the connectivity's end");
+        if (cell_offsets_[n_cells_] != std::int64_t(size))
+            fail_value(cell_offsets_pos_, n_cells_,
+                       "the last cell offset (" + std::to_string(cell_offsets_[n_cells_]) +
+                           ") is not the connectivity's size " + std::to_string(size));
     } else {
         cell_list_ = values<std::int32_t>(VType::i32, size, "cell list", &cell_list_pos_);
     }
@@ -553,21 +558,42 @@ MeshData LegacyReader::read() {
                 return static_cast<Index>(ids[at]);
             };
             if (ft->type == CellType::polyhedron) {
-                if (!legacy_list) tc_.fail("polyhedra in VTK 5.1 files (FACES sections) are not read yet");
-                // n_faces, then per face: n, ids...
+                // The cell's entries are VTK's face stream: n_faces, then per face its point
+                // count and ids. Version 4.2 puts it in the CELLS list after the entry count;
+                // version 5.1 (VTK 9's vtkUnstructuredGridWriter::WriteCellsAndFaces) puts
+                // the same stream in the cell's OFFSETS range of CONNECTIVITY: there are no
+                // separate face sections in legacy files (faces/faceoffsets are .vtu arrays).
+                const std::string poly = "polyhedron " + std::to_string(c);
                 std::size_t q = begin, end = begin + count;
-                if (count == 0) fail_value(ids_pos, begin - 1, "polyhedron " + std::to_string(c) + " has no faces");
+                if (count == 0) {
+                    if (legacy_list) fail_value(ids_pos, begin - 1, poly + " has no faces");
+                    fail_value(cell_offsets_pos_, c + 1, poly + " has no faces: its offsets " +
+                                                             std::to_string(cell_offsets_[c]) + " and " +
+                                                             std::to_string(cell_offsets_[c + 1]) + " are equal");
+                }
                 const std::int64_t nf = ids[q++];
+                if (nf < 4 || std::uint64_t(nf) > (count - 1) / 4)
+                    fail_value(ids_pos, begin, poly + " claims " + std::to_string(nf) + " faces, which " +
+                                                   (nf < 4 ? "is fewer than 4" : "its " + std::to_string(count) +
+                                                                                     " entries cannot hold"));
                 poly_faces.clear();
                 for (std::int64_t f = 0; f < nf; ++f) {
-                    if (q >= end || ids[q] < 3 || std::size_t(ids[q]) > end - q - 1)
-                        fail_value(ids_pos, std::min(q, ids.size() - 1), "polyhedron " + std::to_string(c) + " face " + std::to_string(f) + " overruns its cell");
+                    if (q >= end)
+                        fail_value(ids_pos, end - 1, poly + " ends before its face " + std::to_string(f) + " of " +
+                                                         std::to_string(nf));
+                    if (ids[q] < 3 || std::size_t(ids[q]) > end - q - 1)
+                        fail_value(ids_pos, q, poly + " face " + std::to_string(f) + " claims " +
+                                                   std::to_string(ids[q]) + " points, " +
+                                                   (ids[q] < 3 ? "fewer than 3" : "past the end of its cell"));
                     const std::size_t nv = static_cast<std::size_t>(ids[q++]);
                     std::vector<Index> face(nv);
                     for (std::size_t k = 0; k < nv; ++k) face[k] = check_id(q + k);
                     q += nv;
                     poly_faces.push_back(std::move(face));
                 }
+                if (q != end)
+                    fail_value(ids_pos, q, poly + "'s " + std::to_string(nf) + " faces use " + std::to_string(q - begin) +
+                                               " of its " + std::to_string(count) + " entries");
                 cells.add_polyhedron(poly_faces);
                 continue;
             }
