@@ -31,6 +31,11 @@ target_sources(polyvol_convert PRIVATE src/medit.cpp)
 option(POLYVOL_WITH_TETGEN "Build the TetGen helper (AGPL-3.0)" ON)
 find_package(OpenMesh REQUIRED)
 target_sources(polyvol_convert PRIVATE src/tetgen.cpp src/surface_io.cpp src/csv_points.cpp)
+# OpenMesh's VectorT is left uninitialised on purpose by its default constructor; GCC 12 at
+# -O1 (the sanitizer build) then warns inside OpenMesh's own PropertyT::push_back.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/surface_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 target_link_libraries(polyvol_convert PRIVATE OpenMeshCore)
 if(POLYVOL_WITH_TETGEN)
   add_subdirectory(tetgen_helper)
