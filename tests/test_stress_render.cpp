@@ -387,36 +387,31 @@ TEST(StressRenderFields, SingleSpikeVertexMatchesTheReference) {
 
 // --- cameras ---------------------------------------------------------------------------------
 
-TEST(StressRenderCamera, InsideTheVolume) {
-    // Perspective eye inside the block, looking at a corner: the faces around the eye are
-    // partly behind it (near-plane clipping). Expected: the reference (which starts each ray
-    // at the eye), RMS < 1e-3, no NaN.
+// A perspective camera in or on the jittered block against the reference ray marcher
+// (which starts each ray at the eye): RMS < 1e-3 (a NaN pixel makes the RMS NaN and fails).
+void expect_perspective_matches_reference(glm::dvec3 eye, glm::dvec3 centre, double fov, const char* label) {
     Scene scene;
     scene.add(wavy_tets());
     Camera cam;
     cam.projection = Projection::perspective;
-    cam.eye = {0.45, 0.5, 0.55};
-    cam.centre = {1, 1, 1};
-    cam.fov_y_degrees = 60;
+    cam.eye = eye;
+    cam.centre = centre;
+    cam.fov_y_degrees = fov;
     cam.width = cam.height = 32;
     const Image fast = render(scene, cam, test_tf());
     const Image slow = reference(scene.grids()[0], cam, test_tf());
-    EXPECT_LT(compare(fast, slow, "eye inside"), 1e-3);
+    EXPECT_LT(compare(fast, slow, label), 1e-3);
+}
+
+TEST(StressRenderCamera, InsideTheVolume) {
+    // Eye inside the block, looking at a corner: the faces around the eye are partly
+    // behind it (near-plane clipping).
+    expect_perspective_matches_reference({0.45, 0.5, 0.55}, {1, 1, 1}, 60, "eye inside");
 }
 
 TEST(StressRenderCamera, OnABoundaryFace) {
-    // Perspective eye on the block's z = 1 face, looking in. Expected: the reference.
-    Scene scene;
-    scene.add(wavy_tets());
-    Camera cam;
-    cam.projection = Projection::perspective;
-    cam.eye = {0.5, 0.5, 1.0};
-    cam.centre = {0.5, 0.5, 0.0};
-    cam.fov_y_degrees = 90;
-    cam.width = cam.height = 32;
-    const Image fast = render(scene, cam, test_tf());
-    const Image slow = reference(scene.grids()[0], cam, test_tf());
-    EXPECT_LT(compare(fast, slow, "eye on a face"), 1e-3);
+    // Eye on the block's z = 1 face, looking in.
+    expect_perspective_matches_reference({0.5, 0.5, 1.0}, {0.5, 0.5, 0.0}, 90, "eye on a face");
 }
 
 TEST(StressRenderCamera, ExtremeZoomInAndOut) {

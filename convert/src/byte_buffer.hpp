@@ -15,31 +15,11 @@
 #include <string_view>
 #include <vector>
 
-#include <sys/mman.h>
-
 #include "polyvol/convert/file_io.hpp"
 #include "polyvol/mesh/grid.hpp"
+#include "polyvol/mesh/huge_pages.hpp"
 
 namespace polyvol::detail {
-
-/// Asks for transparent huge pages on a large buffer before its first touch: on this
-/// project's (virtual) machine, page faults on fresh reader buffers were about 40% of
-/// `polyvol convert`'s time, as they were for the face topology (mesh/src/topology.cpp).
-inline void advise_huge_pages(const void* data, std::size_t bytes) {
-    constexpr std::uintptr_t huge = 2u << 20;
-    if (bytes < 4 * huge) return;
-    const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
-    const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
-    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-}
-
-/// v.reserve(n), the new buffer in huge pages.
-template <class T>
-void reserve_huge(std::vector<T>& v, std::size_t n) {
-    if (n <= v.capacity()) return;
-    v.reserve(n);
-    advise_huge_pages(v.data(), n * sizeof(T));
-}
 
 class ByteBuffer {
 public:

@@ -98,7 +98,7 @@ private:
     /// Room for `n` more elements of `nv` vertices, grown geometrically (blocks come one by one).
     void reserve_elements(std::size_t n, std::size_t nv) {
         auto grow = [](auto& v, std::size_t more) {
-            if (v.size() + more > v.capacity()) detail::reserve_huge(v, std::max(v.size() + more, 2 * v.capacity()));
+            if (v.size() + more > v.capacity()) reserve_huge(v, std::max(v.size() + more, 2 * v.capacity()));
         };
         grow(cells_.type, n), grow(cells_.vertices.values(), n * nv);
         grow(physical_, n), grow(geometrical_, n), grow(element_tags_, n);
@@ -260,8 +260,8 @@ void GmshReader::read_nodes() {
         const std::size_t n = count(read_size(c), 8 * 3, "node");
         read_size(c);
         read_size(c);
-        detail::reserve_huge(positions_, n);
-        detail::reserve_huge(node_tags_, n);
+        reserve_huge(positions_, n);
+        reserve_huge(node_tags_, n);
         std::vector<double> xyz;
         for (std::size_t b = 0; b < n_blocks; ++b) {
             const int dim = c.read<std::int32_t>("an entity dimension");

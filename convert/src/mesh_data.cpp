@@ -32,14 +32,6 @@ MeshData to_mesh_data(Grid g) {
     return m;
 }
 
-Bounds MeshView::bounds() const {
-    if (positions.empty()) return {};
-    Bounds b{glm::dvec3(std::numeric_limits<double>::infinity()), glm::dvec3(-std::numeric_limits<double>::infinity())};
-    for (const auto& p : positions) {
-        b.min = glm::min(b.min, p);
-        b.max = glm::max(b.max, p);
-    }
-    return b;
-}
+Bounds MeshView::bounds() const { return bounds_of(positions); }
 
 }  // namespace polyvol

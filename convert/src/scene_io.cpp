@@ -260,13 +260,9 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
 std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options) {
     std::vector<MeshData> meshes;
     auto add = [&](MeshData m) {  // names made unique as Scene::add makes them
-        auto taken = [&](const std::string& n) {
+        m.name = unique_name(m.name, [&](const std::string& n) {
             return std::any_of(meshes.begin(), meshes.end(), [&](const MeshData& o) { return o.name == n; });
-        };
-        if (taken(m.name)) {
-            const std::string base = m.name;
-            for (int n = 2; taken(m.name = base + "~" + std::to_string(n)); ++n) {}
-        }
+        });
         meshes.push_back(std::move(m));
     };
     const SpecSink sink{[&](Grid g) { add(to_mesh_data(std::move(g))); },

@@ -170,7 +170,7 @@ std::vector<T> LegacyReader::values(VType t, std::size_t n, const char* what, Ar
     if (n > tc_.size() - std::min(tc_.size(), tc_.offset()))
         tc_.fail(std::string("file ends early: ") + std::to_string(n) + " " + what + " announced");
     std::vector<T> out;
-    detail::reserve_huge(out, n);
+    reserve_huge(out, n);
     out.resize(n);
     if (binary_) {
         if (t == VType::bit || t == VType::string)
@@ -412,7 +412,7 @@ void LegacyReader::parse() {
             const auto xyz = values<double>(t, 3 * n, "point coordinates", &pos);
             for (std::size_t i = 0; i < xyz.size(); ++i)
                 if (!std::isfinite(xyz[i])) fail_value(pos, i, "point " + std::to_string(i / 3) + " has a non-finite coordinate");
-            detail::reserve_huge(positions_, n);
+            reserve_huge(positions_, n);
             positions_.resize(n);
             for (std::size_t i = 0; i < n; ++i) positions_[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
             have_points_ = true;
@@ -519,8 +519,8 @@ MeshData LegacyReader::read() {
         tc_.fail("CELL_TYPES has " + std::to_string(cell_types_.size()) + " entries for " + std::to_string(n_cells_) +
                  " cells");
     CellArrays cells;
-    detail::reserve_huge(cells.type, n_cells_);
-    detail::reserve_huge(cells.vertices.values(), cell_offsets_.empty() ? cell_list_.size() : cell_conn_.size());
+    reserve_huge(cells.type, n_cells_);
+    reserve_huge(cells.vertices.values(), cell_offsets_.empty() ? cell_list_.size() : cell_conn_.size());
     const std::size_t n_points = positions_.size();
     std::size_t quadratic = 0;
     std::size_t pos = 0;  // running position in the legacy cell list

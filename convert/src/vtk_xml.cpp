@@ -282,7 +282,7 @@ void XmlReader::payload(const XmlNode& da, std::span<const std::uint8_t> p, std:
     std::uint64_t packed = 0;
     for (auto& s : sizes) s = word(), packed += s;
     if (total > 1040 * packed + 1024) bad("compressed data claims more bytes than zlib can produce from it", 0);
-    detail::reserve_huge(out, n_bytes);
+    reserve_huge(out, n_bytes);
     out.resize(n_bytes);
     // Where each block starts, checked; then the blocks (independent zlib streams) are
     // inflated in parallel, and the first corrupt one is reported.
@@ -369,7 +369,7 @@ std::vector<T> XmlReader::values(const XmlNode& da, std::size_t n) const {
     } else {
         fail(da, "unknown DataArray format \"" + *format + "\"");
     }
-    detail::reserve_huge(out, n);
+    reserve_huge(out, n);
     out.resize(n);
     convert_raw(t, raw.data(), n, endian_, out.data());
     return out;
@@ -492,8 +492,8 @@ MeshData read_unstructured(const XmlReader& r) {
                 if (offsets[c + 1] < offsets[c]) r.fail(*off_n, "cell offsets decrease at cell " + std::to_string(c));
             if (offsets[0] != 0 || n_conn < 0) r.fail(*off_n, "bad cell offsets");
             const auto conn = r.values<std::int64_t>(*conn_n, static_cast<std::size_t>(n_conn));
-            detail::reserve_huge(cells.type, cells.type.size() + nc);
-            detail::reserve_huge(cells.vertices.values(), cells.vertices.values().size() + conn.size());
+            reserve_huge(cells.type, cells.type.size() + nc);
+            reserve_huge(cells.vertices.values(), cells.vertices.values().size() + conn.size());
             const XmlNode* faces_n = named_array(doc, *cn, "faces");
             const XmlNode* faceoff_n = named_array(doc, *cn, "faceoffsets");
             std::vector<std::int64_t> faces, faceoffsets;

@@ -18,7 +18,9 @@ Grid::Grid(std::string grid_name, std::vector<glm::dvec3> vertex_positions, Cell
     cell_properties.set_n_entities(topology.n_cells());
 }
 
-Bounds Grid::bounds() const {
+Bounds Grid::bounds() const { return bounds_of(positions); }
+
+Bounds bounds_of(std::span<const glm::dvec3> positions) {
     if (positions.empty()) return {};
     Bounds b{glm::dvec3(std::numeric_limits<double>::infinity()),
              glm::dvec3(-std::numeric_limits<double>::infinity())};

@@ -4,13 +4,7 @@
 namespace polyvol {
 
 Grid& Scene::add(Grid grid) {
-    if (find(grid.name)) {
-        const std::string base = grid.name;
-        for (int n = 2;; ++n) {
-            grid.name = base + "~" + std::to_string(n);
-            if (!find(grid.name)) break;
-        }
-    }
+    grid.name = unique_name(grid.name, [&](const std::string& n) { return find(n) != nullptr; });
     grids_.push_back(std::move(grid));
     return grids_.back();
 }

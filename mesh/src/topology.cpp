@@ -7,35 +7,13 @@
 #include <string>
 
 #include "polyvol/mesh/error.hpp"
+#include "polyvol/mesh/huge_pages.hpp"
 #include "polyvol/mesh/memory.hpp"
 
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
 
 namespace polyvol {
 
 namespace {
-
-/// Asks for transparent huge pages on a large buffer before its first touch: on a 10-million
-/// tetrahedron mesh page faults otherwise cost about a third of the build.
-void advise_huge_pages(void* data, std::size_t bytes) {
-#ifdef __linux__
-    constexpr std::uintptr_t huge = 2u << 20;
-    if (bytes < 4 * huge) return;
-    const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
-    const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-    (void)data, (void)bytes;
-#endif
-}
-
-template <class T>
-void reserve_huge(std::vector<T>& v, std::size_t n) {
-    v.reserve(n);
-    advise_huge_pages(v.data(), n * sizeof(T));
-}
 
 std::string list_vertices(std::span<const Index> v) {
     std::string s = "(";

@@ -29,6 +29,9 @@ struct Bounds {
     }
 };
 
+/// The axis-aligned box of `positions` (a zero box when there are none).
+Bounds bounds_of(std::span<const glm::dvec3> positions);
+
 struct ValueRange {
     double min = 0.0;
     double max = 0.0;

@@ -10,6 +10,15 @@
 
 namespace polyvol {
 
+/// `name`, or when `taken(name)` the first of "name~2", "name~3", ... that is free: how a
+/// scene (and convert's list of meshes) keeps grid names unique.
+template <class Taken>
+std::string unique_name(const std::string& name, Taken taken) {
+    if (!taken(name)) return name;
+    for (int n = 2;; ++n)
+        if (std::string candidate = name + "~" + std::to_string(n); !taken(candidate)) return candidate;
+}
+
 class Scene {
 public:
     /// Adds a grid; a name already taken gets a suffix "~2", "~3", ... Returns the grid.
