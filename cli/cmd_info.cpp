@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -6,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "polyvol/mesh/cell_volume.hpp"
 #include "scene_options.hpp"
 
 namespace polyvol::cli {
@@ -20,17 +22,33 @@ nlohmann::json describe(const Grid& g) {
     for (int c = 0; c < n_cell_types; ++c)
         if (counts[c]) cells[std::string(cell_type_name(static_cast<CellType>(c)))] = counts[c];
     json fields = json::object();
-    for (const auto& [name, array] : g.vertex_properties.all()) {
-        std::optional<ValueRange> r;
-        std::string type;
-        if (auto* s = std::get_if<std::vector<double>>(&array)) r = value_range(*s), type = "scalar";
-        else if (auto* v = std::get_if<std::vector<glm::dvec3>>(&array)) r = magnitude_range(*v), type = "vector";
-        else continue;  // integer flags such as iblank are not fields
-        json f = {{"type", type}, {"association", "vertex"}};
-        if (r) f["min"] = r->min, f["max"] = r->max;
-        else f["min"] = nullptr, f["max"] = nullptr;
-        fields[name] = f;
-    }
+    // Cell fields render averaged to vertices unless `render --cell-data constant` asks
+    // otherwise (render/README.md): say so where users look first.
+    auto add_fields = [&](const PropertySet& set, const char* association) {
+        for (const auto& [name, array] : set.all()) {
+            std::optional<ValueRange> r;
+            std::string type;
+            std::size_t nonfinite = 0;
+            if (auto* s = std::get_if<std::vector<double>>(&array)) {
+                r = value_range(*s), type = "scalar";
+                for (double v : *s) nonfinite += !std::isfinite(v);
+            } else if (auto* v = std::get_if<std::vector<glm::dvec3>>(&array)) {
+                r = magnitude_range(*v), type = "vector";
+                for (const glm::dvec3& x : *v) nonfinite += !(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z));
+            } else {
+                continue;  // integer flags such as iblank are not fields
+            }
+            json f = {{"type", type}, {"association", association}, {"nonfinite", nonfinite}};
+            if (std::string_view(association) == "cell") f["rendered"] = "averaged to vertices (render --cell-data constant: per cell)";
+            if (r) f["min"] = r->min, f["max"] = r->max;
+            else f["min"] = nullptr, f["max"] = nullptr;
+            // A name on both vertices and cells keeps both, the cell one suffixed.
+            fields[fields.contains(name) ? name + " (cell)" : name] = f;
+        }
+    };
+    add_fields(g.vertex_properties, "vertex");
+    add_fields(g.cell_properties, "cell");
+    const CellVolumeCheck volumes = check_cell_volumes(g);
     const Bounds b = g.bounds();
     json j = {{"name", g.name},
               {"kind", g.kind == GridKind::curvilinear ? "curvilinear" : "unstructured"},
@@ -40,6 +58,8 @@ nlohmann::json describe(const Grid& g) {
               {"cells", cells},
               {"fields", fields},
               {"bounds", {{"min", {b.min.x, b.min.y, b.min.z}}, {"max", {b.max.x, b.max.y, b.max.z}}}},
+              {"cell_volumes",
+               {{"positive", volumes.positive}, {"flat", volumes.flat}, {"inverted", volumes.inverted}, {"total", volumes.total}}},
               {"bytes", g.bytes()}};
     if (g.kind == GridKind::curvilinear) j["dims"] = g.dims;
     if (!g.attributes.empty()) j["attributes"] = g.attributes;
@@ -71,11 +91,20 @@ void print_text(const nlohmann::json& grids) {
                     b["max"][0].get<double>(), b["min"][1].get<double>(), b["max"][1].get<double>(),
                     b["min"][2].get<double>(), b["max"][2].get<double>());
         for (const auto& [name, f] : g["fields"].items()) {
-            if (f["min"].is_null()) std::printf("  %-20s (no finite value)\n", name.c_str());
+            if (f["min"].is_null()) std::printf("  %-20s (no finite value)", name.c_str());
             else
-                std::printf("  %-20s %s %.6g .. %.6g\n", name.c_str(),
+                std::printf("  %-20s %s %.6g .. %.6g", name.c_str(),
                             f["type"] == "vector" ? "|v|" : "   ", f["min"].get<double>(), f["max"].get<double>());
+            if (f["association"] == "cell") std::printf("  per cell, rendered averaged to vertices");
+            if (f["nonfinite"].get<std::size_t>() > 0)
+                std::printf("  (%zu NaN or infinite: decimation keeps them, rendering treats them as transparent)",
+                            f["nonfinite"].get<std::size_t>());
+            std::printf("\n");
         }
+        const auto& v = g["cell_volumes"];
+        if (v["flat"].get<std::size_t>() > 0 || v["inverted"].get<std::size_t>() > 0)
+            std::printf("  cells of zero volume %zu, inverted %zu (see polyvol/mesh/cell_volume.hpp)\n",
+                        v["flat"].get<std::size_t>(), v["inverted"].get<std::size_t>());
         std::printf("  memory %.2f MB\n", g["bytes"].get<double>() / 1e6);
     }
 }

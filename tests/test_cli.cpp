@@ -160,3 +160,42 @@ TEST(CliSurfaces, BoundaryExportedAndReadBackAsAnOpaqueSurface) {
     EXPECT_NEAR(t["area"].get<double>(), s["area"].get<double>(), 1e-3);
     std::filesystem::remove_all(dir);
 }
+
+// Two separate tetrahedra, the second listed inside out, a cell field and a NaN vertex
+// value: `info` lists the cell field as such (and how it renders), counts the NaN and the
+// inverted cell.
+TEST(CliInfo, CellFieldsNonFiniteValuesAndInvertedCells) {
+    const auto dir = std::filesystem::temp_directory_path() / ("polyvol-info-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "two.vtk").string();
+    {
+        std::ofstream f(path);
+        f << "# vtk DataFile Version 3.0\ntwo tets\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+             "POINTS 8 double\n0 0 0  1 0 0  0 1 0  0 0 1\n5 0 0  6 0 0  5 1 0  5 0 1\n"
+             "CELLS 2 10\n4 0 1 2 3\n4 4 5 7 6\nCELL_TYPES 2\n10\n10\n"
+             "POINT_DATA 8\nSCALARS density double 1\nLOOKUP_TABLE default\n1 2 3 nan 5 6 7 8\n"
+             "CELL_DATA 2\nSCALARS pressure double 1\nLOOKUP_TABLE default\n0.5 1.5\n";
+    }
+    const auto r = run_cli("info --json " + path);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto g = nlohmann::json::parse(r.out)["grids"][0];
+    EXPECT_EQ(g["fields"]["density"]["association"], "vertex");
+    EXPECT_EQ(g["fields"]["density"]["nonfinite"], 1);
+    EXPECT_EQ(g["fields"]["density"]["min"], 1.0);
+    EXPECT_EQ(g["fields"]["density"]["max"], 8.0);
+    EXPECT_EQ(g["fields"]["pressure"]["association"], "cell");
+    EXPECT_EQ(g["fields"]["pressure"]["nonfinite"], 0);
+    EXPECT_EQ(g["fields"]["pressure"]["min"], 0.5);
+    EXPECT_EQ(g["fields"]["pressure"]["max"], 1.5);
+    EXPECT_NE(g["fields"]["pressure"]["rendered"].get<std::string>().find("averaged to vertices"), std::string::npos);
+    EXPECT_EQ(g["cell_volumes"]["positive"], 1);
+    EXPECT_EQ(g["cell_volumes"]["inverted"], 1);
+    EXPECT_EQ(g["cell_volumes"]["flat"], 0);
+    EXPECT_NEAR(g["cell_volumes"]["total"].get<double>(), 0.0, 1e-15);  // +1/6 - 1/6
+    const auto t = run_cli("info " + path);
+    ASSERT_EQ(t.code, 0) << t.err;
+    EXPECT_NE(t.out.find("per cell, rendered averaged to vertices"), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("(1 NaN or infinite"), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("inverted 1"), std::string::npos) << t.out;
+    std::filesystem::remove_all(dir);
+}
