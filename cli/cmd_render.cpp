@@ -49,6 +49,7 @@ struct RenderArgs {
     std::vector<int> priority;
     std::vector<std::string> walls;
     double termination = 0.998;
+    bool no_skip_empty = false;
     int frames = 1;
     double orbit = 360.0;
     bool tetrahedra = false;
@@ -197,6 +198,7 @@ void run(const RenderArgs& a) {
     opt.overlap = a.overlap == "sum" ? OverlapRule::sum : a.overlap == "priority" ? OverlapRule::priority : OverlapRule::average;
     opt.priority = a.priority;
     opt.termination_opacity = a.termination;
+    opt.skip_empty = !a.no_skip_empty;
     if (!a.background.empty()) opt.background = vec3_of(a.background, "--background");
 
     Bounds bounds = scene.grids()[0].bounds();
@@ -271,7 +273,8 @@ void run(const RenderArgs& a) {
                   {"orbit_degrees", a.frames > 1 ? a.orbit : 0.0},
                   {"faces_drawn", st.faces_drawn},
                   {"faces_culled",
-                   {{"inactive", st.culled_inactive},
+                   {{"empty", st.culled_empty},
+                    {"inactive", st.culled_inactive},
                     {"behind", st.culled_behind},
                     {"outside", st.culled_outside},
                     {"no_pixel_centre", st.culled_no_pixel}}},
@@ -313,8 +316,9 @@ void run(const RenderArgs& a) {
     if (dec) std::printf("decimation %s: %.1f%% of faces removed\n", a.decimate.strategy.c_str(), 100.0 * decimation(dec->masks));
     std::printf("%d x %d, %d frame%s: median %.2f ms a frame (setup %.2f ms)\n", width, height, a.frames,
                 a.frames > 1 ? "s" : "", 1e3 * median(frame_seconds), 1e3 * renderer.setup_seconds());
-    std::printf("faces %zu: drawn %zu, culled inactive %zu, behind %zu, outside %zu, no pixel centre %zu\n", st.faces,
-                st.faces_drawn, st.culled_inactive, st.culled_behind, st.culled_outside, st.culled_no_pixel);
+    std::printf("faces %zu: drawn %zu, culled empty %zu, inactive %zu, behind %zu, outside %zu, no pixel centre %zu\n",
+                st.faces, st.faces_drawn, st.culled_empty, st.culled_inactive, st.culled_behind, st.culled_outside,
+                st.culled_no_pixel);
     std::printf("fragments %zu, rays terminated %zu, tiles empty %zu of %zu\n", st.fragments, st.rays_terminated,
                 st.tiles_empty, st.tiles);
     if (xray) std::printf("x-ray normalisation %.6g\n", norm);
@@ -355,6 +359,8 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--priority", a->priority, "Per grid priorities for --overlap priority (highest wins)")->delimiter(',');
     cmd->add_option("--wall", a->walls, "Opaque block face, e.g. k=1 or kmax (all blocks) or 2:j=1 (grid 2); repeatable");
     cmd->add_option("--termination", a->termination, "Stop a ray at this opacity (>= 1: never)")->check(CLI::Range(0.0, 2.0));
+    cmd->add_flag("--no-skip-empty", a->no_skip_empty,
+                  "Draw the faces between cells of zero extinction too (same image, slower; for checking)");
     cmd->add_option("--frames", a->frames, "Render N frames of a turntable; reports the median frame time");
     cmd->add_option("--orbit", a->orbit, "Degrees of azimuth the turntable covers");
     cmd->add_flag("--tetrahedra", a->tetrahedra, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");

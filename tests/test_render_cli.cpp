@@ -110,7 +110,10 @@ TEST(CliRender, NearPlaneClipsInsideTheVolume) {
     ASSERT_EQ(beyond.code, 0) << beyond.err;
     const auto k = nlohmann::json::parse(beyond.out);
     EXPECT_EQ(k["faces_drawn"], 0);
-    EXPECT_EQ(k["faces_culled"]["behind"], k["faces"]);
+    // Empty-space culling comes first and does not depend on the view.
+    EXPECT_GT(k["faces_culled"]["empty"].get<double>(), 0);
+    EXPECT_EQ(k["faces_culled"]["empty"], j["faces_culled"]["empty"]);
+    EXPECT_EQ(k["faces_culled"]["behind"].get<double>() + k["faces_culled"]["empty"].get<double>(), k["faces"].get<double>());
     EXPECT_EQ(k["fragments"], 0);
 
     EXPECT_EQ(run_cli(common + " --near -1").code, 2);

@@ -134,7 +134,7 @@ TEST(RenderRaster, CullStatisticsAddUp) {
     Renderer r(scene, {});
     const std::size_t faces = r.n_faces();
     auto sum = [](const FrameStats& s) {
-        return s.faces_drawn + s.culled_inactive + s.culled_behind + s.culled_outside + s.culled_no_pixel;
+        return s.faces_drawn + s.culled_empty + s.culled_inactive + s.culled_behind + s.culled_outside + s.culled_no_pixel;
     };
     Image im;
     FrameStats st = r.render(orbit_camera(scene.grids()[0].bounds(), 30, 20, 1, 40, 40), constant_tf, {}, im);

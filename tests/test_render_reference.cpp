@@ -237,7 +237,8 @@ TEST(RenderReference, CameraInsideTetrahedralBlock) {
         EXPECT_GT(st.cap_triangles, 0u);
         EXPECT_GT(st.faces_clipped, 0u);
         EXPECT_GT(st.culled_behind, 0u);
-        EXPECT_EQ(st.faces_drawn + st.culled_inactive + st.culled_behind + st.culled_outside + st.culled_no_pixel,
+        EXPECT_EQ(st.faces_drawn + st.culled_empty + st.culled_inactive + st.culled_behind + st.culled_outside +
+                      st.culled_no_pixel,
                   st.faces);
         EXPECT_LT(compare(fast, reference_render(ref, cam, tf), near == 0.0 ? "inside, perspective" : "inside, near 0.15"),
                   1e-3);
@@ -277,4 +278,78 @@ TEST(RenderReference, CameraInsideHexahedralBlock) {
     const FrameStats st = r.render(cam, tf, exact_options(), fast);
     EXPECT_GT(st.cap_triangles, 0u);
     EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "inside hex"), 1e-3);
+}
+
+namespace {
+
+/// 0.6 (inside test_tf's zero-extinction interval [0.5, 0.7]) for x <= 0.45, rising beyond.
+double clear_then_rising(const glm::dvec3& p) { return p.x <= 0.45 ? 0.6 : 0.6 + 0.8 * (p.x - 0.45); }
+
+/// Interior faces whose two cells have every vertex value in [lo, hi]: counted from the
+/// topology directly, not through the renderer.
+std::size_t faces_between_clear_cells(const Grid& g, double lo, double hi) {
+    const auto& v = g.vertex_properties.get<double>("density");
+    const Topology& t = g.topology;
+    auto clear = [&](CellHandle c) {
+        for (Index i : t.cell_vertices(c))
+            if (v[i] < lo || v[i] > hi) return false;
+        return true;
+    };
+    std::size_t n = 0;
+    for (Index f = 0; f < t.n_faces(); ++f) {
+        const CellHandle a = t.incident_cell(halfface(FaceHandle(f), 0)), b = t.incident_cell(halfface(FaceHandle(f), 1));
+        n += a.is_valid() && b.is_valid() && clear(a) && clear(b);
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST(RenderReference, EmptySpaceSkippingChangesNothingButTheWork) {
+    // Half the block has a value of zero extinction: the faces between two such cells are
+    // not drawn, the spans behind faces into such cells are skipped, and the image is the
+    // same bits as drawing everything, and agrees with the reference.
+    for (bool tets : {true, false}) {
+        Scene scene;
+        Grid block = make_block({7, 5, 5}, {0, 0, 0}, {1.2, 1, 1}, tets ? 0.3 : 0.0, clear_then_rising);
+        scene.add(tets ? split_to_tetrahedra(block) : std::move(block));
+        const Grid& g = scene.grids()[0];
+        const std::size_t expected_empty = faces_between_clear_cells(g, 0.5, 0.7);
+        ASSERT_GT(expected_empty, 20u);
+        const Grid ref_tets = tets ? Grid{} : split_to_tetrahedra(g);
+        ReferenceScene ref;
+        ref.grids.push_back(ref_of(tets ? g : ref_tets));
+        Renderer r(scene, {});
+        const auto tf = test_tf();
+        Camera inside;  // the eye in the empty half: caps of empty cells start the rays
+        inside.projection = Projection::perspective;
+        inside.eye = {0.2, 0.47, 0.52};
+        inside.centre = {1.1, 0.5, 0.45};
+        inside.fov_y_degrees = 70.0;
+        inside.width = inside.height = 40;
+        for (const Camera& cam : {view(scene, 30, 20, 40), view(scene, -100, 35, 40, Projection::perspective), inside}) {
+            RenderOptions on = exact_options(), off = exact_options();
+            off.skip_empty = false;
+            Image a, b;
+            const FrameStats sa = r.render(cam, tf, on, a);
+            const FrameStats sb = r.render(cam, tf, off, b);
+            EXPECT_EQ(sb.culled_empty, 0u);
+            EXPECT_LT(sa.fragments, sb.fragments);
+            EXPECT_EQ(sa.faces_drawn + sa.culled_empty + sa.culled_behind + sa.culled_outside + sa.culled_no_pixel, sa.faces);
+            if (&cam != &inside) EXPECT_EQ(sa.culled_empty, expected_empty);  // inside: some are behind the eye
+            else EXPECT_GT(sa.cap_triangles, 0u);
+            EXPECT_EQ(a.rgba, b.rgba) << (tets ? "tets" : "hex");
+            EXPECT_LT(compare(a, reference_render(ref, cam, tf), tets ? "empty skip, tets" : "empty skip, hex"), 1e-3);
+        }
+        // Decimation masks and x-ray turn it off.
+        std::vector<std::uint8_t> mask(g.topology.n_faces(), 1);
+        mask[0] = 0;
+        r.set_face_active(0, mask);
+        Image c;
+        EXPECT_EQ(r.render(view(scene, 30, 20, 40), tf, exact_options(), c).culled_empty, 0u);
+        r.set_face_active(0, {});
+        EXPECT_EQ(r.render(view(scene, 30, 20, 40), tf, exact_options(), c).culled_empty, expected_empty);
+        XrayImage x;
+        EXPECT_EQ(r.render_xray(view(scene, 30, 20, 40), {0.3, 0.9}, exact_options(), x).culled_empty, 0u);
+    }
 }

@@ -63,13 +63,14 @@ PixelResult walk_one_grid(const ShadeParams& P, const Fragment* frag, const std:
     double z_prev = 0.0;
     TfSample start;              // the value behind the previous fragment
     bool start_sampled = false;  // start.interval, sigma, rgb are valid
+    bool clear = false;          // the span from the previous fragment is empty (frag_clear_behind)
     std::size_t segments = 0, transparent = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const Fragment& f = frag[static_cast<std::uint32_t>(order[i])];
         const double z = f.depth;
         TfSample end;
         bool end_sampled = false;
-        if (inside > 0 && z > z_prev && (!std::isfinite(start.value) || !std::isfinite(f.front))) {
+        if (inside > 0 && z > z_prev && (clear || !std::isfinite(start.value) || !std::isfinite(f.front))) {
             ++segments;  // missing data: transparent, as in walk() (render/README.md)
             ++transparent;
         } else if (inside > 0 && z > z_prev) {
@@ -88,6 +89,9 @@ PixelResult walk_one_grid(const ShadeParams& P, const Fragment* frag, const std:
         if (f.flags & frag_enter) ++inside;
         else if ((f.flags & frag_exit) && inside > 0) --inside;
         z_prev = z;
+        // Leaving the grid says nothing of the span behind (a non-conforming neighbour or an
+        // unmerged half may start at the same depth, in either order).
+        if (!(f.flags & frag_exit)) clear = (f.flags & frag_clear_behind) != 0;
         if (end_sampled && f.back == f.front) {
             start = end;
             start_sampled = true;

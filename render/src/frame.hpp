@@ -24,7 +24,10 @@ inline constexpr std::int64_t subpixel = std::int64_t{1} << subpixel_bits;
 inline constexpr double guard_pixels = 65536.0;  // |screen coordinate| beyond: culled as outside
 
 enum FaceFlag : std::uint8_t { face_boundary = 1, face_opaque = 2 };
-enum FragFlag : std::uint8_t { frag_enter = 1, frag_exit = 2, frag_opaque = 4 };
+/// frag_clear_behind: the cell the ray enters through this fragment has zero extinction
+/// over its whole value range, so the span to the next fragment is empty (faces between
+/// two such cells are not drawn at all).
+enum FragFlag : std::uint8_t { frag_enter = 1, frag_exit = 2, frag_opaque = 4, frag_clear_behind = 8 };
 
 /// One volume grid or opaque surface ("part") of the scene.
 struct Part {
@@ -53,6 +56,12 @@ struct SceneCache {
     /// face repeats its one cell). Empty with vertex data.
     std::vector<std::array<float, 2>> face_side_value;
     std::vector<std::array<Index, 3>> tris;  // global vertex indices, the face's orientation
+    /// Empty-space skipping: per face the cells on its sides 0 and 1 (scene-wide cell
+    /// numbers, invalid_index on the boundary and for surfaces), and per cell the range of
+    /// the field over it (NaN when a value is not finite: never empty).
+    std::vector<std::array<Index, 2>> face_cells;
+    std::vector<std::array<float, 2>> cell_range;
+    std::size_t n_inactive = 0;  // faces off in the decimation masks
     std::vector<float> vertex_value;          // per global vertex (0 on surfaces)
     /// Cell-constant data: per grid, the value of each cell (near-plane caps). Else empty.
     std::vector<std::vector<float>> cell_value;
@@ -107,7 +116,7 @@ struct TileScratch {
 };
 
 struct CullCounts {
-    std::size_t drawn = 0, inactive = 0, behind = 0, outside = 0, no_pixel = 0, triangles = 0;
+    std::size_t drawn = 0, empty = 0, inactive = 0, behind = 0, outside = 0, no_pixel = 0, triangles = 0;
     std::size_t clipped = 0, cap_triangles = 0;
 };
 
@@ -126,6 +135,11 @@ struct Frame {
     std::vector<std::uint32_t> tile_start;           // tiles + 1
     std::vector<std::uint32_t> tile_tris;            // triangle indices, per tile in order
     std::vector<std::uint32_t> bin_offset;           // binning: per block of triangles and tile
+    /// Empty-space skipping, rebuilt when the transfer function's opacity changes: per face,
+    /// bit s set when the cell on side s is empty (zero extinction over its value range, or
+    /// no cell). `face_clear_for` holds the knots and extinctions it was built for.
+    std::vector<std::uint8_t> face_clear;
+    std::vector<double> face_clear_for;
     tbb::enumerable_thread_specific<TileScratch> scratch;
 };
 
@@ -233,6 +247,7 @@ inline int integrate_sampled_segment(const TfPieces& pieces, const TfSample& s0,
 /// What the compositor needs to know about the frame.
 struct ShadeParams {
     bool xray = false;
+    bool skip_empty = false;  // Frame::face_clear is valid and fragments carry frag_clear_behind
     const TransferFunction* tf = nullptr;
     TfPieces tf_pieces;
     XrayRamp ramp;
@@ -248,7 +263,9 @@ void project_vertices(const SceneCache& cache, Frame& frame);
 /// Culls faces and sets up their triangles; faces crossing the near plane or the guard band
 /// are clipped, and grids cut by the near plane get caps (their cells' cross-sections at
 /// the near plane, fragments that enter the grid there), first in frame.tris.
-CullCounts cull_and_setup(const SceneCache& cache, Frame& frame);
+/// `face_clear` (Frame::face_clear, or null: no empty-space skipping): interior faces with
+/// both sides empty are culled, the others mark fragments frag_clear_behind.
+CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear);
 // binning.cpp
 void bin_triangles(Frame& frame);
 // rasterize.cpp: the fragments of one tile into scratch.raw[0, raw_count); returns raw_count.

@@ -125,6 +125,7 @@ struct TriangleKind {
     std::uint8_t face_flags = 0;  // FaceFlag bits
     bool cap = false;             // enters its grid whatever its orientation
     bool cell_constant = false;
+    std::uint8_t clear_sides = 0;  // bit s: the cell on side s is empty (Frame::face_clear); caps: bit 0
     std::array<float, 2> side_value{0.0f, 0.0f};  // cell-constant values, sides 0 and 1
     float shade = 0.0f;                           // opaque faces
 };
@@ -172,7 +173,7 @@ SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const Tria
     s.interpolate = 1;
     s.front = s.back = 0.0f;
     if (kind.cap) {
-        s.flags = frag_enter;
+        s.flags = frag_enter | ((kind.clear_sides & 1) ? frag_clear_behind : 0);
     } else {
         if (kind.cell_constant) {
             s.front = into_side0 ? kind.side_value[1] : kind.side_value[0];
@@ -186,6 +187,9 @@ SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const Tria
         } else if (kind.face_flags & face_boundary) {
             s.flags = into_side0 ? frag_enter : frag_exit;
         }
+        // The ray goes on into side 0 (into_side0) or side 1.
+        if (!(kind.face_flags & face_opaque) && ((kind.clear_sides >> (into_side0 ? 0 : 1)) & 1))
+            s.flags |= frag_clear_behind;
     }
     s.px0 = static_cast<std::int16_t>(px0);
     s.px1 = static_cast<std::int16_t>(px1);
@@ -232,7 +236,7 @@ int screen_orientation(const CameraPoint* p, bool perspective) {
 /// cross-section, bounded by where its (triangulated) faces cross the plane, fanned from its
 /// centroid. Cross-section corners come from cut() on the same edges the face clipper cuts.
 void build_caps(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes, std::size_t part,
-                Index c_begin, Index c_end, std::vector<TriSetup>& out) {
+                Index c_begin, Index c_end, bool skip_empty, std::vector<TriSetup>& out) {
     const Part& P = cache.parts[part];
     const Topology& topo = *P.topology;
     const CameraFrame& cam = frame.camera;
@@ -267,6 +271,13 @@ void build_caps(const SceneCache& cache, const Frame& frame, const ClipPlanes& p
             }
         }
         if (corners.size() < 3) continue;
+        kind.clear_sides = 0;
+        if (skip_empty) {
+            // An empty cell's cap still enters the grid; the span behind it is empty. Half-face
+            // h is side (h & 1) of face h >> 1: read the cell's flag off its first face.
+            const Index h = topo.cell_halffaces(CellHandle(c))[0];
+            kind.clear_sides = (frame.face_clear[P.face_begin + (h >> 1)] >> (h & 1)) & 1;
+        }
         CameraPoint centre{0.0, 0.0, 0.0, 0.0, invalid_index};
         for (const CameraPoint& q : corners) centre.x += q.x, centre.y += q.y, centre.z += q.z, centre.value += q.value;
         const double inv = 1.0 / static_cast<double>(corners.size());
@@ -331,7 +342,7 @@ void project_vertices(const SceneCache& cache, Frame& frame) {
     }
 }
 
-CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
+CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear) {
     const Index n_faces = static_cast<Index>(cache.face_part.size());
     const Index n_chunks = (n_faces + face_chunk - 1) / face_chunk;
     frame.chunk_tris.resize(n_chunks);
@@ -356,6 +367,15 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
                 kind.part = cache.face_part[f];
                 const Part& P = cache.parts[kind.part];
                 kind.face_flags = cache.face_flags[f];
+                if (face_clear) {
+                    kind.clear_sides = face_clear[f];
+                    // Between two empty cells: nothing to integrate on either side. Boundary
+                    // faces stay (they count the ray in and out of the grid).
+                    if (kind.clear_sides == 3 && !(kind.face_flags & (face_boundary | face_opaque))) {
+                        ++cc.empty;
+                        continue;
+                    }
+                }
                 kind.cell_constant = cell_constant && P.cell_constant;
                 if (kind.cell_constant) kind.side_value = cache.face_side_value[f];
                 bool all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
@@ -431,7 +451,8 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
             for (Index chunk = r.begin(); chunk != r.end(); ++chunk) {
                 std::vector<TriSetup>& out = frame.cap_tris[first + chunk];
                 out.clear();
-                build_caps(cache, frame, planes, g, chunk * cell_chunk, std::min(n_cells, (chunk + 1) * cell_chunk), out);
+                build_caps(cache, frame, planes, g, chunk * cell_chunk, std::min(n_cells, (chunk + 1) * cell_chunk),
+                           face_clear != nullptr, out);
             }
         });
     }
@@ -439,6 +460,7 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame) {
     std::size_t n_tris = 0;
     for (const auto& cc : frame.chunk_counts) {
         total.drawn += cc.drawn;
+        total.empty += cc.empty;
         total.inactive += cc.inactive;
         total.behind += cc.behind;
         total.outside += cc.outside;

@@ -29,7 +29,7 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
     if (xray) xray->resize(camera.width, camera.height);
 
     project_vertices(R.cache, F);
-    const CullCounts cc = cull_and_setup(R.cache, F);
+    const CullCounts cc = cull_and_setup(R.cache, F, P.skip_empty ? F.face_clear.data() : nullptr);
     st.project_seconds = seconds_since(t0);
     const auto t1 = Clock::now();
     bin_triangles(F);
@@ -51,6 +51,7 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
 
     st.faces = R.cache.face_part.size();
     st.faces_drawn = cc.drawn;
+    st.culled_empty = cc.empty;
     st.culled_inactive = cc.inactive;
     st.culled_behind = cc.behind;
     st.culled_outside = cc.outside;
@@ -86,6 +87,32 @@ ShadeParams base_params(const Renderer::Impl& R, const RenderOptions& o) {
     return P;
 }
 
+/// Frame::face_clear for `tf`, unless it is already built for the same opacity.
+void update_face_clear(const SceneCache& cache, Frame& F, const TransferFunction& tf) {
+    std::vector<double> key(tf.knots());
+    key.insert(key.end(), tf.knot_extinction().begin(), tf.knot_extinction().end());
+    if (key == F.face_clear_for && F.face_clear.size() == cache.face_cells.size()) return;
+    std::vector<std::uint8_t> cell_clear(cache.cell_range.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cell_clear.size(), 4096), [&](const auto& r) {
+        for (std::size_t c = r.begin(); c != r.end(); ++c) {
+            const auto [lo, hi] = cache.cell_range[c];
+            cell_clear[c] = lo <= hi && tf.transparent_between(lo, hi);  // NaN: never empty
+        }
+    });
+    F.face_clear.resize(cache.face_cells.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.face_clear.size(), 8192), [&](const auto& r) {
+        for (std::size_t f = r.begin(); f != r.end(); ++f) {
+            const auto [c0, c1] = cache.face_cells[f];
+            // No cell (the outside): not empty. Boundary faces are never culled, and leaving
+            // a grid marks no span.
+            const bool clear0 = c0 != invalid_index && cell_clear[c0];
+            const bool clear1 = c1 != invalid_index && cell_clear[c1];
+            F.face_clear[f] = static_cast<std::uint8_t>(clear0 | (clear1 << 1));
+        }
+    });
+    F.face_clear_for = std::move(key);
+}
+
 }  // namespace
 
 FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
@@ -97,6 +124,12 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
     ShadeParams P = base_params(*impl_, options);
     P.tf = &tf;
     P.tf_pieces.build(tf);
+    // Empty-space skipping needs the span behind a fragment to be its cell alone: one grid
+    // (no other grid's value to average in, no surface), and every face drawn (a decimated
+    // span runs on past its first cell).
+    const SceneCache& c = impl_->cache;
+    P.skip_empty = options.skip_empty && c.parts.size() == 1 && c.n_inactive == 0 && !c.cell_range.empty();
+    if (P.skip_empty) update_face_clear(c, impl_->frame, tf);
     return run_frame(*impl_, camera, P, &out, nullptr);
 }
 

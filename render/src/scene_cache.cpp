@@ -125,13 +125,16 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         if (walls && walls->size() != t.n_faces())
             throw Error("grid '" + g.name + "': " + std::to_string(walls->size()) + " wall flags for " +
                         std::to_string(t.n_faces()) + " faces");
+        // A face is stored outward from its side-0 cell; when that cell is inverted (a
+        // mirrored, left-handed grid) outward is the other way, and the renderer's tests of
+        // which side a ray goes into (entry and exit of boundary faces, cell data, empty
+        // cells) need it right.
+        std::vector<std::uint8_t> inverted(t.n_cells());
+        for (Index ci = 0; ci < t.n_cells(); ++ci) inverted[ci] = is_inverted(g, CellHandle(ci));
         for (Index f = 0; f < t.n_faces(); ++f) {
             c.tri_begin.push_back(static_cast<Index>(c.tris.size()));
-            // A face is stored outward from its side-0 cell; when that cell is inverted (a
-            // mirrored, left-handed grid) outward is the other way, and the renderer's
-            // entry/exit test (boundary faces) and the cell sides (cell data) need it right.
             const CellHandle side0 = t.incident_cell(halfface(FaceHandle(f), 0));
-            const bool reversed = (t.is_boundary(FaceHandle(f)) || p.cell_constant) && is_inverted(g, side0);
+            const bool reversed = side0.is_valid() && inverted[side0.idx()];
             split_face(t.face_vertices(FaceHandle(f)), vbase, reversed, c.tris);
             c.face_part.push_back(static_cast<std::uint16_t>(gi));
             std::uint8_t flags = t.is_boundary(FaceHandle(f)) ? face_boundary : 0;
@@ -149,6 +152,30 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
             }
         }
         p.face_end = static_cast<Index>(c.face_part.size());
+        // Empty-space skipping: each face's cells, each cell's value range as rendered.
+        const Index cbase = static_cast<Index>(c.cell_range.size());
+        for (Index f = 0; f < t.n_faces(); ++f) {
+            std::array<Index, 2> cells;
+            for (int side = 0; side < 2; ++side) {
+                const CellHandle ch = t.incident_cell(halfface(FaceHandle(f), side));
+                cells[side] = ch.is_valid() ? cbase + ch.idx() : invalid_index;
+            }
+            c.face_cells.push_back(cells);
+        }
+        for (Index ci = 0; ci < t.n_cells(); ++ci) {
+            float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+            if (p.cell_constant) {
+                lo = hi = c.cell_value.back()[ci];
+            } else {
+                for (Index v : t.cell_vertices(CellHandle(ci))) {
+                    const float x = c.vertex_value[vbase + v];
+                    lo = std::min(lo, x), hi = std::max(hi, x);
+                    if (!std::isfinite(x)) lo = hi = std::numeric_limits<float>::quiet_NaN();
+                    if (std::isnan(lo)) break;
+                }
+            }
+            c.cell_range.push_back({lo, hi});
+        }
         c.parts.push_back(p);
         vbase += g.n_vertices();
     }
@@ -168,6 +195,7 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
             c.tris.push_back({vbase + tri[0], vbase + tri[1], vbase + tri[2]});
             c.face_part.push_back(static_cast<std::uint16_t>(c.parts.size()));
             c.face_flags.push_back(face_opaque | face_boundary);
+            c.face_cells.push_back({invalid_index, invalid_index});
             if (cell_constant) c.face_side_value.push_back({0.0f, 0.0f});
         }
         c.vertex_value.insert(c.vertex_value.end(), sf.positions.size(), 0.0f);
@@ -200,12 +228,14 @@ void Renderer::set_face_active(std::size_t grid, std::span<const std::uint8_t> f
     auto dst = c.face_active.begin() + p.face_begin;
     if (face_active.empty()) {
         std::fill(dst, dst + static_cast<std::ptrdiff_t>(n), std::uint8_t{1});
+        c.n_inactive = static_cast<std::size_t>(std::count(c.face_active.begin(), c.face_active.end(), std::uint8_t{0}));
         return;
     }
     if (face_active.size() != n)
         throw Error("mask for grid " + std::to_string(grid) + " has " + std::to_string(face_active.size()) +
                     " flags for " + std::to_string(n) + " faces");
     for (std::size_t i = 0; i < n; ++i) dst[static_cast<std::ptrdiff_t>(i)] = face_active[i] ? 1 : 0;
+    c.n_inactive = static_cast<std::size_t>(std::count(c.face_active.begin(), c.face_active.end(), std::uint8_t{0}));
 }
 
 }  // namespace polyvol

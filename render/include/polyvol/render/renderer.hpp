@@ -94,12 +94,17 @@ struct RenderOptions {
     double termination_opacity = 0.998;
     glm::dvec3 background{0.0};
     glm::dvec3 wall_rgb{0.75, 0.75, 0.75};
+    /// Empty-space skipping (colour, one grid, no decimation mask): faces between two cells
+    /// whose whole value range has zero extinction are not drawn, and the span behind a face
+    /// into such a cell costs nothing. The image is the same either way.
+    bool skip_empty = true;
 };
 
 /// What one frame did. Face counts add up: drawn + all culled = faces of the scene.
 struct FrameStats {
     std::size_t faces = 0;
     std::size_t faces_drawn = 0;
+    std::size_t culled_empty = 0;      ///< between two cells of zero extinction (RenderOptions::skip_empty)
     std::size_t culled_inactive = 0;   ///< off in the decimation mask
     std::size_t culled_behind = 0;     ///< entirely behind the near plane
     std::size_t faces_clipped = 0;     ///< of faces_drawn: clipped at the near plane or the guard band
