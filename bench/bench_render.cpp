@@ -4,6 +4,7 @@
 // Table 2 setting). Run with --benchmark_repetitions=5 for medians.
 #include <cstdio>
 #include <memory>
+#include <span>
 
 #include <benchmark/benchmark.h>
 
@@ -49,9 +50,12 @@ void report(benchmark::State& state, const FrameStats& st) {
     state.counters["rays_terminated"] = static_cast<double>(st.rays_terminated);
 }
 
-/// args: tetrahedra (0/1), decimated (0/1), x-ray (0/1)
+/// args: tetrahedra (0/1), decimated (0/1), x-ray ramps (0: colour; 2: the error metric's
+/// below and above free stream pair, in one pass)
 void BM_RenderBluntFin(benchmark::State& state) {
-    const bool tets = state.range(0) != 0, decimated = state.range(1) != 0, xray = state.range(2) != 0;
+    const bool tets = state.range(0) != 0, decimated = state.range(1) != 0;
+    const auto n_ramps = static_cast<std::size_t>(state.range(2));
+    const bool xray = n_ramps > 0;
     const Scene& scene = bluntfin(tets);
     Renderer r(scene, {});
     if (decimated) {
@@ -61,10 +65,12 @@ void BM_RenderBluntFin(benchmark::State& state) {
     }
     const Camera cam = orbit_camera(scene.grids()[0].bounds(), 30, 20, 1.0, 500, 500);
     Image im;
-    XrayImage x;
+    const XrayRamp ramps[2] = {{1.0, 5.0}, {0.19, 1.0}};
+    XrayImage x[2];
     FrameStats st;
     for (auto _ : state) {
-        st = xray ? r.render_xray(cam, {1.0, 5.0}, {}, x) : r.render(cam, bluntfin_tf(), {}, im);
+        st = xray ? r.render_xray(cam, std::span<const XrayRamp>(ramps, n_ramps), {}, std::span<XrayImage>(x, n_ramps))
+                  : r.render(cam, bluntfin_tf(), {}, im);
         benchmark::DoNotOptimize(im.rgba.data());
     }
     report(state, st);
@@ -79,6 +85,7 @@ BENCHMARK(BM_RenderBluntFin)
     ->Args({0, 1, 0})
     ->Args({1, 1, 0})
     ->Args({0, 0, 1})
+    ->Args({0, 0, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinWarmUpTime(0.2);

@@ -138,6 +138,23 @@ TEST(SegmentIntegration, XrayRampIsExact) {
     EXPECT_NEAR(xray_segment(ramp, 1.0, 0.0, 2.0), 1.2, 1e-14);
     EXPECT_NEAR(xray_segment(ramp, 0.3, 0.5, 1.0), 0.5, 1e-14);
     EXPECT_EQ(xray_segment(ramp, 0.0, 0.1, 5.0), 0.0);
+    EXPECT_EQ(xray_segment(ramp, 0.7, 3.0, 2.0), 2.0);  // above the ramp: 1 all along
+    // Across both kinds of kink in each direction, against a fine midpoint sum.
+    auto numeric = [&](double a, double b, double L) {
+        const int n = 200000;
+        double sum = 0.0;
+        for (int i = 0; i < n; ++i) sum += ramp.at(a + (b - a) * (i + 0.5) / n);
+        return sum * L / n;
+    };
+    for (auto [a, b] : {std::pair{0.1, 0.4}, std::pair{0.4, 0.1}, std::pair{0.5, 0.9}, std::pair{0.9, 0.3},
+                        std::pair{0.6, 0.6}, std::pair{-1e3, 1e3}})
+        EXPECT_NEAR(xray_segment(ramp, a, b, 1.5), numeric(a, b, 1.5), 1e-9) << a << " -> " << b;
+    // A hair across a kink, where the antiderivative's difference quotient would lose every
+    // digit: the trapezoid instead, off by less than the hair.
+    EXPECT_NEAR(xray_segment(ramp, 0.6 - 1e-12, 0.6 + 1e-12, 1.0), 1.0, 1e-11);
+    EXPECT_NEAR(xray_segment(ramp, 0.2 - 1e-12, 0.2 + 1e-12, 1.0), 0.0, 1e-11);
+    // Far above the ramp with a small difference: still 1 per unit length.
+    EXPECT_EQ(xray_segment(ramp, 1e6, 1e6 + 1e-9, 3.0), 3.0);
 }
 
 namespace {

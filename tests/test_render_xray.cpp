@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // X-ray images: the ramp's integral along each ray, one normalisation for a set, and the
 // image files (8- and 16-bit PNG, float PFM) written through a temporary file.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -82,6 +83,38 @@ TEST(RenderXray, OpaqueSurfacesStopXrays) {
     r.render_xray(cam, {0.0, 1.0}, {}, im);
     EXPECT_NEAR(im.value[5 * 10 + 1], 0.5, 1e-6);  // stopped half way
     EXPECT_NEAR(im.value[5 * 10 + 8], 1.0, 1e-6);  // all the way through
+}
+
+TEST(RenderXray, SeveralRampsInOnePassEqualOneAtATime) {
+    // One grid (the fast walk) and two overlapping grids plus a wall (the general walk):
+    // each image of a multi-ramp pass has the same bits as its ramp rendered alone.
+    auto wavy = [](const glm::dvec3& p) { return 0.5 + 0.45 * std::sin(3.1 * p.x) * std::cos(2.3 * p.y + 0.4 * p.z); };
+    Scene one, two;
+    one.add(split_to_tetrahedra(test::make_block({5, 5, 5}, {0, 0, 0}, {1, 1, 1}, 0.3, wavy)));
+    two.add(test::make_block({5, 5, 5}, {0, 0, 0}, {1, 1, 1}, 0.2, wavy));
+    two.add(test::make_block({4, 4, 4}, {0.4, 0.3, 0.2}, {1.4, 1.3, 1.2}, 0.2, wavy));
+    RenderSetup walls;
+    walls.walls = {block_wall_faces(two.grids()[0], "k=1")};
+    const XrayRamp ramps[3] = {{0.1, 0.5}, {0.5, 0.95}, {0.0, 1.0}};
+    for (Scene* scene : {&one, &two}) {
+        Renderer r(*scene, scene == &two ? walls : RenderSetup{});
+        const Camera cam = orbit_camera(scene->grids()[0].bounds(), 35, 25, 0.9, 40, 40);
+        XrayImage together[3];
+        const FrameStats st = r.render_xray(cam, ramps, {}, together);
+        EXPECT_GT(st.segments, 0u);
+        for (int k = 0; k < 3; ++k) {
+            XrayImage alone;
+            r.render_xray(cam, ramps[k], {}, alone);
+            ASSERT_EQ(alone.value.size(), 40u * 40u);
+            EXPECT_EQ(together[k].value, alone.value) << "ramp " << k << (scene == &two ? ", two grids" : ", one grid");
+            EXPECT_GT(*std::max_element(alone.value.begin(), alone.value.end()), 0.05f);
+        }
+        XrayImage five[5];
+        const XrayRamp many[5] = {ramps[0], ramps[1], ramps[2], ramps[0], ramps[1]};
+        EXPECT_THROW(r.render_xray(cam, many, {}, five), Error);                                    // more than 4
+        EXPECT_THROW(r.render_xray(cam, std::span<const XrayRamp>(ramps, 2), {}, std::span<XrayImage>(five, 3)), Error);
+        EXPECT_THROW(r.render_xray(cam, XrayRamp{0.5, 0.5}, {}, five[0]), Error);                  // LO = HI
+    }
 }
 
 TEST(ImageIo, WritesPngAndPfmThroughATemporaryFile) {

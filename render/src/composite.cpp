@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Per tile: sort each pixel's fragments by depth and walk them front to back.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 
@@ -46,8 +47,54 @@ void sort_keys(std::uint64_t* k, std::size_t n) {
 struct PixelResult {
     glm::dvec3 color{0.0};
     double transmittance = 1.0;
-    double xray = 0.0;
+    std::array<double, Renderer::max_xray_ramps> xray{};  // per ramp
 };
+
+/// walk() for x-ray with one grid and no surfaces: the span between consecutive fragments
+/// is one segment of that grid. Each fragment's ramp samples are taken once and shared by
+/// the segment ending there and the one starting there (with vertex data the value in
+/// front of a face is the value behind it).
+template <std::size_t R>
+PixelResult walk_one_grid_xray(const ShadeParams& P, const Fragment* frag, const std::uint64_t* order, std::size_t n,
+                               double length_scale, TileScratch& s) {
+    std::array<double, R> sum{};
+    std::array<XraySample, R> start{}, end{};
+    bool start_sampled = false;  // start holds the samples of s_prev
+    int inside = 0;
+    double z_prev = 0.0, s_prev = 0.0;
+    std::size_t segments = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Fragment& f = frag[static_cast<std::uint32_t>(order[i])];
+        const double z = f.depth, front = f.front;
+        bool end_sampled = false;
+        if (inside > 0 && z > z_prev) {
+            ++segments;
+            if (std::isfinite(s_prev) && std::isfinite(front)) {  // else missing data: transparent
+                const double length = (z - z_prev) * length_scale;
+                for (std::size_t r = 0; r < R; ++r) {
+                    if (!start_sampled) start[r] = xray_sample(P.ramps[r], s_prev);
+                    end[r] = xray_sample(P.ramps[r], front);
+                    sum[r] += xray_piece(P.ramps[r], s_prev, front, start[r], end[r], length);
+                }
+                end_sampled = true;
+            }
+        }
+        if (f.flags & frag_opaque) {  // a wall ends the ray
+            ++s.rays_terminated;
+            break;
+        }
+        if (f.flags & frag_enter) ++inside;
+        else if ((f.flags & frag_exit) && inside > 0) --inside;
+        z_prev = z;
+        start_sampled = end_sampled && f.back == f.front;
+        if (start_sampled) start = end;
+        s_prev = f.back;
+    }
+    s.segments += segments;
+    PixelResult out;
+    for (std::size_t r = 0; r < R; ++r) out.xray[r] = sum[r];
+    return out;
+}
 
 /// walk() for the common case, one grid and no surfaces, colour: the span between
 /// consecutive fragments is one segment of that grid. Each fragment's value is looked up in
@@ -126,7 +173,7 @@ PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* 
         if (!std::isfinite(s0) || !std::isfinite(s1)) {
             ++s.segments_transparent;
         } else if (P.xray) {
-            out.xray += xray_segment(P.ramp, s0, s1, length);
+            for (std::size_t r = 0; r < P.n_ramps; ++r) out.xray[r] += xray_segment(P.ramps[r], s0, s1, length);
         } else if (integrate_sampled_segment(P.tf_pieces, sample_tf(*P.tf, P.tf_pieces, s0),
                                              sample_tf(*P.tf, P.tf_pieces, s1), length, acc) == 0) {
             ++s.segments_transparent;
@@ -215,7 +262,9 @@ PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* 
                     if (!finite) {
                         ++s.segments_transparent;
                     } else if (P.xray) {
-                        for (std::size_t m = 0; m < s.s0.size(); ++m) out.xray += xray_segment(P.ramp, s.s0[m], s.s1[m], length);
+                        for (std::size_t m = 0; m < s.s0.size(); ++m)
+                            for (std::size_t r = 0; r < P.n_ramps; ++r)
+                                out.xray[r] += xray_segment(P.ramps[r], s.s0[m], s.s1[m], length);
                     } else {
                         integrate_media_segment(*P.tf, s.s0, s.s1, length, acc);
                     }
@@ -250,7 +299,7 @@ PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* 
 }  // namespace
 
 void composite_tile(const SceneCache& cache, const Frame& frame, const ShadeParams& P, int tile,
-                    TileScratch& s, Image* image, XrayImage* xray) {
+                    TileScratch& s, Image* image, XrayImage* xrays) {
     const int tx = tile % frame.tiles_x, ty = tile / frame.tiles_x;
     const int x0 = tx * tile_size, y0 = ty * tile_size;
     const int x1 = std::min(frame.camera.width, x0 + tile_size);
@@ -272,7 +321,7 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
         s.keys[cursor[f.pixel]++] = sort_key(f.depth, near, i);
     }
     const CameraFrame& cam = frame.camera;
-    const bool one_grid_colour = !P.xray && cache.parts.size() <= 1;
+    const bool one_grid = cache.parts.size() <= 1;
     for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
             const std::size_t p = static_cast<std::size_t>((y - y0) * tile_size + (x - x0));
@@ -286,8 +335,15 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
                     const double v = (0.5 * cam.height - (y + 0.5)) / cam.scale_y;
                     scale = std::sqrt(1.0 + u * u + v * v);
                 }
-                r = one_grid_colour ? walk_one_grid(P, s.raw.data(), s.keys.data() + b, e - b, scale, s)
-                                    : walk(cache, P, s.raw.data(), s.keys.data() + b, e - b, scale, s);
+                const Fragment* frag = s.raw.data();
+                const std::uint64_t* order = s.keys.data() + b;
+                const std::size_t count = e - b;
+                if (!one_grid) r = walk(cache, P, frag, order, count, scale, s);
+                else if (!P.xray) r = walk_one_grid(P, frag, order, count, scale, s);
+                else if (P.n_ramps == 1) r = walk_one_grid_xray<1>(P, frag, order, count, scale, s);
+                else if (P.n_ramps == 2) r = walk_one_grid_xray<2>(P, frag, order, count, scale, s);
+                else if (P.n_ramps == 3) r = walk_one_grid_xray<3>(P, frag, order, count, scale, s);
+                else r = walk_one_grid_xray<4>(P, frag, order, count, scale, s);
             }
             if (image) {
                 float* px = image->pixel(x, y);
@@ -297,7 +353,8 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
                 px[2] = static_cast<float>(c.z);
                 px[3] = static_cast<float>(1.0 - r.transmittance);
             }
-            if (xray) xray->value[static_cast<std::size_t>(y) * xray->width + x] = static_cast<float>(r.xray);
+            for (std::size_t k = 0; xrays && k < P.n_ramps; ++k)
+                xrays[k].value[static_cast<std::size_t>(y) * xrays[k].width + x] = static_cast<float>(r.xray[k]);
         }
     }
 }

@@ -250,7 +250,8 @@ struct ShadeParams {
     bool skip_empty = false;  // Frame::face_clear is valid and fragments carry frag_clear_behind
     const TransferFunction* tf = nullptr;
     TfPieces tf_pieces;
-    XrayRamp ramp;
+    std::array<XrayRamp, Renderer::max_xray_ramps> ramps{};
+    std::size_t n_ramps = 0;
     OverlapRule overlap = OverlapRule::average;
     std::vector<int> priority;  // per grid
     double termination_transmittance = 0.0;
@@ -272,7 +273,7 @@ void bin_triangles(Frame& frame);
 std::size_t rasterize_tile(const Frame& frame, int tile, TileScratch& scratch);
 // composite.cpp: sorts scratch.raw[0, raw_count) per pixel and writes the tile's pixels.
 void composite_tile(const SceneCache& cache, const Frame& frame, const ShadeParams& params,
-                    int tile, TileScratch& scratch, Image* image, XrayImage* xray);
+                    int tile, TileScratch& scratch, Image* image, XrayImage* xrays);
 
 }  // namespace polyvol::render_detail
 

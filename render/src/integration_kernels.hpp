@@ -8,6 +8,8 @@
 /// u = t / L, tau(u) = alpha u + eta u^2 with alpha = a L, eta = (b - a) L / 2, total optical
 /// depth alpha + eta. Integrating by parts,
 ///   emission = c1 (1 - T) + (c1 - c0) * mean_expm1,   mean_expm1 = integral_0^1 (e^-tau(u) - 1) du.
+#include <cmath>
+
 #include <glm/vec3.hpp>
 
 #include "polyvol/render/segment_integration.hpp"
@@ -78,6 +80,33 @@ inline bool integrate_shallow_piece(double a, double b, const glm::dvec3& c0, co
     acc.color += acc.transmittance * (c1 * w1 + c0 * w0);
     acc.transmittance += acc.transmittance * em1;
     return true;
+}
+
+/// The x-ray ramp at one scalar: its value g(s) = clamp((s - lo) / (hi - lo), 0, 1), its
+/// antiderivative G(s) (0 at lo) and which of its three linear pieces s is on.
+struct XraySample {
+    double g, G;
+    int piece;  // 0: s <= lo, 1: inside, 2: s >= hi
+};
+
+inline XraySample xray_sample(const XrayRamp& r, double s) {
+    const double w = r.hi - r.lo;
+    if (!(s > r.lo)) return {0.0, 0.0, 0};
+    if (!(s < r.hi)) return {1.0, 0.5 * w + (s - r.hi), 2};
+    const double u = (s - r.lo) / w;
+    return {u, 0.5 * u * (s - r.lo), 1};
+}
+
+/// Exact integral of the ramp along a segment of length L whose scalar goes linearly from
+/// a to b: on one piece the ramp is linear (the trapezoid is exact); across pieces
+/// L (G(b) - G(a)) / (b - a), unless b - a is so small against the ramp's width that the
+/// quotient would lose digits, where the trapezoid's error (below (b - a) L / width) is
+/// smaller still.
+inline double xray_piece(const XrayRamp& r, double s0, double s1, const XraySample& a, const XraySample& b,
+                         double L) {
+    const double ds = s1 - s0;
+    if (a.piece == b.piece || !(std::abs(ds) > 1e-7 * (r.hi - r.lo))) return 0.5 * L * (a.g + b.g);
+    return L * (b.G - a.G) / ds;
 }
 
 }  // namespace polyvol::render_detail

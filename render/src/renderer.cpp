@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // One frame: project, cull, bin, then tiles in parallel.
+#include <algorithm>
 #include <chrono>
+#include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -18,7 +20,7 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams& P, Image* image,
-                     XrayImage* xray) {
+                     XrayImage* xrays) {
     const auto t0 = Clock::now();
     FrameStats st;
     Frame& F = R.frame;
@@ -26,7 +28,7 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
     F.tiles_x = (camera.width + tile_size - 1) / tile_size;
     F.tiles_y = (camera.height + tile_size - 1) / tile_size;
     if (image) image->resize(camera.width, camera.height);
-    if (xray) xray->resize(camera.width, camera.height);
+    for (std::size_t r = 0; xrays && r < P.n_ramps; ++r) xrays[r].resize(camera.width, camera.height);
 
     project_vertices(R.cache, F);
     const CullCounts cc = cull_and_setup(R.cache, F, P.skip_empty ? F.face_clear.data() : nullptr);
@@ -44,7 +46,7 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
             s.raw_count = 0;
             if (F.tile_start[static_cast<std::size_t>(tile)] != F.tile_start[static_cast<std::size_t>(tile) + 1])
                 rasterize_tile(F, tile, s);
-            composite_tile(R.cache, F, P, tile, s, image, xray);
+            composite_tile(R.cache, F, P, tile, s, image, xrays);
         }
     });
     st.tile_seconds = seconds_since(t2);
@@ -135,12 +137,23 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
 
 FrameStats Renderer::render_xray(const Camera& camera, const XrayRamp& ramp,
                                  const RenderOptions& options, XrayImage& out) {
-    if (!(ramp.hi > ramp.lo)) throw Error("x-ray ramp needs LO < HI");
+    return render_xray(camera, std::span<const XrayRamp>(&ramp, 1), options, std::span<XrayImage>(&out, 1));
+}
+
+FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp> ramps,
+                                 const RenderOptions& options, std::span<XrayImage> out) {
+    if (ramps.empty() || ramps.size() > max_xray_ramps)
+        throw Error("x-ray needs 1 to " + std::to_string(max_xray_ramps) + " ramps, not " + std::to_string(ramps.size()));
+    if (out.size() != ramps.size())
+        throw Error(std::to_string(ramps.size()) + " x-ray ramps for " + std::to_string(out.size()) + " images");
+    for (const XrayRamp& ramp : ramps)
+        if (!(ramp.hi > ramp.lo)) throw Error("x-ray ramp needs LO < HI");
     ShadeParams P = base_params(*impl_, options);
     P.xray = true;
-    P.ramp = ramp;
+    std::copy(ramps.begin(), ramps.end(), P.ramps.begin());
+    P.n_ramps = ramps.size();
     P.termination_transmittance = -1.0;
-    return run_frame(*impl_, camera, P, nullptr, &out);
+    return run_frame(*impl_, camera, P, nullptr, out.data());
 }
 
 }  // namespace polyvol

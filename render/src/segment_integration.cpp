@@ -206,19 +206,8 @@ double XrayRamp::at(double s) const { return std::clamp((s - lo) / (hi - lo), 0.
 
 double xray_segment(const XrayRamp& ramp, double s0, double s1, double length) {
     if (!(length > 0.0)) return 0.0;
-    double cut[4] = {0.0, 0.0, 0.0, 1.0};
-    int n = 1;
-    for (double k : {ramp.lo, ramp.hi}) {
-        if ((k > s0 && k < s1) || (k < s0 && k > s1)) cut[n++] = (k - s0) / (s1 - s0);
-    }
-    cut[n++] = 1.0;
-    if (n == 4 && cut[1] > cut[2]) std::swap(cut[1], cut[2]);
-    double sum = 0.0;
-    for (int i = 0; i + 1 < n; ++i) {
-        const double u0 = cut[i], u1 = cut[i + 1];
-        sum += 0.5 * (u1 - u0) * (ramp.at(s0 + (s1 - s0) * u0) + ramp.at(s0 + (s1 - s0) * u1));
-    }
-    return sum * length;
+    using namespace render_detail;
+    return xray_piece(ramp, s0, s1, xray_sample(ramp, s0), xray_sample(ramp, s1), length);
 }
 
 }  // namespace polyvol

@@ -156,6 +156,11 @@ public:
     /// Renders the x-ray integral of the ramp (no absorption; opaque surfaces still stop rays).
     FrameStats render_xray(const Camera& camera, const XrayRamp& ramp,
                            const RenderOptions& options, XrayImage& out);
+    /// Several ramps in one pass (one sort and walk per pixel): out[r] is the x-ray of
+    /// ramps[r]. At most max_xray_ramps; out.size() must equal ramps.size().
+    FrameStats render_xray(const Camera& camera, std::span<const XrayRamp> ramps,
+                           const RenderOptions& options, std::span<XrayImage> out);
+    static constexpr std::size_t max_xray_ramps = 4;
 
     struct Impl;
 

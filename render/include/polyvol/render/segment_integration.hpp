@@ -56,8 +56,8 @@ struct XrayRamp {
     double at(double s) const;
 };
 
-/// Exact integral of the ramp over a segment whose scalar goes linearly s0 -> s1
-/// (split at lo and hi, trapezoidal on each linear piece).
+/// Exact integral of the ramp over a segment whose scalar goes linearly s0 -> s1: the
+/// trapezoid on one linear piece of the ramp, the ramp's antiderivative across pieces.
 double xray_segment(const XrayRamp& ramp, double s0, double s1, double length);
 
 }  // namespace polyvol
