@@ -63,7 +63,8 @@ polyvol_add_test(test_stress_decimate test_stress_decimate.cpp LIBS ${decimate})
 
 # The renderer; render_reference.cpp is the slow independent ray marcher it is held to.
 set(render ${convert} polyvol::render TBB::tbb)
-polyvol_add_test(test_render_reference test_render_reference.cpp render_reference.cpp LIBS ${render})
+# (with decimate: empty-space skipping over a decimation mask)
+polyvol_add_test(test_render_reference test_render_reference.cpp render_reference.cpp LIBS ${render} polyvol::decimate)
 polyvol_add_test(test_render_integration test_render_integration.cpp render_reference.cpp LIBS ${render})
 polyvol_add_test(test_render_transfer_function test_render_transfer_function.cpp LIBS ${render})
 polyvol_add_test(test_render_camera test_render_camera.cpp LIBS ${render})

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "polyvol/convert/tetrahedralize.hpp"
+#include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"
 #include "render_reference.hpp"
 
@@ -341,14 +342,84 @@ TEST(RenderReference, EmptySpaceSkippingChangesNothingButTheWork) {
             EXPECT_EQ(a.rgba, b.rgba) << (tets ? "tets" : "hex");
             EXPECT_LT(compare(a, reference_render(ref, cam, tf), tets ? "empty skip, tets" : "empty skip, hex"), 1e-3);
         }
-        // Decimation masks and x-ray turn it off.
-        std::vector<std::uint8_t> mask(g.topology.n_faces(), 1);
-        mask[0] = 0;
+        // With a decimation mask: emptiness per region of cells the removed faces join.
+        // (1) A mask off on every other face between two empty cells: the regions stay
+        // empty, and the faces still on between them are culled.
+        const Topology& t = g.topology;
+        const auto& value = g.vertex_properties.get<double>("density");
+        auto cell_empty = [&](CellHandle c) {
+            for (Index i : t.cell_vertices(c))
+                if (value[i] < 0.5 || value[i] > 0.7) return false;
+            return true;
+        };
+        auto side = [&](Index f, unsigned k) { return t.incident_cell(halfface(FaceHandle(f), k)); };
+        auto between_empty = [&](Index f) {
+            return side(f, 0).is_valid() && side(f, 1).is_valid() && cell_empty(side(f, 0)) && cell_empty(side(f, 1));
+        };
+        std::vector<std::uint8_t> mask(t.n_faces(), 1);
+        std::size_t off = 0, seen = 0;
+        for (Index f = 0; f < t.n_faces(); ++f)
+            if (between_empty(f) && seen++ % 2 == 0) mask[f] = 0, ++off;
         r.set_face_active(0, mask);
         Image c;
-        EXPECT_EQ(r.render(view(scene, 30, 20, 40), tf, exact_options(), c).culled_empty, 0u);
+        FrameStats st = r.render(view(scene, 30, 20, 40), tf, exact_options(), c);
+        EXPECT_EQ(st.culled_inactive, off);
+        EXPECT_EQ(st.culled_empty, expected_empty - off);
+        // (2) Also off: one face between an empty cell and a full one. That cell's region
+        // is no longer empty: its faces on towards empty cells are drawn again.
+        CellHandle joined;
+        for (Index f = 0; f < t.n_faces() && !joined.is_valid(); ++f) {
+            if (!side(f, 0).is_valid() || !side(f, 1).is_valid()) continue;
+            for (unsigned k : {0u, 1u})
+                if (cell_empty(side(f, k)) && !cell_empty(side(f, 1 - k))) {
+                    joined = side(f, k);
+                    mask[f] = 0;
+                    break;
+                }
+        }
+        ASSERT_TRUE(joined.is_valid());
+        // The empty cells the joined cell reaches through faces already off (region (1)).
+        std::vector<CellHandle> region{joined};
+        for (std::size_t i = 0; i < region.size(); ++i)
+            for (Index h : t.cell_halffaces(region[i])) {
+                const Index f = h >> 1;
+                const CellHandle other = side(f, (h & 1) ^ 1u);
+                if (!mask[f] && other.is_valid() && cell_empty(other) &&
+                    std::find(region.begin(), region.end(), other) == region.end())
+                    region.push_back(other);
+            }
+        std::size_t uncovered = 0;  // faces on between the region and another empty cell
+        for (Index f = 0; f < t.n_faces(); ++f) {
+            if (!mask[f] || !between_empty(f)) continue;
+            const bool in0 = std::find(region.begin(), region.end(), side(f, 0)) != region.end();
+            const bool in1 = std::find(region.begin(), region.end(), side(f, 1)) != region.end();
+            uncovered += in0 || in1;
+        }
+        ASSERT_GT(uncovered, 0u);
+        r.set_face_active(0, mask);
+        st = r.render(view(scene, 30, 20, 40), tf, exact_options(), c);
+        EXPECT_EQ(st.culled_inactive, off + 1);
+        EXPECT_EQ(st.culled_empty, expected_empty - off - uncovered);
+        // (3) The paper's decimation, boundaries at the clear interval: the decimated image
+        // is the same bits with or without skipping, outside and inside the volume.
+        if (tets) scene.grids()[0].topology.build_vertex_neighbours();
+        const double boundaries[2] = {0.5, 0.7};
+        const Mask dec = decimate(scene.grids()[0], "density", boundaries);
+        ASSERT_GT(dec.decimation(), 0.2);
+        r.set_face_active(0, dec.face_active);
+        for (const Camera& cam : {view(scene, 30, 20, 40), inside}) {
+            RenderOptions on = exact_options(), no_skip = exact_options();
+            no_skip.skip_empty = false;
+            Image a, b;
+            const FrameStats sa = r.render(cam, tf, on, a);
+            const FrameStats sb = r.render(cam, tf, no_skip, b);
+            EXPECT_EQ(sa.culled_inactive, sb.culled_inactive);
+            EXPECT_LE(sa.fragments, sb.fragments);
+            EXPECT_EQ(a.rgba, b.rgba) << (tets ? "decimated tets" : "decimated hex");
+        }
         r.set_face_active(0, {});
         EXPECT_EQ(r.render(view(scene, 30, 20, 40), tf, exact_options(), c).culled_empty, expected_empty);
+        // X-ray has no extinction to skip by.
         XrayImage x;
         EXPECT_EQ(r.render_xray(view(scene, 30, 20, 40), {0.3, 0.9}, exact_options(), x).culled_empty, 0u);
     }

@@ -62,6 +62,7 @@ struct SceneCache {
     std::vector<std::array<Index, 2>> face_cells;
     std::vector<std::array<float, 2>> cell_range;
     std::size_t n_inactive = 0;  // faces off in the decimation masks
+    std::uint64_t mask_version = 0;  // counts set_face_active calls
     std::vector<float> vertex_value;          // per global vertex (0 on surfaces)
     /// Cell-constant data: per grid, the value of each cell (near-plane caps). Else empty.
     std::vector<std::vector<float>> cell_value;

@@ -89,16 +89,49 @@ ShadeParams base_params(const Renderer::Impl& R, const RenderOptions& o) {
     return P;
 }
 
-/// Frame::face_clear for `tf`, unless it is already built for the same opacity.
+/// Frame::face_clear for `tf` and the current masks, unless already built for both.
+/// With a decimation mask the span behind a drawn face runs on through the faces the mask
+/// removed, to the next drawn face: it stays inside the region of cells those faces join,
+/// and its scalar (linear between two values of that region) stays inside the region's
+/// range. So emptiness is decided per region: cells joined across inactive faces
+/// (union-find), each region's range the union of its cells'. Without a mask every region
+/// is one cell.
 void update_face_clear(const SceneCache& cache, Frame& F, const TransferFunction& tf) {
     std::vector<double> key(tf.knots());
     key.insert(key.end(), tf.knot_extinction().begin(), tf.knot_extinction().end());
+    key.push_back(static_cast<double>(cache.mask_version));
     if (key == F.face_clear_for && F.face_clear.size() == cache.face_cells.size()) return;
-    std::vector<std::uint8_t> cell_clear(cache.cell_range.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cell_clear.size(), 4096), [&](const auto& r) {
+    const std::size_t n_cells = cache.cell_range.size();
+    std::vector<Index> region(n_cells);
+    for (std::size_t c = 0; c < n_cells; ++c) region[c] = static_cast<Index>(c);
+    auto root = [&](Index c) {
+        while (region[c] != c) c = region[c] = region[region[c]];  // path halving
+        return c;
+    };
+    std::vector<std::array<float, 2>> range = cache.cell_range;
+    if (cache.n_inactive > 0) {
+        for (std::size_t f = 0; f < cache.face_cells.size(); ++f) {
+            const auto [c0, c1] = cache.face_cells[f];
+            if (cache.face_active[f] || c0 == invalid_index || c1 == invalid_index) continue;
+            const Index a = root(c0), b = root(c1);
+            if (a != b) region[std::max(a, b)] = std::min(a, b);
+        }
+        for (std::size_t c = 0; c < n_cells; ++c) {
+            const Index r = root(static_cast<Index>(c));
+            region[c] = r;  // flattened: every cell points at its root from here on
+            if (r == c) continue;
+            // NaN (a non-finite value) spreads: min/max with NaN first keep NaN.
+            const float lo = range[c][0], hi = range[c][1];
+            range[r][0] = std::isnan(lo) ? lo : std::min(range[r][0], lo);
+            range[r][1] = std::isnan(hi) ? hi : std::max(range[r][1], hi);
+        }
+    }
+    std::vector<std::uint8_t> region_clear(n_cells);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_cells, 4096), [&](const auto& r) {
         for (std::size_t c = r.begin(); c != r.end(); ++c) {
-            const auto [lo, hi] = cache.cell_range[c];
-            cell_clear[c] = lo <= hi && tf.transparent_between(lo, hi);  // NaN: never empty
+            if (region[c] != c) continue;  // roots only
+            const auto [lo, hi] = range[c];
+            region_clear[c] = lo <= hi && tf.transparent_between(lo, hi);  // NaN: never empty
         }
     });
     F.face_clear.resize(cache.face_cells.size());
@@ -107,8 +140,8 @@ void update_face_clear(const SceneCache& cache, Frame& F, const TransferFunction
             const auto [c0, c1] = cache.face_cells[f];
             // No cell (the outside): not empty. Boundary faces are never culled, and leaving
             // a grid marks no span.
-            const bool clear0 = c0 != invalid_index && cell_clear[c0];
-            const bool clear1 = c1 != invalid_index && cell_clear[c1];
+            const bool clear0 = c0 != invalid_index && region_clear[region[c0]];
+            const bool clear1 = c1 != invalid_index && region_clear[region[c1]];
             F.face_clear[f] = static_cast<std::uint8_t>(clear0 | (clear1 << 1));
         }
     });
@@ -126,11 +159,10 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
     ShadeParams P = base_params(*impl_, options);
     P.tf = &tf;
     P.tf_pieces.build(tf);
-    // Empty-space skipping needs the span behind a fragment to be its cell alone: one grid
-    // (no other grid's value to average in, no surface), and every face drawn (a decimated
-    // span runs on past its first cell).
+    // Empty-space skipping needs the span behind a fragment to lie in its own grid's cells:
+    // one grid (no other grid's value to average in, no surface).
     const SceneCache& c = impl_->cache;
-    P.skip_empty = options.skip_empty && c.parts.size() == 1 && c.n_inactive == 0 && !c.cell_range.empty();
+    P.skip_empty = options.skip_empty && c.parts.size() == 1 && !c.cell_range.empty();
     if (P.skip_empty) update_face_clear(c, impl_->frame, tf);
     return run_frame(*impl_, camera, P, &out, nullptr);
 }

@@ -223,6 +223,7 @@ std::size_t Renderer::nonfinite_values(std::size_t grid) const { return impl_->c
 void Renderer::set_face_active(std::size_t grid, std::span<const std::uint8_t> face_active) {
     SceneCache& c = impl_->cache;
     if (grid >= c.n_grids) throw Error("no grid " + std::to_string(grid) + " to mask");
+    ++c.mask_version;
     const Part& p = c.parts[grid];
     const std::size_t n = p.face_end - p.face_begin;
     auto dst = c.face_active.begin() + p.face_begin;
