@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <limits>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "frame.hpp"
 #include "polyvol/mesh/cell_volume.hpp"
 #include "polyvol/mesh/error.hpp"
@@ -130,7 +133,9 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         // which side a ray goes into (entry and exit of boundary faces, cell data, empty
         // cells) need it right.
         std::vector<std::uint8_t> inverted(t.n_cells());
-        for (Index ci = 0; ci < t.n_cells(); ++ci) inverted[ci] = is_inverted(g, CellHandle(ci));
+        tbb::parallel_for(tbb::blocked_range<Index>(0, t.n_cells(), 4096), [&](const tbb::blocked_range<Index>& r) {
+            for (Index ci = r.begin(); ci != r.end(); ++ci) inverted[ci] = is_inverted(g, CellHandle(ci));
+        });
         for (Index f = 0; f < t.n_faces(); ++f) {
             c.tri_begin.push_back(static_cast<Index>(c.tris.size()));
             const CellHandle side0 = t.incident_cell(halfface(FaceHandle(f), 0));
