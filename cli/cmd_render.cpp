@@ -256,7 +256,10 @@ void run(const RenderArgs& a) {
         using nlohmann::json;
         json assoc = json::array();
         for (std::size_t g = 0; g < scene.size(); ++g)
-            assoc.push_back({{"grid", scene.grids()[g].name}, {"field", field}, {"association", renderer.field_association(g)}});
+            assoc.push_back({{"grid", scene.grids()[g].name},
+                             {"field", field},
+                             {"association", renderer.field_association(g)},
+                             {"nonfinite_values", renderer.nonfinite_values(g)}});
         json j = {{"width", width},
                   {"height", height},
                   {"mode", xray ? "xray" : "colour"},
@@ -309,8 +312,12 @@ void run(const RenderArgs& a) {
         std::cout << j.dump(2) << "\n";
         return;
     }
-    for (std::size_t g = 0; g < scene.size(); ++g)
-        std::printf("%s: field %s (%s)\n", scene.grids()[g].name.c_str(), field.c_str(), renderer.field_association(g).c_str());
+    for (std::size_t g = 0; g < scene.size(); ++g) {
+        std::printf("%s: field %s (%s)", scene.grids()[g].name.c_str(), field.c_str(), renderer.field_association(g).c_str());
+        if (const std::size_t n = renderer.nonfinite_values(g))
+            std::printf(", %zu NaN or infinite values drawn as missing data (transparent)", n);
+        std::printf("\n");
+    }
     if (tf)
         for (const auto& n : tf->notes()) std::printf("transfer function: %s\n", n.c_str());
     if (dec) std::printf("decimation %s: %.1f%% of faces removed\n", a.decimate.strategy.c_str(), 100.0 * decimation(dec->masks));

@@ -2,6 +2,7 @@
 // `polyvol render` end to end: the JSON it promises, images written, x-ray sets, decimation,
 // turntables, and clear failures.
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -29,13 +30,34 @@ TEST(CliRender, BluntFinColourJson) {
     EXPECT_EQ(j["frames"], 1);
     EXPECT_EQ(j["faces"], 115816);
     for (const char* k : {"setup_seconds", "frame_seconds", "faces_drawn", "fragments"}) EXPECT_TRUE(j.contains(k)) << k;
-    for (const char* k : {"inactive", "behind", "outside", "no_pixel_centre"}) EXPECT_TRUE(j["faces_culled"].contains(k)) << k;
+    for (const char* k : {"empty", "inactive", "behind", "outside", "no_pixel_centre"})
+        EXPECT_TRUE(j["faces_culled"].contains(k)) << k;
     EXPECT_TRUE(j["decimation"].is_null());
     EXPECT_EQ(j["fields"][0]["association"], "vertex");
+    EXPECT_EQ(j["fields"][0]["nonfinite_values"], 0);
     EXPECT_GT(j["fragments"].get<double>(), 1000);
     EXPECT_GT(j["rays_terminated"].get<double>(), 0);  // the wall
     EXPECT_GT(std::filesystem::file_size(out), 100u);
     std::filesystem::remove(out);
+}
+
+TEST(CliRender, SaysHowManyValuesAreMissing) {
+    const std::string path = tmp("nan.vtk");
+    {
+        std::ofstream f(path);
+        f << "# vtk DataFile Version 3.0\none tet\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+             "POINTS 5 double\n0 0 0  1 0 0  0 1 0  0 0 1  1 1 1\nCELLS 2 10\n4 0 1 2 3\n4 1 2 3 4\n"
+             "CELL_TYPES 2\n10\n10\nPOINT_DATA 5\nSCALARS density double 1\nLOOKUP_TABLE default\n1 2 3 nan 2\n";
+    }
+    const std::string base = "render " + path + " --tf " + data("bluntfin_density_tf.json") + " --size 16x16";
+    const auto j = run_cli(base + " --json");
+    ASSERT_EQ(j.code, 0) << j.err;
+    EXPECT_EQ(nlohmann::json::parse(j.out)["fields"][0]["nonfinite_values"], 1);
+    const auto t = run_cli(base + " --out " + tmp("nan.png"));
+    ASSERT_EQ(t.code, 0) << t.err;
+    EXPECT_NE(t.out.find("1 NaN or infinite values drawn as missing data"), std::string::npos) << t.out;
+    std::filesystem::remove(path);
+    std::filesystem::remove(tmp("nan.png"));
 }
 
 TEST(CliRender, DecimatedTurntableIsCheaper) {
