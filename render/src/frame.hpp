@@ -130,7 +130,12 @@ struct Frame {
     /// in front gets near-plane caps).
     std::vector<std::size_t> part_behind;
     std::vector<std::vector<TriSetup>> cap_tris;     // per grid and chunk of cells
-    std::vector<std::vector<TriSetup>> chunk_tris;  // per chunk of faces
+    /// Triangle set-up per chunk of faces: chunk k writes its region of `setup_pool` (room
+    /// for its faces' own triangles; one buffer in huge pages, so a first frame does not
+    /// fault a page at a time) and what clipping adds beyond it to chunk_overflow[k].
+    std::vector<TriSetup> setup_pool;
+    std::vector<std::size_t> chunk_used;             // triangles in chunk k's region
+    std::vector<std::vector<TriSetup>> chunk_overflow;
     std::vector<CullCounts> chunk_counts;
     std::vector<TriSetup> tris;                      // all drawn triangles, in face order
     std::vector<std::uint32_t> tile_start;           // tiles + 1

@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <span>
 
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "frame.hpp"
+#include "polyvol/mesh/huge_pages.hpp"
 
 namespace polyvol::render_detail {
 
@@ -101,6 +103,21 @@ int clip_polygon(const ClipPlanes& planes, unsigned plane_mask, CameraPoint* pol
     return n;
 }
 
+/// Where set-up triangles go: a fixed region first, then a vector.
+struct TriSink {
+    TriSetup* at = nullptr;
+    TriSetup* limit = nullptr;
+    std::vector<TriSetup>* overflow = nullptr;
+    std::size_t count = 0;
+
+    void push_back(const TriSetup& t) {
+        if (at < limit) *at++ = t;
+        else overflow->push_back(t);
+        ++count;
+    }
+    std::size_t size() const { return count; }
+};
+
 /// What a triangle needs on screen.
 struct ScreenVertex {
     std::int32_t x, y;
@@ -136,7 +153,7 @@ enum class SetupResult { drawn, outside, no_pixel };
 /// have (a clipped piece keeps its face's; snapping may flip a sliver, which is dropped); 0
 /// takes either.
 SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
-                           const CameraFrame& cam, std::vector<TriSetup>& out) {
+                           const CameraFrame& cam, TriSink& out) {
     const std::int64_t W = cam.width, H = cam.height;
     const std::int64_t half = subpixel / 2;
     const std::int64_t minx = std::min({v[0]->x, v[1]->x, v[2]->x});
@@ -203,7 +220,7 @@ SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const Tria
 /// triangle was drawn; `outside` is cleared when a piece overlaps the image.
 bool setup_clipped(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes, unsigned plane_mask,
                    CameraPoint* poly, int n, int orientation, const TriangleKind& kind, bool& outside,
-                   std::vector<TriSetup>& out) {
+                   TriSink& out) {
     n = clip_polygon(planes, plane_mask, poly, n);
     if (n < 3) return false;
     ScreenVertex sv[max_clip_vertices];
@@ -236,7 +253,7 @@ int screen_orientation(const CameraPoint* p, bool perspective) {
 /// cross-section, bounded by where its (triangulated) faces cross the plane, fanned from its
 /// centroid. Cross-section corners come from cut() on the same edges the face clipper cuts.
 void build_caps(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes, std::size_t part,
-                Index c_begin, Index c_end, bool skip_empty, std::vector<TriSetup>& out) {
+                Index c_begin, Index c_end, bool skip_empty, TriSink& out) {
     const Part& P = cache.parts[part];
     const Topology& topo = *P.topology;
     const CameraFrame& cam = frame.camera;
@@ -345,7 +362,10 @@ void project_vertices(const SceneCache& cache, Frame& frame) {
 CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear) {
     const Index n_faces = static_cast<Index>(cache.face_part.size());
     const Index n_chunks = (n_faces + face_chunk - 1) / face_chunk;
-    frame.chunk_tris.resize(n_chunks);
+    frame.chunk_overflow.resize(n_chunks);
+    frame.chunk_used.assign(n_chunks, 0);
+    reserve_huge(frame.setup_pool, cache.tris.size());
+    frame.setup_pool.resize(cache.tris.size());
     frame.chunk_counts.assign(n_chunks, CullCounts{});
     const CameraFrame& cam = frame.camera;
     const bool persp = cam.perspective;
@@ -354,10 +374,12 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
 
     tbb::parallel_for(tbb::blocked_range<Index>(0, n_chunks, 1), [&](const tbb::blocked_range<Index>& r) {
         for (Index chunk = r.begin(); chunk != r.end(); ++chunk) {
-            std::vector<TriSetup>& out = frame.chunk_tris[chunk];
-            out.clear();
             CullCounts& cc = frame.chunk_counts[chunk];
             const Index f_end = std::min(n_faces, (chunk + 1) * face_chunk);
+            // The region holds every triangle of the chunk's faces (clipping may add more).
+            frame.chunk_overflow[chunk].clear();
+            TriSink out{frame.setup_pool.data() + cache.tri_begin[chunk * face_chunk],
+                        frame.setup_pool.data() + cache.tri_begin[f_end], &frame.chunk_overflow[chunk]};
             for (Index f = chunk * face_chunk; f < f_end; ++f) {
                 if (!cache.face_active[f]) {
                     ++cc.inactive;
@@ -435,6 +457,7 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
                     ++cc.no_pixel;
                 }
             }
+            frame.chunk_used[chunk] = static_cast<std::size_t>(out.at - (frame.setup_pool.data() + cache.tri_begin[chunk * face_chunk]));
         }
     });
     // Near-plane caps of the grids the near plane cuts, ahead of every face's triangles: at
@@ -449,15 +472,14 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
         frame.cap_tris.resize(first + n_cell_chunks);
         tbb::parallel_for(tbb::blocked_range<Index>(0, n_cell_chunks, 1), [&](const tbb::blocked_range<Index>& r) {
             for (Index chunk = r.begin(); chunk != r.end(); ++chunk) {
-                std::vector<TriSetup>& out = frame.cap_tris[first + chunk];
-                out.clear();
+                frame.cap_tris[first + chunk].clear();
+                TriSink out{nullptr, nullptr, &frame.cap_tris[first + chunk]};
                 build_caps(cache, frame, planes, g, chunk * cell_chunk, std::min(n_cells, (chunk + 1) * cell_chunk),
                            face_clear != nullptr, out);
             }
         });
     }
     CullCounts total;
-    std::size_t n_tris = 0;
     for (const auto& cc : frame.chunk_counts) {
         total.drawn += cc.drawn;
         total.empty += cc.empty;
@@ -469,18 +491,20 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
         total.clipped += cc.clipped;
     }
     for (const auto& ct : frame.cap_tris) total.cap_triangles += ct.size();
-    for (const auto& ct : frame.chunk_tris) n_tris += ct.size();
-    frame.tris.resize(total.cap_triangles + n_tris);
-    // Caps, then faces, in chunk order; the chunks are copied in parallel.
-    std::vector<const std::vector<TriSetup>*> lists;
+    // Caps, then faces in chunk order (each chunk's region, then its overflow), copied into
+    // one list in parallel.
+    std::vector<std::span<const TriSetup>> lists;
+    for (const auto& ct : frame.cap_tris) lists.emplace_back(ct);
+    for (Index chunk = 0; chunk < n_chunks; ++chunk) {
+        lists.emplace_back(frame.setup_pool.data() + cache.tri_begin[chunk * face_chunk], frame.chunk_used[chunk]);
+        lists.emplace_back(frame.chunk_overflow[chunk]);
+    }
     std::vector<std::size_t> at{0};
-    for (const auto* group : {&frame.cap_tris, &frame.chunk_tris})
-        for (const auto& ct : *group) {
-            lists.push_back(&ct);
-            at.push_back(at.back() + ct.size());
-        }
+    for (const auto& l : lists) at.push_back(at.back() + l.size());
+    reserve_huge(frame.tris, at.back());  // first touch in huge pages
+    frame.tris.resize(at.back());
     tbb::parallel_for(std::size_t{0}, lists.size(), [&](std::size_t i) {
-        std::copy(lists[i]->begin(), lists[i]->end(), frame.tris.begin() + static_cast<std::ptrdiff_t>(at[i]));
+        std::copy(lists[i].begin(), lists[i].end(), frame.tris.begin() + static_cast<std::ptrdiff_t>(at[i]));
     });
     return total;
 }
