@@ -424,3 +424,39 @@ TEST(RenderReference, EmptySpaceSkippingChangesNothingButTheWork) {
         EXPECT_EQ(r.render_xray(view(scene, 30, 20, 40), {0.3, 0.9}, exact_options(), x).culled_empty, 0u);
     }
 }
+
+TEST(RenderReference, EmptySpaceSkippingWithSurfacesAndOverlappingGrids) {
+    // Sum and priority: an empty grid's span adds nothing, so its empty faces are culled;
+    // average mixes values, so nothing is culled. A surface in the scene changes nothing.
+    Scene scene;
+    scene.add(make_block({6, 5, 5}, {0, 0, 0}, {1.2, 1, 1}, 0.2, clear_then_rising));
+    scene.add(split_to_tetrahedra(make_block({5, 5, 5}, {0.3, 0.2, 0.1}, {1.3, 1.2, 1.1}, 0.25, clear_then_rising)));
+    Surface plate;  // behind part of the volume
+    plate.positions = {{-1, -1, 0.45}, {0.6, -1, 0.45}, {0.6, 2, 0.45}, {-1, 2, 0.45}};
+    plate.triangles = {{0, 1, 2}, {0, 2, 3}};
+    Scene with_surface;
+    with_surface.add(make_block({6, 5, 5}, {0, 0, 0}, {1.2, 1, 1}, 0.2, clear_then_rising));
+    with_surface.add_surface(plate);
+    const auto tf = test_tf();
+    struct Case {
+        Scene* scene;
+        OverlapRule rule;
+        bool culls;
+    };
+    for (const Case& c : {Case{&scene, OverlapRule::sum, true}, Case{&scene, OverlapRule::priority, true},
+                          Case{&scene, OverlapRule::average, false}, Case{&with_surface, OverlapRule::average, true}}) {
+        Renderer r(*c.scene, {});
+        for (const Camera& cam : {view(*c.scene, 30, 20, 40), view(*c.scene, -120, 40, 40, Projection::perspective)}) {
+            RenderOptions on = exact_options(), off = exact_options();
+            on.overlap = off.overlap = c.rule;
+            if (c.scene == &scene) on.priority = off.priority = {1, 2};
+            off.skip_empty = false;
+            Image a, b;
+            const FrameStats sa = r.render(cam, tf, on, a);
+            const FrameStats sb = r.render(cam, tf, off, b);
+            EXPECT_EQ(sa.culled_empty > 0, c.culls) << static_cast<int>(c.rule);
+            EXPECT_EQ(sb.culled_empty, 0u);
+            EXPECT_EQ(a.rgba, b.rgba) << static_cast<int>(c.rule) << (c.scene == &with_surface ? " surface" : "");
+        }
+    }
+}

@@ -185,111 +185,94 @@ PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* 
         ++s.rays_terminated;
     };
 
-    if (cache.parts.size() <= 1) {
-        // One grid and no surfaces: the span between consecutive fragments is one segment
-        // of that grid.
-        int inside = 0;
-        double z_prev = 0.0, s_prev = 0.0;
-        for (std::size_t i = 0; i < n; ++i) {
-            const Fragment& f = F(i);
-            const double z = f.depth;
-            if (inside > 0 && z > z_prev) add_segment(s_prev, f.front, (z - z_prev) * length_scale);
-            if (f.flags & frag_opaque) {
-                opaque_hit(f);
-                break;
+    // Several parts (grids, surfaces): each grid's scalar runs linearly between its own
+    // fragments.
+    const std::size_t G = cache.n_grids;
+    s.next_same.resize(n);
+    s.last_of_part.assign(cache.parts.size(), -1);
+    for (std::size_t i = n; i-- > 0;) {
+        const std::uint16_t p = F(i).part;
+        s.next_same[i] = s.last_of_part[p];
+        s.last_of_part[p] = static_cast<std::int32_t>(i);
+    }
+    s.inside.assign(G, 0);
+    s.last_index.assign(G, -1);
+    s.clear_behind.assign(G, 0);  // per grid: its span from its last fragment is empty
+    s.active.clear();
+    double z_prev = 0.0;
+    auto value_at = [&](std::size_t g, double z) {
+        const std::int32_t j = s.last_index[g];
+        const Fragment& a = F(static_cast<std::size_t>(j));
+        const std::int32_t nx = s.next_same[static_cast<std::size_t>(j)];
+        if (nx < 0) return static_cast<double>(a.back);
+        const Fragment& b = F(static_cast<std::size_t>(nx));
+        const double za = a.depth, zb = b.depth;
+        if (!(zb > za)) return static_cast<double>(b.front);
+        const double u = (z - za) / (zb - za);
+        return a.back + (static_cast<double>(b.front) - a.back) * u;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        const Fragment& f = F(i);
+        const double z = f.depth;
+        if (!s.active.empty() && z > z_prev) {
+            const double length = (z - z_prev) * length_scale;
+            if (s.active.size() == 1) {
+                const std::size_t g = s.active[0];
+                if (s.clear_behind[g]) ++s.segments, ++s.segments_transparent;
+                else add_segment(value_at(g, z_prev), value_at(g, z), length);
+            } else if (P.overlap == OverlapRule::average) {  // (never with empty-space skipping)
+                double a = 0.0, c = 0.0;
+                for (std::uint16_t g : s.active) a += value_at(g, z_prev), c += value_at(g, z);
+                const double inv = 1.0 / static_cast<double>(s.active.size());
+                add_segment(a * inv, c * inv, length);
+            } else if (P.overlap == OverlapRule::priority) {
+                std::uint16_t best = s.active[0];
+                for (std::uint16_t g : s.active)
+                    if (P.priority[g] > P.priority[best] || (P.priority[g] == P.priority[best] && g < best)) best = g;
+                if (s.clear_behind[best]) ++s.segments, ++s.segments_transparent;
+                else add_segment(value_at(best, z_prev), value_at(best, z), length);
+            } else {  // sum of media: an empty grid adds none
+                s.s0.clear();
+                s.s1.clear();
+                bool finite = true;
+                for (std::uint16_t g : s.active) {
+                    if (s.clear_behind[g]) continue;
+                    s.s0.push_back(value_at(g, z_prev)), s.s1.push_back(value_at(g, z));
+                    finite = finite && std::isfinite(s.s0.back()) && std::isfinite(s.s1.back());
+                }
+                ++s.segments;
+                if (!finite || s.s0.empty()) {
+                    ++s.segments_transparent;
+                } else if (P.xray) {
+                    for (std::size_t m = 0; m < s.s0.size(); ++m)
+                        for (std::size_t r = 0; r < P.n_ramps; ++r)
+                            out.xray[r] += xray_segment(P.ramps[r], s.s0[m], s.s1[m], length);
+                } else {
+                    integrate_media_segment(*P.tf, s.s0, s.s1, length, acc);
+                }
             }
-            if (f.flags & frag_enter) ++inside;
-            else if ((f.flags & frag_exit) && inside > 0) --inside;
-            z_prev = z;
-            s_prev = f.back;
             if (acc.transmittance <= P.termination_transmittance) {
                 ++s.rays_terminated;
                 break;
             }
         }
-    } else {
-        // Several grids: each grid's scalar runs linearly between its own fragments.
-        const std::size_t G = cache.n_grids;
-        s.next_same.resize(n);
-        s.last_of_part.assign(cache.parts.size(), -1);
-        for (std::size_t i = n; i-- > 0;) {
-            const std::uint16_t p = F(i).part;
-            s.next_same[i] = s.last_of_part[p];
-            s.last_of_part[p] = static_cast<std::int32_t>(i);
+        if (f.flags & frag_opaque) {
+            opaque_hit(f);
+            break;
         }
-        s.inside.assign(G, 0);
-        s.last_index.assign(G, -1);
-        s.active.clear();
-        double z_prev = 0.0;
-        auto value_at = [&](std::size_t g, double z) {
-            const std::int32_t j = s.last_index[g];
-            const Fragment& a = F(static_cast<std::size_t>(j));
-            const std::int32_t nx = s.next_same[static_cast<std::size_t>(j)];
-            if (nx < 0) return static_cast<double>(a.back);
-            const Fragment& b = F(static_cast<std::size_t>(nx));
-            const double za = a.depth, zb = b.depth;
-            if (!(zb > za)) return static_cast<double>(b.front);
-            const double u = (z - za) / (zb - za);
-            return a.back + (static_cast<double>(b.front) - a.back) * u;
-        };
-        for (std::size_t i = 0; i < n; ++i) {
-            const Fragment& f = F(i);
-            const double z = f.depth;
-            if (!s.active.empty() && z > z_prev) {
-                const double length = (z - z_prev) * length_scale;
-                if (s.active.size() == 1) {
-                    const std::size_t g = s.active[0];
-                    add_segment(value_at(g, z_prev), value_at(g, z), length);
-                } else if (P.overlap == OverlapRule::average) {
-                    double a = 0.0, c = 0.0;
-                    for (std::uint16_t g : s.active) a += value_at(g, z_prev), c += value_at(g, z);
-                    const double inv = 1.0 / static_cast<double>(s.active.size());
-                    add_segment(a * inv, c * inv, length);
-                } else if (P.overlap == OverlapRule::priority) {
-                    std::uint16_t best = s.active[0];
-                    for (std::uint16_t g : s.active)
-                        if (P.priority[g] > P.priority[best] || (P.priority[g] == P.priority[best] && g < best)) best = g;
-                    add_segment(value_at(best, z_prev), value_at(best, z), length);
-                } else {  // sum of media
-                    s.s0.clear();
-                    s.s1.clear();
-                    bool finite = true;
-                    for (std::uint16_t g : s.active) {
-                        s.s0.push_back(value_at(g, z_prev)), s.s1.push_back(value_at(g, z));
-                        finite = finite && std::isfinite(s.s0.back()) && std::isfinite(s.s1.back());
-                    }
-                    ++s.segments;
-                    if (!finite) {
-                        ++s.segments_transparent;
-                    } else if (P.xray) {
-                        for (std::size_t m = 0; m < s.s0.size(); ++m)
-                            for (std::size_t r = 0; r < P.n_ramps; ++r)
-                                out.xray[r] += xray_segment(P.ramps[r], s.s0[m], s.s1[m], length);
-                    } else {
-                        integrate_media_segment(*P.tf, s.s0, s.s1, length, acc);
-                    }
-                }
-                if (acc.transmittance <= P.termination_transmittance) {
-                    ++s.rays_terminated;
-                    break;
-                }
-            }
-            if (f.flags & frag_opaque) {
-                opaque_hit(f);
-                break;
-            }
-            if (f.part < G) {
-                const std::size_t g = f.part;
-                const bool was_inside = s.inside[g] > 0;
-                if (f.flags & frag_enter) ++s.inside[g];
-                else if ((f.flags & frag_exit) && s.inside[g] > 0) --s.inside[g];
-                s.last_index[g] = static_cast<std::int32_t>(i);
-                const bool now_inside = s.inside[g] > 0;
-                if (now_inside && !was_inside) s.active.push_back(static_cast<std::uint16_t>(g));
-                if (!now_inside && was_inside) s.active.erase(std::find(s.active.begin(), s.active.end(), static_cast<std::uint16_t>(g)));
-            }
-            z_prev = z;
+        if (f.part < G) {
+            const std::size_t g = f.part;
+            const bool was_inside = s.inside[g] > 0;
+            if (f.flags & frag_enter) ++s.inside[g];
+            else if ((f.flags & frag_exit) && s.inside[g] > 0) --s.inside[g];
+            s.last_index[g] = static_cast<std::int32_t>(i);
+            // Leaving a grid marks no span (see walk_one_grid).
+            if (!(f.flags & frag_exit)) s.clear_behind[g] = (f.flags & frag_clear_behind) != 0;
+            const bool now_inside = s.inside[g] > 0;
+            if (now_inside && !was_inside) s.active.push_back(static_cast<std::uint16_t>(g));
+            if (!now_inside && was_inside) s.active.erase(std::find(s.active.begin(), s.active.end(), static_cast<std::uint16_t>(g)));
         }
+        z_prev = z;
     }
     out.color = acc.color;
     out.transmittance = acc.transmittance;

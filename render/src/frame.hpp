@@ -111,6 +111,7 @@ struct TileScratch {
     std::vector<std::int32_t> last_of_part;
     std::vector<std::int32_t> inside;
     std::vector<std::int32_t> last_index;
+    std::vector<std::uint8_t> clear_behind;
     std::vector<std::uint16_t> active;
     std::vector<double> s0, s1;
     std::size_t fragments = 0, rays_terminated = 0, segments = 0, segments_transparent = 0;

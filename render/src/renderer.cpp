@@ -159,10 +159,11 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
     ShadeParams P = base_params(*impl_, options);
     P.tf = &tf;
     P.tf_pieces.build(tf);
-    // Empty-space skipping needs the span behind a fragment to lie in its own grid's cells:
-    // one grid (no other grid's value to average in, no surface).
+    // Empty-space skipping: a grid's span behind an empty cell adds nothing, alone, as the
+    // priority grid, or as one of summed media; averaged with another grid's value it may.
     const SceneCache& c = impl_->cache;
-    P.skip_empty = options.skip_empty && c.parts.size() == 1 && !c.cell_range.empty();
+    P.skip_empty = options.skip_empty && !c.cell_range.empty() &&
+                   (c.n_grids == 1 || options.overlap != OverlapRule::average);
     if (P.skip_empty) update_face_clear(c, impl_->frame, tf);
     return run_frame(*impl_, camera, P, &out, nullptr);
 }
