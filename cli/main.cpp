@@ -1,12 +1,53 @@
 // SPDX-License-Identifier: MIT
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <fstream>
+#include <string>
+
+#ifdef __linux__
+#include <unistd.h>
+#endif
 
 #include "commands.hpp"
 #include "memory_option.hpp"
 #include "polyvol/mesh/error.hpp"
 
+namespace {
+
+/// glibc's malloc backs its heap and large blocks with transparent huge pages only when the
+/// tunable glibc.malloc.hugetlb=1 is set as the process starts, and the kernel gives huge
+/// pages to those who ask only (THP mode "madvise", the Debian default). Faulting fresh
+/// memory in 4 KiB pages is a large part of loading and rendering a scene on virtual
+/// machines (measured here: 20 us a page, against 0.3 to 0.5 us a page in huge pages;
+/// rendering the tetrahedral blunt fin once, 0.36 -> 0.25 s). So the command runs itself
+/// again, once, with the tunable. POLYVOL_HUGE_PAGES=0, or GLIBC_TUNABLES already naming
+/// the tunable, leaves the process as it is; so does any failure to re-execute.
+void reexec_with_huge_page_malloc(char** argv) {
+#if defined(__linux__) && defined(__GLIBC__)
+    if (const char* off = std::getenv("POLYVOL_HUGE_PAGES"); off && std::strcmp(off, "0") == 0) return;
+    const char* tunables = std::getenv("GLIBC_TUNABLES");
+    if (tunables && std::strstr(tunables, "glibc.malloc.hugetlb")) return;
+    std::string mode;
+    std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
+    if (mode.find("[madvise]") == std::string::npos) return;  // "always": no need; "never": no use
+    std::string value = tunables && *tunables ? std::string(tunables) + ":" : std::string();
+    value += "glibc.malloc.hugetlb=1";
+    if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+    ::execv("/proc/self/exe", argv);
+    // Still here: carry on without (and do not leave the half-set tunable for children).
+    if (tunables) ::setenv("GLIBC_TUNABLES", tunables, 1);
+    else ::unsetenv("GLIBC_TUNABLES");
+#else
+    (void)argv;
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+    reexec_with_huge_page_malloc(argv);
     CLI::App app{"polyvol: convert, decimate and render irregular CFD volumes"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "polyvol 0.1.0");
