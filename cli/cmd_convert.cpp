@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "polyvol/convert/scene_io.hpp"
+#include "polyvol/mesh/cell_volume.hpp"
 #include "scene_options.hpp"
 
 namespace polyvol::cli {
@@ -23,11 +24,12 @@ struct ConvertOptions {
     std::string encoding = "binary";
     int gmsh_version = 41;
     int vtk_header = 8;
+    int compression_level = WriteOptions{}.compression_level;
     bool vtk_inline = false;
     bool json = false;
 };
 
-nlohmann::json summary(const MeshView& g) {
+nlohmann::json summary(const MeshView& g, const RepeatedVertexCheck& repeated) {
     std::array<std::size_t, n_cell_types> counts{};
     for (CellType t : g.cells.type) ++counts[static_cast<std::size_t>(t)];
     nlohmann::json cells = nlohmann::json::object();
@@ -36,6 +38,7 @@ nlohmann::json summary(const MeshView& g) {
     return {{"name", g.name},
             {"vertices", g.positions.size()},
             {"cells", cells},
+            {"cells_with_repeated_vertices", repeated.count},
             {"vertex_fields", g.vertex_properties.names()},
             {"cell_fields", g.cell_properties.names()}};
 }
@@ -54,6 +57,7 @@ void run(ConvertOptions& o) {
     w.gmsh_version = o.gmsh_version;
     w.vtk_header_bytes = o.vtk_header;
     w.vtk_appended = !o.vtk_inline;
+    w.compression_level = o.compression_level;
 
     // Meshes pass through without faces, which only PLOT3D and surface output need.
     Scene scene;
@@ -68,10 +72,20 @@ void run(ConvertOptions& o) {
         views = std::vector<MeshView>(meshes.begin(), meshes.end());
         write_meshes(views, out, *format, w);
     }
+    // Degenerate cells pass through a conversion unchanged: said, not refused. (The volume
+    // check for inverted cells is not run: 38 ms on a million tetrahedra, half a VTK
+    // legacy conversion.)
+    std::vector<RepeatedVertexCheck> repeated;
+    for (const MeshView& g : views) {
+        repeated.push_back(check_repeated_vertices(g.cells));
+        if (repeated.back().count)
+            std::fprintf(stderr, "polyvol: warning: grid '%s' has %zu cells that list a vertex twice (the first: cell %u)\n",
+                         g.name.c_str(), repeated.back().count, static_cast<unsigned>(repeated.back().first));
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.json) {
         nlohmann::json grids = nlohmann::json::array();
-        for (const MeshView& g : views) grids.push_back(summary(g));
+        for (std::size_t i = 0; i < views.size(); ++i) grids.push_back(summary(views[i], repeated[i]));
         std::cout << nlohmann::json{{"inputs", inputs},
                                     {"output", out},
                                     {"format", std::string(format_name(*format))},
@@ -103,6 +117,10 @@ void add_convert_command(CLI::App& app) {
     o->input.add_to(*cmd, false);
     cmd->add_option("--encoding", o->encoding, "ascii, binary or compressed (zlib, VTK XML only)")
         ->check(CLI::IsMember({"ascii", "binary", "compressed"}));
+    cmd->add_option("--compression-level", o->compression_level,
+                    "zlib level for --encoding compressed: 0 (stored) to 12 (smallest, slowest)")
+        ->check(CLI::Range(0, 12))
+        ->capture_default_str();
     cmd->add_option("--gmsh-version", o->gmsh_version, "MSH version written: 41 or 22")->check(CLI::IsMember({41, 22}));
     cmd->add_option("--vtk-header", o->vtk_header, "VTK XML binary header bytes: 4 (UInt32) or 8 (UInt64)")
         ->check(CLI::IsMember({4, 8}));

@@ -18,7 +18,16 @@ target_sources(polyvol_convert PRIVATE
   src/fields.cpp
   src/vtk_legacy.cpp)
 find_package(TBB REQUIRED)
-target_link_libraries(polyvol_convert PRIVATE ZLIB::ZLIB TBB::tbb)
+# libdeflate compresses and inflates VTK XML's zlib blocks (several times zlib's speed; the
+# same zlib streams). Debian: libdeflate-dev.
+find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h)
+find_library(LIBDEFLATE_LIBRARY deflate)
+if(NOT LIBDEFLATE_INCLUDE_DIR OR NOT LIBDEFLATE_LIBRARY)
+  message(FATAL_ERROR "libdeflate not found (libdeflate.h, libdeflate.so): install libdeflate-dev, "
+                      "or set LIBDEFLATE_INCLUDE_DIR and LIBDEFLATE_LIBRARY")
+endif()
+target_include_directories(polyvol_convert SYSTEM PRIVATE ${LIBDEFLATE_INCLUDE_DIR})
+target_link_libraries(polyvol_convert PRIVATE ${LIBDEFLATE_LIBRARY} TBB::tbb)
 find_package(EXPAT REQUIRED)
 target_sources(polyvol_convert PRIVATE src/vtk_xml.cpp)
 target_link_libraries(polyvol_convert PRIVATE EXPAT::EXPAT)

@@ -15,7 +15,7 @@ build=${POLYVOL_BUILD_DIR:-build}
 packages=(
   cmake ninja-build g++ pkg-config
   libglm-dev libopenmesh-dev libtet1.5-dev zlib1g-dev libpng-dev
-  libcli11-dev nlohmann-json3-dev libtbb-dev libexpat1-dev
+  libcli11-dev nlohmann-json3-dev libtbb-dev libexpat1-dev libdeflate-dev
   libgtest-dev libbenchmark-dev
 )
 

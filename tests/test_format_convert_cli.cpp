@@ -71,6 +71,45 @@ TEST(ConvertCli, FieldSelectionAndFormatOption) {
     EXPECT_NE(bad.err.find("no vertex or cell field 'nope'"), std::string::npos) << bad.err;
 }
 
+TEST(ConvertCli, CompressionLevel) {
+    const std::string in = test::write_file("cli_level.vtk", tet_vtk);
+    for (const char* level : {"0", "1", "12"}) {
+        SCOPED_TRACE(level);
+        const std::string out = test::temp_path(std::string("cli_level") + level + ".vtu");
+        const auto r = run_cli("convert " + in + " " + out + " --encoding compressed --compression-level " + level);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const polyvol::Grid g = polyvol::read_vtk_xml(out);
+        EXPECT_EQ(g.vertex_properties.get<double>("t"), (std::vector<double>{1, 2, 3, 4}));
+        EXPECT_EQ(g.positions[3], glm::dvec3(0, 0, 1));
+    }
+    const std::string none = test::temp_path("cli_level13.vtu");
+    std::filesystem::remove(none);
+    const auto bad = run_cli("convert " + in + " " + none + " --encoding compressed --compression-level 13");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("--compression-level"), std::string::npos) << bad.err;
+    EXPECT_FALSE(std::filesystem::exists(none));
+}
+
+TEST(ConvertCli, CellsWithARepeatedVertexAreCounted) {
+    std::string vtk = tet_vtk;
+    vtk.replace(vtk.find("CELLS 1 5\n4 0 1 2 3"), 19, "CELLS 2 10\n4 0 1 2 3 4 0 2 2 3");
+    vtk.replace(vtk.find("CELL_TYPES 1\n10"), 15, "CELL_TYPES 2\n10 10");
+    vtk.replace(vtk.find("CELL_DATA 1"), 11, "CELL_DATA 2");
+    vtk.replace(vtk.find("0.75\n"), 5, "0.75 0.5\n");
+    const std::string in = test::write_file("cli_repeated.vtk", vtk);
+    const std::string out = test::temp_path("cli_repeated_out.vtk");
+    const auto r = run_cli("convert " + in + " " + out + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("grid 'cli_repeated' has 1 cells that list a vertex twice (the first: cell 1)"), std::string::npos)
+        << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["grids"][0]["cells_with_repeated_vertices"], 1);
+    const auto fine = run_cli("convert " + test::write_file("cli_fine.vtk", tet_vtk) + " " + out + " --json");
+    ASSERT_EQ(fine.code, 0) << fine.err;
+    EXPECT_EQ(nlohmann::json::parse(fine.out)["grids"][0]["cells_with_repeated_vertices"], 0);
+    EXPECT_EQ(fine.err.find("twice"), std::string::npos) << fine.err;
+}
+
 TEST(ConvertCli, SeveralInputsToVtm) {
     const std::string a = test::write_file("cli_a.vtk", tet_vtk);
     const std::string b = test::write_file("cli_b.vtk", tet_vtk);

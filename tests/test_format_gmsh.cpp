@@ -219,6 +219,30 @@ TEST(Gmsh, Binary41BuiltByHand) {
     EXPECT_DOUBLE_EQ(test::cell_volume(g, 0), 1.0 / 3);
 }
 
+// Elements of a 4.1 binary block go in chunks at once; a node no $Nodes entry has is still
+// named at its own byte.
+TEST(Gmsh, Binary41BlockOfTets) {
+    const auto file = [](std::uint64_t node, std::size_t& node_at) {
+        Bytes b;
+        b.text("$MeshFormat\n4.1 1 8\n").put<std::int32_t>(1).text("\n$EndMeshFormat\n$Nodes\n");
+        b.put_all<std::uint64_t>({1, 5, 1, 5}).put_all<std::int32_t>({3, 1, 0}).put<std::uint64_t>(5);
+        b.put_all<std::uint64_t>({1, 2, 3, 4, 5});
+        b.put_all<double>({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1});
+        b.text("\n$EndNodes\n$Elements\n").put_all<std::uint64_t>({1, 2, 1, 2});
+        b.put_all<std::int32_t>({3, 1, 4}).put<std::uint64_t>(2).put_all<std::uint64_t>({1, 1, 2, 3, 4, 2, 2, 3, 4});
+        node_at = b.b.size();
+        b.put<std::uint64_t>(node).text("\n$EndElements\n");
+        return b.b;
+    };
+    std::size_t at = 0;
+    const Grid g = read_gmsh(write_file("b41_tets.msh", file(5, at)));
+    ASSERT_EQ(g.topology.n_cells(), 2u);
+    EXPECT_EQ(g.topology.cells().vertices.values(), (std::vector<Index>{0, 1, 2, 3, 1, 2, 3, 4}));
+    EXPECT_EQ(g.cell_properties.get<std::int32_t>("gmsh:geometrical"), (std::vector<std::int32_t>{1, 1}));
+    const std::string p = write_file("b41_tets_bad.msh", file(9, at));
+    expect_error_at([&] { read_gmsh(p); }, p, Error::Where::byte, at, "element 2 uses node 9");
+}
+
 TEST(Gmsh, Errors) {
     const std::string head = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n";
     {

@@ -288,6 +288,37 @@ TEST(VtkLegacy, BinaryBuiltByHand) {
     test::expect_positive_volumes(g);
 }
 
+// A binary cell list of one cell type, every count 4: read in one pass, its counts left out.
+// Anything else in it (an id out of range, negative, another type) is still reported at its
+// own byte.
+TEST(VtkLegacy, BinaryOneCellTypeAndItsErrors) {
+    const auto file = [](std::int32_t id, std::int32_t type, std::size_t& id_at, std::size_t& type_at) {
+        test::Bytes b;
+        b.endian = Endian::big;
+        b.text("# vtk DataFile Version 3.0\ntwo tets\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 5 double\n");
+        b.put_all<double>({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1});
+        b.text("\nCELLS 2 10\n").put_all<std::int32_t>({4, 0, 1, 2, 3, 4, 1, 2});
+        id_at = b.b.size();
+        b.put<std::int32_t>(id).put<std::int32_t>(4);
+        b.text("\nCELL_TYPES 2\n").put<std::int32_t>(10);
+        type_at = b.b.size();
+        b.put<std::int32_t>(type).text("\n");
+        return b.b;
+    };
+    std::size_t id_at = 0, type_at = 0;
+    const Grid g = read_vtk_legacy(write_file("two_tets.vtk", file(3, 10, id_at, type_at)));
+    ASSERT_EQ(g.topology.n_cells(), 2u);
+    EXPECT_TRUE(g.topology.cells().vertices.is_uniform());
+    EXPECT_EQ(g.topology.cells().vertices.values(), (std::vector<Index>{0, 1, 2, 3, 1, 2, 3, 4}));
+    EXPECT_EQ(g.topology.cell_type(CellHandle(1)), CellType::tetrahedron);
+    const std::string p1 = write_file("two_tets_e1.vtk", file(7, 10, id_at, type_at));
+    expect_error_at([&] { read_vtk_legacy(p1); }, p1, Error::Where::byte, id_at, "cell 1 uses point 7 of only 5");
+    const std::string p2 = write_file("two_tets_e2.vtk", file(-1, 10, id_at, type_at));
+    expect_error_at([&] { read_vtk_legacy(p2); }, p2, Error::Where::byte, id_at, "cell 1 uses point -1 of only 5");
+    const std::string p3 = write_file("two_tets_e3.vtk", file(3, 9, id_at, type_at));
+    expect_error_at([&] { read_vtk_legacy(p3); }, p3, Error::Where::byte, type_at, "cell 1 has VTK cell type 9");
+}
+
 TEST(VtkLegacy, Errors) {
     const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n"
                              "0 0 0 1 0 0 0 1 0 0 0 1\n";

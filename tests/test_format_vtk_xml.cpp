@@ -6,6 +6,13 @@
 
 #include <zlib.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
 #include "polyvol/convert/vtk_xml.hpp"
 #include "test_format_util.hpp"
 
@@ -382,6 +389,124 @@ TEST(VtkXml, RoundTripStructuredPolyhedronAndScene) {
     EXPECT_EQ(back[1].kind, GridKind::curvilinear);
     test::expect_same_grid(grids[0], back[0]);
     test::expect_same_grid(grids[1], back[1]);
+}
+
+// Compressed output at every level is plain zlib (RFC 1950), whatever compresses it:
+// zlib's own uncompress() inflates each block of the points back to their exact bytes, and
+// the file reads back exactly. 5,000 points: 120,000 bytes, four 32 KiB blocks.
+TEST(VtkXml, CompressedBlocksAreStandardZlibAtEveryLevel) {
+    std::vector<glm::dvec3> p;
+    for (int i = 0; i < 5000; ++i) p.push_back({i * 0.25, std::sin(i * 0.01), i % 7});
+    CellArrays cells;
+    cells.add(CellType::tetrahedron, {0, 1, 2, 3});
+    Grid g("many", p, cells);
+    std::vector<double> f(5000);
+    for (int i = 0; i < 5000; ++i) f[i] = i * 1e-3;
+    g.vertex_properties.add<double>("f", f);
+    std::vector<std::uintmax_t> sizes;
+    for (int level : {0, 1, 6, 12}) {
+        SCOPED_TRACE(level);
+        WriteOptions o;
+        o.encoding = Encoding::compressed;
+        o.compression_level = level;
+        const std::string path = test::temp_path("levels.vtu");
+        write_vtu(g, path, o);
+        const Grid back = read_vtk_xml(path);
+        test::expect_same_grid(g, back);
+        EXPECT_EQ(back.positions, g.positions);
+
+        std::ifstream in(path, std::ios::binary);
+        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const std::size_t points = text.find("Name=\"Points\"");
+        ASSERT_NE(points, std::string::npos);
+        const std::size_t off_at = text.find("offset=\"", points) + 8;
+        const std::size_t offset = std::stoul(text.substr(off_at, text.find('"', off_at) - off_at));
+        const std::size_t data = text.find('_', text.find("<AppendedData")) + 1 + offset;
+        auto word = [&](std::size_t i) {
+            std::uint64_t v;
+            std::memcpy(&v, text.data() + data + 8 * i, 8);
+            return static_cast<std::size_t>(v);
+        };
+        ASSERT_EQ(word(0), 4u);
+        EXPECT_EQ(word(1), 32768u);
+        EXPECT_EQ(word(2), 120000u - 3 * 32768u);
+        std::size_t at = data + 8 * (3 + 4);
+        std::vector<std::uint8_t> raw;
+        for (std::size_t b = 0; b < 4; ++b) {
+            std::vector<std::uint8_t> out(b < 3 ? 32768 : word(2));
+            uLongf n = static_cast<uLongf>(out.size());
+            ASSERT_EQ(uncompress(out.data(), &n, reinterpret_cast<const Bytef*>(text.data() + at), static_cast<uLong>(word(3 + b))), Z_OK);
+            EXPECT_EQ(n, out.size());
+            raw.insert(raw.end(), out.begin(), out.end());
+            at += word(3 + b);
+        }
+        ASSERT_EQ(raw.size(), 120000u);
+        EXPECT_EQ(std::memcmp(raw.data(), &g.positions[0].x, raw.size()), 0);
+        sizes.push_back(std::filesystem::file_size(path));
+    }
+    EXPECT_GT(sizes[0], 2 * sizes[3]);  // level 0 stores, 12 compresses
+    WriteOptions bad;
+    bad.encoding = Encoding::compressed;
+    bad.compression_level = 13;
+    EXPECT_THROW(write_vtu(g, test::temp_path("bad_level.vtu"), bad), Error);
+}
+
+// Inline data is read from the file's own bytes where they are exactly its text; a
+// character reference, a CDATA section, a comment or CRLF line ends make them differ, and
+// the text is then read as the parser gives it. Either way the same values come out.
+TEST(VtkXml, InlineTextThatIsNotTheFilesBytes) {
+    std::string xml = ascii_vtu;
+    xml.replace(xml.find("3 1 4 1"), 7, "3 &#49; 4 <![CDATA[1]]>");
+    xml.replace(xml.find("0 0 0  1 0 0  0 1 0  0 0 1"), 26, "0 0 0  1 0 0 <!-- x --> 0 1 0  0 0 1");
+    const Grid g = read_vtk_xml(write_file("refs.vtu", xml));
+    EXPECT_EQ(g.cell_properties.get<std::int32_t>("material"), (std::vector<std::int32_t>{3, 1, 4, 1}));
+    EXPECT_EQ(g.positions[3], glm::dvec3(0, 0, 1));
+    EXPECT_EQ(g.positions[22], glm::dvec3(6.5, 0.5, 1));
+
+    TetArrays a;
+    std::vector<std::string> d;
+    for (const auto* v : {&a.points, &a.conn, &a.offsets, &a.types, &a.s}) {
+        std::string b = test::base64(with_header(*v, 4));
+        if (b.size() > 8) b.insert(8, "\r\n   <!-- split -->\r\n");
+        d.push_back("\r\n" + b + "\r\n");
+    }
+    const std::string inl = "<?xml version=\"1.0\"?>\r\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+                            "byte_order=\"LittleEndian\" header_type=\"UInt32\">\r\n<UnstructuredGrid>\r\n" +
+                            piece_xml("binary", d) + "</UnstructuredGrid>\r\n</VTKFile>\r\n";
+    expect_tet(read_vtk_xml(write_file("crlf.vtu", inl)));
+}
+
+// A .vtm whose second block cannot be written (it lacks the field asked for) leaves no
+// block file, no .vtm, and no directory it made; a directory that was there stays, with
+// what it held.
+TEST(VtkXml, FailedVtmWriteLeavesNoBlocks) {
+    Grid first = test::every_cell_type_grid();
+    first.vertex_properties.add<double>("only_first", std::vector<double>(first.positions.size(), 0.5));
+    const Grid grids[] = {first, test::every_cell_type_grid()};
+    WriteOptions o;
+    o.fields = {"only_first"};
+    const std::string path = test::temp_path("vtm_fail.vtm");
+    const std::filesystem::path dir = test::temp_path("vtm_fail");
+    std::filesystem::remove_all(dir);
+    std::filesystem::remove(path);
+    EXPECT_THROW(write_vtm(grids, path, o), Error);
+    EXPECT_FALSE(std::filesystem::exists(dir));
+    EXPECT_FALSE(std::filesystem::exists(path));
+
+    std::filesystem::create_directories(dir);
+    { std::ofstream(dir / "keep.txt") << "mine"; }
+    EXPECT_THROW(write_vtm(grids, path, o), Error);
+    std::vector<std::string> left;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) left.push_back(e.path().filename().string());
+    EXPECT_EQ(left, (std::vector<std::string>{"keep.txt"}));
+    EXPECT_FALSE(std::filesystem::exists(path));
+
+    write_vtm(grids, path);  // every field: both blocks written, no ".part" left
+    left.clear();
+    for (const auto& e : std::filesystem::directory_iterator(dir)) left.push_back(e.path().filename().string());
+    std::sort(left.begin(), left.end());
+    EXPECT_EQ(left, (std::vector<std::string>{"0_mixed.vtu", "1_mixed.vtu", "keep.txt"}));
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -233,3 +233,35 @@ TEST(StressMeshNonConforming, HangingVerticesLeaveBoundaryFaces) {
     EXPECT_TRUE(g.topology.is_exterior(VertexHandle(11)));
     EXPECT_NEAR(check_cell_volumes(g).total, 2.0, 1e-15);
 }
+
+// Cells that list a vertex twice, counted without a topology (what `polyvol convert` says):
+// one cell size (tetrahedra, hexahedra: the unrolled scans), mixed sizes, and polyhedra
+// (never counted: their vertex list is derived).
+TEST(CellChecks, RepeatedVertices) {
+    CellArrays tets;
+    tets.add(CellType::tetrahedron, {0, 1, 2, 3});
+    tets.add(CellType::tetrahedron, {0, 1, 1, 3});
+    tets.add(CellType::tetrahedron, {4, 5, 6, 7});
+    tets.add(CellType::tetrahedron, {2, 2, 2, 2});
+    const RepeatedVertexCheck t = check_repeated_vertices(tets);
+    EXPECT_EQ(t.count, 2u);
+    EXPECT_EQ(t.first, 1u);
+
+    CellArrays hexes;
+    hexes.add(CellType::hexahedron, {0, 1, 2, 3, 4, 5, 6, 7});
+    hexes.add(CellType::hexahedron, {0, 1, 2, 3, 4, 5, 6, 0});
+    EXPECT_EQ(check_repeated_vertices(hexes).count, 1u);
+    EXPECT_EQ(check_repeated_vertices(hexes).first, 1u);
+
+    CellArrays mixed;
+    mixed.add(CellType::tetrahedron, {0, 1, 2, 3});
+    mixed.add(CellType::wedge, {0, 1, 2, 3, 4, 4});
+    mixed.add_polyhedron({{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
+    mixed.add(CellType::pyramid, {0, 1, 2, 3, 0});
+    const RepeatedVertexCheck m = check_repeated_vertices(mixed);
+    EXPECT_EQ(m.count, 2u);
+    EXPECT_EQ(m.first, 1u);
+
+    EXPECT_EQ(check_repeated_vertices(CellArrays{}).count, 0u);
+    EXPECT_EQ(check_repeated_vertices(CellArrays{}).first, invalid_index);
+}

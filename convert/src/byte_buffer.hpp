@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "polyvol/convert/file_io.hpp"
+#include "polyvol/mesh/default_init.hpp"
 #include "polyvol/mesh/grid.hpp"
 #include "polyvol/mesh/huge_pages.hpp"
 
@@ -42,7 +43,8 @@ public:
         if (sink_ && bytes_.size() >= stream_chunk) flush();
         bytes_.push_back(b);
     }
-    // resize + memcpy rather than insert: GCC 12 warns falsely (-Wstringop-overflow) on the latter.
+    // resize (which leaves the new bytes unwritten) + memcpy rather than insert: GCC 12 warns
+    // falsely (-Wstringop-overflow) on the latter.
     void raw(const void* p, std::size_t n) {
         if (n == 0) return;
         if (sink_ && bytes_.size() + n > stream_chunk) {
@@ -94,8 +96,8 @@ public:
     /// Bytes held (not yet streamed).
     std::size_t size() const { return bytes_.size(); }
     /// The whole output; only for a buffer that does not stream.
-    std::vector<std::uint8_t>& bytes() { return bytes_; }
-    const std::vector<std::uint8_t>& bytes() const { return bytes_; }
+    DefaultInitVector<std::uint8_t>& bytes() { return bytes_; }
+    const DefaultInitVector<std::uint8_t>& bytes() const { return bytes_; }
 
     /// Writes everything to `path` through a temporary file.
     void write_to(const std::string& path) const {
@@ -116,7 +118,7 @@ private:
         bytes_.clear();
     }
 
-    std::vector<std::uint8_t> bytes_;
+    DefaultInitVector<std::uint8_t> bytes_;
     std::FILE* sink_ = nullptr;  ///< set while streaming
     const std::string* sink_path_ = nullptr;
 };

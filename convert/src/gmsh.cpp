@@ -24,7 +24,7 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 /// a sorted list otherwise.
 class TagMap {
 public:
-    void build(const std::vector<std::uint64_t>& tags) {
+    void build(std::span<const std::uint64_t> tags) {
         std::uint64_t max = 0;
         for (auto t : tags) max = std::max(max, t);
         dense_.clear();
@@ -95,6 +95,11 @@ private:
     template <class FailNode>
     void add_element(long type, std::uint64_t tag, const std::uint64_t* nodes, std::int32_t physical,
                      std::int32_t geometrical, FailNode&& fail_node);
+    /// m elements of one type and entity; element e has tag tag(e) and nodes nodes(e), and
+    /// fail_node(e, k, message) raises the error of its k-th node.
+    template <class Tag, class Nodes, class FailNode>
+    void add_elements(const detail::FileCellType& ft, std::size_t m, Tag&& tag, Nodes&& nodes, std::int32_t physical,
+                      std::int32_t geometrical, FailNode&& fail_node);
     /// Room for `n` more elements of `nv` vertices, grown geometrically (blocks come one by one).
     void reserve_elements(std::size_t n, std::size_t nv) {
         auto grow = [](auto& v, std::size_t more) {
@@ -113,13 +118,15 @@ private:
     int size_bytes_ = 8;
 
     std::vector<glm::dvec3> positions_;
-    std::vector<std::uint64_t> node_tags_;
+    DefaultInitVector<std::uint64_t> node_tags_;
     TagMap nodes_;
     bool have_nodes_ = false, have_elements_ = false;
     CellArrays cells_;
     std::vector<std::int32_t> physical_, geometrical_;
     std::vector<std::uint64_t> element_tags_;
-    TagMap elements_;
+    TagMap elements_;  ///< built when $ElementData needs it
+    bool elements_mapped_ = false;
+    DefaultInitVector<Index> rows_;  ///< add_elements' cells in VTK order
     std::map<int, std::int32_t> volume_physical_;  // 4.1: volume entity -> its first physical tag
     std::size_t quadratic_ = 0, skipped_ = 0;
     std::vector<FileField> fields_;
@@ -262,7 +269,7 @@ void GmshReader::read_nodes() {
         read_size(c);
         reserve_huge(positions_, n);
         reserve_huge(node_tags_, n);
-        std::vector<double> xyz;
+        DefaultInitVector<double> xyz;
         for (std::size_t b = 0; b < n_blocks; ++b) {
             const int dim = c.read<std::int32_t>("an entity dimension");
             c.read<std::int32_t>("an entity tag");
@@ -302,21 +309,33 @@ void GmshReader::add_element(long type, std::uint64_t tag, const std::uint64_t* 
         ++skipped_;
         return;
     }
-    quadratic_ += ft->quadratic;
-    Index corners[8];
-    const int nv = descriptor(ft->type).n_vertices;
-    for (int k = 0; k < nv; ++k) {
-        corners[k] = nodes_.find(nodes[k]);
-        if (corners[k] == invalid_index)
-            fail_node(static_cast<std::size_t>(k), "element " + std::to_string(tag) + " uses node " +
-                                                      std::to_string(nodes[k]) + ", which no $Nodes entry has");
+    add_elements(
+        *ft, 1, [&](std::size_t) { return tag; }, [&](std::size_t) { return nodes; }, physical, geometrical,
+        [&](std::size_t, std::size_t k, const std::string& msg) { fail_node(k, msg); });
+}
+
+template <class Tag, class Nodes, class FailNode>
+void GmshReader::add_elements(const detail::FileCellType& ft, std::size_t m, Tag&& tag, Nodes&& nodes,
+                              std::int32_t physical, std::int32_t geometrical, FailNode&& fail_node) {
+    if (ft.quadratic) quadratic_ += m;
+    const auto nv = static_cast<std::size_t>(descriptor(ft.type).n_vertices);
+    rows_.resize(m * nv);
+    for (std::size_t e = 0; e < m; ++e) {
+        const std::uint64_t* en = nodes(e);
+        Index corners[8];
+        for (std::size_t k = 0; k < nv; ++k) {
+            corners[k] = nodes_.find(en[k]);
+            if (corners[k] == invalid_index)
+                fail_node(e, k, "element " + std::to_string(tag(e)) + " uses node " + std::to_string(en[k]) +
+                                    ", which no $Nodes entry has");
+        }
+        detail::to_vtk_order(detail::vtk_from_gmsh, ft.type, corners, rows_.data() + e * nv);
+        element_tags_.push_back(tag(e));
     }
-    Index vtk[8];
-    detail::to_vtk_order(detail::vtk_from_gmsh, ft->type, corners, vtk);
-    cells_.add(ft->type, std::span<const Index>(vtk, static_cast<std::size_t>(nv)));
-    physical_.push_back(physical);
-    geometrical_.push_back(geometrical);
-    element_tags_.push_back(tag);
+    cells_.type.insert(cells_.type.end(), m, ft.type);
+    cells_.vertices.append_rows(nv, rows_);
+    physical_.insert(physical_.end(), m, physical);
+    geometrical_.insert(geometrical_.end(), m, geometrical);
 }
 
 void GmshReader::read_elements() {
@@ -403,7 +422,7 @@ void GmshReader::read_elements() {
         read_size(c);
         read_size(c);
         std::size_t total = 0;
-        std::vector<std::uint64_t> block;
+        DefaultInitVector<std::uint64_t> block;
         for (std::size_t b = 0; b < n_blocks; ++b) {
             const int dim = c.read<std::int32_t>("an entity dimension");
             const int entity = c.read<std::int32_t>("an entity tag");
@@ -417,7 +436,8 @@ void GmshReader::read_elements() {
             if (ne * per > c.remaining() / std::size_t(size_bytes_)) c.skip(ne * per * std::size_t(size_bytes_));  // fails: ends early
             const auto ph = volume_physical_.find(entity);
             const std::int32_t physical = dim == 3 && ph != volume_physical_.end() ? ph->second : 0;
-            if (detail::from_gmsh_code(type)) reserve_elements(ne, std::size_t(nn));
+            const auto ft = detail::from_gmsh_code(type);
+            if (ft) reserve_elements(ne, std::size_t(nn));
             // The block in bulk, a chunk at a time: no copy of the whole block, and the
             // file's pages go once parsed.
             constexpr std::size_t chunk = 65536;
@@ -427,16 +447,21 @@ void GmshReader::read_elements() {
                 const std::size_t at = c.offset();
                 if (size_bytes_ == 8) c.read_array<std::uint64_t>(m * per, block.data(), "an element block");
                 else c.read_array<std::uint32_t>(m * per, block.data(), "an element block");
-                for (std::size_t e = 0; e < m; ++e)
-                    add_element(type, block[e * per], block.data() + e * per + 1, physical, entity,
-                                [&](std::size_t k, const std::string& msg) { c.fail(msg, at + (e * per + 1 + k) * std::size_t(size_bytes_)); });
+                // The whole chunk at once: one type and entity.
+                if (!ft) skipped_ += m;
+                else
+                    add_elements(
+                        *ft, m, [&](std::size_t e) { return block[e * per]; },
+                        [&](std::size_t e) { return block.data() + e * per + 1; }, physical, entity,
+                        [&](std::size_t e, std::size_t k, const std::string& msg) {
+                            c.fail(msg, at + (e * per + 1 + k) * std::size_t(size_bytes_));
+                        });
                 bytes_.drop_before(c.offset());
             }
         }
         if (total != n) c.fail("element blocks hold " + std::to_string(total) + " elements; the header says " + std::to_string(n));
         tc_.seek(c.offset());
     }
-    elements_.build(element_tags_);
     expect_end("Elements");
 }
 
@@ -471,6 +496,7 @@ void GmshReader::read_data(bool on_cells) {
     const std::size_t entities = on_cells ? cells_.size() : positions_.size();
     f.n_components = static_cast<int>(nc);
     f.values.assign(entities * std::size_t(nc), nan);
+    if (on_cells && !elements_mapped_) elements_.build(element_tags_), elements_mapped_ = true;
     const TagMap& map = on_cells ? elements_ : nodes_;
     std::vector<double> v(static_cast<std::size_t>(nc));
     if (!binary_) {
@@ -553,8 +579,9 @@ public:
         const auto* ge = g.cell_properties.find<std::int32_t>("gmsh:geometrical");
         // Without physical groups the volume gets group 1: readers such as meshio need one
         // for every entity that has elements.
-        physical_ = ph ? *ph : std::vector<std::int32_t>(nc, 1);
-        geometrical_ = ge ? *ge : std::vector<std::int32_t>(nc, 1);
+        if (!ph || !ge) ones_.assign(nc, 1);
+        physical_ = ph ? std::span<const std::int32_t>(*ph) : std::span<const std::int32_t>(ones_);
+        geometrical_ = ge ? std::span<const std::int32_t>(*ge) : std::span<const std::int32_t>(ones_);
         for (CellType t : g.cells.type)
             if (t == CellType::polyhedron) throw Error("Gmsh files have no polyhedra; grid '" + g.name + "' has some", path);
         // MSH 2.2 numbers nodes and elements with int32; 4.1 uses size_t.
@@ -653,7 +680,7 @@ private:
         std::map<std::int32_t, int> uses;
         std::int32_t next = 1;
         for (auto t : geometrical_) next = std::max(next, t + 1);
-        std::vector<std::int32_t> entity(cells.size());
+        DefaultInitVector<std::int32_t> entity(cells.size());
         for (std::size_t c = 0; c < cells.size(); ++c) {
             auto key = std::pair{geometrical_[c], physical_[c]};
             auto it = entity_of.find(key);
@@ -767,7 +794,8 @@ private:
     std::string path_;
     bool binary_, v41_;
     std::vector<detail::OutField> fields_;
-    std::vector<std::int32_t> physical_, geometrical_;
+    std::vector<std::int32_t> ones_;  ///< the tags of a grid without them
+    std::span<const std::int32_t> physical_, geometrical_;  ///< the grid's tags (not copied), or ones_
     detail::ByteBuffer* b_ = nullptr;  ///< the output, while write() runs
 };
 

@@ -90,9 +90,7 @@ void write_xml(const std::string& path, std::span<const glm::dvec3> points, cons
     w.data_array<std::int64_t>(xml, "        ", "offsets", 1, offsets);
     xml += "      </Polys>\n    </Piece>\n  </PolyData>\n";
     ByteBuffer b;
-    b.text(xml);
-    w.append_section(b);
-    b.text("</VTKFile>\n");
+    w.finish(b, xml);
     b.write_to(path);
 }
 

@@ -2,6 +2,7 @@
 #include "polyvol/convert/vtk_legacy.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include <cmath>
 #include <limits>
@@ -104,8 +105,25 @@ private:
     /// Everything up to the end of the file, into the members below.
     void parse();
     void read_polydata_cells(std::string_view keyword);
+    /// n values of type t at the cursor, as T in a V (a DefaultInitVector for the reader's
+    /// own scratch arrays: nothing zeroed that is about to be read).
+    template <class T, class V = std::vector<T>>
+    V values(VType t, std::size_t n, const char* what, ArrayPos* pos = nullptr);
+    /// The same into out (out.size() values).
     template <class T>
-    std::vector<T> values(VType t, std::size_t n, const char* what, ArrayPos* pos = nullptr);
+    void values_into(VType t, std::span<T> out, const char* what, ArrayPos* pos = nullptr);
+    /// Fails before any allocation when n values cannot fit in the rest of the file.
+    void check_announced(std::size_t n, const char* what) const {
+        if (n > tc_.size() - std::min(tc_.size(), tc_.offset()))
+            tc_.fail(std::string("file ends early: ") + std::to_string(n) + " " + what + " announced");
+    }
+    /// A binary legacy cell list whose every count is the same k, read at the cursor straight
+    /// into uniform_ids_ (the ids, counts left out): false, nothing read, for any other.
+    bool read_uniform_list(std::size_t size);
+    /// The cells of such a list when they are all of one linear type with k corners and their
+    /// ids in range, moved into `cells`; otherwise false, and cell_list_ holds the list as the
+    /// file had it, for the cell-by-cell reading and its errors.
+    bool uniform_cells(CellArrays& cells);
     [[noreturn]] void fail_value(const ArrayPos& pos, std::size_t i, const std::string& msg) const;
     VType type_token() {
         const std::string_view t = tc_.token("a data type");
@@ -155,7 +173,10 @@ private:
     // Cells as in the file: either the legacy list (count, ids...) or offsets + connectivity.
     std::size_t n_cells_ = 0;
     bool have_cells_ = false;
-    std::vector<std::int32_t> cell_list_, cell_types_;
+    DefaultInitVector<std::int32_t> cell_list_, cell_types_;
+    std::vector<Index> uniform_ids_;
+    std::size_t uniform_k_ = 0;
+    Index uniform_top_ = 0;  ///< the largest id in uniform_ids_
     std::vector<std::int64_t> cell_offsets_, cell_conn_;
     ArrayPos cell_list_pos_, cell_offsets_pos_, cell_conn_pos_, cell_types_pos_;
     // Data sections.
@@ -165,13 +186,20 @@ private:
     std::vector<std::pair<std::string, double>> attributes_;
 };
 
-template <class T>
-std::vector<T> LegacyReader::values(VType t, std::size_t n, const char* what, ArrayPos* pos) {
-    if (n > tc_.size() - std::min(tc_.size(), tc_.offset()))
-        tc_.fail(std::string("file ends early: ") + std::to_string(n) + " " + what + " announced");
-    std::vector<T> out;
+template <class T, class V>
+V LegacyReader::values(VType t, std::size_t n, const char* what, ArrayPos* pos) {
+    check_announced(n, what);
+    V out;
     reserve_huge(out, n);
     out.resize(n);
+    values_into(t, std::span<T>(out), what, pos);
+    return out;
+}
+
+template <class T>
+void LegacyReader::values_into(VType t, std::span<T> out, const char* what, ArrayPos* pos) {
+    const std::size_t n = out.size();
+    check_announced(n, what);
     if (binary_) {
         if (t == VType::bit || t == VType::string)
             tc_.fail(std::string("binary ") + (t == VType::bit ? "bit" : "string") + " arrays are not supported");
@@ -193,7 +221,7 @@ std::vector<T> LegacyReader::values(VType t, std::size_t n, const char* what, Ar
         }
         tc_.seek(bc.offset());
         map_.drop_before(bc.offset());  // parsed: the array's copy is all that is needed now
-        return out;
+        return;
     }
     if (t == VType::string) tc_.fail("string arrays are not supported");
     if (pos) pos->start = tc_;
@@ -205,7 +233,6 @@ std::vector<T> LegacyReader::values(VType t, std::size_t n, const char* what, Ar
             out[i] = tc_.number<T>(what);
         }
     }
-    return out;
 }
 
 void LegacyReader::fail_value(const ArrayPos& pos, std::size_t i, const std::string& msg) const {
@@ -223,6 +250,63 @@ void LegacyReader::skip_metadata() {
         const std::string_view l = tc_.rest_of_line();
         if (l.find_first_not_of(" \t") == std::string_view::npos) break;
     }
+}
+
+bool LegacyReader::read_uniform_list(std::size_t size) {
+    const std::size_t at = tc_.offset();
+    if (n_cells_ == 0 || at > bytes_.size() || size > (bytes_.size() - at) / 4) return false;
+    const auto word = [&](std::size_t i) {
+        std::int32_t v;
+        std::memcpy(&v, bytes_.data() + at + 4 * i, 4);
+        return native_endian == Endian::big ? v : byteswap_value(v);
+    };
+    const std::int32_t k = word(0);
+    if (k < 1 || k > 64 || size != n_cells_ * (std::size_t(k) + 1)) return false;
+    const auto stride = static_cast<std::size_t>(k) + 1;
+    for (std::size_t c = 0; c < n_cells_; ++c)
+        if (word(c * stride) != k) return false;
+    const auto nk = static_cast<std::size_t>(k);
+    reserve_huge(uniform_ids_, n_cells_ * nk);
+    // A chunk of cells at a time through a small buffer, appended: the array is written
+    // once (resize would zero it first). A negative id becomes too large for the range
+    // check as an Index.
+    Index top = 0;
+    constexpr std::size_t chunk = 4096;
+    std::array<Index, chunk> ids;
+    for (std::size_t c0 = 0; c0 < n_cells_; c0 += chunk / nk) {
+        const std::size_t m = std::min(chunk / nk, n_cells_ - c0);
+        for (std::size_t c = 0; c < m; ++c)
+            for (std::size_t j = 0; j < nk; ++j)
+                top = std::max(top, ids[c * nk + j] = static_cast<Index>(word((c0 + c) * stride + 1 + j)));
+        uniform_ids_.insert(uniform_ids_.end(), ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(m * nk));
+    }
+    uniform_k_ = static_cast<std::size_t>(k);
+    uniform_top_ = top;
+    cell_list_pos_.data_offset = at, cell_list_pos_.elem = 4;
+    tc_.seek(at + 4 * size);
+    map_.drop_before(tc_.offset());
+    return true;
+}
+
+bool LegacyReader::uniform_cells(CellArrays& cells) {
+    if (uniform_ids_.empty()) return false;
+    const std::size_t k = uniform_k_;
+    const auto ft = detail::from_vtk_code(cell_types_[0]);
+    bool ok = ft && !ft->quadratic && ft->type != CellType::polyhedron && std::size_t(ft->n_nodes) == k &&
+              uniform_top_ < positions_.size();
+    for (std::size_t c = 0; ok && c < n_cells_; ++c) ok = cell_types_[c] == cell_types_[0];
+    if (ok) {
+        cells.type.assign(n_cells_, ft->type);
+        cells.vertices = RaggedArray::uniform(k, std::move(uniform_ids_));
+        return true;
+    }
+    cell_list_.resize(n_cells_ * (k + 1));
+    for (std::size_t c = 0; c < n_cells_; ++c) {
+        cell_list_[c * (k + 1)] = static_cast<std::int32_t>(k);
+        for (std::size_t j = 0; j < k; ++j) cell_list_[c * (k + 1) + 1 + j] = static_cast<std::int32_t>(uniform_ids_[c * k + j]);
+    }
+    uniform_ids_ = {};
+    return false;
 }
 
 void LegacyReader::read_cells() {
@@ -251,8 +335,8 @@ void LegacyReader::read_cells() {
             fail_value(cell_offsets_pos_, n_cells_,
                        "the last cell offset (" + std::to_string(cell_offsets_[n_cells_]) +
                            ") is not the connectivity's size " + std::to_string(size));
-    } else {
-        cell_list_ = values<std::int32_t>(VType::i32, size, "cell list", &cell_list_pos_);
+    } else if (!binary_ || polydata_ || !read_uniform_list(size)) {
+        cell_list_ = values<std::int32_t, DefaultInitVector<std::int32_t>>(VType::i32, size, "cell list", &cell_list_pos_);
     }
     have_cells_ = true;
 }
@@ -409,12 +493,13 @@ void LegacyReader::parse() {
             const VType t = type_token();
             header_done();
             ArrayPos pos;
-            const auto xyz = values<double>(t, 3 * n, "point coordinates", &pos);
-            for (std::size_t i = 0; i < xyz.size(); ++i)
-                if (!std::isfinite(xyz[i])) fail_value(pos, i, "point " + std::to_string(i / 3) + " has a non-finite coordinate");
+            check_announced(3 * n, "point coordinates");
             reserve_huge(positions_, n);
             positions_.resize(n);
-            for (std::size_t i = 0; i < n; ++i) positions_[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+            const std::span<double> xyz(n ? &positions_[0].x : nullptr, 3 * n);
+            values_into(t, xyz, "point coordinates", &pos);
+            for (std::size_t i = 0; i < xyz.size(); ++i)
+                if (!std::isfinite(xyz[i])) fail_value(pos, i, "point " + std::to_string(i / 3) + " has a non-finite coordinate");
             have_points_ = true;
         } else if (iequals(kw, "DIMENSIONS")) {
             std::array<Index, 3> d{};
@@ -428,7 +513,7 @@ void LegacyReader::parse() {
         } else if (iequals(kw, "CELL_TYPES")) {
             const std::size_t n = count_token("cell count");
             header_done();
-            cell_types_ = values<std::int32_t>(VType::i32, n, "cell types", &cell_types_pos_);
+            cell_types_ = values<std::int32_t, DefaultInitVector<std::int32_t>>(VType::i32, n, "cell types", &cell_types_pos_);
         } else if (iequals(kw, "POINT_DATA") || iequals(kw, "CELL_DATA")) {
             const bool cells = iequals(kw, "CELL_DATA");
             section_count_ = tc_.number<std::size_t>("a count");
@@ -519,8 +604,11 @@ MeshData LegacyReader::read() {
         tc_.fail("CELL_TYPES has " + std::to_string(cell_types_.size()) + " entries for " + std::to_string(n_cells_) +
                  " cells");
     CellArrays cells;
-    reserve_huge(cells.type, n_cells_);
-    reserve_huge(cells.vertices.values(), cell_offsets_.empty() ? cell_list_.size() : cell_conn_.size());
+    const bool uniform = uniform_cells(cells);
+    if (!uniform) {
+        reserve_huge(cells.type, n_cells_);
+        reserve_huge(cells.vertices.values(), cell_offsets_.empty() ? cell_list_.size() : cell_conn_.size());
+    }
     const std::size_t n_points = positions_.size();
     std::size_t quadratic = 0;
     std::size_t pos = 0;  // running position in the legacy cell list
@@ -608,8 +696,10 @@ MeshData LegacyReader::read() {
             cells.add(ft->type, row);
         }
     };
-    if (legacy_list) build(cell_list_);
-    else build(cell_conn_);
+    if (!uniform) {
+        if (legacy_list) build(cell_list_);
+        else build(cell_conn_);
+    }
     detail::note_quadratic_cells(file_, quadratic);
     cell_list_ = {}, cell_conn_ = {}, cell_offsets_ = {};  // before the fields take their memory
     MeshData m;
@@ -774,13 +864,17 @@ void write_vtk_legacy(const MeshView& g, const std::string& path, const WriteOpt
             }
             if (binary) b.byte('\n');
             b.text("CELL_TYPES " + std::to_string(cells.size()) + "\n");
-            std::vector<std::int32_t> codes(cells.size());
-            for (std::size_t c = 0; c < cells.size(); ++c) codes[c] = detail::vtk_code(cells.type[c]);
             if (binary) {
-                b.values<std::int32_t>(std::span<const std::int32_t>(codes), Endian::big);
+                // A chunk of codes at a time: no array of them all.
+                std::array<std::int32_t, 4096> codes;
+                for (std::size_t c0 = 0; c0 < cells.size(); c0 += codes.size()) {
+                    const std::size_t n = std::min(codes.size(), cells.size() - c0);
+                    for (std::size_t c = 0; c < n; ++c) codes[c] = detail::vtk_code(cells.type[c0 + c]);
+                    b.values<std::int32_t>(std::span<const std::int32_t>(codes.data(), n), Endian::big);
+                }
                 b.byte('\n');
             } else {
-                for (std::int32_t code : codes) b.number(code), b.byte('\n');
+                for (CellType t : cells.type) b.number(detail::vtk_code(t)), b.byte('\n');
             }
         }
         for (bool on_cells : {false, true}) {

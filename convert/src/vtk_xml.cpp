@@ -30,7 +30,12 @@ using detail::TextCursor;
 struct XmlNode {
     std::string name;
     std::vector<std::pair<std::string, std::string>> attrs;
-    std::string text;  ///< character data, kept for DataArray elements only
+    /// A DataArray's character data: bytes [text_begin, text_end) of the file when they are
+    /// exactly the text (no entity, CDATA section, comment or \r in it), read from there,
+    /// never copied; otherwise the text itself, in `text` (text_copied).
+    std::size_t text_begin = 0, text_end = 0;
+    bool text_copied = false;
+    std::string text;
     std::vector<std::size_t> children;
     std::uint64_t line = 0;
 
@@ -43,8 +48,9 @@ struct XmlNode {
 
 class XmlDoc {
 public:
-    XmlDoc(std::span<const std::uint8_t> bytes, const std::string& file) : file_(file) {
-        const std::string_view sv(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    XmlDoc(std::span<const std::uint8_t> bytes, const std::string& file)
+        : file_(file), bytes_(reinterpret_cast<const char*>(bytes.data()), bytes.size()) {
+        const std::string_view sv = bytes_;
         std::size_t xml_end = sv.size();
         const std::size_t ad = sv.find("<AppendedData");
         if (ad != std::string_view::npos) {
@@ -98,6 +104,11 @@ public:
             if (nodes[c].name == name) return &nodes[c];
         return nullptr;
     }
+    /// A DataArray's character data (a view into the file while its bytes are mapped).
+    std::string_view text(const XmlNode& n) const {
+        if (n.text_copied) return n.text;
+        return bytes_.substr(n.text_begin, n.text_end - n.text_begin);
+    }
 
 private:
     static void XMLCALL on_start(void* ud, const XML_Char* name, const XML_Char** atts) {
@@ -116,10 +127,25 @@ private:
         auto* d = static_cast<XmlDoc*>(ud);
         if (d->stack_.empty()) return;
         XmlNode& n = d->nodes[d->stack_.back()];
-        if (n.name == "DataArray") n.text.append(s, static_cast<std::size_t>(len));
+        if (n.name != "DataArray") return;
+        const auto at = static_cast<std::size_t>(XML_GetCurrentByteIndex(d->parser_));
+        const auto count = static_cast<std::size_t>(XML_GetCurrentByteCount(d->parser_));
+        const auto n_chars = static_cast<std::size_t>(len);
+        if (!n.text_copied) {
+            if (n.text_end == 0) n.text_begin = n.text_end = at;
+            // Still the file's own bytes, continued: only the range grows.
+            if (at == n.text_end && count == n_chars && at + count <= d->bytes_.size()) {
+                n.text_end += count;
+                return;
+            }
+            n.text.assign(d->bytes_.substr(n.text_begin, n.text_end - n.text_begin));
+            n.text_copied = true;
+        }
+        n.text.append(s, n_chars);
     }
 
     std::string file_;
+    std::string_view bytes_;  ///< the whole file
     XML_Parser parser_ = nullptr;
     std::vector<std::size_t> stack_;
 };
@@ -149,6 +175,14 @@ std::size_t xtype_size(XType t) {
     }
 }
 bool xtype_integer(XType t) { return t != XType::f32 && t != XType::f64; }
+/// Whether a file array of type t (in native byte order) already holds T's bits as
+/// static_cast would make them: the same type, or an integer of the same width (Int32 read
+/// as unsigned indices, a negative one then too large for any range check).
+template <class T>
+bool xtype_is(XType t) {
+    if constexpr (std::is_integral_v<T>) return xtype_integer(t) && xtype_size(t) == sizeof(T);
+    else return (t == XType::f64 && std::is_same_v<T, double>) || (t == XType::f32 && std::is_same_v<T, float>);
+}
 
 template <class T>
 void convert_raw(XType t, const std::uint8_t* p, std::size_t n, Endian e, T* out) {
@@ -195,9 +229,12 @@ public:
             else if (!c->empty())
                 throw Error::at_line("compressor " + *c + " is not supported (only vtkZLibDataCompressor)", file_, r.line);
         }
-        // The document holds the XML and its inline data now; only appended data is read
-        // from the file again.
-        bytes_.drop_before(doc_.appended_start == std::string::npos ? bytes_.size() : doc_.appended_start);
+        // The document holds the XML now; inline data is read from the file where it stands
+        // (and let go there once decoded), appended data from its section.
+        std::size_t keep = doc_.appended_start == std::string::npos ? bytes_.size() : doc_.appended_start;
+        for (const XmlNode& n : doc_.nodes)
+            if (!n.text_copied && n.text_end > n.text_begin) keep = std::min(keep, n.text_begin);
+        bytes_.drop_before(keep);
     }
 
     const XmlDoc& doc() const { return doc_; }
@@ -209,7 +246,17 @@ public:
 
     /// The values of a DataArray, n_values of them, converted to T.
     template <class T>
-    std::vector<T> values(const XmlNode& da, std::size_t n_values) const;
+    std::vector<T> values(const XmlNode& da, std::size_t n_values) const {
+        std::vector<T> out;
+        reserve_huge(out, n_values);
+        out.resize(n_values);
+        values_into(da, std::span<T>(out));
+        return out;
+    }
+    /// The same into `out` (out.size() values): inflated or copied straight there when the
+    /// file's type is T, converted from one raw copy otherwise.
+    template <class T>
+    void values_into(const XmlNode& da, std::span<T> out) const;
     XType type_of(const XmlNode& da) const {
         const auto* t = da.attr("type");
         if (!t) fail(da, "<DataArray> has no type");
@@ -238,10 +285,12 @@ public:
     }
 
 private:
-    /// Binary payload: header word(s), then raw or zlib blocks. `at` is the file offset of
-    /// p (appended raw data) or npos (inline: errors name the element's line).
-    void payload(const XmlNode& da, std::span<const std::uint8_t> p, std::size_t at, std::size_t n_bytes,
-                 std::vector<std::uint8_t>& out) const;
+    /// Binary payload p: header word(s), then raw or zlib blocks, of n_bytes raw bytes. `at`
+    /// is the file offset of p (appended raw data) or npos (base64: errors name the element's
+    /// line). Uncompressed: a view of the raw bytes in p. Compressed: inflated into `into`
+    /// (n_bytes), which is returned.
+    std::span<const std::uint8_t> payload(const XmlNode& da, std::span<const std::uint8_t> p, std::size_t at,
+                                          std::size_t n_bytes, std::span<std::uint8_t> into) const;
 
     MappedFile bytes_;
     std::string file_;
@@ -251,8 +300,8 @@ private:
     bool compressed_ = false;
 };
 
-void XmlReader::payload(const XmlNode& da, std::span<const std::uint8_t> p, std::size_t at, std::size_t n_bytes,
-                        std::vector<std::uint8_t>& out) const {
+std::span<const std::uint8_t> XmlReader::payload(const XmlNode& da, std::span<const std::uint8_t> p, std::size_t at,
+                                                 std::size_t n_bytes, std::span<std::uint8_t> into) const {
     auto bad = [&](const std::string& what, std::size_t local) -> void {
         if (at != std::string::npos) throw Error::at_byte(what, file_, at + local);
         fail(da, what);
@@ -268,9 +317,7 @@ void XmlReader::payload(const XmlNode& da, std::span<const std::uint8_t> p, std:
             bad("data header says " + std::to_string(n) + " bytes; " + std::to_string(n_bytes) + " expected", 0);
         if (c.remaining() < n_bytes) bad("data ends early: " + std::to_string(n_bytes) + " bytes expected, " +
                                              std::to_string(c.remaining()) + " left", c.offset());
-        out.resize(n_bytes);
-        if (n_bytes) std::memcpy(out.data(), p.data() + c.offset(), n_bytes);
-        return;
+        return p.subspan(c.offset(), n_bytes);
     }
     const std::uint64_t nb = word(), bs = word(), last = word();
     if (nb > c.remaining() / std::size_t(header_bytes_)) bad("compressed data header claims " + std::to_string(nb) + " blocks", 0);
@@ -282,8 +329,6 @@ void XmlReader::payload(const XmlNode& da, std::span<const std::uint8_t> p, std:
     std::uint64_t packed = 0;
     for (auto& s : sizes) s = word(), packed += s;
     if (total > 1040 * packed + 1024) bad("compressed data claims more bytes than zlib can produce from it", 0);
-    reserve_huge(out, n_bytes);
-    out.resize(n_bytes);
     // Where each block starts, checked; then the blocks (independent zlib streams) are
     // inflated in parallel, and the first corrupt one is reported.
     std::vector<std::size_t> starts(nb);
@@ -296,26 +341,27 @@ void XmlReader::payload(const XmlNode& da, std::span<const std::uint8_t> p, std:
     std::atomic<std::size_t> first_bad{nb};
     tbb::parallel_for(std::size_t(0), std::size_t(nb), [&](std::size_t b) {
         const std::size_t dst = b * bs, raw = b + 1 == nb ? n_bytes - dst : bs;
-        if (!detail::zlib_uncompress(p.subspan(starts[b], sizes[b]), std::span(out).subspan(dst, raw))) {
+        if (!detail::zlib_uncompress(p.subspan(starts[b], sizes[b]), into.subspan(dst, raw))) {
             std::size_t seen = first_bad.load();
             while (b < seen && !first_bad.compare_exchange_weak(seen, b)) {}
         }
     });
     if (const std::size_t b = first_bad.load(); b < nb) bad("corrupt zlib data in block " + std::to_string(b), starts[b]);
+    return into.first(n_bytes);
 }
 
 template <class T>
-std::vector<T> XmlReader::values(const XmlNode& da, std::size_t n) const {
+void XmlReader::values_into(const XmlNode& da, std::span<T> out) const {
+    const std::size_t n = out.size();
     const XType t = type_of(da);
     const std::string* format = da.attr("format");
     if (!format) fail(da, "<DataArray> has no format");
-    std::vector<T> out;
     if (*format == "ascii") {
+        const std::string_view text = doc_.text(da);
         // Each value takes a character at least: a larger count is a lie, not an allocation.
-        if (n > da.text.size()) fail(da, std::to_string(n) + " values expected; the DataArray's text is too short");
-        out.resize(n);
-        const auto* p = reinterpret_cast<const std::uint8_t*>(da.text.data());
-        TextCursor tc(std::span<const std::uint8_t>(p, da.text.size()), file_);
+        if (n > text.size()) fail(da, std::to_string(n) + " values expected; the DataArray's text is too short");
+        const auto* p = reinterpret_cast<const std::uint8_t*>(text.data());
+        TextCursor tc(std::span<const std::uint8_t>(p, text.size()), file_);
         try {
             for (std::size_t i = 0; i < n; ++i) {
                 if constexpr (std::is_integral_v<T>) {
@@ -329,17 +375,25 @@ std::vector<T> XmlReader::values(const XmlNode& da, std::size_t n) const {
         } catch (const Error& e) {
             throw Error::at_line(e.message() + " in DataArray", file_, da.line + e.position() - 1);
         }
-        return out;
+        return;
     }
     const std::size_t elem = xtype_size(t);
     if (n > std::numeric_limits<std::size_t>::max() / elem) fail(da, "array too large");
-    std::vector<std::uint8_t> raw;
-    if (*format == "binary") {
-        std::vector<std::uint8_t> decoded;
+    // The payload: base64 decoded (inline, or an appended base64 section), or a view of the
+    // appended raw section. Inline text is decoded from the file's own bytes.
+    DefaultInitVector<std::uint8_t> decoded;
+    std::span<const std::uint8_t> p;
+    std::size_t at = std::string::npos;
+    const auto decode = [&](std::string_view text, auto&& on_bad) {
         std::size_t bad_at = 0;
-        if (!detail::base64_decode(da.text, decoded, bad_at))
+        if (!detail::base64_decode(text, decoded, bad_at)) on_bad(bad_at);
+        p = decoded;
+    };
+    if (*format == "binary") {
+        decode(doc_.text(da), [&](std::size_t bad_at) {
             fail(da, "bad base64 data at character " + std::to_string(bad_at) + " of the DataArray");
-        payload(da, decoded, std::string::npos, n * elem, raw);
+        });
+        if (!da.text_copied) bytes_.drop(da.text_begin, da.text_end);
     } else if (*format == "appended") {
         if (doc_.appended_start == std::string::npos) fail(da, "format=\"appended\" but the file has no <AppendedData>");
         const std::uint64_t off = parse_count(da, "offset", file_);
@@ -357,22 +411,27 @@ std::vector<T> XmlReader::values(const XmlNode& da, std::size_t n) const {
                     if (TextCursor::parse(std::string_view(*other.attr("offset")), o) && base + o > from)
                         to = std::min<std::size_t>(to, base + static_cast<std::size_t>(o));
                 }
-            std::vector<std::uint8_t> decoded;
-            std::size_t bad_at = 0;
-            const std::string_view text(reinterpret_cast<const char*>(bytes_.data()) + from, to - from);
-            if (!detail::base64_decode(text, decoded, bad_at))
-                throw Error::at_byte("bad base64 appended data", file_, from + bad_at);
-            payload(da, decoded, std::string::npos, n * elem, raw);
+            decode(std::string_view(reinterpret_cast<const char*>(bytes_.data()) + from, to - from),
+                   [&](std::size_t bad_at) { throw Error::at_byte("bad base64 appended data", file_, from + bad_at); });
         } else {
-            payload(da, std::span<const std::uint8_t>(bytes_).subspan(from, doc_.appended_end - from), from, n * elem, raw);
+            p = std::span<const std::uint8_t>(bytes_).subspan(from, doc_.appended_end - from);
+            at = from;
         }
     } else {
         fail(da, "unknown DataArray format \"" + *format + "\"");
     }
-    reserve_huge(out, n);
-    out.resize(n);
+    const std::size_t n_bytes = n * elem;
+    if (xtype_is<T>(t) && endian_ == native_endian) {
+        // The file's array is T already: inflated, or copied, straight into out.
+        const std::span<std::uint8_t> dst(reinterpret_cast<std::uint8_t*>(out.data()), n_bytes);
+        const auto raw = payload(da, p, at, n_bytes, dst);
+        if (raw.data() != dst.data() && n_bytes) std::memcpy(dst.data(), raw.data(), n_bytes);
+        return;
+    }
+    DefaultInitVector<std::uint8_t> inflated;
+    if (compressed_) inflated.resize(n_bytes), advise_huge_pages(inflated.data(), n_bytes);
+    const auto raw = payload(da, p, at, n_bytes, inflated);
     convert_raw(t, raw.data(), n, endian_, out.data());
-    return out;
 }
 
 const XmlNode* named_array(const XmlDoc& doc, const XmlNode& parent, std::string_view name) {
@@ -393,13 +452,13 @@ std::vector<glm::dvec3> read_points(const XmlReader& r, const XmlNode& piece, st
     if (arrays.empty()) r.fail(*pts, "<Points> has no DataArray");
     const XmlNode& da = *arrays[0];
     if (r.components(da) != 3) r.fail(da, "points need NumberOfComponents=\"3\"");
-    const auto xyz = r.values<double>(da, 3 * n);
-    std::vector<glm::dvec3> p(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        p[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
-        if (!std::isfinite(xyz[3 * i]) || !std::isfinite(xyz[3 * i + 1]) || !std::isfinite(xyz[3 * i + 2]))
+    std::vector<glm::dvec3> p;
+    reserve_huge(p, n);
+    p.resize(n);
+    r.values_into(da, std::span<double>(n ? &p[0].x : nullptr, 3 * n));
+    for (std::size_t i = 0; i < n; ++i)
+        if (!std::isfinite(p[i].x) || !std::isfinite(p[i].y) || !std::isfinite(p[i].z))
             r.fail(da, "point " + std::to_string(i) + " has a non-finite coordinate");
-    }
     return p;
 }
 
@@ -455,6 +514,26 @@ std::vector<FileField> join_fields(std::vector<std::vector<FileField>>& pieces, 
     return out;
 }
 
+/// Cells all of one linear, non-polyhedral type with 32-bit connectivity in range, read
+/// straight into `cells` (empty): false, with `cells` untouched, for anything else.
+bool read_uniform_cells(const XmlReader& r, const XmlNode& conn_n, std::span<const std::int64_t> types,
+                        std::span<const std::int64_t> offsets, std::uint64_t n_points, CellArrays& cells) {
+    const XType t = r.type_of(conn_n);
+    if (types.empty() || !xtype_integer(t) || xtype_size(t) != sizeof(Index)) return false;
+    const auto ft = detail::from_vtk_code(types[0]);
+    if (!ft || ft->quadratic || ft->type == CellType::polyhedron) return false;
+    const auto stride = static_cast<std::size_t>(ft->n_nodes);
+    for (std::size_t c = 0; c < types.size(); ++c)
+        if (types[c] != types[0] || offsets[c + 1] != std::int64_t((c + 1) * stride)) return false;
+    auto ids = r.values<Index>(conn_n, types.size() * stride);
+    Index top = 0;
+    for (Index v : ids) top = std::max(top, v);
+    if (!ids.empty() && top >= n_points) return false;
+    cells.type.assign(types.size(), ft->type);
+    cells.vertices = RaggedArray::uniform(stride, std::move(ids));
+    return true;
+}
+
 MeshData read_unstructured(const XmlReader& r) {
     const XmlDoc& doc = r.doc();
     const XmlNode* grid = doc.child(doc.root(), "UnstructuredGrid");
@@ -472,7 +551,8 @@ MeshData read_unstructured(const XmlReader& r) {
         const std::size_t base = positions.size();
         if (base + np >= invalid_index) r.fail(*piece, "too many points");
         auto p = read_points(r, *piece, static_cast<std::size_t>(np));
-        positions.insert(positions.end(), p.begin(), p.end());
+        if (positions.empty()) positions = std::move(p);
+        else positions.insert(positions.end(), p.begin(), p.end());
 
         const XmlNode* cn = doc.child(*piece, "Cells");
         if (!cn && nc) r.fail(*piece, "<Piece> has no <Cells>");
@@ -491,62 +571,67 @@ MeshData read_unstructured(const XmlReader& r) {
             for (std::size_t c = 0; c < nc; ++c)
                 if (offsets[c + 1] < offsets[c]) r.fail(*off_n, "cell offsets decrease at cell " + std::to_string(c));
             if (offsets[0] != 0 || n_conn < 0) r.fail(*off_n, "bad cell offsets");
-            const auto conn = r.values<std::int64_t>(*conn_n, static_cast<std::size_t>(n_conn));
-            reserve_huge(cells.type, cells.type.size() + nc);
-            reserve_huge(cells.vertices.values(), cells.vertices.values().size() + conn.size());
-            const XmlNode* faces_n = named_array(doc, *cn, "faces");
-            const XmlNode* faceoff_n = named_array(doc, *cn, "faceoffsets");
-            std::vector<std::int64_t> faces, faceoffsets;
-            if (faces_n && faceoff_n) {
-                faceoffsets = r.values<std::int64_t>(*faceoff_n, static_cast<std::size_t>(nc));
-                std::int64_t n_faces = 0;
-                for (auto o : faceoffsets) n_faces = std::max(n_faces, o);
-                faces = r.values<std::int64_t>(*faces_n, static_cast<std::size_t>(n_faces));
-            }
-            std::int64_t face_start = 0;
-            for (std::size_t c = 0; c < nc; ++c) {
-                const auto ft = detail::from_vtk_code(types[c]);
-                if (!ft)
-                    r.fail(*types_n, "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types[c]) +
-                                         ", which is no volume cell polyvol reads (10, 12, 13, 14, 42; quadratic 24-27, 29, 32)");
-                auto id = [&](std::int64_t v, const XmlNode& where) {
-                    if (v < 0 || std::uint64_t(v) >= np)
-                        r.fail(where, "cell " + std::to_string(c) + " uses point " + std::to_string(v) + " of only " +
-                                          std::to_string(np));
-                    return static_cast<Index>(base + static_cast<std::size_t>(v));
-                };
-                const std::size_t b = static_cast<std::size_t>(offsets[c]);
-                const std::size_t count = static_cast<std::size_t>(offsets[c + 1] - offsets[c]);
-                if (ft->type == CellType::polyhedron) {
-                    if (faceoffsets.empty() || faceoffsets[c] < 0) r.fail(*cn, "polyhedron " + std::to_string(c) + " without faces");
-                    // faceoffsets[c] is the end of this cell's face list; it starts where the
-                    // previous polyhedron's ended.
-                    std::size_t q = static_cast<std::size_t>(face_start);
-                    const std::size_t end = static_cast<std::size_t>(faceoffsets[c]);
-                    face_start = faceoffsets[c];
-                    if (q >= end || end > faces.size()) r.fail(*faces_n, "polyhedron " + std::to_string(c) + " has a bad face list");
-                    const std::int64_t nf = faces[q++];
-                    poly_faces.clear();
-                    for (std::int64_t f = 0; f < nf; ++f) {
-                        if (q >= end || faces[q] < 3 || std::size_t(faces[q]) > end - q - 1)
-                            r.fail(*faces_n, "polyhedron " + std::to_string(c) + " face " + std::to_string(f) + " overruns its list");
-                        const std::size_t nv = static_cast<std::size_t>(faces[q++]);
-                        std::vector<Index> face(nv);
-                        for (std::size_t k = 0; k < nv; ++k) face[k] = id(faces[q + k], *faces_n);
-                        q += nv;
-                        poly_faces.push_back(std::move(face));
-                    }
-                    cells.add_polyhedron(poly_faces);
-                    continue;
+            // One piece of cells of one linear type, 32-bit ids: the file's connectivity is
+            // the cell array itself. Anything else (or a bad index: it is reported there)
+            // goes cell by cell.
+            if (cells.size() != 0 || !read_uniform_cells(r, *conn_n, types, offsets, np, cells)) {
+                const auto conn = r.values<std::int64_t>(*conn_n, static_cast<std::size_t>(n_conn));
+                reserve_huge(cells.type, cells.type.size() + nc);
+                reserve_huge(cells.vertices.values(), cells.vertices.values().size() + conn.size());
+                const XmlNode* faces_n = named_array(doc, *cn, "faces");
+                const XmlNode* faceoff_n = named_array(doc, *cn, "faceoffsets");
+                std::vector<std::int64_t> faces, faceoffsets;
+                if (faces_n && faceoff_n) {
+                    faceoffsets = r.values<std::int64_t>(*faceoff_n, static_cast<std::size_t>(nc));
+                    std::int64_t n_faces = 0;
+                    for (auto o : faceoffsets) n_faces = std::max(n_faces, o);
+                    faces = r.values<std::int64_t>(*faces_n, static_cast<std::size_t>(n_faces));
                 }
-                if (count != std::size_t(ft->n_nodes))
-                    r.fail(*conn_n, "cell " + std::to_string(c) + " of VTK type " + std::to_string(types[c]) + " has " +
-                                        std::to_string(count) + " points, not " + std::to_string(ft->n_nodes));
-                quadratic += ft->quadratic;
-                const int nv = descriptor(ft->type).n_vertices;
-                row.resize(static_cast<std::size_t>(nv));
-                for (int k = 0; k < nv; ++k) row[k] = id(conn[b + static_cast<std::size_t>(k)], *conn_n);
-                cells.add(ft->type, row);
+                std::int64_t face_start = 0;
+                for (std::size_t c = 0; c < nc; ++c) {
+                    const auto ft = detail::from_vtk_code(types[c]);
+                    if (!ft)
+                        r.fail(*types_n, "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types[c]) +
+                                             ", which is no volume cell polyvol reads (10, 12, 13, 14, 42; quadratic 24-27, 29, 32)");
+                    auto id = [&](std::int64_t v, const XmlNode& where) {
+                        if (v < 0 || std::uint64_t(v) >= np)
+                            r.fail(where, "cell " + std::to_string(c) + " uses point " + std::to_string(v) + " of only " +
+                                              std::to_string(np));
+                        return static_cast<Index>(base + static_cast<std::size_t>(v));
+                    };
+                    const std::size_t b = static_cast<std::size_t>(offsets[c]);
+                    const std::size_t count = static_cast<std::size_t>(offsets[c + 1] - offsets[c]);
+                    if (ft->type == CellType::polyhedron) {
+                        if (faceoffsets.empty() || faceoffsets[c] < 0) r.fail(*cn, "polyhedron " + std::to_string(c) + " without faces");
+                        // faceoffsets[c] is the end of this cell's face list; it starts where the
+                        // previous polyhedron's ended.
+                        std::size_t q = static_cast<std::size_t>(face_start);
+                        const std::size_t end = static_cast<std::size_t>(faceoffsets[c]);
+                        face_start = faceoffsets[c];
+                        if (q >= end || end > faces.size()) r.fail(*faces_n, "polyhedron " + std::to_string(c) + " has a bad face list");
+                        const std::int64_t nf = faces[q++];
+                        poly_faces.clear();
+                        for (std::int64_t f = 0; f < nf; ++f) {
+                            if (q >= end || faces[q] < 3 || std::size_t(faces[q]) > end - q - 1)
+                                r.fail(*faces_n, "polyhedron " + std::to_string(c) + " face " + std::to_string(f) + " overruns its list");
+                            const std::size_t nv = static_cast<std::size_t>(faces[q++]);
+                            std::vector<Index> face(nv);
+                            for (std::size_t k = 0; k < nv; ++k) face[k] = id(faces[q + k], *faces_n);
+                            q += nv;
+                            poly_faces.push_back(std::move(face));
+                        }
+                        cells.add_polyhedron(poly_faces);
+                        continue;
+                    }
+                    if (count != std::size_t(ft->n_nodes))
+                        r.fail(*conn_n, "cell " + std::to_string(c) + " of VTK type " + std::to_string(types[c]) + " has " +
+                                            std::to_string(count) + " points, not " + std::to_string(ft->n_nodes));
+                    quadratic += ft->quadratic;
+                    const int nv = descriptor(ft->type).n_vertices;
+                    row.resize(static_cast<std::size_t>(nv));
+                    for (int k = 0; k < nv; ++k) row[k] = id(conn[b + static_cast<std::size_t>(k)], *conn_n);
+                    cells.add(ft->type, row);
+                }
             }
         }
         std::vector<FileField> fields;
@@ -682,12 +767,8 @@ void write_arrays(detail::VtkXmlDataWriter& w, std::string& xml, const std::vect
 void write_field_data(detail::VtkXmlDataWriter& w, std::string& xml, const MeshView& g) {
     if (g.attributes.empty()) return;
     xml += "    <FieldData>\n";
-    for (const auto& [name, v] : g.attributes) {
-        std::string one;
-        w.data_array<double>(one, "      ", name, 1, std::span(&v, 1));
-        one.insert(one.find(" NumberOfComponents"), " NumberOfTuples=\"1\"");
-        xml += one;
-    }
+    for (const auto& [name, v] : g.attributes)
+        w.data_array<double>(xml, "      ", name, 1, std::span(&v, 1), " NumberOfTuples=\"1\"");
     xml += "    </FieldData>\n";
 }
 
@@ -699,12 +780,7 @@ void write_points(detail::VtkXmlDataWriter& w, std::string& xml, const MeshView&
 }
 
 void finish(detail::VtkXmlDataWriter& w, std::string& xml, const std::string& path) {
-    detail::ByteBuffer::stream_to(path, [&](detail::ByteBuffer& b) {
-        b.text(xml);
-        xml = {};
-        w.append_section(b);
-        b.text("</VTKFile>\n");
-    });
+    detail::ByteBuffer::stream_to(path, [&](detail::ByteBuffer& b) { w.finish(b, xml); });
 }
 
 }  // namespace
@@ -775,7 +851,7 @@ void write_vtu(const MeshView& g, const std::string& path, const WriteOptions& o
     write_arrays(w, xml, fields, false);
     write_arrays(w, xml, fields, true);
     write_points(w, xml, g);
-    std::vector<std::uint8_t> types(cells.size());
+    DefaultInitVector<std::uint8_t> types(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) types[c] = static_cast<std::uint8_t>(detail::vtk_code(cells.type[c]));
     std::vector<std::int64_t> faces, faceoffsets;
     const bool has_poly = !cells.polyhedron_face_count.empty();
@@ -801,7 +877,7 @@ void write_vtu(const MeshView& g, const std::string& path, const WriteOptions& o
     // compress; VTK and meshio read either), Int64 otherwise.
     const std::vector<Index>& ids = cells.vertices.values();
     const auto write_cells = [&]<class I>() {
-        std::vector<I> offsets(cells.size());
+        DefaultInitVector<I> offsets(cells.size());
         for (std::size_t c = 0; c < cells.size(); ++c)
             offsets[c] = static_cast<I>(cells.vertices.row_begin(c) + cells.vertices.row_size(c));
         if constexpr (std::is_same_v<I, std::int32_t>) {
@@ -856,21 +932,40 @@ void write_vtm(std::span<const MeshView> grids, const std::string& path, const W
     const std::string stem = p.stem().string();
     const std::filesystem::path dir = p.parent_path() / stem;
     std::error_code ec;
+    const bool had_dir = std::filesystem::exists(dir, ec);
     std::filesystem::create_directories(dir, ec);
     if (ec) throw Error("cannot create the block directory " + dir.string() + ": " + ec.message(), path);
     std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\">\n"
                       "  <vtkMultiBlockDataSet>\n";
-    for (std::size_t i = 0; i < grids.size(); ++i) {
-        const MeshView& g = grids[i];
-        std::string safe = g.name;
-        for (char& c : safe)
-            if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
-        const bool block = g.is_complete_block();
-        const std::string file = std::to_string(i) + "_" + safe + (block ? ".vts" : ".vtu");
-        if (block) write_vts(g, (dir / file).string(), options);
-        else write_vtu(g, (dir / file).string(), options);
-        xml += "    <DataSet index=\"" + std::to_string(i) + "\" name=\"" + detail::VtkXmlDataWriter::escape(g.name) +
-               "\" file=\"" + detail::VtkXmlDataWriter::escape(stem + "/" + file) + "\"/>\n";
+    // Every block goes to a ".part" file first and all are renamed once all are written: a
+    // failed block leaves no block of this write behind (nor a directory made for it).
+    std::vector<std::pair<std::filesystem::path, std::filesystem::path>> parts;  // (written, final)
+    const auto discard = [&] {
+        for (const auto& [part, final_path] : parts) std::filesystem::remove(part, ec);
+        if (!had_dir) std::filesystem::remove(dir, ec);  // only when empty
+    };
+    try {
+        for (std::size_t i = 0; i < grids.size(); ++i) {
+            const MeshView& g = grids[i];
+            std::string safe = g.name;
+            for (char& c : safe)
+                if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+            const bool block = g.is_complete_block();
+            const std::string file = std::to_string(i) + "_" + safe + (block ? ".vts" : ".vtu");
+            const std::filesystem::path part = dir / (file + ".part");
+            if (block) write_vts(g, part.string(), options);
+            else write_vtu(g, part.string(), options);
+            parts.emplace_back(part, dir / file);
+            xml += "    <DataSet index=\"" + std::to_string(i) + "\" name=\"" + detail::VtkXmlDataWriter::escape(g.name) +
+                   "\" file=\"" + detail::VtkXmlDataWriter::escape(stem + "/" + file) + "\"/>\n";
+        }
+        for (const auto& [part, final_path] : parts) {
+            std::filesystem::rename(part, final_path, ec);
+            if (ec) throw Error("cannot rename " + part.string() + " to " + final_path.string() + ": " + ec.message(), path);
+        }
+    } catch (...) {
+        discard();
+        throw;
     }
     xml += "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
     detail::ByteBuffer b;

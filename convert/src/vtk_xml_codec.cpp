@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "vtk_xml_codec.hpp"
 
+#include <libdeflate.h>
 #include <tbb/parallel_for.h>
-#include <zlib.h>
 
 #include <algorithm>
+#include <array>
+#include <cstring>
+#include <memory>
 
 namespace polyvol::detail {
 
@@ -12,85 +15,146 @@ namespace {
 constexpr char b64_alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 constexpr std::size_t zlib_block = 32768;  // VTK's default block size
 
-int b64_value(char c) {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    return -1;
+// Value of each character in the alphabet; -1 for every other (whitespace, '=', ...).
+constexpr std::array<std::int8_t, 256> b64_values = [] {
+    std::array<std::int8_t, 256> t{};
+    t.fill(-1);
+    for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(b64_alphabet[i])] = static_cast<std::int8_t>(i);
+    return t;
+}();
+
+/// Encodes n bytes (whole groups of 3, but for a run's last) into text; returns its length.
+std::size_t base64_groups(const std::uint8_t* in, std::size_t n, char* out) {
+    char* o = out;
+    std::size_t i = 0;
+    for (; i + 3 <= n; i += 3) {
+        const std::uint32_t v = (std::uint32_t(in[i]) << 16) | (std::uint32_t(in[i + 1]) << 8) | in[i + 2];
+        *o++ = b64_alphabet[(v >> 18) & 63];
+        *o++ = b64_alphabet[(v >> 12) & 63];
+        *o++ = b64_alphabet[(v >> 6) & 63];
+        *o++ = b64_alphabet[v & 63];
+    }
+    if (i < n) {
+        const bool two = i + 1 < n;
+        const std::uint32_t v = (std::uint32_t(in[i]) << 16) | (two ? std::uint32_t(in[i + 1]) << 8 : 0u);
+        *o++ = b64_alphabet[(v >> 18) & 63];
+        *o++ = b64_alphabet[(v >> 12) & 63];
+        *o++ = two ? b64_alphabet[(v >> 6) & 63] : '=';
+        *o++ = '=';
+    }
+    return static_cast<std::size_t>(o - out);
 }
 }  // namespace
 
-void base64_encode(std::span<const std::uint8_t> in, std::string& out) {
-    out.reserve(out.size() + (in.size() + 2) / 3 * 4);
-    std::size_t i = 0;
-    for (; i + 3 <= in.size(); i += 3) {
-        const std::uint32_t v = (std::uint32_t(in[i]) << 16) | (std::uint32_t(in[i + 1]) << 8) | in[i + 2];
-        out += b64_alphabet[(v >> 18) & 63];
-        out += b64_alphabet[(v >> 12) & 63];
-        out += b64_alphabet[(v >> 6) & 63];
-        out += b64_alphabet[v & 63];
+void base64_encode(std::span<const std::span<const std::uint8_t>> parts, ByteBuffer& out) {
+    // The parts are gathered a chunk at a time, so one run crosses their borders unpadded.
+    constexpr std::size_t chunk = 3 * 4096;
+    std::uint8_t in[chunk];
+    char text[chunk / 3 * 4];
+    std::size_t have = 0;
+    for (std::span<const std::uint8_t> part : parts) {
+        while (!part.empty()) {
+            const std::size_t k = std::min(chunk - have, part.size());
+            std::memcpy(in + have, part.data(), k);
+            have += k;
+            part = part.subspan(k);
+            if (have == chunk) out.raw(text, base64_groups(in, chunk, text)), have = 0;
+        }
     }
-    if (i < in.size()) {
-        const bool two = i + 1 < in.size();
-        const std::uint32_t v = (std::uint32_t(in[i]) << 16) | (two ? std::uint32_t(in[i + 1]) << 8 : 0u);
-        out += b64_alphabet[(v >> 18) & 63];
-        out += b64_alphabet[(v >> 12) & 63];
-        out += two ? b64_alphabet[(v >> 6) & 63] : '=';
-        out += '=';
-    }
+    out.raw(text, base64_groups(in, have, text));
 }
 
-bool base64_decode(std::string_view in, std::vector<std::uint8_t>& out, std::size_t& bad_at) {
+bool base64_decode(std::string_view in, DefaultInitVector<std::uint8_t>& out, std::size_t& bad_at) {
+    const std::size_t old = out.size();
+    out.resize(old + in.size() / 4 * 3 + 3);
+    std::uint8_t* o = out.data() + old;
+    const auto* s = reinterpret_cast<const unsigned char*>(in.data());
+    const std::size_t len = in.size();
     std::uint32_t acc = 0;
     int n = 0, pad = 0;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-        const char c = in[i];
-        if (c == ' ' || c == '\n' || c == '\r' || c == '\t') continue;
-        if (c == '=') {
+    for (std::size_t i = 0; i < len; ++i) {
+        if (n == 0 && pad == 0) {
+            // Whole groups of four alphabet characters: the bulk of any array.
+            while (i + 4 <= len) {
+                const int a = b64_values[s[i]], b = b64_values[s[i + 1]], c = b64_values[s[i + 2]],
+                          d = b64_values[s[i + 3]];
+                if ((a | b | c | d) < 0) break;
+                const auto v = (std::uint32_t(a) << 18) | (std::uint32_t(b) << 12) | (std::uint32_t(c) << 6) |
+                               std::uint32_t(d);
+                o[0] = std::uint8_t(v >> 16), o[1] = std::uint8_t(v >> 8), o[2] = std::uint8_t(v);
+                o += 3, i += 4;
+            }
+            if (i >= len) break;
+        }
+        const unsigned char ch = s[i];
+        if (ch == ' ' || ch == '\n' || ch == '\r' || ch == '\t') continue;
+        if (ch == '=') {
             // Padding ends a group; VTK's compressed arrays join separately padded groups.
-            if (n < 2) return bad_at = i, false;
+            if (n < 2) return out.resize(old), bad_at = i, false;
             ++pad;
             if (n + pad == 4) {
                 acc <<= 6 * (4 - n);
-                out.push_back(std::uint8_t(acc >> 16));
-                if (n == 3) out.push_back(std::uint8_t(acc >> 8));
+                *o++ = std::uint8_t(acc >> 16);
+                if (n == 3) *o++ = std::uint8_t(acc >> 8);
                 acc = 0, n = 0, pad = 0;
             }
             continue;
         }
-        const int v = b64_value(c);
-        if (v < 0 || pad > 0) return bad_at = i, false;
+        const int v = b64_values[ch];
+        if (v < 0 || pad > 0) return out.resize(old), bad_at = i, false;
         acc = (acc << 6) | std::uint32_t(v);
         if (++n == 4) {
-            out.push_back(std::uint8_t(acc >> 16));
-            out.push_back(std::uint8_t(acc >> 8));
-            out.push_back(std::uint8_t(acc));
+            o[0] = std::uint8_t(acc >> 16), o[1] = std::uint8_t(acc >> 8), o[2] = std::uint8_t(acc);
+            o += 3;
             acc = 0, n = 0;
         }
     }
-    if (n != 0 || pad != 0) return bad_at = in.size(), false;
+    out.resize(static_cast<std::size_t>(o - out.data()));
+    if (n != 0 || pad != 0) return bad_at = len, false;
     return true;
 }
 
-std::vector<std::uint8_t> zlib_compress(std::span<const std::uint8_t> in) {
-    uLongf n = compressBound(static_cast<uLong>(in.size()));
-    std::vector<std::uint8_t> out(n);
-    if (compress2(out.data(), &n, in.data(), static_cast<uLong>(in.size()), 6) != Z_OK)
-        throw Error("zlib compression failed");
-    out.resize(n);
-    return out;
+namespace {
+struct CompressorDeleter {
+    void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+};
+struct DecompressorDeleter {
+    void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+};
+}  // namespace
+
+std::vector<std::uint8_t> zlib_compress(std::span<const std::uint8_t> in, int level) {
+    // libdeflate's compressors are not thread-safe: one per thread (TBB's workers live on),
+    // made again only when the level changes.
+    thread_local std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor;
+    thread_local int compressor_level = -1;
+    thread_local std::vector<std::uint8_t> scratch;
+    if (level < 0 || level > 12) throw Error("zlib compression level must be 0 to 12, not " + std::to_string(level));
+    if (!compressor || compressor_level != level) {
+        compressor.reset(libdeflate_alloc_compressor(level));
+        if (!compressor) throw Error("out of memory for a zlib compressor");
+        compressor_level = level;
+    }
+    scratch.resize(libdeflate_zlib_compress_bound(compressor.get(), in.size()));
+    const std::size_t n = libdeflate_zlib_compress(compressor.get(), in.data(), in.size(), scratch.data(), scratch.size());
+    if (n == 0) throw Error("zlib compression failed");
+    return {scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n)};
 }
 
 bool zlib_uncompress(std::span<const std::uint8_t> in, std::span<std::uint8_t> out) {
-    uLongf n = static_cast<uLongf>(out.size());
-    const int rc = uncompress(out.data(), &n, in.data(), static_cast<uLong>(in.size()));
-    return rc == Z_OK && n == out.size();
+    thread_local std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> decompressor;
+    if (!decompressor) {
+        decompressor.reset(libdeflate_alloc_decompressor());
+        if (!decompressor) throw Error("out of memory for a zlib decompressor");
+    }
+    // No actual-size pointer: anything but exactly out.size() bytes is LIBDEFLATE_SHORT_OUTPUT.
+    return libdeflate_zlib_decompress(decompressor.get(), in.data(), in.size(), out.data(), out.size(), nullptr) ==
+           LIBDEFLATE_SUCCESS;
 }
 
 VtkXmlDataWriter::VtkXmlDataWriter(const WriteOptions& o)
-    : encoding_(o.encoding), appended_(o.vtk_appended), header_bytes_(o.vtk_header_bytes) {
+    : encoding_(o.encoding), appended_mode_(o.vtk_appended), header_bytes_(o.vtk_header_bytes), level_(o.compression_level) {
+    if (level_ < 0 || level_ > 12) throw Error("zlib compression level must be 0 to 12, not " + std::to_string(level_));
     if (header_bytes_ != 4 && header_bytes_ != 8)
         throw Error("VTK XML header size must be 4 or 8 bytes, not " + std::to_string(header_bytes_));
 }
@@ -128,45 +192,60 @@ void VtkXmlDataWriter::put_header_word(std::uint64_t v, std::vector<std::uint8_t
     }
 }
 
-void VtkXmlDataWriter::encode(std::span<const std::uint8_t> raw, std::vector<std::uint8_t>& out) const {
+std::size_t VtkXmlDataWriter::Encoded::size() const {
+    std::size_t n = header.size();
+    for (const auto& b : blocks) n += b.size();
+    return n;
+}
+
+std::vector<std::span<const std::uint8_t>> VtkXmlDataWriter::Encoded::parts() const {
+    std::vector<std::span<const std::uint8_t>> p{header};
+    p.insert(p.end(), blocks.begin(), blocks.end());
+    return p;
+}
+
+VtkXmlDataWriter::Encoded VtkXmlDataWriter::encode(std::span<const std::uint8_t> raw) const {
+    Encoded e;
     if (encoding_ != Encoding::compressed) {
-        put_header_word(raw.size(), out);
-        out.insert(out.end(), raw.begin(), raw.end());
-        return;
+        put_header_word(raw.size(), e.header);
+        e.blocks.emplace_back(raw.begin(), raw.end());
+        return e;
     }
     const std::size_t nb = (raw.size() + zlib_block - 1) / zlib_block;
-    // The blocks are independent zlib streams: compressed in parallel, written in order.
-    std::vector<std::vector<std::uint8_t>> blocks(nb);
+    // The blocks are independent zlib streams: compressed in parallel, kept apart, written
+    // in order.
+    e.blocks.resize(nb);
     tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
-        blocks[b] = zlib_compress(raw.subspan(b * zlib_block, std::min(zlib_block, raw.size() - b * zlib_block)));
+        e.blocks[b] = zlib_compress(raw.subspan(b * zlib_block, std::min(zlib_block, raw.size() - b * zlib_block)), level_);
     });
-    put_header_word(nb, out);
-    put_header_word(zlib_block, out);
-    put_header_word(nb == 0 ? 0 : raw.size() - (nb - 1) * zlib_block, out);
-    for (const auto& b : blocks) put_header_word(b.size(), out);
-    for (const auto& b : blocks) out.insert(out.end(), b.begin(), b.end());
+    put_header_word(nb, e.header);
+    put_header_word(zlib_block, e.header);
+    put_header_word(nb == 0 ? 0 : raw.size() - (nb - 1) * zlib_block, e.header);
+    for (const auto& b : e.blocks) put_header_word(b.size(), e.header);
+    return e;
 }
 
-void VtkXmlDataWriter::inline_base64(std::span<const std::uint8_t> raw, std::string& out) const {
-    std::vector<std::uint8_t> payload;
-    encode(raw, payload);
-    if (encoding_ != Encoding::compressed) {
-        base64_encode(payload, out);
-        return;
+void VtkXmlDataWriter::finish(ByteBuffer& out, const std::string& xml_tail) const {
+    for (const InlineArray& a : inline_) {
+        out.text(a.xml_before);
+        if (encoding_ == Encoding::compressed) {
+            // VTK encodes a compressed array's header and its blocks as two base64 runs.
+            const std::span<const std::uint8_t> header[] = {a.data.header};
+            base64_encode(header, out);
+            const std::vector<std::span<const std::uint8_t>> blocks(a.data.blocks.begin(), a.data.blocks.end());
+            base64_encode(blocks, out);
+        } else {
+            base64_encode(a.data.parts(), out);
+        }
     }
-    // VTK encodes a compressed array's header and its data as two base64 runs.
-    std::size_t nb = 0;
-    std::memcpy(&nb, payload.data(), header_bytes_ == 8 ? 8 : 4);
-    const std::size_t header = (3 + nb) * static_cast<std::size_t>(header_bytes_);
-    base64_encode(std::span(payload).first(header), out);
-    base64_encode(std::span(payload).subspan(header), out);
-}
-
-void VtkXmlDataWriter::append_section(ByteBuffer& out) const {
-    if (!appended_ || encoding_ == Encoding::ascii) return;
-    out.text("  <AppendedData encoding=\"raw\">\n   _");
-    out.raw(blob_.data(), blob_.size());
-    out.text("\n  </AppendedData>\n");
+    out.text(xml_tail);
+    if (appended_mode_ && encoding_ != Encoding::ascii) {
+        out.text("  <AppendedData encoding=\"raw\">\n   _");
+        for (const Encoded& a : appended_)
+            for (std::span<const std::uint8_t> p : a.parts()) out.raw(p.data(), p.size());
+        out.text("\n  </AppendedData>\n");
+    }
+    out.text("</VTKFile>\n");
 }
 
 }  // namespace polyvol::detail

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "byte_buffer.hpp"
+#include "polyvol/mesh/default_init.hpp"
 #include "polyvol/convert/write_options.hpp"
 
 namespace polyvol::detail {
@@ -20,16 +21,22 @@ template <> inline constexpr const char* vtk_xml_type<std::int64_t> = "Int64";
 template <> inline constexpr const char* vtk_xml_type<float> = "Float32";
 template <> inline constexpr const char* vtk_xml_type<double> = "Float64";
 
-void base64_encode(std::span<const std::uint8_t> in, std::string& out);
-/// Decodes base64 text, skipping whitespace; false on a character outside the alphabet or
-/// misplaced padding. `bad_at` receives the offset in `in` of the first bad character.
-bool base64_decode(std::string_view in, std::vector<std::uint8_t>& out, std::size_t& bad_at);
+/// Base64 of the concatenation of `parts` (one run, padded at its end only), into `out`.
+void base64_encode(std::span<const std::span<const std::uint8_t>> parts, ByteBuffer& out);
+/// Decodes base64 text, skipping whitespace, appending to `out`; false on a character outside
+/// the alphabet or misplaced padding. `bad_at` receives the offset in `in` of the first bad
+/// character. Separately padded runs joined (as VTK writes compressed arrays) are accepted.
+bool base64_decode(std::string_view in, DefaultInitVector<std::uint8_t>& out, std::size_t& bad_at);
 
-/// zlib-compressed block of `in`; level 6.
-std::vector<std::uint8_t> zlib_compress(std::span<const std::uint8_t> in);
+/// zlib stream (RFC 1950) of `in`, by libdeflate at `level` (0 stored, 1 fastest ... 12 smallest).
+std::vector<std::uint8_t> zlib_compress(std::span<const std::uint8_t> in, int level);
 /// Inflates exactly `out.size()` bytes; false on corrupt data or a size mismatch.
 bool zlib_uncompress(std::span<const std::uint8_t> in, std::span<std::uint8_t> out);
 
+/// Writes the <DataArray> elements of one VTK XML file. The XML text goes into a string the
+/// caller builds; binary data is kept apart, encoded (header words, then the raw array or its
+/// zlib blocks, never joined into one buffer), and streamed by finish(): inline base64 where
+/// the element stands, appended raw after the XML.
 class VtkXmlDataWriter {
 public:
     VtkXmlDataWriter(const WriteOptions& options);
@@ -37,15 +44,18 @@ public:
     /// Attributes of <VTKFile> for this encoding: byte order, header type, compressor.
     std::string file_attributes() const;
 
-    /// Appends one <DataArray> element (a line of its own) to `xml`.
+    /// Appends one <DataArray> element (a line of its own) to `xml`; `attributes` (each with
+    /// a leading space) go before NumberOfComponents. Inline binary data is kept for finish(),
+    /// which is why `xml` may be handed on (and left empty) here: only append to it.
     template <class T>
     void data_array(std::string& xml, std::string_view indent, std::string_view name, int n_components,
-                    std::span<const T> values) {
+                    std::span<const T> values, std::string_view attributes = {}) {
         xml += indent;
         xml += "<DataArray type=\"";
         xml += vtk_xml_type<T>;
         xml += '"';
         if (!name.empty()) xml += " Name=\"" + escape(name) + '"';
+        xml += attributes;
         xml += " NumberOfComponents=\"" + std::to_string(n_components) + '"';
         if (encoding_ == Encoding::ascii) {
             xml += " format=\"ascii\">\n";
@@ -63,35 +73,50 @@ public:
         }
         const auto* p = reinterpret_cast<const std::uint8_t*>(values.data());
         const std::span<const std::uint8_t> raw(p, values.size() * sizeof(T));
-        if (appended_) {
-            xml += " format=\"appended\" offset=\"" + std::to_string(blob_.size()) + "\"/>\n";
-            encode(raw, blob_);
+        if (appended_mode_) {
+            xml += " format=\"appended\" offset=\"" + std::to_string(appended_bytes_) + "\"/>\n";
+            appended_.push_back(encode(raw));
+            appended_bytes_ += appended_.back().size();
             return;
         }
         xml += " format=\"binary\">\n";
         xml += indent;
         xml += "  ";
-        inline_base64(raw, xml);
-        xml += "\n";
+        inline_.push_back({std::move(xml), encode(raw)});
+        xml = "\n";
         xml += indent;
         xml += "</DataArray>\n";
     }
 
-    /// The <AppendedData> section when arrays went there; nothing otherwise.
-    void append_section(ByteBuffer& out) const;
+    /// Streams the XML with its inline data, then `xml_tail` (the XML after the last inline
+    /// array), the <AppendedData> section when arrays went there, and </VTKFile>.
+    void finish(ByteBuffer& out, const std::string& xml_tail) const;
 
     static std::string escape(std::string_view s);
 
 private:
-    /// Header and (compressed) data of one array, as stored in the appended section.
-    void encode(std::span<const std::uint8_t> raw, std::vector<std::uint8_t>& out) const;
-    void inline_base64(std::span<const std::uint8_t> raw, std::string& out) const;
+    /// One array as stored: header words, then the raw bytes or the zlib blocks.
+    struct Encoded {
+        std::vector<std::uint8_t> header;
+        std::vector<std::vector<std::uint8_t>> blocks;
+        std::size_t size() const;
+        std::vector<std::span<const std::uint8_t>> parts() const;
+    };
+    struct InlineArray {
+        std::string xml_before;
+        Encoded data;
+    };
+
+    Encoded encode(std::span<const std::uint8_t> raw) const;
     void put_header_word(std::uint64_t v, std::vector<std::uint8_t>& out) const;
 
     Encoding encoding_;
-    bool appended_;
+    bool appended_mode_;
     int header_bytes_;
-    std::vector<std::uint8_t> blob_;
+    int level_;
+    std::vector<Encoded> appended_;
+    std::size_t appended_bytes_ = 0;
+    std::vector<InlineArray> inline_;
 };
 
 }  // namespace polyvol::detail

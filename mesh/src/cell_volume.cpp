@@ -68,4 +68,44 @@ CellVolumeCheck check_cell_volumes(const Grid& grid, double flat_tolerance) {
     return r;
 }
 
+namespace {
+/// Whether one of the n vertices at p appears twice; N > 0 fixes n at compile time (the
+/// comparisons unrolled).
+template <std::size_t N>
+bool has_repeat(const Index* p, std::size_t n) {
+    if constexpr (N > 0) n = N;
+    for (std::size_t i = 1; i < n; ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (p[i] == p[j]) return true;
+    return false;
+}
+}  // namespace
+
+RepeatedVertexCheck check_repeated_vertices(const CellArrays& cells) {
+    RepeatedVertexCheck r;
+    const auto note = [&](std::size_t c) {
+        if (r.count++ == 0) r.first = static_cast<Index>(c);
+    };
+    const RaggedArray& v = cells.vertices;
+    if (v.is_uniform() && cells.polyhedron_face_count.empty() && !v.empty()) {
+        // One cell size (a pure tetrahedral or hexahedral mesh): straight over the ids.
+        const std::size_t k = v.row_size(0);
+        const Index* p = v.values().data();
+        const auto scan = [&]<std::size_t N>() {
+            for (std::size_t c = 0; c < cells.size(); ++c)
+                if (has_repeat<N>(p + c * k, k)) note(c);
+        };
+        if (k == 4) scan.template operator()<4>();
+        else if (k == 8) scan.template operator()<8>();
+        else scan.template operator()<0>();
+        return r;
+    }
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+        if (cells.type[c] == CellType::polyhedron) continue;
+        const auto cv = cells.vertices[c];
+        if (has_repeat<0>(cv.data(), cv.size())) note(c);
+    }
+    return r;
+}
+
 }  // namespace polyvol

@@ -38,7 +38,9 @@ public:
     /// Lets the pages before `offset` go from the process's memory (a reader that has
     /// parsed them); reading them again maps them again from the file, so nothing changes
     /// but the resident size.
-    void drop_before(std::size_t offset) const;
+    void drop_before(std::size_t offset) const { drop(0, offset); }
+    /// The same for the whole pages inside [from, to).
+    void drop(std::size_t from, std::size_t to) const;
 
 private:
     const std::uint8_t* data_ = nullptr;
@@ -55,11 +57,27 @@ inline constexpr Endian native_endian =
 template <class T>
 T byteswap_value(T v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    unsigned char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
-    std::memcpy(&v, b, sizeof(T));
-    return v;
+    // Through the same-width unsigned integer and the compiler's byte swap (one instruction;
+    // the byte loop was 8 % of reading a big-endian VTK file). C++23 has std::byteswap.
+    const auto swap = [&]<class U>(U u) {
+        std::memcpy(&u, &v, sizeof(T));
+        if constexpr (sizeof(U) == 2) u = __builtin_bswap16(u);
+        else if constexpr (sizeof(U) == 4) u = __builtin_bswap32(u);
+        else u = __builtin_bswap64(u);
+        std::memcpy(&v, &u, sizeof(T));
+        return v;
+    };
+    if constexpr (sizeof(T) == 1) return v;
+    else if constexpr (sizeof(T) == 2) return swap(std::uint16_t{});
+    else if constexpr (sizeof(T) == 4) return swap(std::uint32_t{});
+    else if constexpr (sizeof(T) == 8) return swap(std::uint64_t{});
+    else {
+        unsigned char b[sizeof(T)];
+        std::memcpy(b, &v, sizeof(T));
+        for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
+        std::memcpy(&v, b, sizeof(T));
+        return v;
+    }
 }
 
 /// Reads typed values out of a byte buffer; every failure names the file and byte offset.

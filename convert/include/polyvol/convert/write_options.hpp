@@ -21,6 +21,10 @@ struct WriteOptions {
     bool vtk_appended = true;
     /// VTK XML: 4 (UInt32) or 8 (UInt64) byte headers before binary data.
     int vtk_header_bytes = 8;
+    /// VTK XML compressed: libdeflate's zlib level, 0 (stored) to 12 (smallest, slowest).
+    /// 1 by measurement (BENCHMARKS.md): on a 1-million-tetrahedron mesh the fastest, and its
+    /// file 2 % larger than the smallest of levels 1-9 (4; 6 and 9 come out larger still).
+    int compression_level = 1;
     /// Gmsh: 41 (MSH 4.1) or 22 (MSH 2.2).
     int gmsh_version = 41;
 };

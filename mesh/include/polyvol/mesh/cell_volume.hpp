@@ -29,6 +29,15 @@ inline constexpr double default_flat_tolerance = 1e-12;
 
 CellVolumeCheck check_cell_volumes(const Grid& grid, double flat_tolerance = default_flat_tolerance);
 
+/// Cells (but polyhedra) that list one vertex twice, and the first of them: degenerate cells
+/// that Topology::from_cells rejects and a file-to-file conversion would pass on. Cheap
+/// (a few comparisons a cell), unlike the volumes, so `polyvol convert` reports it.
+struct RepeatedVertexCheck {
+    std::size_t count = 0;
+    Index first = invalid_index;
+};
+RepeatedVertexCheck check_repeated_vertices(const CellArrays& cells);
+
 /// Whether cell c is inverted: volume below -flat_tolerance * d^3 (see check_cell_volumes).
 bool is_inverted(const Grid& grid, CellHandle c, double flat_tolerance = default_flat_tolerance);
 

@@ -14,11 +14,11 @@
 namespace polyvol {
 
 /// Asks for huge pages on [data, data + bytes) before its first touch (no-op off Linux or
-/// below 8 MiB).
+/// below 4 MiB).
 inline void advise_huge_pages(const void* data, std::size_t bytes) {
 #ifdef __linux__
     constexpr std::uintptr_t huge = 2u << 20;
-    if (bytes < 4 * huge) return;
+    if (bytes < 2 * huge) return;
     const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
     const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
     if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
@@ -28,8 +28,8 @@ inline void advise_huge_pages(const void* data, std::size_t bytes) {
 }
 
 /// v.reserve(n), the new buffer in huge pages.
-template <class T>
-void reserve_huge(std::vector<T>& v, std::size_t n) {
+template <class T, class Allocator>
+void reserve_huge(std::vector<T, Allocator>& v, std::size_t n) {
     if (n <= v.capacity()) return;
     v.reserve(n);
     advise_huge_pages(v.data(), n * sizeof(T));

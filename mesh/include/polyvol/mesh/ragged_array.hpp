@@ -43,6 +43,21 @@ public:
         ++n_rows_;
     }
 
+    /// Rows of `stride` values each, given one after the other: push_back of each, in one go.
+    void append_rows(std::size_t stride, std::span<const Index> rows) {
+        if (stride == 0 || rows.empty()) return;
+        if (n_rows_ == 0 && offsets_.empty()) stride_ = stride;
+        if (offsets_.empty() && stride != stride_) {
+            offsets_.resize(n_rows_ + 1);
+            for (std::size_t r = 0; r <= n_rows_; ++r) offsets_[r] = static_cast<Index>(r * stride_);
+        }
+        const std::size_t n = rows.size() / stride;
+        values_.insert(values_.end(), rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(n * stride));
+        if (!offsets_.empty())
+            for (std::size_t r = 0; r < n; ++r) offsets_.push_back(offsets_.back() + static_cast<Index>(stride));
+        n_rows_ += n;
+    }
+
     /// Rows of one fixed length, values given whole (n_rows * stride).
     static RaggedArray uniform(std::size_t stride, std::vector<Index> values) {
         RaggedArray a;
