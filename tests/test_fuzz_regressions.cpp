@@ -155,6 +155,16 @@ TEST(FuzzRegressions, AbsurdCountsInTinyFilesAreRejected) {
 <Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0</DataArray></Points>
 </Piece></UnstructuredGrid></VTKFile>
 )")); }},
+        // The last offset says how much connectivity to read (fuzzing found 2^36 of them).
+        {"vtu connectivity", [] { (void)polyvol::read_vtk_xml(put("bigconn.vtu", R"(<?xml version="1.0"?>
+<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian">
+<UnstructuredGrid><Piece NumberOfPoints="1" NumberOfCells="1">
+<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0</DataArray></Points>
+<Cells><DataArray type="Int64" Name="connectivity" format="binary">CAAAAAAAAAAAAAAAAAAAAA==</DataArray>
+<DataArray type="Int64" Name="offsets" format="ascii">68719476736</DataArray>
+<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>
+</Piece></UnstructuredGrid></VTKFile>
+)")); }},
     };
     for (const auto& [name, read] : cases) {
         SCOPED_TRACE(name);

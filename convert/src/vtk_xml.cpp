@@ -244,9 +244,29 @@ public:
         return t ? *t : std::string();
     }
 
+    /// Throws (naming the element's line) when the DataArray cannot hold n_values: before
+    /// anything is allocated for them, a count from a header or an attribute that the file
+    /// could never hold is a lie, not an allocation. Each value takes a character of ascii
+    /// text at least, or its bytes in the file: at most the file's size, times deflate's
+    /// largest ratio (1032:1) when compressed.
+    void check_count(const XmlNode& da, std::size_t n_values) const {
+        const std::string* format = da.attr("format");
+        if (format && *format == "ascii") {
+            if (n_values > doc_.text(da).size())
+                fail(da, std::to_string(n_values) + " values expected; the DataArray's text is too short");
+            return;
+        }
+        const std::size_t elem = xtype_size(type_of(da));
+        const double most = static_cast<double>(bytes_.size()) * (compressed_ ? 1032.0 : 1.0) / static_cast<double>(elem);
+        if (static_cast<double>(n_values) > most)
+            fail(da, std::to_string(n_values) + " values expected; the file (" + std::to_string(bytes_.size()) +
+                         " bytes) cannot hold them");
+    }
+
     /// The values of a DataArray, n_values of them, converted to T.
     template <class T>
     std::vector<T> values(const XmlNode& da, std::size_t n_values) const {
+        check_count(da, n_values);
         std::vector<T> out;
         reserve_huge(out, n_values);
         out.resize(n_values);
@@ -452,6 +472,8 @@ std::vector<glm::dvec3> read_points(const XmlReader& r, const XmlNode& piece, st
     if (arrays.empty()) r.fail(*pts, "<Points> has no DataArray");
     const XmlNode& da = *arrays[0];
     if (r.components(da) != 3) r.fail(da, "points need NumberOfComponents=\"3\"");
+    if (n > std::numeric_limits<std::size_t>::max() / 3) r.fail(da, "array too large");
+    r.check_count(da, 3 * n);
     std::vector<glm::dvec3> p;
     reserve_huge(p, n);
     p.resize(n);
