@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -44,8 +45,11 @@ struct Bytes {
     template <class T>
     Bytes& put(T v) {
         if (endian != native_endian) v = byteswap_value(v);
-        const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-        b.insert(b.end(), p, p + sizeof v);
+        // resize + memcpy, not insert of a byte range: GCC 12 at -O3 warns falsely
+        // (-Wstringop-overflow) on the inlined insert.
+        const std::size_t at = b.size();
+        b.resize(at + sizeof v);
+        std::memcpy(b.data() + at, &v, sizeof v);
         return *this;
     }
     template <class T>
