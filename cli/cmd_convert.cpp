@@ -3,6 +3,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -29,7 +30,7 @@ struct ConvertOptions {
     bool json = false;
 };
 
-nlohmann::json summary(const MeshView& g, const RepeatedVertexCheck& repeated) {
+nlohmann::json summary(const MeshView& g, const RepeatedVertexCheck& repeated, const CellVolumeCheck& volumes) {
     std::array<std::size_t, n_cell_types> counts{};
     for (CellType t : g.cells.type) ++counts[static_cast<std::size_t>(t)];
     nlohmann::json cells = nlohmann::json::object();
@@ -39,6 +40,8 @@ nlohmann::json summary(const MeshView& g, const RepeatedVertexCheck& repeated) {
             {"vertices", g.positions.size()},
             {"cells", cells},
             {"cells_with_repeated_vertices", repeated.count},
+            {"cell_volumes",
+             {{"positive", volumes.positive}, {"flat", volumes.flat}, {"inverted", volumes.inverted}, {"total", volumes.total}}},
             {"vertex_fields", g.vertex_properties.names()},
             {"cell_fields", g.cell_properties.names()}};
 }
@@ -60,32 +63,48 @@ void run(ConvertOptions& o) {
     w.compression_level = o.compression_level;
 
     // Meshes pass through without faces, which only PLOT3D and surface output need.
+    // Degenerate and inverted cells pass through a conversion unchanged: said, not refused.
+    // The volume check runs beside the writer (on a million tetrahedra it takes about as
+    // long as writing VTK legacy does).
     Scene scene;
     std::vector<MeshData> meshes;
     std::vector<MeshView> views;
+    const auto check_volumes = [&views] {
+        std::vector<CellVolumeCheck> r;
+        for (const MeshView& g : views) r.push_back(check_cell_volumes(g.positions, g.cells));
+        return r;
+    };
+    std::future<std::vector<CellVolumeCheck>> volumes_future;
     if (*format == FileFormat::plot3d || *format == FileFormat::surface) {
         scene = o.input.load();
-        write_scene(scene, out, *format, w);
         views = std::vector<MeshView>(scene.grids().begin(), scene.grids().end());
+        volumes_future = std::async(std::launch::async, check_volumes);
+        write_scene(scene, out, *format, w);
     } else {
         meshes = load_meshes(o.input.inputs, o.input.load_options());
         views = std::vector<MeshView>(meshes.begin(), meshes.end());
+        volumes_future = std::async(std::launch::async, check_volumes);
         write_meshes(views, out, *format, w);
     }
-    // Degenerate cells pass through a conversion unchanged: said, not refused. (The volume
-    // check for inverted cells is not run: 38 ms on a million tetrahedra, half a VTK
-    // legacy conversion.)
+    const std::vector<CellVolumeCheck> volumes = volumes_future.get();
     std::vector<RepeatedVertexCheck> repeated;
-    for (const MeshView& g : views) {
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        const MeshView& g = views[i];
         repeated.push_back(check_repeated_vertices(g.cells));
         if (repeated.back().count)
             std::fprintf(stderr, "polyvol: warning: grid '%s' has %zu cells that list a vertex twice (the first: cell %u)\n",
                          g.name.c_str(), repeated.back().count, static_cast<unsigned>(repeated.back().first));
+        if (volumes[i].inverted)
+            std::fprintf(stderr, "polyvol: warning: grid '%s' has %zu inverted cells, of negative volume (the first: cell %u)\n",
+                         g.name.c_str(), volumes[i].inverted, static_cast<unsigned>(volumes[i].first_inverted));
+        if (volumes[i].flat)
+            std::fprintf(stderr, "polyvol: warning: grid '%s' has %zu cells of zero volume (the first: cell %u)\n",
+                         g.name.c_str(), volumes[i].flat, static_cast<unsigned>(volumes[i].first_flat));
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.json) {
         nlohmann::json grids = nlohmann::json::array();
-        for (std::size_t i = 0; i < views.size(); ++i) grids.push_back(summary(views[i], repeated[i]));
+        for (std::size_t i = 0; i < views.size(); ++i) grids.push_back(summary(views[i], repeated[i], volumes[i]));
         std::cout << nlohmann::json{{"inputs", inputs},
                                     {"output", out},
                                     {"format", std::string(format_name(*format))},

@@ -110,6 +110,34 @@ TEST(ConvertCli, CellsWithARepeatedVertexAreCounted) {
     EXPECT_EQ(fine.err.find("twice"), std::string::npos) << fine.err;
 }
 
+// Inverted cells pass through a conversion (the file says so) but are said: a warning
+// naming the first, and counts in --json. The tetrahedron (0 2 1 3) is the upright one
+// mirrored.
+TEST(ConvertCli, InvertedCellsAreCounted) {
+    std::string vtk = tet_vtk;
+    vtk.replace(vtk.find("CELLS 1 5\n4 0 1 2 3"), 19, "CELLS 2 10\n4 0 1 2 3 4 0 2 1 3");
+    vtk.replace(vtk.find("CELL_TYPES 1\n10"), 15, "CELL_TYPES 2\n10 10");
+    vtk.replace(vtk.find("CELL_DATA 1"), 11, "CELL_DATA 2");
+    vtk.replace(vtk.find("0.75\n"), 5, "0.75 0.5\n");
+    const std::string in = test::write_file("cli_inverted.vtk", vtk);
+    const std::string out = test::temp_path("cli_inverted_out.vtu");
+    const auto r = run_cli("convert " + in + " " + out + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("grid 'cli_inverted' has 1 inverted cells, of negative volume (the first: cell 1)"),
+              std::string::npos)
+        << r.err;
+    const auto v = nlohmann::json::parse(r.out)["grids"][0]["cell_volumes"];
+    EXPECT_EQ(v["positive"], 1);
+    EXPECT_EQ(v["inverted"], 1);
+    EXPECT_EQ(v["flat"], 0);
+    EXPECT_NEAR(v["total"].get<double>(), 0.0, 1e-15);
+    EXPECT_TRUE(std::filesystem::exists(out));  // written all the same
+    const auto fine = run_cli("convert " + test::write_file("cli_upright.vtk", tet_vtk) + " " + out + " --json");
+    ASSERT_EQ(fine.code, 0) << fine.err;
+    EXPECT_EQ(nlohmann::json::parse(fine.out)["grids"][0]["cell_volumes"]["inverted"], 0);
+    EXPECT_EQ(fine.err.find("inverted"), std::string::npos) << fine.err;
+}
+
 TEST(ConvertCli, SeveralInputsToVtm) {
     const std::string a = test::write_file("cli_a.vtk", tet_vtk);
     const std::string b = test::write_file("cli_b.vtk", tet_vtk);

@@ -265,3 +265,39 @@ TEST(CellChecks, RepeatedVertices) {
     EXPECT_EQ(check_repeated_vertices(CellArrays{}).count, 0u);
     EXPECT_EQ(check_repeated_vertices(CellArrays{}).first, invalid_index);
 }
+
+// The volume check on cells alone (what `polyvol convert` runs, with no faces built) gives
+// the Grid's result bit for bit: fixed types from their descriptor tables, polyhedra from
+// their own faces, mirrored grids inverted, a lone inverted tetrahedron among upright ones.
+TEST(CellChecks, VolumesFromCellsAloneMatchTheGrid) {
+    const std::vector<Grid> grids = {fixtures::hex_wedge_pyramid(), fixtures::mirrored(fixtures::hex_wedge_pyramid()),
+                                     fixtures::two_pentagonal_prisms(), fixtures::non_conforming_hexes()};
+    for (const Grid& g : grids) {
+        const CellVolumeCheck a = check_cell_volumes(g);
+        const CellVolumeCheck b = check_cell_volumes(g.positions, g.topology.cells());
+        EXPECT_EQ(a.positive, b.positive);
+        EXPECT_EQ(a.flat, b.flat);
+        EXPECT_EQ(a.inverted, b.inverted);
+        EXPECT_EQ(a.first_inverted, b.first_inverted);
+        EXPECT_EQ(a.total, b.total);  // the same triangles in the same order
+    }
+    const CellVolumeCheck m = check_cell_volumes(grids[1].positions, grids[1].topology.cells());
+    EXPECT_EQ(m.inverted, 3u);
+    EXPECT_NEAR(m.total, -11.0 / 6.0, 1e-14);
+
+    // Without a topology nothing stops an inverted cell beside upright ones, nor a flat one.
+    const std::vector<glm::dvec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {1, 1, 0}};
+    CellArrays cells;
+    cells.add(CellType::tetrahedron, {0, 1, 2, 3});  // +1/6
+    cells.add(CellType::tetrahedron, {0, 1, 2, 4});  // the mirror below: -1/6
+    cells.add(CellType::tetrahedron, {0, 1, 2, 5});  // all four in z = 0: flat
+    cells.add(CellType::tetrahedron, {0, 2, 1, 4});  // +1/6
+    const CellVolumeCheck c = check_cell_volumes(p, cells);
+    EXPECT_EQ(c.positive, 2u);
+    EXPECT_EQ(c.inverted, 1u);
+    EXPECT_EQ(c.first_inverted, 1u);
+    EXPECT_EQ(c.flat, 1u);
+    EXPECT_EQ(c.first_flat, 2u);
+    EXPECT_DOUBLE_EQ(c.total, 1.0 / 6.0);
+    EXPECT_EQ(check_cell_volumes(p, CellArrays{}).positive, 0u);
+}

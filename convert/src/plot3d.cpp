@@ -166,7 +166,7 @@ std::size_t read_function_file(OpenFile& f, std::vector<Block>& blocks, const st
     return used;
 }
 
-void add_q_properties(Grid& g, Block& b, double gamma) {
+void add_q_properties(MeshData& g, Block& b, double gamma) {
     g.attributes["mach"] = b.q_header[0];
     g.attributes["alpha"] = b.q_header[1];
     g.attributes["reynolds"] = b.q_header[2];
@@ -207,10 +207,11 @@ Plot3dFileReport detect_plot3d_layout(const std::string& path, Plot3dFileKind ki
 namespace {
 
 /// What reading the blocks of `h` will hold, before reading them: positions, IBLANK, the Q
-/// file's 11 stored and derived values a point, and the topology's ~6 faces a point.
-std::uint64_t estimate_bytes(const Header& h, bool with_q) {
+/// file's 11 stored and derived values a point, the hexahedra's 8 indices a point and, for
+/// a Grid, the topology's ~6 faces a point.
+std::uint64_t estimate_bytes(const Header& h, bool with_q, bool with_faces) {
     const std::uint64_t per_point = sizeof(glm::dvec3) + sizeof(std::int32_t) + (with_q ? 11 * sizeof(double) : 0) +
-                                    6 * 8 * sizeof(Index);
+                                    8 * sizeof(Index) + (with_faces ? 6 * 8 * sizeof(Index) : 0);
     std::uint64_t points = 0;
     for (const auto& b : h.blocks) points = saturating_add(points, b.points);
     return saturating_mul(points, per_point);
@@ -218,30 +219,34 @@ std::uint64_t estimate_bytes(const Header& h, bool with_q) {
 
 }  // namespace
 
-Plot3dData read_plot3d_data(const std::string& grid_path, const std::string& q_path,
-                            std::span<const std::string> function_paths, const Plot3dOptions& options) {
-    Plot3dData data;
+namespace {
+
+/// The blocks as cells and fields, and the files' reports.
+std::vector<MeshData> read_blocks(const std::string& grid_path, const std::string& q_path,
+                                  std::span<const std::string> function_paths, const Plot3dOptions& options,
+                                  bool with_faces, std::vector<Plot3dFileReport>& reports) {
+    std::vector<MeshData> meshes;
     std::vector<Block> blocks;
     const bool has_q = !q_path.empty();
     {
         OpenFile f = open_file(grid_path, Plot3dFileKind::grid, options);
-        check_memory(estimate_bytes(f.detection.header, has_q),
+        check_memory(estimate_bytes(f.detection.header, has_q, with_faces),
                      "the grid's " + plot3d::describe_blocks(f.detection.header, 3) + " points" +
-                         (has_q ? " with their Q fields" : "") + " and faces",
+                         (has_q ? " with their Q fields" : "") + (with_faces ? " and faces" : ""),
                      grid_path);
         blocks = read_grid_file(f);
-        data.files.push_back(std::move(f.report));
+        reports.push_back(std::move(f.report));
     }
     if (has_q) {
         OpenFile f = open_file(q_path, Plot3dFileKind::q, options);
         read_q_file(f, blocks, grid_path);
-        data.files.push_back(std::move(f.report));
+        reports.push_back(std::move(f.report));
     }
     std::size_t names_used = 0;
     for (const std::string& path : function_paths) {
         OpenFile f = open_file(path, Plot3dFileKind::function, options);
         names_used += read_function_file(f, blocks, grid_path, options.function_names, names_used);
-        data.files.push_back(std::move(f.report));
+        reports.push_back(std::move(f.report));
     }
     if (!function_paths.empty() && !options.function_names.empty() &&
         names_used != options.function_names.size())
@@ -253,13 +258,29 @@ Plot3dData read_plot3d_data(const std::string& grid_path, const std::string& q_p
     for (std::size_t b = 0; b < blocks.size(); ++b) {
         Block& block = blocks[b];
         std::string name = blocks.size() == 1 ? stem : stem + "/" + std::to_string(b + 1);
-        Grid g = make_curvilinear_grid(std::move(name), block.dims, std::move(block.positions),
-                                       std::move(block.iblank));
-        if (has_q) add_q_properties(g, block, options.gamma);
-        for (auto& [fname, values] : block.functions) g.vertex_properties.add(fname, std::move(values));
-        data.grids.push_back(std::move(g));
+        MeshData m = make_curvilinear_mesh(std::move(name), block.dims, std::move(block.positions),
+                                           std::move(block.iblank));
+        if (has_q) add_q_properties(m, block, options.gamma);
+        for (auto& [fname, values] : block.functions) m.vertex_properties.add(fname, std::move(values));
+        meshes.push_back(std::move(m));
     }
+    return meshes;
+}
+
+}  // namespace
+
+Plot3dData read_plot3d_data(const std::string& grid_path, const std::string& q_path,
+                            std::span<const std::string> function_paths, const Plot3dOptions& options) {
+    Plot3dData data;
+    for (MeshData& m : read_blocks(grid_path, q_path, function_paths, options, true, data.files))
+        data.grids.push_back(to_grid(std::move(m), grid_path));
     return data;
+}
+
+std::vector<MeshData> read_plot3d_meshes(const std::string& grid_path, const std::string& q_path,
+                                         std::span<const std::string> function_paths, const Plot3dOptions& options) {
+    std::vector<Plot3dFileReport> reports;
+    return read_blocks(grid_path, q_path, function_paths, options, false, reports);
 }
 
 std::vector<Grid> read_plot3d(const std::string& grid_path, const std::string& q_path,

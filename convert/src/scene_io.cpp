@@ -199,7 +199,8 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
                     else if (q.empty()) q = parts[i];
                     else throw Error("a PLOT3D grid takes one Q file; a second one is given", parts[i]);
                 }
-                for (Grid& g : read_plot3d(main_file, q, functions, options.plot3d)) sink.grid(std::move(g));
+                for (MeshData& m : read_plot3d_meshes(main_file, q, functions, options.plot3d))
+                    sink.mesh(std::move(m), main_file);
                 break;
             }
             case FileFormat::vtk_legacy:

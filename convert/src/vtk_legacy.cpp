@@ -587,16 +587,16 @@ MeshData LegacyReader::read() {
                 fields_.erase(it);
                 break;
             }
-        Grid g;
+        MeshData m;
         try {
-            g = make_curvilinear_grid(name, *dims_, std::move(positions_), iblank);
+            m = make_curvilinear_mesh(name, *dims_, std::move(positions_), iblank);
         } catch (const Error& e) {
             throw Error(e.message(), file_);
         }
         const std::vector<std::size_t> kept = detail::unblanked_cells(*dims_, iblank);
-        detail::attach_fields(g, fields_, file_, kept);
-        for (const auto& [n, v] : attributes_) g.attributes[n] = v;
-        return to_mesh_data(std::move(g));
+        detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_, kept);
+        for (const auto& [n, v] : attributes_) m.attributes[n] = v;
+        return m;
     }
 
     if (!have_cells_) tc_.fail("no CELLS in the file");

@@ -691,7 +691,7 @@ std::array<std::int64_t, 6> parse_extent(const XmlReader& r, const XmlNode& n, c
     return e;
 }
 
-Grid read_structured(const XmlReader& r) {
+MeshData read_structured(const XmlReader& r) {
     const XmlDoc& doc = r.doc();
     const XmlNode* grid = doc.child(doc.root(), "StructuredGrid");
     if (!grid) r.fail(doc.root(), "no <StructuredGrid> element");
@@ -759,15 +759,15 @@ Grid read_structured(const XmlReader& r) {
             fields.erase(it);
             break;
         }
-    Grid g;
+    MeshData m;
     try {
-        g = make_curvilinear_grid(detail::file_stem(r.file()), dims, std::move(positions), iblank);
+        m = make_curvilinear_mesh(detail::file_stem(r.file()), dims, std::move(positions), iblank);
     } catch (const Error& e) {
         throw Error(e.message(), r.file());
     }
-    detail::attach_fields(g, fields, r.file(), detail::unblanked_cells(dims, iblank));
-    read_field_data(r, *grid, g.attributes);
-    return g;
+    detail::attach_fields(m.vertex_properties, m.cell_properties, fields, r.file(), detail::unblanked_cells(dims, iblank));
+    read_field_data(r, *grid, m.attributes);
+    return m;
 }
 
 // ---- writing
@@ -811,17 +811,11 @@ MeshData read_vtk_xml_data(const std::string& path) {
     XmlReader r(MappedFile(path), path);
     const std::string t = r.type();
     if (t == "UnstructuredGrid") return read_unstructured(r);
-    if (t == "StructuredGrid") return to_mesh_data(read_structured(r));
-    r.fail(r.doc().root(), "VTK XML type \"" + t + "\" is not read (UnstructuredGrid, StructuredGrid)");
-}
-
-Grid read_vtk_xml(const std::string& path) {
-    XmlReader r(MappedFile(path), path);
-    const std::string t = r.type();
-    if (t == "UnstructuredGrid") return to_grid(read_unstructured(r), path);
     if (t == "StructuredGrid") return read_structured(r);
     r.fail(r.doc().root(), "VTK XML type \"" + t + "\" is not read (UnstructuredGrid, StructuredGrid)");
 }
+
+Grid read_vtk_xml(const std::string& path) { return to_grid(read_vtk_xml_data(path), path); }
 
 namespace {
 

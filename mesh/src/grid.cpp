@@ -59,8 +59,8 @@ std::optional<ValueRange> magnitude_range(std::span<const glm::dvec3> values) {
     return r;
 }
 
-Grid make_curvilinear_grid(std::string name, std::array<Index, 3> dims,
-                           std::vector<glm::dvec3> positions, std::vector<std::int32_t> iblank) {
+CellArrays curvilinear_cells(const std::string& name, std::array<Index, 3> dims, std::size_t n_positions,
+                             std::span<const std::int32_t> iblank) {
     const auto [ni, nj, nk] = dims;
     if (ni < 2 || nj < 2 || nk < 2)
         throw Error("curvilinear block '" + name + "' of " + std::to_string(ni) + " x " +
@@ -68,8 +68,8 @@ Grid make_curvilinear_grid(std::string name, std::array<Index, 3> dims,
                     " points: a 3D block needs at least 2 points in each direction");
     const std::uint64_t n = std::uint64_t(ni) * nj * nk;
     if (n >= invalid_index) throw Error("curvilinear block '" + name + "' has too many points");
-    if (positions.size() != n)
-        throw Error("curvilinear block '" + name + "': " + std::to_string(positions.size()) +
+    if (n_positions != n)
+        throw Error("curvilinear block '" + name + "': " + std::to_string(n_positions) +
                     " positions for " + std::to_string(n) + " points");
     if (!iblank.empty() && iblank.size() != n)
         throw Error("curvilinear block '" + name + "': " + std::to_string(iblank.size()) +
@@ -91,6 +91,12 @@ Grid make_curvilinear_grid(std::string name, std::array<Index, 3> dims,
     CellArrays cells;
     cells.type.assign(hex.size() / 8, CellType::hexahedron);
     cells.vertices = RaggedArray::uniform(8, std::move(hex));
+    return cells;
+}
+
+Grid make_curvilinear_grid(std::string name, std::array<Index, 3> dims,
+                           std::vector<glm::dvec3> positions, std::vector<std::int32_t> iblank) {
+    CellArrays cells = curvilinear_cells(name, dims, positions.size(), iblank);
     Grid g(std::move(name), std::move(positions), std::move(cells));
     g.kind = GridKind::curvilinear;
     g.dims = dims;

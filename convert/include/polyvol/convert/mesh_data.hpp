@@ -29,6 +29,11 @@ struct MeshData {
 /// The Grid of a MeshData: builds its faces; topology errors are raised naming `file`.
 Grid to_grid(MeshData mesh, const std::string& file);
 
+/// make_curvilinear_grid's block as a MeshData: the same cells and "iblank" property, no
+/// faces. Throws polyvol::Error as make_curvilinear_grid does.
+MeshData make_curvilinear_mesh(std::string name, std::array<Index, 3> dims, std::vector<glm::dvec3> positions,
+                               std::vector<std::int32_t> iblank = {});
+
 /// A MeshData from a Grid (for readers that make Grids): positions and properties are
 /// moved, the cells copied.
 MeshData to_mesh_data(Grid grid);

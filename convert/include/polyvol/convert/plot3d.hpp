@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "polyvol/convert/file_io.hpp"
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/mesh/grid.hpp"
 
 namespace polyvol {
@@ -108,6 +109,11 @@ Plot3dFileReport detect_plot3d_layout(const std::string& path, Plot3dFileKind ki
 /// make_curvilinear_grid (hexahedra with a blanked corner are left out).
 Plot3dData read_plot3d_data(const std::string& grid_path, const std::string& q_path,
                             std::span<const std::string> function_paths, const Plot3dOptions& options = {});
+
+/// The blocks as MeshData, without faces (for `polyvol convert`), and without the reports.
+std::vector<MeshData> read_plot3d_meshes(const std::string& grid_path, const std::string& q_path,
+                                         std::span<const std::string> function_paths,
+                                         const Plot3dOptions& options = {});
 
 /// read_plot3d_data without the reports.
 std::vector<Grid> read_plot3d(const std::string& grid_path, const std::string& q_path,

@@ -29,6 +29,12 @@ inline constexpr double default_flat_tolerance = 1e-12;
 
 CellVolumeCheck check_cell_volumes(const Grid& grid, double flat_tolerance = default_flat_tolerance);
 
+/// The same check on cells alone, before any faces are built (`polyvol convert`): each cell's
+/// faces from its type's descriptor table (a polyhedron's as listed), cut as above, so the
+/// result is the Grid's bit for bit. Vertex indices must be in range.
+CellVolumeCheck check_cell_volumes(std::span<const glm::dvec3> positions, const CellArrays& cells,
+                                   double flat_tolerance = default_flat_tolerance);
+
 /// Cells (but polyhedra) that list one vertex twice, and the first of them: degenerate cells
 /// that Topology::from_cells rejects and a file-to-file conversion would pass on. Cheap
 /// (a few comparisons a cell), unlike the volumes, so `polyvol convert` reports it.

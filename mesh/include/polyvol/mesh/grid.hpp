@@ -86,4 +86,10 @@ constexpr std::array<Index, 8> block_hexahedron(std::array<Index, 3> dims, Index
 Grid make_curvilinear_grid(std::string name, std::array<Index, 3> dims,
                            std::vector<glm::dvec3> positions, std::vector<std::int32_t> iblank = {});
 
+/// The cells make_curvilinear_grid gives the block, after the same checks (at least 2 points
+/// each way, n_positions and the iblank count matching dims), without building its faces:
+/// for readers that pass a block on as cells (`polyvol convert`).
+CellArrays curvilinear_cells(const std::string& name, std::array<Index, 3> dims, std::size_t n_positions,
+                             std::span<const std::int32_t> iblank = {});
+
 }  // namespace polyvol
