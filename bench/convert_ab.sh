@@ -9,8 +9,8 @@
 # Inputs (made with POLYVOL_A and bench/make_block_vtk.py in $WORK, default /tmp/convert-ab):
 #   - the meshio benchmark's mesh (bench/meshio_compare.sh): 60^3 points split into 1,026,895
 #     tetrahedra, one float64 point field, as VTU zlib, Gmsh 4.1 binary and VTK legacy binary;
-#   - a 120^3-point curvilinear block (1,685,159 hexahedra after the generator's blanking is
-#     none: all 1,685,159 = 119^3) as VTK legacy STRUCTURED_GRID and as PLOT3D, written to VTU.
+#   - a 120^3-point curvilinear block (119^3 = 1,685,159 hexahedra) as VTK legacy
+#     STRUCTURED_GRID and as PLOT3D, each written to VTU.
 # Prints the median wall time (s) and peak RSS (MB) of each, from GNU time, and B / A.
 set -euo pipefail
 A=$(realpath "$1"); B=$(realpath "$2"); RUNS=${3:-5}

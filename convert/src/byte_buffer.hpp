@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "polyvol/convert/file_io.hpp"
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/mesh/default_init.hpp"
 #include "polyvol/mesh/grid.hpp"
 #include "polyvol/mesh/huge_pages.hpp"
@@ -133,6 +134,17 @@ inline Grid make_grid_from_file(const std::string& file, std::string name,
         if (!e.file().empty()) throw;
         throw Error(e.message(), file);
     }
+}
+
+/// A MeshData from a reader's arrays (checked by the reader), its property sets sized.
+inline MeshData make_mesh_data(std::string name, std::vector<glm::dvec3> positions, CellArrays cells) {
+    MeshData m;
+    m.name = std::move(name);
+    m.positions = std::move(positions);
+    m.cells = std::move(cells);
+    m.vertex_properties.set_n_entities(m.positions.size());
+    m.cell_properties.set_n_entities(m.cells.size());
+    return m;
 }
 
 /// Adds a property to a set, naming the file when the count is wrong.

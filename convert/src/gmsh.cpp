@@ -552,12 +552,7 @@ MeshData GmshReader::read() {
     if (skipped_)
         std::fprintf(stderr, "polyvol: %s: %zu points, lines and surface elements skipped\n", file_.c_str(), skipped_);
     const bool any_physical = std::any_of(physical_.begin(), physical_.end(), [](std::int32_t p) { return p != 0; });
-    MeshData m;
-    m.name = detail::file_stem(file_);
-    m.positions = std::move(positions_);
-    m.cells = std::move(cells_);
-    m.vertex_properties.set_n_entities(m.positions.size());
-    m.cell_properties.set_n_entities(m.cells.size());
+    MeshData m = detail::make_mesh_data(detail::file_stem(file_), std::move(positions_), std::move(cells_));
     detail::add_property_from_file(file_, m.cell_properties, "gmsh:geometrical", std::move(geometrical_));
     if (any_physical) detail::add_property_from_file(file_, m.cell_properties, "gmsh:physical", std::move(physical_));
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_);

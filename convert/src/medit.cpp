@@ -257,7 +257,7 @@ std::string sibling(const std::string& path, const char* ext) {
 
 }  // namespace
 
-Grid read_medit(const std::string& mesh_path, const std::string& sol_path) {
+MeshData read_medit_data(const std::string& mesh_path, const std::string& sol_path) {
     const auto bytes = read_file_bytes(mesh_path);
     Source s(bytes, mesh_path);
     std::vector<glm::dvec3> positions;
@@ -319,7 +319,7 @@ Grid read_medit(const std::string& mesh_path, const std::string& sol_path) {
     if (!have_vertices) throw Error("no Vertices in the mesh", mesh_path);
     detail::note_quadratic_cells(mesh_path, quadratic);
     const std::size_t n_vertices = positions.size(), n_cells = cells.size();
-    Grid g = detail::make_grid_from_file(mesh_path, detail::file_stem(mesh_path), std::move(positions), std::move(cells));
+    MeshData g = detail::make_mesh_data(detail::file_stem(mesh_path), std::move(positions), std::move(cells));
     detail::add_property_from_file(mesh_path, g.vertex_properties, "medit:ref", std::move(vertex_ref));
     detail::add_property_from_file(mesh_path, g.cell_properties, "medit:ref", std::move(cell_ref));
     std::string sol = sol_path;
@@ -335,9 +335,13 @@ Grid read_medit(const std::string& mesh_path, const std::string& sol_path) {
     if (!sol.empty()) {
         std::vector<FileField> fields;
         read_solutions(sol, n_vertices, n_cells, ranges, fields);
-        detail::attach_fields(g, fields, sol);
+        detail::attach_fields(g.vertex_properties, g.cell_properties, fields, sol);
     }
     return g;
+}
+
+Grid read_medit(const std::string& mesh_path, const std::string& sol_path) {
+    return to_grid(read_medit_data(mesh_path, sol_path), mesh_path);
 }
 
 // ---- writing

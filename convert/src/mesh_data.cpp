@@ -21,14 +21,10 @@ Grid to_grid(MeshData m, const std::string& file) {
 
 MeshData make_curvilinear_mesh(std::string name, std::array<Index, 3> dims, std::vector<glm::dvec3> positions,
                                std::vector<std::int32_t> iblank) {
-    MeshData m;
-    m.cells = curvilinear_cells(name, dims, positions.size(), iblank);
-    m.name = std::move(name);
+    CellArrays cells = curvilinear_cells(name, dims, positions.size(), iblank);
+    MeshData m = detail::make_mesh_data(std::move(name), std::move(positions), std::move(cells));
     m.kind = GridKind::curvilinear;
     m.dims = dims;
-    m.positions = std::move(positions);
-    m.vertex_properties.set_n_entities(m.positions.size());
-    m.cell_properties.set_n_entities(m.cells.size());
     if (!iblank.empty()) m.vertex_properties.add<std::int32_t>("iblank", std::move(iblank));
     return m;
 }

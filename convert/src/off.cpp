@@ -12,7 +12,7 @@
 
 namespace polyvol {
 
-Grid read_off_tetrahedra(const std::string& path) {
+MeshData read_off_tetrahedra_data(const std::string& path) {
     const auto bytes = read_file_bytes(path);
     detail::TextCursor tc(bytes, path, '#');
     if (detail::iequals(tc.peek(), "OFF") || detail::iequals(tc.peek(), "TOFF")) tc.token();
@@ -84,7 +84,7 @@ Grid read_off_tetrahedra(const std::string& path) {
     CellArrays cells;
     cells.type.assign(nt, CellType::tetrahedron);
     cells.vertices = RaggedArray::uniform(4, std::move(tets));
-    Grid g = detail::make_grid_from_file(path, detail::file_stem(path), std::move(positions), std::move(cells));
+    MeshData g = detail::make_mesh_data(detail::file_stem(path), std::move(positions), std::move(cells));
     std::vector<detail::FileField> fields;
     for (std::size_t k = 0; k < ns; ++k) {
         detail::FileField f;
@@ -94,8 +94,10 @@ Grid read_off_tetrahedra(const std::string& path) {
         for (std::size_t i = 0; i < nv; ++i) f.values[i] = scalars[i * ns + k];
         fields.push_back(std::move(f));
     }
-    detail::attach_fields(g, fields, path);
+    detail::attach_fields(g.vertex_properties, g.cell_properties, fields, path);
     return g;
 }
+
+Grid read_off_tetrahedra(const std::string& path) { return to_grid(read_off_tetrahedra_data(path), path); }
 
 }  // namespace polyvol

@@ -230,11 +230,11 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
                 break;
             case FileFormat::off:
                 only_one_file(parts, "OFF");
-                sink.grid(read_off_tetrahedra(main_file));
+                sink.mesh(read_off_tetrahedra_data(main_file), main_file);
                 break;
             case FileFormat::medit:
                 if (parts.size() > 2) throw Error("a Medit mesh takes one solution file", main_file);
-                sink.grid(read_medit(main_file, parts.size() == 2 ? parts[1] : std::string()));
+                sink.mesh(read_medit_data(main_file, parts.size() == 2 ? parts[1] : std::string()), main_file);
                 break;
             case FileFormat::surface: {
                 only_one_file(parts, "surface");

@@ -702,12 +702,7 @@ MeshData LegacyReader::read() {
     }
     detail::note_quadratic_cells(file_, quadratic);
     cell_list_ = {}, cell_conn_ = {}, cell_offsets_ = {};  // before the fields take their memory
-    MeshData m;
-    m.name = name;
-    m.positions = std::move(positions_);
-    m.cells = std::move(cells);
-    m.vertex_properties.set_n_entities(m.positions.size());
-    m.cell_properties.set_n_entities(m.cells.size());
+    MeshData m = detail::make_mesh_data(name, std::move(positions_), std::move(cells));
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_);
     for (const auto& [n, v] : attributes_) m.attributes[n] = v;
     return m;

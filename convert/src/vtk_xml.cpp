@@ -664,12 +664,7 @@ MeshData read_unstructured(const XmlReader& r) {
     if (piece_fields.empty()) r.fail(*grid, "<UnstructuredGrid> has no <Piece>");
     detail::note_quadratic_cells(r.file(), quadratic);
     auto fields = join_fields(piece_fields, r.file());
-    MeshData m;
-    m.name = detail::file_stem(r.file());
-    m.positions = std::move(positions);
-    m.cells = std::move(cells);
-    m.vertex_properties.set_n_entities(m.positions.size());
-    m.cell_properties.set_n_entities(m.cells.size());
+    MeshData m = detail::make_mesh_data(detail::file_stem(r.file()), std::move(positions), std::move(cells));
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields, r.file());
     read_field_data(r, *grid, m.attributes);
     return m;

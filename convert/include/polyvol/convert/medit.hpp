@@ -20,6 +20,8 @@ namespace polyvol {
 /// components; named by a "# polyvol fields: name(d) vec(v) tag(i)" comment in an ASCII .sol
 /// (polyvol writes it; Medit ignores comments), "sol_k" otherwise.
 Grid read_medit(const std::string& mesh_path, const std::string& sol_path = "");
+/// read_medit without faces (for `polyvol convert`).
+MeshData read_medit_data(const std::string& mesh_path, const std::string& sol_path = "");
 
 /// Writes ".mesh" (Encoding::ascii) or ".meshb" (binary, version 2: int32 indices, float64
 /// reals) by the path's extension, and, when the grid has fields to write, the solution file

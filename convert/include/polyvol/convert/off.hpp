@@ -5,6 +5,7 @@
 /// combustion chamber, ...). Read only.
 #include <string>
 
+#include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/mesh/grid.hpp"
 
 namespace polyvol {
@@ -15,5 +16,7 @@ namespace polyvol {
 /// vertex field "scalar" (one value) or "s0", "s1", ... The files do not agree on orientation:
 /// tetrahedra of negative volume are turned over (vertices 1 and 2 swapped), counted on stderr.
 Grid read_off_tetrahedra(const std::string& path);
+/// read_off_tetrahedra without faces (for `polyvol convert`).
+MeshData read_off_tetrahedra_data(const std::string& path);
 
 }  // namespace polyvol

@@ -58,8 +58,8 @@ void check_magic(const std::string& path, FileFormat format);
 Scene load_scene(std::span<const std::string> specs, const LoadOptions& options = {});
 
 /// Reads every spec as meshes without faces (what `polyvol convert` passes through), named
-/// as load_scene names its grids; surfaces are left out. Formats whose readers build a Grid
-/// (PLOT3D, TetGen, Medit, OFF, .vts blocks) give up its faces afterwards.
+/// as load_scene names its grids; surfaces are left out. TetGen files are read as a Grid
+/// (their .face markers are face properties) that gives up its faces afterwards.
 std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options = {});
 
 /// Writes meshes: several into one .vtm, one into any volume format but PLOT3D and surfaces
