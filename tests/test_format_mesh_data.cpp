@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "polyvol/convert/scene_io.hpp"
+#include "polyvol/mesh/cell_volume.hpp"
 #include "test_format_util.hpp"
 
 namespace {
@@ -92,18 +93,23 @@ End
     EXPECT_EQ(m[0].cell_properties.get<std::int32_t>("medit:ref"), (std::vector<std::int32_t>{7, 8}));
     EXPECT_EQ(m[0].vertex_properties.get<std::int32_t>("medit:ref"), (std::vector<std::int32_t>{1, 1, 2, 2, 3, 3}));
 
-    const std::string off = test::write_file("mesh_data.off", R"(5 2
-0 0 0 0.25
-1 0 0 0.5
-0 1 0 0.75
-0 0 1 1
-1 1 1 -2
-0 1 2 3
-1 3 2 4
+    // The "OFF" header and leading "4" variant, two values a vertex, one tetrahedron listed
+    // inverted (turned over by the reader on both paths).
+    const std::string off = test::write_file("mesh_data.off", R"(OFF
+5 2
+0 0 0 0.25 1
+1 0 0 0.5 2
+0 1 0 0.75 3
+0 0 1 1 4
+1 1 1 -2 5
+4 0 1 2 3
+4 1 3 2 4
 )");
     const auto o = both_ways(off);
     ASSERT_EQ(o.size(), 1u);
-    EXPECT_EQ(o[0].vertex_properties.get<double>("scalar"), (std::vector<double>{0.25, 0.5, 0.75, 1, -2}));
+    EXPECT_EQ(o[0].vertex_properties.get<double>("s0"), (std::vector<double>{0.25, 0.5, 0.75, 1, -2}));
+    EXPECT_EQ(o[0].vertex_properties.get<double>("s1"), (std::vector<double>{1, 2, 3, 4, 5}));
+    EXPECT_EQ(check_cell_volumes(o[0].positions, o[0].cells).positive, 2u);
 }
 
 }  // namespace
