@@ -8,6 +8,7 @@
 #include "cli_runner.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/vtk_xml.hpp"
+#include "polyvol/mesh/cell_volume.hpp"
 #include "test_format_util.hpp"
 
 namespace {
@@ -161,6 +162,14 @@ TEST(ConvertCli, BluntFinToVts) {
     EXPECT_EQ(g.kind, polyvol::GridKind::curvilinear);
     EXPECT_EQ(g.dims, (std::array<polyvol::Index, 3>{40, 32, 32}));
     EXPECT_TRUE(g.vertex_properties.contains("density"));
+    // The block's cells, checked without faces, as `info` checks the Grid: all 39 * 31 * 31
+    // upright (the fin cuts none out of the file's block).
+    const auto v = nlohmann::json::parse(r.out)["grids"][0]["cell_volumes"];
+    EXPECT_EQ(v["positive"], 39 * 31 * 31);
+    EXPECT_EQ(v["flat"], 0);
+    EXPECT_EQ(v["inverted"], 0);
+    EXPECT_EQ(v["total"].get<double>(), polyvol::check_cell_volumes(g).total);
+    EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
 }
 
 TEST(ConvertCli, BadInputExitsTwoWithoutOutput) {
