@@ -91,12 +91,18 @@ TEST(ConvertCli, CompressionLevel) {
     EXPECT_FALSE(std::filesystem::exists(none));
 }
 
-TEST(ConvertCli, CellsWithARepeatedVertexAreCounted) {
+/// tet_vtk with a second tetrahedron `cell` ("4 a b c d") and its cell value 0.5.
+std::string tet_vtk_with_second_cell(const std::string& cell) {
     std::string vtk = tet_vtk;
-    vtk.replace(vtk.find("CELLS 1 5\n4 0 1 2 3"), 19, "CELLS 2 10\n4 0 1 2 3 4 0 2 2 3");
+    vtk.replace(vtk.find("CELLS 1 5\n4 0 1 2 3"), 19, "CELLS 2 10\n4 0 1 2 3 " + cell);
     vtk.replace(vtk.find("CELL_TYPES 1\n10"), 15, "CELL_TYPES 2\n10 10");
     vtk.replace(vtk.find("CELL_DATA 1"), 11, "CELL_DATA 2");
     vtk.replace(vtk.find("0.75\n"), 5, "0.75 0.5\n");
+    return vtk;
+}
+
+TEST(ConvertCli, CellsWithARepeatedVertexAreCounted) {
+    const std::string vtk = tet_vtk_with_second_cell("4 0 2 2 3");
     const std::string in = test::write_file("cli_repeated.vtk", vtk);
     const std::string out = test::temp_path("cli_repeated_out.vtk");
     const auto r = run_cli("convert " + in + " " + out + " --json");
@@ -115,11 +121,7 @@ TEST(ConvertCli, CellsWithARepeatedVertexAreCounted) {
 // naming the first, and counts in --json. The tetrahedron (0 2 1 3) is the upright one
 // mirrored.
 TEST(ConvertCli, InvertedCellsAreCounted) {
-    std::string vtk = tet_vtk;
-    vtk.replace(vtk.find("CELLS 1 5\n4 0 1 2 3"), 19, "CELLS 2 10\n4 0 1 2 3 4 0 2 1 3");
-    vtk.replace(vtk.find("CELL_TYPES 1\n10"), 15, "CELL_TYPES 2\n10 10");
-    vtk.replace(vtk.find("CELL_DATA 1"), 11, "CELL_DATA 2");
-    vtk.replace(vtk.find("0.75\n"), 5, "0.75 0.5\n");
+    const std::string vtk = tet_vtk_with_second_cell("4 0 2 1 3");
     const std::string in = test::write_file("cli_inverted.vtk", vtk);
     const std::string out = test::temp_path("cli_inverted_out.vtu");
     const auto r = run_cli("convert " + in + " " + out + " --json");
