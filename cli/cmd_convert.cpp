@@ -64,8 +64,8 @@ void run(ConvertOptions& o) {
 
     // Meshes pass through without faces, which only PLOT3D and surface output need.
     // Degenerate and inverted cells pass through a conversion unchanged: said, not refused.
-    // The volume check runs beside the writer (on a million tetrahedra it takes about as
-    // long as writing VTK legacy does).
+    // The volume check runs on a second thread beside the writer: on two cores it adds no
+    // wall time to a million tetrahedra (bench/convert_ab.sh, BENCHMARKS.md).
     Scene scene;
     std::vector<MeshData> meshes;
     std::vector<MeshView> views;
