@@ -38,7 +38,10 @@ void volume_and_scale(std::span<const glm::dvec3> p, CellType type, std::span<co
     o /= static_cast<double>(cv.size());
     double six_v = 0.0;
     for (std::size_t f = 0; f < n_faces; ++f) {
-        const auto [fv, n] = face(f);  // fv(i): the i-th vertex of the face
+        // (not a structured binding: clang 14 cannot capture one in a lambda)
+        const auto face_f = face(f);
+        const auto& fv = face_f.first;  // fv(i): the i-th vertex of the face
+        const std::size_t n = face_f.second;
         std::size_t k = 0;
         for (std::size_t i = 1; i < n; ++i)
             if (fv(i) < fv(k)) k = i;
