@@ -266,20 +266,30 @@ TEST(CellChecks, RepeatedVertices) {
     EXPECT_EQ(check_repeated_vertices(CellArrays{}).first, invalid_index);
 }
 
-// The volume check on cells alone (what `polyvol convert` runs, with no faces built) gives
-// the Grid's result bit for bit: fixed types from their descriptor tables, polyhedra from
-// their own faces, mirrored grids inverted, a lone inverted tetrahedron among upright ones.
+// The volume check on cells alone (what `polyvol convert` runs, with no faces built) takes
+// each cell's faces from its type's table (a polyhedron's as listed); cell_volume on a Grid
+// takes them through the topology's half-faces. The two agree bit for bit, cell by cell
+// (so the sums, in cell order, too): fixed types, tetrahedra (their triple product),
+// polyhedra, mirrored grids inverted, non-conforming neighbours; then a lone inverted
+// tetrahedron and a flat one among upright ones.
 TEST(CellChecks, VolumesFromCellsAloneMatchTheGrid) {
     const std::vector<Grid> grids = {fixtures::hex_wedge_pyramid(), fixtures::mirrored(fixtures::hex_wedge_pyramid()),
-                                     fixtures::two_pentagonal_prisms(), fixtures::non_conforming_hexes()};
+                                     fixtures::two_pentagonal_prisms(), fixtures::non_conforming_hexes(),
+                                     fixtures::single_tet(), fixtures::mirrored(fixtures::single_tet())};
     for (const Grid& g : grids) {
-        const CellVolumeCheck a = check_cell_volumes(g);
-        const CellVolumeCheck b = check_cell_volumes(g.positions, g.topology.cells());
-        EXPECT_EQ(a.positive, b.positive);
-        EXPECT_EQ(a.flat, b.flat);
-        EXPECT_EQ(a.inverted, b.inverted);
-        EXPECT_EQ(a.first_inverted, b.first_inverted);
-        EXPECT_EQ(a.total, b.total);  // the same triangles in the same order
+        CellVolumeCheck by_topology;
+        for (Index c = 0; c < g.topology.n_cells(); ++c) {
+            const double v = cell_volume(g, CellHandle(c));
+            by_topology.total += v;
+            if (is_inverted(g, CellHandle(c))) ++by_topology.inverted;
+            else if (v > 0.0) ++by_topology.positive;
+        }
+        const CellVolumeCheck by_cells = check_cell_volumes(g.positions, g.topology.cells());
+        EXPECT_EQ(by_cells.positive, by_topology.positive) << g.name;
+        EXPECT_EQ(by_cells.inverted, by_topology.inverted) << g.name;
+        EXPECT_EQ(by_cells.flat, 0u) << g.name;
+        EXPECT_EQ(by_cells.total, by_topology.total) << g.name;  // the same triangles in the same order
+        EXPECT_EQ(check_cell_volumes(g).total, by_topology.total) << g.name;
     }
     const CellVolumeCheck m = check_cell_volumes(grids[1].positions, grids[1].topology.cells());
     EXPECT_EQ(m.inverted, 3u);
