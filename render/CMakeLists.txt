@@ -13,7 +13,8 @@ add_library(polyvol_render
   src/binning.cpp
   src/rasterize.cpp
   src/composite.cpp
-  src/renderer.cpp)
+  src/renderer.cpp
+  src/xray_error.cpp)
 add_library(polyvol::render ALIAS polyvol_render)
 target_include_directories(polyvol_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -72,6 +72,8 @@ polyvol_add_test(test_render_camera test_render_camera.cpp LIBS ${render})
 polyvol_add_test(test_render_raster test_render_raster.cpp render_reference.cpp LIBS ${render})
 polyvol_add_test(test_render_overlap test_render_overlap.cpp render_reference.cpp LIBS ${render})
 polyvol_add_test(test_render_xray test_render_xray.cpp render_reference.cpp LIBS ${render})
+# The paper's image-based error metric (section 4).
+polyvol_add_test(test_metric_xray_error test_metric_xray_error.cpp render_reference.cpp LIBS ${render} polyvol::decimate)
 # Issue #7's numerical stress suite: degenerate meshes, scales, rays, fields, cameras.
 polyvol_add_test(test_stress_render test_stress_render.cpp render_reference.cpp LIBS ${render})
 if(POLYVOL_SANITIZE)

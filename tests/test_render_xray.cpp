@@ -50,6 +50,33 @@ TEST(RenderXray, SlabIntegralIsRampTimesThickness) {
     }
 }
 
+TEST(RenderXray, FallingRampIsThicknessLessTheRisingOne) {
+    // Same slab: s = 0.1 + 1.6 z on z in [0, 0.5]. Rising [0.4, 0.8] is 0 below z = 0.1875,
+    // 1 above 0.4375, so its integral is 0.125 + 0.0625 = 0.1875; the falling ramp over the
+    // same values (lo = 0.8, hi = 0.4) is its complement: 0.5 - 0.1875 = 0.3125.
+    for (bool tets : {false, true}) {
+        Grid g = test::make_block({3, 3, 5}, {0, 0, 0}, {1, 1, 0.5}, 0.0,
+                                  [](const glm::dvec3& p) { return 0.1 + 1.6 * p.z; });
+        Scene s;
+        s.add(tets ? split_to_tetrahedra(g) : std::move(g));
+        Renderer r(s, {});
+        Camera cam;
+        cam.eye = {0.5, 0.5, 4};
+        cam.centre = {0.5, 0.5, 0};
+        cam.width = cam.height = 10;
+        cam.ortho_height = 0.8;
+        const XrayRamp ramps[2] = {{0.4, 0.8}, {0.8, 0.4}};
+        XrayImage im[2];
+        r.render_xray(cam, ramps, {}, im);
+        for (float v : im[0].value) EXPECT_NEAR(v, 0.1875, 1e-6);
+        for (float v : im[1].value) EXPECT_NEAR(v, 0.3125, 1e-6);
+        EXPECT_DOUBLE_EQ(ramps[1].at(0.3), 1.0);
+        EXPECT_DOUBLE_EQ(ramps[1].at(0.7), 0.25);
+        EXPECT_DOUBLE_EQ(ramps[1].at(0.9), 0.0);
+        EXPECT_NEAR(xray_segment(ramps[1], 0.1, 0.9, 0.5), 0.3125, 1e-12);
+    }
+}
+
 TEST(RenderXray, OneNormalisationForASet) {
     XrayImage a, b;
     a.resize(2, 1);

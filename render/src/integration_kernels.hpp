@@ -83,18 +83,27 @@ inline bool integrate_shallow_piece(double a, double b, const glm::dvec3& c0, co
 }
 
 /// The x-ray ramp at one scalar: its value g(s) = clamp((s - lo) / (hi - lo), 0, 1), its
-/// antiderivative G(s) (0 at lo) and which of its three linear pieces s is on.
+/// antiderivative G(s) and which of its three linear pieces s is on. A falling ramp
+/// (hi < lo) is the rising ramp over [-lo, -hi] at -s, its antiderivative negated (so that
+/// dG/ds = g still holds and xray_piece needs no case of its own).
 struct XraySample {
     double g, G;
-    int piece;  // 0: s <= lo, 1: inside, 2: s >= hi
+    int piece;  // 0: before the ramp, 1: inside, 2: past it (in the ramp's own direction)
 };
 
+inline XraySample rising_xray_sample(double lo, double hi, double s) {
+    const double w = hi - lo;
+    if (!(s > lo)) return {0.0, 0.0, 0};
+    if (!(s < hi)) return {1.0, 0.5 * w + (s - hi), 2};
+    const double u = (s - lo) / w;
+    return {u, 0.5 * u * (s - lo), 1};
+}
+
 inline XraySample xray_sample(const XrayRamp& r, double s) {
-    const double w = r.hi - r.lo;
-    if (!(s > r.lo)) return {0.0, 0.0, 0};
-    if (!(s < r.hi)) return {1.0, 0.5 * w + (s - r.hi), 2};
-    const double u = (s - r.lo) / w;
-    return {u, 0.5 * u * (s - r.lo), 1};
+    if (r.hi > r.lo) return rising_xray_sample(r.lo, r.hi, s);
+    XraySample x = rising_xray_sample(-r.lo, -r.hi, -s);
+    x.G = -x.G;
+    return x;
 }
 
 /// Exact integral of the ramp along a segment of length L whose scalar goes linearly from
@@ -105,7 +114,7 @@ inline XraySample xray_sample(const XrayRamp& r, double s) {
 inline double xray_piece(const XrayRamp& r, double s0, double s1, const XraySample& a, const XraySample& b,
                          double L) {
     const double ds = s1 - s0;
-    if (a.piece == b.piece || !(std::abs(ds) > 1e-7 * (r.hi - r.lo))) return 0.5 * L * (a.g + b.g);
+    if (a.piece == b.piece || !(std::abs(ds) > 1e-7 * std::abs(r.hi - r.lo))) return 0.5 * L * (a.g + b.g);
     return L * (b.G - a.G) / ds;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // One frame: project, cull, bin, then tiles in parallel.
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <string>
 
@@ -180,7 +181,8 @@ FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp>
     if (out.size() != ramps.size())
         throw Error(std::to_string(ramps.size()) + " x-ray ramps for " + std::to_string(out.size()) + " images");
     for (const XrayRamp& ramp : ramps)
-        if (!(ramp.hi > ramp.lo)) throw Error("x-ray ramp needs LO < HI");
+        if (!std::isfinite(ramp.lo) || !std::isfinite(ramp.hi) || ramp.hi == ramp.lo)
+            throw Error("x-ray ramp needs finite LO and HI, LO != HI");
     ShadeParams P = base_params(*impl_, options);
     P.xray = true;
     std::copy(ramps.begin(), ramps.end(), P.ramps.begin());

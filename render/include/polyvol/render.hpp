@@ -9,6 +9,8 @@
 /// - Renderer: per-frame projection, culling, tile binning, rasterisation, per-pixel sort,
 ///   front-to-back compositing of one or several overlapping grids; decimation masks per
 ///   grid; opaque walls (block_wall_faces) and Surface meshes; FrameStats.
+/// - XrayErrorMetric: the paper's image-based error (16 hemisphere views, x-ray ramps, MSE
+///   over pixels not black in both, PSNR, SSIM); compare_xray(), hemisphere_view_directions().
 /// - Image, XrayImage, xray_normalisation(), rms_difference(); write_png(), write_pfm(),
 ///   write_xray() (temporary file renamed into place).
 #include "polyvol/render/camera.hpp"
@@ -18,3 +20,4 @@
 #include "polyvol/render/segment_integration.hpp"
 #include "polyvol/render/transfer_function.hpp"
 #include "polyvol/render/walls.hpp"
+#include "polyvol/render/xray_error.hpp"

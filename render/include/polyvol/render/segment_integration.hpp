@@ -49,7 +49,9 @@ int integrate_segment(const TransferFunction& tf, double s0, double s1, double l
 void integrate_media_segment(const TransferFunction& tf, std::span<const double> s0,
                              std::span<const double> s1, double length, RayAccumulator& acc);
 
-/// X-ray ramp: g(s) = clamp((s - lo) / (hi - lo), 0, 1), no absorption.
+/// X-ray ramp: g(s) = clamp((s - lo) / (hi - lo), 0, 1), no absorption. Rising when
+/// lo < hi; falling when hi < lo (1 at and below hi, 0 at and above lo), as the error
+/// metric's ramp over the values below free stream needs.
 struct XrayRamp {
     double lo = 0.0;
     double hi = 1.0;
