@@ -4,6 +4,7 @@ add_executable(polyvol
   memory_option.cpp
   scene_options.cpp
   bucket_choice.cpp
+  scene_decimation.cpp
   histogram_plot.cpp
   cmd_info.cpp
   cmd_convert.cpp

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bucket_choice.hpp"
+#include "scene_decimation.hpp"
 #include "commands.hpp"
 #include "histogram_plot.hpp"
 #include "polyvol/convert/polydata.hpp"
@@ -36,13 +37,6 @@ struct DecimateArgs {
     std::string plot;
 };
 
-/// One grid's field and the options of the rule for it, prepared once.
-struct Prepared {
-    const Grid* grid;
-    std::vector<double> values;
-    DecimateOptions options;
-};
-
 /// Option combinations, checked before any file is read.
 void check_args(const DecimateArgs& a, bool local) {
     a.buckets.check("--strategy", !a.tf.empty());
@@ -60,24 +54,18 @@ void check_args(const DecimateArgs& a, bool local) {
     if (local && !(a.tolerance >= 0.0)) throw Error("--tolerance must be >= 0, got " + std::to_string(a.tolerance));
 }
 
-std::vector<Mask> run_rule(const std::vector<Prepared>& grids, std::span<const double> boundaries) {
-    std::vector<Mask> masks;
-    for (const Prepared& p : grids) masks.push_back(decimate(p.grid->topology, p.values, boundaries, p.options));
-    return masks;
-}
-
 /// The kept faces of every grid as one polygon set over all grids' points, with the field.
-void write_kept_faces(const std::string& path, const std::vector<Prepared>& grids, const std::vector<Mask>& masks,
+void write_kept_faces(const std::string& path, const SceneDecimation& prepared, const std::vector<Mask>& masks,
                       const std::string& field) {
     std::vector<glm::dvec3> points;
     std::vector<double> values;
     RaggedArray polygons;
     std::vector<Index> row;
-    for (std::size_t g = 0; g < grids.size(); ++g) {
-        const Grid& grid = *grids[g].grid;
+    for (std::size_t g = 0; g < prepared.scene().size(); ++g) {
+        const Grid& grid = prepared.scene().grids()[g];
         const Index base = static_cast<Index>(points.size());
         points.insert(points.end(), grid.positions.begin(), grid.positions.end());
-        values.insert(values.end(), grids[g].values.begin(), grids[g].values.end());
+        values.insert(values.end(), prepared.values(g).begin(), prepared.values(g).end());
         for (Index f = 0; f < grid.topology.n_faces(); ++f) {
             if (!masks[g].face_active[f]) continue;
             row.clear();
@@ -102,64 +90,25 @@ void run(const DecimateArgs& a) {
 
     Scene scene = a.scene.load();
     if (scene.size() == 0) throw Error("the scene has no grid");
-    for (const auto& r : regions)
-        if (!r.grid.empty()) (void)scene.grid(r.grid);
     if (a.split_tets) {
         Scene tets;
         for (const Grid& g : scene.grids())
             tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
         scene = std::move(tets);
     }
-    // Whole curvilinear blocks use their implicit 26-neighbourhood; everything else the CSR
-    // (and the local fits always).
-    prepare_neighbours(scene);
-    std::vector<Prepared> grids;
-    for (Grid& g : scene.grids()) {
-        const bool implicit = uses_implicit_neighbours(g);
-        if (local) g.topology.build_vertex_neighbours();
-        Prepared p{&g, field_values(g, field), {}};
-        p.options.keep = regions_for(regions, g.name);
-        p.options.positions = g.positions;
-        if (implicit) p.options.block_dims = g.dims;
-        grids.push_back(std::move(p));
-    }
-    std::vector<std::span<const double>> spans;
-    for (const auto& p : grids) spans.emplace_back(p.values);
-    const Histogram hist = make_histogram(std::span<const std::span<const double>>(spans));
+    const SceneDecimation prepared(scene, field, local, regions);
+    const Histogram& hist = prepared.histogram();
+    const SceneDecimationResult result =
+        prepared.run(a.buckets, tf ? control_point_values(*tf) : std::vector<double>{}, a.tolerance);
+    const std::vector<double>& boundaries = result.boundaries;
+    const std::vector<Mask>& masks = result.masks;
+    const std::optional<int>& n_used = result.n;
+    const std::optional<TargetResult>& target = result.target;
+    const double search_seconds = result.search_seconds;
+    const double seconds = result.seconds;
+    const double seconds_cold = result.seconds_first_run;
 
-    ChosenBoundaries chosen;
-    if (!local)
-        chosen = choose_boundaries(a.buckets, hist, tf ? control_point_values(*tf) : std::vector<double>{},
-                                   [&](std::span<const double> b) { return decimation(run_rule(grids, b)); });
-    const std::vector<double>& boundaries = chosen.boundaries;
-    const std::optional<int>& n_used = chosen.n;
-    const std::optional<TargetResult>& target = chosen.target;
-    const double search_seconds = chosen.search_seconds;
-
-    // The decimation itself: buckets and the rule (or the local fits). Run twice and timed
-    // both times: the first run also pays for starting the thread pool.
-    auto decimate_all = [&] {
-        std::vector<Mask> out;
-        if (!local) return run_rule(grids, boundaries);
-        for (const Prepared& p : grids) {
-            LocalOptions o;
-            o.tolerance = a.tolerance;
-            o.range = hist.max - hist.min;
-            o.keep = p.options.keep;
-            out.push_back(decimate_local(p.grid->topology, p.grid->positions, p.values, o));
-        }
-        return out;
-    };
-    auto timed = [&](std::vector<Mask>& out) {
-        const auto t0 = std::chrono::steady_clock::now();
-        out = decimate_all();
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    };
-    std::vector<Mask> masks;
-    const double seconds_cold = timed(masks);
-    const double seconds = timed(masks);
-
-    if (!a.out.empty()) write_kept_faces(a.out, grids, masks, field);
+    if (!a.out.empty()) write_kept_faces(a.out, prepared, masks, field);
     if (!a.plot.empty()) {
         // With a transfer function, its opacity (extinction normalised to its largest) too.
         std::vector<std::pair<double, double>> curve;
@@ -178,8 +127,8 @@ void run(const DecimateArgs& a) {
     if (a.json) {
         using nlohmann::json;
         json gj = json::array();
-        for (std::size_t g = 0; g < grids.size(); ++g)
-            gj.push_back({{"name", grids[g].grid->name},
+        for (std::size_t g = 0; g < scene.size(); ++g)
+            gj.push_back({{"name", scene.grids()[g].name},
                           {"vertices", masks[g].n_vertices()},
                           {"vertices_kept", masks[g].vertices_kept},
                           {"faces", masks[g].n_faces()},
@@ -202,10 +151,10 @@ void run(const DecimateArgs& a) {
         std::cout << j.dump(2) << "\n";
         return;
     }
-    for (std::size_t g = 0; g < grids.size(); ++g) {
+    for (std::size_t g = 0; g < scene.size(); ++g) {
         const Mask& m = masks[g];
         std::printf("%s: vertices %zu kept %zu (%.1f%% decimated), faces %zu kept %zu (%.1f%% decimated)\n",
-                    grids[g].grid->name.c_str(), m.n_vertices(), m.vertices_kept, percent(m.vertex_decimation()),
+                    scene.grids()[g].name.c_str(), m.n_vertices(), m.vertices_kept, percent(m.vertex_decimation()),
                     m.n_faces(), m.faces_kept, percent(m.decimation()));
     }
     if (target)

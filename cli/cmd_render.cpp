@@ -16,6 +16,7 @@
 #include <tbb/global_control.h>
 
 #include "bucket_choice.hpp"
+#include "scene_decimation.hpp"
 #include "commands.hpp"
 #include "option_error.hpp"
 #include "progress.hpp"
@@ -110,31 +111,6 @@ std::vector<std::vector<std::uint8_t>> wall_flags(const Scene& scene, const std:
     return walls;
 }
 
-struct Decimation {
-    std::vector<Mask> masks;
-    std::vector<double> boundaries;
-    double seconds = 0.0;
-    std::optional<int> buckets;
-};
-
-Decimation run_decimation(const RenderArgs& a, Scene& scene, const std::string& field,
-                          const TransferFunction* tf) {
-    const std::vector<ImportanceRegion> regions = a.decimate.regions();
-    prepare_neighbours(scene);
-    const Histogram hist = make_histogram(scene, field);
-    auto all_masks = [&](std::span<const double> b) { return decimate(scene, field, b, regions); };
-    const ChosenBoundaries chosen =
-        choose_boundaries(a.decimate, hist, tf ? control_point_values(*tf) : std::vector<double>{},
-                          [&](std::span<const double> b) { return decimation(all_masks(b)); });
-    Decimation d;
-    d.boundaries = chosen.boundaries;
-    d.buckets = chosen.n;
-    const auto t0 = std::chrono::steady_clock::now();
-    d.masks = all_masks(d.boundaries);
-    d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return d;
-}
-
 void run(const RenderArgs& a) {
     const auto t_start = std::chrono::steady_clock::now();
     const bool xray = !a.xray.empty();
@@ -188,9 +164,10 @@ void run(const RenderArgs& a) {
     setup.walls = naming_option("--wall", [&] { return wall_flags(scene, a.walls); });
     Renderer renderer(scene, setup);
 
-    std::optional<Decimation> dec;
+    std::optional<SceneDecimationResult> dec;
     if (!a.decimate.strategy.empty()) {
-        dec = run_decimation(a, scene, field, tf ? &*tf : nullptr);
+        const SceneDecimation prepared(scene, field, false, a.decimate.regions());
+        dec = prepared.run(a.decimate, tf ? control_point_values(*tf) : std::vector<double>{});
         for (std::size_t g = 0; g < scene.size(); ++g) renderer.set_face_active(g, dec->masks[g].face_active);
     }
 
@@ -306,8 +283,9 @@ void run(const RenderArgs& a) {
                                {"fraction", decimation(dec->masks)},
                                {"boundaries", dec->boundaries},
                                {"seconds", dec->seconds},
+                               {"seconds_first_run", dec->seconds_first_run},
                                {"grids", grids}};
-            if (dec->buckets) j["decimation"]["buckets"] = *dec->buckets;
+            if (dec->n) j["decimation"]["buckets"] = *dec->n;
         }
         std::cout << j.dump(2) << "\n";
         return;
