@@ -6,11 +6,16 @@ add_executable(polyvol
   bucket_choice.cpp
   scene_decimation.cpp
   histogram_plot.cpp
+  plot_canvas.cpp
+  line_plot.cpp
   cmd_info.cpp
   cmd_convert.cpp
   cmd_tetrahedralize.cpp
   cmd_decimate.cpp
-  cmd_render.cpp)
+  cmd_render.cpp
+  cmd_error.cpp
+  cmd_bench.cpp
+  xray_ramps.cpp)
 target_link_libraries(polyvol PRIVATE polyvol::mesh polyvol::convert polyvol::decimate polyvol::render
                                       CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb polyvol_warnings)
 if(TARGET polyvol-tetgen)

@@ -2,6 +2,7 @@
 #include "bucket_choice.hpp"
 
 #include <chrono>
+#include <cmath>
 
 #include "option_error.hpp"
 
@@ -15,22 +16,36 @@ void BucketChoice::add_to(CLI::App& cmd) {
     cmd.add_option("--keep", keep,
                    "Importance region kept whole: box:x0,y0,z0,x1,y1,z1 or sphere:cx,cy,cz,r, optionally GRID@ "
                    "first (repeatable)");
+    cmd.add_option("--tolerance", tolerance, "Local baseline: plane-fit residual limit relative to the field's range");
+    cmd.add_option("--linear", linear,
+                   "Also remove vertices whose neighbourhood is linear within this fraction of the range, across "
+                   "bucket boundaries (polyvol's relaxation of the paper's rule; 0.005 is a good start)");
 }
 
 void BucketChoice::note_given(const CLI::App& cmd) {
     buckets_given = cmd.count("--buckets") > 0;
     target_given = cmd.count("--target") > 0;
+    tolerance_given = cmd.count("--tolerance") > 0;
+    linear_given = cmd.count("--linear") > 0;
 }
 
 void BucketChoice::check(const std::string& flag, bool has_tf) const {
     if (strategy.empty()) {
-        if (buckets_given || target_given || !boundaries.empty() || !use.empty() || !keep.empty())
-            throw Error("--buckets, --target, --boundaries, --use and --keep go with " + flag + " STRATEGY");
+        if (buckets_given || target_given || tolerance_given || linear_given || !boundaries.empty() || !use.empty() ||
+            !keep.empty())
+            throw Error("--buckets, --target, --tolerance, --linear, --boundaries, --use and --keep go with " + flag +
+                        " STRATEGY");
         return;
     }
     const bool local = strategy == "local";
     const bool counted = !local && strategy_takes_count(parse_strategy(strategy));
     if (target_given) naming_option("--target", [&] { check_target(target); });
+    if (tolerance_given && !local) throw Error("--tolerance goes with " + flag + " local");
+    if (tolerance_given && !(tolerance >= 0.0 && std::isfinite(tolerance)))
+        throw Error("--tolerance must be >= 0, got " + std::to_string(tolerance));
+    if (linear_given && local) throw Error("--linear relaxes a bucket strategy; the local method is all plane fits");
+    if (linear_given && !(linear >= 0.0 && std::isfinite(linear)))
+        throw Error("--linear must be >= 0, got " + std::to_string(linear));
     (void)regions();  // a bad --keep fails before any file is read
     if (buckets_given && buckets < 1) throw Error("--buckets must be at least 1, got " + std::to_string(buckets));
     if (counted && !buckets_given && !target_given)

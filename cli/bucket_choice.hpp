@@ -24,16 +24,26 @@ struct BucketChoice {
     double target = 0.0;
     bool target_given = false;
     std::vector<std::string> keep;
+    double tolerance = 0.01;  ///< --tolerance, the local baseline's
+    bool tolerance_given = false;
+    double linear = 0.0;  ///< --linear: polyvol's relaxation of the bucket rule
+    bool linear_given = false;
 
-    /// Registers --buckets, --boundaries, --use, --target and --keep (the strategy option is
-    /// the command's own: --strategy or --decimate).
+    /// Registers --buckets, --boundaries, --use, --target, --keep, --tolerance and --linear (the
+    /// strategy option is the command's own: --strategy or --decimate).
     void add_to(CLI::App& cmd);
-    /// Call in the command's callback: records which of --buckets and --target were given.
+    /// Call in the command's callback: records which of --buckets, --target, --tolerance and
+    /// --linear were given.
     void note_given(const CLI::App& cmd);
     /// Option combinations, checked before any file is read; `flag` names the strategy option
     /// in messages; `has_tf` says whether a transfer function was given.
     void check(const std::string& flag, bool has_tf) const;
     std::vector<ImportanceRegion> regions() const;
+    /// Whether the decimation fits planes to neighbourhoods (the local baseline, or --linear):
+    /// it needs every grid's vertex-neighbour CSR.
+    bool uses_local_fits() const { return strategy == "local" || linear_given; }
+    /// A name for reports: the strategy, "+linear" when relaxed.
+    std::string label() const { return linear_given ? strategy + "+linear" : strategy; }
 };
 
 struct ChosenBoundaries {

@@ -29,8 +29,6 @@ struct DecimateArgs {
     BucketChoice buckets;  ///< .strategy is --strategy
     std::string tf;
     std::string field;
-    double tolerance = 0.01;
-    bool tolerance_given = false;
     bool split_tets = false;
     bool json = false;
     std::string out;
@@ -38,10 +36,9 @@ struct DecimateArgs {
 };
 
 /// Option combinations, checked before any file is read.
-void check_args(const DecimateArgs& a, bool local) {
+void check_args(const DecimateArgs& a) {
     a.buckets.check("--strategy", !a.tf.empty());
     if (a.buckets.strategy != "tf" && !a.tf.empty()) throw Error("--tf goes with --strategy tf");
-    if (!local && a.tolerance_given) throw Error("--tolerance goes with --strategy local");
     auto ext = [](const std::string& path) {
         std::string e = std::filesystem::path(path).extension().string();
         for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -51,7 +48,6 @@ void check_args(const DecimateArgs& a, bool local) {
         throw Error("--plot: the file must end in .png or .svg", a.plot);
     if (!a.out.empty() && ext(a.out) != ".vtk" && ext(a.out) != ".vtp")
         throw Error("--out: the file must end in .vtk (legacy) or .vtp (XML polydata)", a.out);
-    if (local && !(a.tolerance >= 0.0)) throw Error("--tolerance must be >= 0, got " + std::to_string(a.tolerance));
 }
 
 /// The kept faces of every grid as one polygon set over all grids' points, with the field.
@@ -81,7 +77,7 @@ double percent(double fraction) { return 100.0 * fraction; }
 
 void run(const DecimateArgs& a) {
     const bool local = a.buckets.strategy == "local";
-    check_args(a, local);
+    check_args(a);
     const std::vector<ImportanceRegion> regions = a.buckets.regions();
 
     std::optional<TransferFunction> tf;
@@ -96,10 +92,10 @@ void run(const DecimateArgs& a) {
             tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
         scene = std::move(tets);
     }
-    const SceneDecimation prepared(scene, field, local, regions);
+    const SceneDecimation prepared(scene, field, a.buckets.uses_local_fits(), regions);
     const Histogram& hist = prepared.histogram();
     const SceneDecimationResult result =
-        prepared.run(a.buckets, tf ? control_point_values(*tf) : std::vector<double>{}, a.tolerance);
+        prepared.run(a.buckets, tf ? control_point_values(*tf) : std::vector<double>{});
     const std::vector<double>& boundaries = result.boundaries;
     const std::vector<Mask>& masks = result.masks;
     const std::optional<int>& n_used = result.n;
@@ -144,7 +140,8 @@ void run(const DecimateArgs& a) {
                   {"range", {hist.min, hist.max}},
                   {"grids", gj}};
         if (n_used) j["buckets"] = *n_used;
-        if (local) j["tolerance"] = a.tolerance;
+        if (a.buckets.strategy == "local") j["tolerance"] = a.buckets.tolerance;
+        if (a.buckets.linear_given) j["linear"] = a.buckets.linear;
         if (target)
             j["target"] = {{"wanted", a.buckets.target}, {"reached", target->reached}, {"buckets", target->n},
                            {"evaluations", target->evaluations}, {"seconds", search_seconds}};
@@ -177,21 +174,19 @@ void add_decimate_command(CLI::App& app) {
     a->scene.add_to(*cmd);
     cmd->add_option("--strategy", a->buckets.strategy,
                     "uniform-range, uniform-histogram (N buckets), curvature, features (N boundaries), "
-                    "tf (a boundary per transfer-function control point), user (--boundaries), or local "
-                    "(the paper's local-linearity baseline)")
+                    "tf (a boundary per transfer-function control point), user (--boundaries), local "
+                    "(the paper's local-linearity baseline); --linear relaxes a bucket strategy")
         ->required()
         ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local"}));
     a->buckets.add_to(*cmd);
     cmd->add_option("--tf", a->tf, "Transfer function file (polyvol or ParaView JSON) for --strategy tf");
     cmd->add_option("--field", a->field, "Vertex field (default: the transfer function's, else density)");
-    cmd->add_option("--tolerance", a->tolerance, "Local baseline: residual limit relative to the field's range");
     cmd->add_flag("--tetrahedra", a->split_tets, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");
     cmd->add_flag("--json", a->json, "Print one JSON object");
     cmd->add_option("--out", a->out, "Write the kept faces with the field as polydata (.vtk or .vtp)");
     cmd->add_option("--plot", a->plot, "Plot the raw and smoothed histogram with the boundaries (.png or .svg)");
     cmd->callback([a, cmd] {
         a->buckets.note_given(*cmd);
-        a->tolerance_given = cmd->count("--tolerance") > 0;
         run(*a);
     });
 }

@@ -166,7 +166,7 @@ void run(const RenderArgs& a) {
 
     std::optional<SceneDecimationResult> dec;
     if (!a.decimate.strategy.empty()) {
-        const SceneDecimation prepared(scene, field, false, a.decimate.regions());
+        const SceneDecimation prepared(scene, field, a.decimate.uses_local_fits(), a.decimate.regions());
         dec = prepared.run(a.decimate, tf ? control_point_values(*tf) : std::vector<double>{});
         for (std::size_t g = 0; g < scene.size(); ++g) renderer.set_face_active(g, dec->masks[g].face_active);
     }
@@ -178,12 +178,7 @@ void run(const RenderArgs& a) {
     opt.skip_empty = !a.no_skip_empty;
     if (!a.background.empty()) opt.background = vec3_of(a.background, "--background");
 
-    Bounds bounds = scene.grids()[0].bounds();
-    for (const Grid& g : scene.grids()) {
-        const Bounds b = g.bounds();
-        bounds.min = glm::min(bounds.min, b.min);
-        bounds.max = glm::max(bounds.max, b.max);
-    }
+    const Bounds bounds = scene.grid_bounds();
     const Projection proj = a.perspective ? Projection::perspective : Projection::orthographic;
     auto camera_for = [&](int frame) {
         const double az = a.view[0] + (a.frames > 1 ? a.orbit * frame / a.frames : 0.0);

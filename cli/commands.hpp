@@ -10,6 +10,8 @@ void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_decimate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_error_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
 void add_tetrahedralize_command(CLI::App& app);
 
 }  // namespace polyvol::cli

@@ -2,12 +2,12 @@
 #include "histogram_plot.hpp"
 
 #include <algorithm>
-#include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <vector>
 
+#include "plot_canvas.hpp"
 #include "polyvol/convert/file_io.hpp"
 #include "polyvol/render/image_io.hpp"
 
@@ -95,54 +95,9 @@ void write_svg(const std::string& path, const Histogram& h, std::span<const doub
     });
 }
 
-/// An RGB canvas with the few primitives the plot needs.
-class Canvas {
-public:
-    Canvas() : rgb_(std::size_t(width) * height * 3, 255) {}
-    void pixel(int x, int y, std::array<std::uint8_t, 3> c) {
-        if (x < 0 || y < 0 || x >= width || y >= height) return;
-        std::copy(c.begin(), c.end(), rgb_.begin() + (std::size_t(y) * width + x) * 3);
-    }
-    void fill(double x0, double y0, double x1, double y1, std::array<std::uint8_t, 3> c) {
-        for (int y = int(std::floor(y0)); y < int(std::ceil(y1)); ++y)
-            for (int x = int(std::floor(x0)); x < int(std::ceil(x1)); ++x) pixel(x, y, c);
-    }
-    void line(double x0, double y0, double x1, double y1, double w, std::array<std::uint8_t, 3> c) {
-        const int steps = int(std::max(std::abs(x1 - x0), std::abs(y1 - y0))) + 1;
-        for (int s = 0; s <= steps; ++s) {
-            const double t = double(s) / steps;
-            const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
-            fill(x - w / 2, y - w / 2, x + w / 2, y + w / 2, c);
-        }
-    }
-    /// Digits, '.', '-', '+' and 'e' in a 3 x 5 font, scaled.
-    void text(int x, int y, const std::string& s, int scale, std::array<std::uint8_t, 3> c) {
-        static const char* glyphs[] = {"111101101101111", "010110010010111", "111001111100111", "111001111001111",
-                                       "101101111001001", "111100111001111", "111100111101111", "111001001001001",
-                                       "111101111101111", "111101111001111"};
-        for (char ch : s) {
-            const char* g = nullptr;
-            if (ch >= '0' && ch <= '9') g = glyphs[ch - '0'];
-            else if (ch == '.') g = "000000000000010";
-            else if (ch == '-') g = "000000111000000";
-            else if (ch == '+') g = "000010111010000";
-            else if (ch == 'e') g = "000111111100111";
-            if (g)
-                for (int r = 0; r < 5; ++r)
-                    for (int col = 0; col < 3; ++col)
-                        if (g[r * 3 + col] == '1') fill(x + col * scale, y + r * scale, x + (col + 1) * scale, y + (r + 1) * scale, c);
-            x += 4 * scale;
-        }
-    }
-    std::span<const std::uint8_t> data() const { return rgb_; }
-
-private:
-    std::vector<std::uint8_t> rgb_;
-};
-
 void write_png_plot(const std::string& path, const Histogram& h, std::span<const double> boundaries, Curve curve) {
     const Layout L = layout(h);
-    Canvas c;
+    Canvas c(width, height);
     for (int i = 0; i < histogram_bins; ++i)
         if (h.raw[i] > 0) c.fill(L.x_of_bin(i), L.y_of(h.raw[i]), L.x_of_bin(i + 1), top + plot_h, {187, 187, 187});
     for (int i = 0; i + 1 < histogram_bins; ++i)
@@ -163,7 +118,7 @@ void write_png_plot(const std::string& path, const Histogram& h, std::span<const
     c.line(left + plot_w, top, left + plot_w, top + plot_h, 1, {0, 0, 0});
     c.text(left, top + plot_h + 10, number(h.min), 2, {0, 0, 0});
     const std::string hi = number(h.max);
-    c.text(left + plot_w - int(hi.size()) * 8, top + plot_h + 10, hi, 2, {0, 0, 0});
+    c.text(left + plot_w - Canvas::text_width(hi, 2), top + plot_h + 10, hi, 2, {0, 0, 0});
     write_png(path, width, height, 3, c.data());
 }
 

@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
     polyvol::cli::add_convert_command(app);
     polyvol::cli::add_decimate_command(app);
     polyvol::cli::add_render_command(app);
+    polyvol::cli::add_error_command(app);
+    polyvol::cli::add_bench_command(app);
     polyvol::cli::add_tetrahedralize_command(app);
     try {
         app.parse(argc, argv);

@@ -43,25 +43,36 @@ std::vector<Mask> SceneDecimation::rule(std::span<const double> boundaries) cons
     return masks;
 }
 
+LocalOptions SceneDecimation::local_options(const PerGrid& p, double tolerance) const {
+    LocalOptions o;
+    o.tolerance = tolerance;
+    o.range = histogram_.max - histogram_.min;
+    o.keep = p.options.keep;
+    return o;
+}
+
 std::vector<Mask> SceneDecimation::local(double tolerance) const {
     std::vector<Mask> masks;
-    for (const PerGrid& p : grids_) {
-        LocalOptions o;
-        o.tolerance = tolerance;
-        o.range = histogram_.max - histogram_.min;
-        o.keep = p.options.keep;
-        masks.push_back(decimate_local(p.grid->topology, p.grid->positions, p.values, o));
-    }
+    for (const PerGrid& p : grids_)
+        masks.push_back(decimate_local(p.grid->topology, p.grid->positions, p.values, local_options(p, tolerance)));
     return masks;
 }
 
-SceneDecimationResult SceneDecimation::run(const BucketChoice& choice, std::span<const double> tf_points,
-                                           double tolerance) const {
+std::vector<Mask> SceneDecimation::linear_relaxed(std::span<const double> boundaries, double tolerance) const {
+    std::vector<Mask> masks;
+    for (const PerGrid& p : grids_)
+        masks.push_back(decimate_linear_relaxed(p.grid->topology, p.grid->positions, p.values, boundaries, p.options,
+                                                local_options(p, tolerance)));
+    return masks;
+}
+
+SceneDecimationResult SceneDecimation::run(const BucketChoice& choice, std::span<const double> tf_points) const {
     SceneDecimationResult out;
     const bool is_local = choice.strategy == "local";
+    auto rule_of = [&](std::span<const double> b) { return choice.linear_given ? linear_relaxed(b, choice.linear) : rule(b); };
     if (!is_local) {
-        ChosenBoundaries chosen = choose_boundaries(choice, histogram_, tf_points,
-                                                    [&](std::span<const double> b) { return decimation(rule(b)); });
+        ChosenBoundaries chosen = choose_boundaries(
+            choice, histogram_, tf_points, [&](std::span<const double> b) { return decimation(rule_of(b)); });
         out.boundaries = std::move(chosen.boundaries);
         out.n = chosen.n;
         out.target = std::move(chosen.target);
@@ -69,7 +80,7 @@ SceneDecimationResult SceneDecimation::run(const BucketChoice& choice, std::span
     }
     auto timed = [&] {
         const auto t0 = std::chrono::steady_clock::now();
-        out.masks = is_local ? local(tolerance) : rule(out.boundaries);
+        out.masks = is_local ? local(choice.tolerance) : rule_of(out.boundaries);
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     out.seconds_first_run = timed();

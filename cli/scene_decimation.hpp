@@ -31,7 +31,8 @@ class SceneDecimation {
 public:
     /// Builds what the rule needs on `scene` (kept by reference, must outlive this): the CSR
     /// where the implicit 26-neighbourhood does not apply, and everywhere when `local`
-    /// (the local fits always use the CSR). `regions` are applied per grid.
+    /// (plane fits always use the CSR: the local strategy and --linear need it).
+    /// `regions` are applied per grid.
     SceneDecimation(Scene& scene, const std::string& field, bool local,
                     std::vector<ImportanceRegion> regions = {});
 
@@ -43,12 +44,14 @@ public:
     std::vector<Mask> rule(std::span<const double> boundaries) const;
     /// The local baseline over every grid (tolerance relative to the scene's range).
     std::vector<Mask> local(double tolerance) const;
+    /// The bucket rule relaxed by plane fits (decimate_linear_relaxed) over every grid; needs
+    /// the CSR (construct with local).
+    std::vector<Mask> linear_relaxed(std::span<const double> boundaries, double tolerance) const;
 
     /// Boundaries from the options (strategy, count or target, thinning; `tf_points` for
     /// the tf strategy), then the rule timed twice; or, for strategy "local", the baseline
-    /// at `tolerance`.
-    SceneDecimationResult run(const BucketChoice& choice, std::span<const double> tf_points,
-                              double tolerance = 0.01) const;
+    /// at the choice's tolerance; with --linear, the relaxed rule.
+    SceneDecimationResult run(const BucketChoice& choice, std::span<const double> tf_points) const;
 
 private:
     struct PerGrid {
@@ -56,6 +59,8 @@ private:
         std::vector<double> values;
         DecimateOptions options;
     };
+    LocalOptions local_options(const PerGrid& p, double tolerance) const;
+
     Scene& scene_;
     std::vector<PerGrid> grids_;
     Histogram histogram_;

@@ -74,6 +74,9 @@ polyvol_add_test(test_render_overlap test_render_overlap.cpp render_reference.cp
 polyvol_add_test(test_render_xray test_render_xray.cpp render_reference.cpp LIBS ${render})
 # The paper's image-based error metric (section 4).
 polyvol_add_test(test_metric_xray_error test_metric_xray_error.cpp render_reference.cpp LIBS ${render} polyvol::decimate)
+# The CLI's line plots (for `polyvol bench`), from their sources; PNG::PNG reads the PNG back.
+polyvol_add_test(test_plot test_plot.cpp ../cli/line_plot.cpp ../cli/plot_canvas.cpp LIBS ${render} polyvol::convert PNG::PNG)
+target_include_directories(test_plot PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 # Issue #7's numerical stress suite: degenerate meshes, scales, rays, fields, cameras.
 polyvol_add_test(test_stress_render test_stress_render.cpp render_reference.cpp LIBS ${render})
 if(POLYVOL_SANITIZE)

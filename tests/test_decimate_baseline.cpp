@@ -56,6 +56,43 @@ TEST(LocalBaseline, DecimatesLongRunsTheBucketRuleKeeps) {
     EXPECT_GT(local.decimation(), buckets.decimation());
 }
 
+TEST(LinearRelaxed, RemovesTheBandTheBucketRuleKeepsWhereTheFieldIsLinear) {
+    // The same ramp through the boundary x = 4: the bucket rule keeps the band x = 3, 4
+    // (45 inside vertices); polyvol's linear relaxation removes them too, since their
+    // neighbourhood is linear, leaving only the exterior (225 - 63 = 162). On both the
+    // implicit 26-neighbourhood and the CSR of the same hexahedra.
+    for (bool implicit : {true, false}) {
+        Grid g = implicit ? test::curvilinear_block({9, 5, 5}) : test::hex_block({9, 5, 5});
+        g.topology.build_vertex_neighbours();
+        DecimateOptions bucket_options;
+        if (implicit) bucket_options.block_dims = g.dims;
+        LocalOptions o;
+        o.tolerance = 1e-9;
+        const V ramp = test::field_of(g, [](const glm::dvec3& p) { return p.x; });
+        const Mask m = decimate_linear_relaxed(g.topology, g.positions, ramp, V{4.0}, bucket_options, o);
+        EXPECT_EQ(m.vertices_kept, 162u) << (implicit ? "implicit" : "CSR");
+        EXPECT_EQ(decimate(g.topology, ramp, V{4.0}, bucket_options).vertices_kept, 180u);
+        // f = x^2 (range 0..64): around an inside vertex the worst residual is 18/26, 0.0108 of
+        // the range. Below that tolerance nothing is linear and the bucket rule decides alone
+        // (x = 1 and x = 2 straddle 4: 180 kept); above it every inside vertex goes.
+        const V square = test::field_of(g, [](const glm::dvec3& p) { return p.x * p.x; });
+        o.tolerance = 0.0105;
+        EXPECT_EQ(decimate_linear_relaxed(g.topology, g.positions, square, V{4.0}, bucket_options, o).vertices_kept, 180u);
+        o.tolerance = 0.0110;
+        const Mask all = decimate_linear_relaxed(g.topology, g.positions, square, V{4.0}, bucket_options, o);
+        EXPECT_EQ(all.vertices_kept, 162u);
+        // Faces follow the face rule: every face with an inside vertex goes.
+        std::size_t faces_kept = 0;
+        for (Index f = 0; f < g.topology.n_faces(); ++f) {
+            bool keep = true;
+            for (Index v : g.topology.face_vertices(FaceHandle(f))) keep = keep && all.vertex_active[v];
+            faces_kept += keep;
+            EXPECT_EQ(all.face_active[f], keep);
+        }
+        EXPECT_EQ(all.faces_kept, faces_kept);
+    }
+}
+
 TEST(LocalBaseline, RegionsAndBadOptions) {
     Grid g = test::hex_block({5, 5, 5});
     const V f(125, 1.0);

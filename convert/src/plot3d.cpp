@@ -288,4 +288,15 @@ std::vector<Grid> read_plot3d(const std::string& grid_path, const std::string& q
     return std::move(read_plot3d_data(grid_path, q_path, function_paths, options).grids);
 }
 
+std::optional<double> plot3d_free_stream(const Grid& grid, std::string_view field, double gamma) {
+    const auto mach = grid.attributes.find("mach");
+    if (mach == grid.attributes.end() || !std::isfinite(mach->second)) return std::nullopt;
+    const double m = mach->second;
+    if (field == "density") return 1.0;
+    if (field == "pressure") return 1.0 / gamma;
+    if (field == "velocity_magnitude" || field == "momentum" || field == "mach") return m;
+    if (field == "energy") return 1.0 / (gamma * (gamma - 1.0)) + 0.5 * m * m;
+    return std::nullopt;
+}
+
 }  // namespace polyvol

@@ -104,4 +104,16 @@ Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, st
     return mask;
 }
 
+Mask decimate_linear_relaxed(const Topology& t, std::span<const glm::dvec3> positions, std::span<const double> values,
+                             std::span<const double> boundaries, const DecimateOptions& bucket_options,
+                             const LocalOptions& options) {
+    Mask mask = decimate(t, values, boundaries, bucket_options);
+    const Mask linear = decimate_local(t, positions, values, options);
+    std::size_t kept = 0;
+    for (std::size_t v = 0; v < mask.vertex_active.size(); ++v) kept += (mask.vertex_active[v] &= linear.vertex_active[v]);
+    mask.vertices_kept = kept;
+    apply_face_rule(t, mask);
+    return mask;
+}
+
 }  // namespace polyvol

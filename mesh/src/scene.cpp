@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/mesh/scene.hpp"
 
+#include <glm/common.hpp>
+
 namespace polyvol {
 
 Grid& Scene::add(Grid grid) {
@@ -18,6 +20,17 @@ const Grid* Scene::find(std::string_view name) const {
     for (const auto& g : grids_)
         if (g.name == name) return &g;
     return nullptr;
+}
+
+Bounds Scene::grid_bounds() const {
+    if (grids_.empty()) return {};
+    Bounds b = grids_.front().bounds();
+    for (const auto& g : grids_) {
+        const Bounds gb = g.bounds();
+        b.min = glm::min(b.min, gb.min);
+        b.max = glm::max(b.max, gb.max);
+    }
+    return b;
 }
 
 const Grid& Scene::grid(std::string_view name) const {

@@ -44,6 +44,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "polyvol/convert/file_io.hpp"
@@ -118,6 +119,13 @@ std::vector<MeshData> read_plot3d_meshes(const std::string& grid_path, const std
 /// read_plot3d_data without the reports.
 std::vector<Grid> read_plot3d(const std::string& grid_path, const std::string& q_path,
                               std::span<const std::string> function_paths, const Plot3dOptions& options = {});
+
+/// The free-stream value of a Q-file field in PLOT3D's non-dimensionalisation (free-stream
+/// density and speed of sound 1, flow speed = the Mach number of the grid's "mach"
+/// attribute): density and its aliases 1; "pressure" 1 / gamma; "velocity_magnitude",
+/// "momentum" (as its magnitude) and "mach" M; "energy" 1 / (gamma (gamma - 1)) + M^2 / 2.
+/// Empty for another field, or for a grid without the "mach" attribute (no Q file).
+std::optional<double> plot3d_free_stream(const Grid& grid, std::string_view field, double gamma = 1.4);
 
 /// Writes curvilinear grids as a PLOT3D grid file and, when q_path is not empty, a Q file
 /// from their "density", "momentum", "energy" vertex properties and "mach", "alpha",

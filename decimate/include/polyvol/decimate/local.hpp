@@ -32,4 +32,17 @@ struct LocalOptions {
 Mask decimate_local(const Topology& topology, std::span<const glm::dvec3> positions,
                     std::span<const double> values, const LocalOptions& options = {});
 
+/// polyvol's own relaxation of the bucket rule, beyond the paper ("--linear TOL"): a vertex
+/// goes when the bucket rule removes it (same bucket as every neighbour) or the local fit
+/// does (its neighbourhood is linear within options.tolerance); it stays only when both keep
+/// it. Why: the renderer draws the span across removed faces with the scalar linear between
+/// the faces that remain, which reproduces a linear field exactly, while the bucket rule
+/// alone keeps a band of vertices wherever a boundary crosses the field, linear there or
+/// not. Exterior vertices and regions stay (both rules keep them). Works with the boundaries
+/// of any strategy; needs the CSR (for the fits); `bucket_options` gives the bucket rule its
+/// neighbourhood (CSR or block_dims) and regions.
+Mask decimate_linear_relaxed(const Topology& topology, std::span<const glm::dvec3> positions,
+                             std::span<const double> values, std::span<const double> boundaries,
+                             const DecimateOptions& bucket_options, const LocalOptions& options);
+
 }  // namespace polyvol

@@ -30,6 +30,8 @@ public:
     const Grid& grid(std::string_view name) const;
     Grid& grid(std::string_view name);
     const Grid* find(std::string_view name) const;
+    /// The box around every grid (surfaces not included; a zero box without grids).
+    Bounds grid_bounds() const;
 
     /// Opaque surfaces (bodies, walls) drawn with the grids.
     Surface& add_surface(Surface surface);
