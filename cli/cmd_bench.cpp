@@ -320,8 +320,7 @@ void run(const BenchArgs& a) {
                           {"xray_seconds", r.xray_seconds}});
         json rj = json::array();
         for (std::size_t r = 0; r < xo.ramps.size(); ++r)
-            rj.push_back({{"name", xo.ramp_names[r]}, {"lo", xo.ramps[r].lo}, {"hi", xo.ramps[r].hi},
-                          {"normalisation", metric.normalisation()[r]}});
+            rj.push_back({{"name", xo.ramp_names[r]}, {"lo", xo.ramps[r].lo}, {"hi", xo.ramps[r].hi}});
         std::cout << json{{"field", field},
                           {"free_stream", ramps.free_stream ? json(*ramps.free_stream) : json(nullptr)},
                           {"ramps", rj},

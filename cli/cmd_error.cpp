@@ -112,7 +112,7 @@ void run(const ErrorArgs& a) {
         for (std::size_t v = 0; v < metric.directions().size(); ++v)
             for (std::size_t r = 0; r < nr; ++r) {
                 const std::size_t i = v * nr + r;
-                const double norm = metric.normalisation()[r];
+                const double norm = metric.normalisation()[i];
                 write_xray(view_file(a.images, v, o.ramp_names[r], "full"), metric.reference()[i], norm);
                 write_xray(view_file(a.images, v, o.ramp_names[r], "decimated"), decimated[i], norm);
                 write_xray(view_file(a.images, v, o.ramp_names[r], "difference"),
@@ -131,11 +131,11 @@ void run(const ErrorArgs& a) {
                              {"mse", v.pair.mse},
                              {"psnr", psnr_json(v.pair)},
                              {"ssim", v.pair.ssim},
+                             {"normalisation", metric.normalisation()[&v - err.views.data()]},
                              {"observed_pixels", v.pair.observed}});
         json rj = json::array();
         for (std::size_t r = 0; r < o.ramps.size(); ++r)
-            rj.push_back({{"name", o.ramp_names[r]}, {"lo", o.ramps[r].lo}, {"hi", o.ramps[r].hi},
-                          {"normalisation", metric.normalisation()[r]}});
+            rj.push_back({{"name", o.ramp_names[r]}, {"lo", o.ramps[r].lo}, {"hi", o.ramps[r].hi}});
         json j = {{"error", err.error},
                   {"max_view_error", err.max_view_error},
                   {"decimation", dec.decimation()},
@@ -207,7 +207,7 @@ void add_error_command(CLI::App& app) {
     cmd->add_option("--overlap", a->overlap, "Where grids overlap: average, sum or priority")
         ->check(CLI::IsMember({"average", "sum", "priority"}));
     cmd->add_option("--images", a->images,
-                    "Directory for each pair's full, decimated and difference images (PNG, one normalisation per ramp)");
+                    "Directory for each pair's full, decimated and difference images (PNG, each pair on its reference's scale)");
     cmd->add_option("--difference-gain", a->difference_gain, "Difference images show |full - decimated| times this");
     cmd->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::PositiveNumber);
     cmd->add_flag("--json", a->json, "Print one JSON object");

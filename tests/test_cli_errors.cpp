@@ -213,6 +213,22 @@ const Case cases[] = {
     {"RenderUnknownImageFormat", "render " + tiny + " --tf {d}/tf.json --out {d}/img.gif", "{d}/img.gif", "{d}/img.gif"},
     {"RenderImageTooBigForMemory", "render " + tiny + " --tf {d}/tf.json --size 16000x16000 --max-memory 100M --out {d}/img.png",
      "rendering 16000 x 16000 would need", "{d}/img.png"},
+    // error and bench
+    {"ErrorTruncatedInput", "error {d}/trunc_tiny.vtk --strategy uniform-range --buckets 2", "{d}/trunc_tiny.vtk: byte ", ""},
+    {"ErrorTooManyViews", "error " + tiny + " --strategy uniform-range --buckets 2 --views 17", "--views", ""},
+    {"ErrorTinyImages", "error " + tiny + " --strategy uniform-range --buckets 2 --size 4", "--size", ""},
+    {"ErrorLinearWithLocal", "error " + tiny + " --strategy local --linear 0.01", "--linear", ""},
+    {"ErrorNegativeLinear", "error " + tiny + " --strategy features --buckets 2 --linear -1", "--linear", ""},
+    {"ErrorToleranceWithoutLocal", "error " + tiny + " --strategy features --buckets 2 --tolerance 0.1", "--tolerance", ""},
+    {"ErrorNanFreeStream", "error " + tiny + " --strategy features --buckets 2 --free-stream nan", "--free-stream", ""},
+    {"BenchWithoutTf", "bench " + tiny + " --views 1 --size 16", "--tf", ""},
+    {"BenchUnknownStrategy", "bench " + tiny + " --tf {d}/tf.json --strategies uniform-range,random", "random", ""},
+    {"BenchLocalPlusLinear", "bench " + tiny + " --tf {d}/tf.json --strategies local+linear", "local+linear", ""},
+    {"BenchPlotBadExtension", "bench " + tiny + " --tf {d}/tf.json --plot {d}/sweep.gif", "{d}/sweep.gif", "{d}/sweep.gif"},
+    {"BenchPlotIntoMissingDirectory",
+     "bench " + tiny + " --tf {d}/tf.json --strategies uniform-range --buckets 2 --views 1 --size 16 --render-size 16x16 "
+     "--frames 1 --plot {d}/nodir/sweep.svg",
+     "{d}/nodir/sweep.svg", "{d}/nodir/sweep.svg"},
     {"RenderMaxMemoryOnBluntFin", "render " + fin + " --tf {d}/tf.json --max-memory 1M --out {d}/img.png", "memory limit",
      "{d}/img.png"},
 };

@@ -195,13 +195,7 @@ XrayErrorMetric::XrayErrorMetric(Renderer& reference, const Bounds& bounds, Xray
         directions_.resize(static_cast<std::size_t>(options_.views));
     }
     reference_seconds_ = render_all(reference, reference_);
-    normalisation_.assign(nr, 1.0);
-    std::vector<XrayImage> of_ramp(directions_.size());
-    for (std::size_t r = 0; r < nr; ++r) {
-        for (std::size_t v = 0; v < directions_.size(); ++v) std::swap(of_ramp[v], reference_[v * nr + r]);
-        normalisation_[r] = xray_normalisation(of_ramp);
-        for (std::size_t v = 0; v < directions_.size(); ++v) std::swap(of_ramp[v], reference_[v * nr + r]);
-    }
+    for (const XrayImage& image : reference_) normalisation_.push_back(xray_normalisation(std::span(&image, 1)));
 }
 
 double XrayErrorMetric::render_all(Renderer& renderer, std::vector<XrayImage>& out) const {
@@ -225,7 +219,7 @@ XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* image
     for (std::size_t v = 0; v < directions_.size(); ++v)
         for (std::size_t r = 0; r < nr; ++r) {
             const std::size_t i = v * nr + r;
-            ViewError ve{directions_[v], r, compare_xray(reference_[i], decimated[i], normalisation_[r])};
+            ViewError ve{directions_[v], r, compare_xray(reference_[i], decimated[i], normalisation_[i])};
             sum += ve.pair.mse;
             e.max_view_error = std::max(e.max_view_error, ve.pair.error());
             e.views.push_back(ve);

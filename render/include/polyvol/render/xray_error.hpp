@@ -10,10 +10,12 @@
 ///   rendered.
 /// - Images: orthographic, square, the scene's bounding sphere fitted (orbit_camera at
 ///   zoom 1), one per ramp at each view (ramps rendered in one pass).
-/// - Normalisation: per ramp, the largest value of the reference images of that ramp over
-///   all views, fixed when the reference is rendered; a decimated image is divided by the
-///   same number and not clamped, so every level of a sweep is measured on one scale and
-///   a decimated pixel brighter than the reference's brightest still counts in full.
+/// - Normalisation: per pair, the largest value of its reference image (1 when it is all
+///   black), so each pair's grey runs 0..1 as in the paper's comparison ("gray level scaled
+///   from 0 to 1.0"), whatever a view's path lengths; fixed when the reference is rendered. A
+///   decimated image is divided by the same number and not clamped, so every level of a sweep
+///   is measured on one scale and a decimated pixel brighter than the reference's brightest
+///   still counts in full.
 /// - Per pair (view, ramp): MSE = mean over the pixels that are not black (value 0) in both
 ///   images of (reference - decimated)^2, grey in 0..1; a pair with no such pixel has MSE 0.
 ///   The view's error is sqrt(MSE); PSNR = 10 log10(1 / MSE) (infinite when MSE = 0); SSIM
@@ -103,7 +105,7 @@ public:
     const std::vector<glm::dvec3>& directions() const { return directions_; }
     /// view-major: view v ramp r at v * ramps + r.
     const std::vector<XrayImage>& reference() const { return reference_; }
-    /// Per ramp.
+    /// Per pair, view-major as reference().
     const std::vector<double>& normalisation() const { return normalisation_; }
     double reference_seconds() const { return reference_seconds_; }
 
