@@ -419,9 +419,33 @@ TEST(RenderReference, EmptySpaceSkippingChangesNothingButTheWork) {
         }
         r.set_face_active(0, {});
         EXPECT_EQ(r.render(view(scene, 30, 20, 40), tf, exact_options(), c).culled_empty, expected_empty);
-        // X-ray has no extinction to skip by.
+        // X-ray skips where every ramp is 0: not with a ramp over the clear values, but with
+        // ramps that start above them (and a falling one that ends below them), the same
+        // faces as in colour, and the same bits as drawing everything.
         XrayImage x;
         EXPECT_EQ(r.render_xray(view(scene, 30, 20, 40), {0.3, 0.9}, exact_options(), x).culled_empty, 0u);
+        const XrayRamp zero_on_clear[3] = {{0.7, 1.5}, {0.75, 1.2}, {0.5, 0.1}};
+        for (bool decimated : {false, true}) {
+            r.set_face_active(0, decimated ? dec.face_active : std::vector<std::uint8_t>{});
+            for (const Camera& cam : {view(scene, 30, 20, 40), inside}) {
+                RenderOptions no_skip = exact_options();
+                no_skip.skip_empty = false;
+                XrayImage skipped[3], drawn[3];
+                const FrameStats sa = r.render_xray(cam, zero_on_clear, exact_options(), skipped);
+                const FrameStats sb = r.render_xray(cam, zero_on_clear, no_skip, drawn);
+                if (!decimated && &cam != &inside) {
+                    EXPECT_EQ(sa.culled_empty, expected_empty);
+                } else if (!decimated) {
+                    EXPECT_GT(sa.culled_empty, 0u);
+                }
+                EXPECT_EQ(sb.culled_empty, 0u);
+                EXPECT_LE(sa.fragments, sb.fragments);
+                for (int k = 0; k < 3; ++k)
+                    EXPECT_EQ(skipped[k].value, drawn[k].value) << k << (decimated ? " decimated" : "");
+                EXPECT_GT(*std::max_element(skipped[0].value.begin(), skipped[0].value.end()), 0.01f);
+            }
+        }
+        r.set_face_active(0, {});
     }
 }
 

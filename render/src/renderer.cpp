@@ -97,9 +97,10 @@ ShadeParams base_params(const Renderer::Impl& R, const RenderOptions& o) {
 /// range. So emptiness is decided per region: cells joined across inactive faces
 /// (union-find), each region's range the union of its cells'. Without a mask every region
 /// is one cell.
-void update_face_clear(const SceneCache& cache, Frame& F, const TransferFunction& tf) {
-    std::vector<double> key(tf.knots());
-    key.insert(key.end(), tf.knot_extinction().begin(), tf.knot_extinction().end());
+/// `key` identifies what decides emptiness (the transfer function's knots, or the x-ray
+/// ramps); `empty_between(lo, hi)` says whether a scalar range adds nothing.
+template <class EmptyBetween>
+void update_face_clear(const SceneCache& cache, Frame& F, std::vector<double> key, const EmptyBetween& empty_between) {
     key.push_back(static_cast<double>(cache.mask_version));
     if (key == F.face_clear_for && F.face_clear.size() == cache.face_cells.size()) return;
     const std::size_t n_cells = cache.cell_range.size();
@@ -132,7 +133,7 @@ void update_face_clear(const SceneCache& cache, Frame& F, const TransferFunction
         for (std::size_t c = r.begin(); c != r.end(); ++c) {
             if (region[c] != c) continue;  // roots only
             const auto [lo, hi] = range[c];
-            region_clear[c] = lo <= hi && tf.transparent_between(lo, hi);  // NaN: never empty
+            region_clear[c] = lo <= hi && empty_between(lo, hi);  // NaN: never empty
         }
     });
     F.face_clear.resize(cache.face_cells.size());
@@ -149,6 +150,12 @@ void update_face_clear(const SceneCache& cache, Frame& F, const TransferFunction
     F.face_clear_for = std::move(key);
 }
 
+/// Empty-space skipping applies with one grid, or where overlapping grids do not average
+/// their scalars (averaged with another grid's value, an empty cell's span may matter).
+bool skips_empty(const SceneCache& c, const RenderOptions& options) {
+    return options.skip_empty && !c.cell_range.empty() && (c.n_grids == 1 || options.overlap != OverlapRule::average);
+}
+
 }  // namespace
 
 FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
@@ -163,9 +170,14 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
     // Empty-space skipping: a grid's span behind an empty cell adds nothing, alone, as the
     // priority grid, or as one of summed media; averaged with another grid's value it may.
     const SceneCache& c = impl_->cache;
-    P.skip_empty = options.skip_empty && !c.cell_range.empty() &&
-                   (c.n_grids == 1 || options.overlap != OverlapRule::average);
-    if (P.skip_empty) update_face_clear(c, impl_->frame, tf);
+    P.skip_empty = skips_empty(c, options);
+    if (P.skip_empty) {
+        std::vector<double> key(tf.knots());
+        key.insert(key.end(), tf.knot_extinction().begin(), tf.knot_extinction().end());
+        key.push_back(0.0);  // colour
+        update_face_clear(c, impl_->frame, std::move(key),
+                          [&](double lo, double hi) { return tf.transparent_between(lo, hi); });
+    }
     return run_frame(*impl_, camera, P, &out, nullptr);
 }
 
@@ -188,6 +200,19 @@ FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp>
     std::copy(ramps.begin(), ramps.end(), P.ramps.begin());
     P.n_ramps = ramps.size();
     P.termination_transmittance = -1.0;
+    // Empty-space skipping as in colour: a cell range on which every ramp is 0 adds exactly
+    // 0 to every image, whether its faces are drawn or not (the CFD free stream, both ramps'
+    // zero, is most of the blunt fin's faces).
+    P.skip_empty = skips_empty(impl_->cache, options);
+    if (P.skip_empty) {
+        std::vector<double> key{1.0};  // x-ray
+        for (const XrayRamp& r : ramps) key.insert(key.end(), {r.lo, r.hi});
+        update_face_clear(impl_->cache, impl_->frame, std::move(key), [&](double lo, double hi) {
+            for (const XrayRamp& r : ramps)
+                if (r.hi > r.lo ? hi > r.lo : lo < r.lo) return false;  // rising: 0 up to lo; falling: 0 from lo
+            return true;
+        });
+    }
     return run_frame(*impl_, camera, P, nullptr, out.data());
 }
 
