@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -44,6 +45,7 @@ struct BenchArgs {
     std::vector<double> tolerances{0.002, 0.005, 0.01, 0.02, 0.04};
     double linear_tolerance = 0.005;
     std::vector<double> targets;
+    std::vector<int> tf_use;
     double free_stream = 0.0;
     bool free_stream_given = false;
     int views = max_error_views;
@@ -52,8 +54,10 @@ struct BenchArgs {
     std::vector<double> view{30.0, 20.0};
     int frames = 5;
     bool tetrahedra = false;
+    bool no_skip_empty = false;
     std::string overlap = "average";
-    std::string csv, plot, markdown;
+    std::string csv, markdown;
+    std::vector<std::string> plots;
     int threads = 0;
     bool json = false;
 };
@@ -132,7 +136,19 @@ struct Level {
 
 std::vector<Level> plan(const BenchArgs& a) {
     std::vector<Level> levels;
-    for (const std::string& name : a.strategies) {
+    for (const std::string& entry : a.strategies) {
+        // "S:P" fixes S's parameter to P (its N, or local's tolerance) instead of the lists.
+        const std::size_t colon = entry.find(':');
+        const std::string name = entry.substr(0, colon);
+        std::optional<double> fixed;
+        if (colon != std::string::npos) {
+            const std::string p = entry.substr(colon + 1);
+            char* end = nullptr;
+            const double v = std::strtod(p.c_str(), &end);
+            if (p.empty() || *end != '\0' || !std::isfinite(v))
+                throw Error("--strategies: '" + entry + "': the parameter after ':' is not a number");
+            fixed = v;
+        }
         // "S+linear": strategy S with polyvol's linear relaxation at --linear-tolerance.
         const bool relaxed = name.ends_with("+linear");
         const std::string s = relaxed ? name.substr(0, name.size() - 7) : name;
@@ -151,7 +167,7 @@ std::vector<Level> plan(const BenchArgs& a) {
             levels.push_back(std::move(l));
         };
         if (s == "local") {
-            for (double t : a.tolerances) {
+            for (double t : fixed ? std::vector<double>{*fixed} : a.tolerances) {
                 if (!(t >= 0.0)) throw Error("--tolerances must be >= 0");
                 add("tol=" + format("%g", t), [&](BucketChoice& c) { c.tolerance = t, c.tolerance_given = true; });
             }
@@ -160,7 +176,13 @@ std::vector<Level> plan(const BenchArgs& a) {
         const Strategy st = naming_option("--strategies", [&] { return parse_strategy(s); });
         if (st == Strategy::user) throw Error("--strategies: 'user' needs its own boundaries; use polyvol error");
         if (st == Strategy::transfer_function) {
-            add("", [](BucketChoice&) {});
+            if (fixed) throw Error("--strategies: '" + entry + "': tf takes no parameter (thin it with --tf-use)");
+            add(a.tf_use.empty() ? "" : "use=" + std::to_string(a.tf_use.size()) + " of its boundaries",
+                [&](BucketChoice& c) { c.use = a.tf_use; });
+        } else if (fixed) {
+            const int n = static_cast<int>(*fixed);
+            if (n != *fixed || n < 1) throw Error("--strategies: '" + entry + "': N must be a whole number >= 1");
+            add("N=" + std::to_string(n), [&](BucketChoice& c) { c.buckets = n, c.buckets_given = true; });
         } else if (!a.targets.empty()) {
             for (double t : a.targets)
                 add("target=" + format("%g", t), [&](BucketChoice& c) { c.target = t, c.target_given = true; });
@@ -186,8 +208,9 @@ void run(const BenchArgs& a) {
     if (a.view.size() != 2 || !std::isfinite(a.view[0]) || !std::isfinite(a.view[1]))
         throw Error("--view needs AZIMUTH,ELEVATION in degrees");
     const auto [width, height] = naming_option("--render-size", [&] { return parse_image_size(a.render_size); });
-    if (!a.plot.empty() && lower_extension(a.plot) != ".png" && lower_extension(a.plot) != ".svg")
-        throw Error("--plot: the file must end in .png or .svg", a.plot);
+    for (const std::string& plot : a.plots)
+        if (lower_extension(plot) != ".png" && lower_extension(plot) != ".svg")
+            throw Error("--plot: the file must end in .png or .svg", plot);
     for (double t : a.targets) naming_option("--targets", [&] { check_target(t); });
     const std::vector<Level> levels = plan(a);
     const bool any_local =
@@ -221,12 +244,15 @@ void run(const BenchArgs& a) {
     ropt.overlap = a.overlap == "sum" ? OverlapRule::sum : a.overlap == "priority" ? OverlapRule::priority
                                                                                   : OverlapRule::average;
     const Bounds bounds = scene.grid_bounds();
+    RenderOptions colour_options = ropt;
+    colour_options.skip_empty = !a.no_skip_empty;
     const Camera colour_camera = orbit_camera(bounds, a.view[0], a.view[1], 1.0, width, height);
     Image image;
     auto frame_time = [&] {
-        renderer.render(colour_camera, tf, ropt, image);  // warm-up: caches, pages, pool
+        renderer.render(colour_camera, tf, colour_options, image);  // warm-up: caches, pages, pool
         std::vector<double> t;
-        for (int f = 0; f < a.frames; ++f) t.push_back(renderer.render(colour_camera, tf, ropt, image).total_seconds);
+        for (int f = 0; f < a.frames; ++f)
+            t.push_back(renderer.render(colour_camera, tf, colour_options, image).total_seconds);
         return median(t);
     };
 
@@ -280,12 +306,12 @@ void run(const BenchArgs& a) {
 
     if (!a.csv.empty()) write_text(a.csv, csv_of(rows));
     if (!a.markdown.empty()) write_text(a.markdown, markdown_of(rows));
-    if (!a.plot.empty()) {
+    if (!a.plots.empty()) {
         LinePlot p;
-        p.title = "Frame time against x-ray error (" + std::to_string(width) + " x " + std::to_string(height) +
-                  " colour frames, " + std::to_string(metric.directions().size() * xo.ramps.size()) + " x-ray pairs)";
-        p.x_label = "x-ray error (paper section 4)";
-        p.y_label = "median frame time (ms)";
+        p.title = "Frame time against x-ray error";
+        p.x_label = "x-ray error, " + std::to_string(metric.directions().size() * xo.ramps.size()) + " image pairs of " +
+                    std::to_string(a.size) + " x " + std::to_string(a.size);
+        p.y_label = "median frame time, ms (" + std::to_string(width) + " x " + std::to_string(height) + ")";
         p.series.push_back({"undecimated", {{0.0, 1e3 * none.frame_seconds}}, false});
         for (const Row& r : rows) {
             if (r.strategy == "none") continue;
@@ -297,7 +323,7 @@ void run(const BenchArgs& a) {
             it->points.emplace_back(r.error, 1e3 * r.frame_seconds);
         }
         for (PlotSeries& s : p.series) std::sort(s.points.begin(), s.points.end());
-        write_line_plot(a.plot, p);
+        for (const std::string& plot : a.plots) write_line_plot(plot, p);
     }
 
     if (a.json) {
@@ -328,14 +354,16 @@ void run(const BenchArgs& a) {
                           {"size", a.size},
                           {"render_size", {width, height}},
                           {"frames", a.frames},
+                          {"skip_empty", !a.no_skip_empty},
                           {"rows", jr}}
                          .dump(2)
                   << "\n";
         return;
     }
     std::printf("%s", markdown_of(rows).c_str());
-    for (const std::string* f : {&a.csv, &a.markdown, &a.plot})
+    for (const std::string* f : {&a.csv, &a.markdown})
         if (!f->empty()) std::printf("wrote %s\n", f->c_str());
+    for (const std::string& plot : a.plots) std::printf("wrote %s\n", plot.c_str());
 }
 
 }  // namespace
@@ -348,10 +376,12 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--field", a->field, "Vertex field (default: the transfer function's, else density)");
     cmd->add_option("--strategies", a->strategies,
                     "Comma-separated: uniform-range, uniform-histogram, curvature, features, tf, local; S+linear for "
-                    "strategy S relaxed by plane fits (polyvol's own)")
+                    "strategy S relaxed by plane fits (polyvol's own); S:P fixes S's N (or local's tolerance) to P")
         ->delimiter(',');
     cmd->add_option("--buckets", a->buckets, "The counted strategies' N values, comma-separated")->delimiter(',');
     cmd->add_option("--targets", a->targets, "Instead of --buckets: wanted decimations (0..1), N searched")
+        ->delimiter(',');
+    cmd->add_option("--tf-use", a->tf_use, "Thin the tf strategy's boundaries to these indices (as decimate --use)")
         ->delimiter(',');
     cmd->add_option("--tolerances", a->tolerances, "The local baseline's tolerances, comma-separated")->delimiter(',');
     cmd->add_option("--linear-tolerance", a->linear_tolerance, "The plane-fit tolerance of the S+linear strategies");
@@ -362,10 +392,12 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--view", a->view, "Colour frame AZIMUTH,ELEVATION in degrees")->delimiter(',');
     cmd->add_option("--frames", a->frames, "Colour frames timed per level (median reported)");
     cmd->add_flag("--tetrahedra", a->tetrahedra, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");
+    cmd->add_flag("--no-skip-empty", a->no_skip_empty,
+                  "Time the colour frames without empty-space skipping (as the paper's renderer, which had none)");
     cmd->add_option("--overlap", a->overlap, "Where grids overlap: average, sum or priority")
         ->check(CLI::IsMember({"average", "sum", "priority"}));
     cmd->add_option("--csv", a->csv, "Write the rows as CSV");
-    cmd->add_option("--plot", a->plot, "Plot frame time against error (.png or .svg)");
+    cmd->add_option("--plot", a->plots, "Plot frame time against error (.png or .svg; repeatable)");
     cmd->add_option("--markdown", a->markdown, "Write the rows as a Markdown table");
     cmd->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::PositiveNumber);
     cmd->add_flag("--json", a->json, "Print one JSON object");
