@@ -3,7 +3,8 @@
 # The paper's Tables 1 and 2 and the run-time-against-error sweep, measured with `polyvol bench`.
 #   bench/paper_tables.sh [BUILD_DIR] [OUT_DIR]
 # Writes OUT_DIR/{fin,fin_noskip,tets,overlap}.{md,json} (one row per strategy at its Table 1
-# parameter) and OUT_DIR/sweep.{csv,md,svg,png} (every strategy over a range of parameters).
+# parameter), OUT_DIR/sweep.{csv,md,svg,png} (every strategy over a range of parameters, frame
+# time against error) and OUT_DIR/sweep_decimation.svg (faces removed against error).
 # Frame times are medians of 9 colour frames (500 x 500, view 30,20); errors are the paper's
 # x-ray metric, 16 views x 2 ramps at 500 x 500. Run it on a quiet machine: the rows of one
 # table are measured in one run, so their speed-ups are ratios taken side by side.
@@ -28,5 +29,5 @@ common=(--tf "$tf" --tf-use 2,5,6,7,8 --frames 9)
 sweep=uniform-range,uniform-histogram,curvature,features,tf,local,features+linear,curvature+linear
 "$polyvol" bench "$fin" --tf "$tf" --strategies "$sweep" --buckets 2,3,4,5,6,8,10,12,16 \
   --tolerances 0.002,0.003,0.005,0.0065,0.0075,0.01 --frames 7 --csv "$out/sweep.csv" --markdown "$out/sweep.md" \
-  --plot "$out/sweep.svg" --plot "$out/sweep.png" >/dev/null
+  --plot "$out/sweep.svg" --plot "$out/sweep.png" --decimation-plot "$out/sweep_decimation.svg" >/dev/null
 echo "wrote $out"

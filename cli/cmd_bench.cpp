@@ -58,6 +58,7 @@ struct BenchArgs {
     std::string overlap = "average";
     std::string csv, markdown;
     std::vector<std::string> plots;
+    std::vector<std::string> decimation_plots;
     int threads = 0;
     bool json = false;
 };
@@ -208,9 +209,10 @@ void run(const BenchArgs& a) {
     if (a.view.size() != 2 || !std::isfinite(a.view[0]) || !std::isfinite(a.view[1]))
         throw Error("--view needs AZIMUTH,ELEVATION in degrees");
     const auto [width, height] = naming_option("--render-size", [&] { return parse_image_size(a.render_size); });
-    for (const std::string& plot : a.plots)
-        if (lower_extension(plot) != ".png" && lower_extension(plot) != ".svg")
-            throw Error("--plot: the file must end in .png or .svg", plot);
+    for (const auto* list : {&a.plots, &a.decimation_plots})
+        for (const std::string& plot : *list)
+            if (lower_extension(plot) != ".png" && lower_extension(plot) != ".svg")
+                throw Error("--plot: the file must end in .png or .svg", plot);
     for (double t : a.targets) naming_option("--targets", [&] { check_target(t); });
     const std::vector<Level> levels = plan(a);
     const bool any_local =
@@ -306,13 +308,14 @@ void run(const BenchArgs& a) {
 
     if (!a.csv.empty()) write_text(a.csv, csv_of(rows));
     if (!a.markdown.empty()) write_text(a.markdown, markdown_of(rows));
-    if (!a.plots.empty()) {
+    // One curve per strategy, its levels in order of error; the undecimated scene a point.
+    auto plot_of = [&](const std::string& title, const std::string& y_label, double none_y, auto&& y_of) {
         LinePlot p;
-        p.title = "Frame time against x-ray error";
+        p.title = title;
         p.x_label = "x-ray error, " + std::to_string(metric.directions().size() * xo.ramps.size()) + " image pairs of " +
                     std::to_string(a.size) + " x " + std::to_string(a.size);
-        p.y_label = "median frame time, ms (" + std::to_string(width) + " x " + std::to_string(height) + ")";
-        p.series.push_back({"undecimated", {{0.0, 1e3 * none.frame_seconds}}, false});
+        p.y_label = y_label;
+        p.series.push_back({"undecimated", {{0.0, none_y}}, false});
         for (const Row& r : rows) {
             if (r.strategy == "none") continue;
             auto it = std::find_if(p.series.begin(), p.series.end(), [&](const PlotSeries& s) { return s.name == r.strategy; });
@@ -320,10 +323,21 @@ void run(const BenchArgs& a) {
                 p.series.push_back({r.strategy, {}, true});
                 it = std::prev(p.series.end());
             }
-            it->points.emplace_back(r.error, 1e3 * r.frame_seconds);
+            it->points.emplace_back(r.error, y_of(r));
         }
         for (PlotSeries& s : p.series) std::sort(s.points.begin(), s.points.end());
+        return p;
+    };
+    if (!a.plots.empty()) {
+        const LinePlot p = plot_of("Frame time against x-ray error",
+                                   "median frame time, ms (" + std::to_string(width) + " x " + std::to_string(height) + ")",
+                                   1e3 * none.frame_seconds, [](const Row& r) { return 1e3 * r.frame_seconds; });
         for (const std::string& plot : a.plots) write_line_plot(plot, p);
+    }
+    if (!a.decimation_plots.empty()) {
+        const LinePlot p = plot_of("Decimation against x-ray error", "faces removed, %", 0.0,
+                                   [](const Row& r) { return 100.0 * r.decimation; });
+        for (const std::string& plot : a.decimation_plots) write_line_plot(plot, p);
     }
 
     if (a.json) {
@@ -363,7 +377,8 @@ void run(const BenchArgs& a) {
     std::printf("%s", markdown_of(rows).c_str());
     for (const std::string* f : {&a.csv, &a.markdown})
         if (!f->empty()) std::printf("wrote %s\n", f->c_str());
-    for (const std::string& plot : a.plots) std::printf("wrote %s\n", plot.c_str());
+    for (const auto* list : {&a.plots, &a.decimation_plots})
+        for (const std::string& plot : *list) std::printf("wrote %s\n", plot.c_str());
 }
 
 }  // namespace
@@ -398,6 +413,8 @@ void add_bench_command(CLI::App& app) {
         ->check(CLI::IsMember({"average", "sum", "priority"}));
     cmd->add_option("--csv", a->csv, "Write the rows as CSV");
     cmd->add_option("--plot", a->plots, "Plot frame time against error (.png or .svg; repeatable)");
+    cmd->add_option("--decimation-plot", a->decimation_plots,
+                    "Plot the fraction of faces removed against error (.png or .svg; repeatable)");
     cmd->add_option("--markdown", a->markdown, "Write the rows as a Markdown table");
     cmd->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::PositiveNumber);
     cmd->add_flag("--json", a->json, "Print one JSON object");

@@ -71,27 +71,18 @@ NiceCeiling nice_ceiling(double v) {
     return {10 * p, 2 * p};
 }
 
-/// Always includes 0. Non-negative data: from 0 to the nice ceiling of the maximum, 5-6
-/// ticks. Data below 0: whole steps of the smallest round step that spans it in at most 5.
+/// Always includes 0: whole steps of the smallest round step (1, 2, 2.5, 5 x 10^k) that
+/// spans the data in at most 5, so the axis ends at most one step past the data.
 Axis nice_axis(double min, double max) {
     min = std::min(min, 0.0);
     max = std::max(max, 0.0);
     if (max == min) max = 1;  // only zeros, or no data
-    double step;
-    long first, last;  // ticks at first * step .. last * step
-    if (min == 0) {
-        const NiceCeiling n = nice_ceiling(max);
-        step = n.step;
-        first = 0;
-        last = std::lround(n.value / n.step);
-    } else {
-        constexpr double slack = 1e-9;  // a quotient that is an integer but for rounding adds no step
-        step = nice_ceiling((max - min) / 5).value;
-        const auto steps = [&] { return std::ceil(max / step - slack) - std::floor(min / step + slack); };
-        while (steps() > 5) step = nice_ceiling(step * 1.01).value;  // the next round step up
-        first = std::lround(std::floor(min / step + slack));
-        last = std::lround(std::ceil(max / step - slack));
-    }
+    constexpr double slack = 1e-9;  // a quotient that is an integer but for rounding adds no step
+    double step = nice_ceiling((max - min) / 5).value;
+    const auto steps = [&] { return std::ceil(max / step - slack) - std::floor(min / step + slack); };
+    while (steps() > 5) step = nice_ceiling(step * 1.01).value;  // the next round step up
+    const long first = std::lround(std::floor(min / step + slack));
+    const long last = std::lround(std::ceil(max / step - slack));
     Axis a;
     for (long k = first; k <= last; ++k) a.ticks.push_back(double(k) * step);
     a.lo = a.ticks.front();

@@ -29,6 +29,12 @@ fs::path fresh_dir(const std::string& name) {
     return d;
 }
 
+std::size_t count_of(const std::string& s, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+    return n;
+}
+
 std::size_t count_lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 
 }  // namespace
@@ -155,7 +161,7 @@ TEST(BenchCli, SweepWritesCsvMarkdownAndPlot) {
     const auto r = run_cli("bench " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") +
                            " --strategies uniform-range,features+linear,tf,local --buckets 2,4 --tolerances 0.01 "
                            "--views 1 --size 32 --render-size 64x48 --frames 1 --csv " + (dir / "s.csv").string() +
-                           " --markdown " + (dir / "s.md").string() + " --plot " + (dir / "s.svg").string() + " --json");
+                           " --markdown " + (dir / "s.md").string() + " --plot " + (dir / "s.svg").string() + " --decimation-plot " + (dir / "d.png").string() + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     // none, uniform-range x 2, features+linear x 2, tf, local x 1.
@@ -190,4 +196,6 @@ TEST(BenchCli, SweepWritesCsvMarkdownAndPlot) {
     EXPECT_NE(svg.find("<svg"), std::string::npos);
     for (const char* name : {"undecimated", "uniform-range", "features+linear", "tf", "local"})
         EXPECT_NE(svg.find(name), std::string::npos) << name;
+    EXPECT_EQ(count_of(svg, "<polyline"), 2u);  // a curve for each strategy of two levels; tf, local and the undecimated scene are points
+    EXPECT_EQ(slurp(dir / "d.png").substr(1, 3), "PNG");
 }

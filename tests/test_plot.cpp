@@ -140,12 +140,13 @@ TEST_F(Plot, SvgHasALinePerCurveAMarkerPerPointAndALegend) {
         EXPECT_NE(s.find(name), std::string::npos) << name;
 }
 
-TEST_F(Plot, AxesEndAtTheNiceCeilingOfTheData) {
+TEST_F(Plot, AxesEndAtMostOneRoundStepPastTheData) {
     const std::string svg = file("bench.svg");
     write_line_plot(svg, bench_like());
     const std::string s = read_text(svg);
-    // y: frame time up to 37 -> 0..50 in tens. x: error up to 0.083 -> 0..0.1 in 0.02s.
-    EXPECT_EQ(y_tick_labels(s), (std::vector<std::string>{"0", "10", "20", "30", "40", "50"}));
+    // The smallest round step (1, 2, 2.5, 5 x 10^k) spanning the data in at most 5: y, frame
+    // time up to 37 -> 0..40 in tens; x, error up to 0.083 -> 0..0.1 in 0.02s.
+    EXPECT_EQ(y_tick_labels(s), (std::vector<std::string>{"0", "10", "20", "30", "40"}));
     for (const char* tick : {">0.02<", ">0.04<", ">0.06<", ">0.08<", ">0.1<"}) EXPECT_NE(s.find(tick), std::string::npos) << tick;
     EXPECT_EQ(s.find(">0.12<"), std::string::npos);
     EXPECT_EQ(s.find(">60<"), std::string::npos);
@@ -154,10 +155,11 @@ TEST_F(Plot, AxesEndAtTheNiceCeilingOfTheData) {
     const std::string p = file("ticks.svg");
     EXPECT_EQ(ticks_for(p, 0, 0.083), (V{"0", "0.02", "0.04", "0.06", "0.08", "0.1"}));
     EXPECT_EQ(ticks_for(p, 0, 0.1), (V{"0", "0.02", "0.04", "0.06", "0.08", "0.1"}));  // exactly nice stays
-    EXPECT_EQ(ticks_for(p, 0, 1.05), (V{"0", "0.5", "1", "1.5", "2"}));
+    EXPECT_EQ(ticks_for(p, 0, 1.05), (V{"0", "0.25", "0.5", "0.75", "1", "1.25"}));
     EXPECT_EQ(ticks_for(p, 0, 2.2), (V{"0", "0.5", "1", "1.5", "2", "2.5"}));
     EXPECT_EQ(ticks_for(p, 0, 4.1), (V{"0", "1", "2", "3", "4", "5"}));
-    EXPECT_EQ(ticks_for(p, 0, 640), (V{"0", "200", "400", "600", "800", "1000"}));
+    EXPECT_EQ(ticks_for(p, 0, 640), (V{"0", "200", "400", "600", "800"}));
+    EXPECT_EQ(ticks_for(p, 0, 0.594), (V{"0", "0.2", "0.4", "0.6"}));
     EXPECT_EQ(ticks_for(p, 0.5, 7e-3), (V{"0", "0.1", "0.2", "0.3", "0.4", "0.5"}));  // y_min the larger
     EXPECT_EQ(ticks_for(p, 0, 0), (V{"0", "0.2", "0.4", "0.6", "0.8", "1"}));  // all zero: 0..1
     // Below zero the axis extends by whole steps from the data minimum.
@@ -174,7 +176,7 @@ TEST_F(Plot, NonFinitePointsAreSkipped) {
     EXPECT_EQ(count(s, "<polyline"), 1u);
     EXPECT_EQ(s.find("nan"), std::string::npos);
     EXPECT_EQ(s.find("inf"), std::string::npos);
-    EXPECT_EQ(y_tick_labels(s), (std::vector<std::string>{"0", "1", "2", "3", "4", "5"}));
+    EXPECT_EQ(y_tick_labels(s), (std::vector<std::string>{"0", "1", "2", "3"}));
 }
 
 TEST_F(Plot, PngHasTheSvgsLayoutAndTheSeriesColours) {
