@@ -266,7 +266,7 @@ void run(const BenchArgs& a) {
     xo.render = ropt;
     Progress progress("bench level", levels.size() + 1);
     progress.step(1);
-    const XrayErrorMetric metric(renderer, bounds, xo);
+    XrayErrorMetric metric(renderer, bounds, xo);
 
     std::vector<Row> rows;
     Row none;

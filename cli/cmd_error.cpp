@@ -101,7 +101,7 @@ void run(const ErrorArgs& a) {
     o.views = a.views;
     o.render.overlap = a.overlap == "sum" ? OverlapRule::sum : a.overlap == "priority" ? OverlapRule::priority
                                                                                      : OverlapRule::average;
-    const XrayErrorMetric metric(renderer, scene.grid_bounds(), o);
+    XrayErrorMetric metric(renderer, scene.grid_bounds(), o);
     for (std::size_t g = 0; g < scene.size(); ++g) renderer.set_face_active(g, dec.masks[g].face_active);
     std::vector<XrayImage> decimated;
     const XrayError err = metric.measure(renderer, a.images.empty() ? nullptr : &decimated);

@@ -118,7 +118,7 @@ TEST(ErrorMetric, IdenticalScenesGiveZero) {
     o.ramps = {{1.0, 0.1}, {1.0, 1.1}};  // below and above "free stream" 1.0
     o.ramp_names = {"below", "above"};
     o.size = 48;
-    const XrayErrorMetric metric(r, s.grids()[0].bounds(), o);
+    XrayErrorMetric metric(r, s.grids()[0].bounds(), o);
     ASSERT_EQ(metric.reference().size(), 32u);
     for (double n : metric.normalisation()) EXPECT_GT(n, 0.0);
     std::vector<XrayImage> images;
@@ -157,7 +157,7 @@ TEST(ErrorMetric, OneVertexAlteredGivesTheClosedFormError) {
     o.ramps = {{0.0, 1.0}};
     o.size = 60;
     o.directions = {{0, 0, 1}};
-    const XrayErrorMetric metric(rr, ref.grids()[0].bounds(), o);
+    XrayErrorMetric metric(rr, ref.grids()[0].bounds(), o);
     EXPECT_NEAR(metric.normalisation()[0], 0.5, 1e-6);
     const XrayError e = metric.measure(ra);
 
@@ -201,7 +201,7 @@ TEST(ErrorMetric, DecimatingALinearFieldCostsNothing) {
         ASSERT_EQ(masks[0].vertices_kept, 6u * 6u * 6u - 4u * 4u * 4u);  // the exterior stays
         Renderer full(s, {}), dec(s, {});
         dec.set_face_active(0, masks[0].face_active);
-        const XrayErrorMetric metric(full, s.grids()[0].bounds(), o);
+        XrayErrorMetric metric(full, s.grids()[0].bounds(), o);
         const XrayError e = metric.measure(dec);
         ASSERT_EQ(e.views.size(), 8u);
         if (is_linear) {

@@ -73,7 +73,17 @@ double ImagePairError::psnr() const {
     return mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity();
 }
 
-std::vector<double> ssim_map(std::span<const float> a, std::span<const float> b, int width, int height) {
+namespace {
+
+/// Scratch of one thread's comparisons, kept between calls: a fresh 4 KiB page costs about
+/// 20 us to fault in on this project's virtual machines, so 25 MB of new buffers a pair
+/// (SSIM's moments in double) cost more than the arithmetic.
+struct CompareScratch {
+    std::vector<float> a, b;
+    std::vector<double> tmp, mom, map;
+};
+
+void ssim_map_into(std::span<const float> a, std::span<const float> b, int width, int height, CompareScratch& sc) {
     const std::size_t np = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
     if (width < 1 || height < 1 || a.size() != np || b.size() != np)
         throw Error("ssim: two images of " + std::to_string(width) + " x " + std::to_string(height) + " pixels needed");
@@ -83,7 +93,11 @@ std::vector<double> ssim_map(std::span<const float> a, std::span<const float> b,
     for (int k = -radius; k <= radius; ++k) g[k + radius] = std::exp(-0.5 * k * k / (sigma * sigma));
     // Five moments filtered: a, b, a^2, b^2, ab; horizontal pass into tmp, vertical into out.
     constexpr int nm = 5;
-    std::vector<double> tmp(np * nm), mom(np * nm);
+    sc.tmp.resize(np * nm);
+    sc.mom.resize(np * nm);
+    sc.map.resize(np);
+    std::vector<double>& tmp = sc.tmp;
+    std::vector<double>& mom = sc.mom;
     auto moment = [&](std::size_t i, int m) {
         const double x = a[i], y = b[i];
         switch (m) {
@@ -120,14 +134,21 @@ std::vector<double> ssim_map(std::span<const float> a, std::span<const float> b,
             for (int m = 0; m < nm; ++m) mom[o + m] = s[m] / wsum;
         }
     });
-    std::vector<double> out(np);
+    std::vector<double>& out = sc.map;
     tbb::parallel_for(std::size_t(0), np, [&](std::size_t i) {
         const double* m = &mom[i * nm];
         const double va = std::max(0.0, m[2] - m[0] * m[0]), vb = std::max(0.0, m[3] - m[1] * m[1]);
         const double cov = m[4] - m[0] * m[1];
         out[i] = ((2 * m[0] * m[1] + c1) * (2 * cov + c2)) / ((m[0] * m[0] + m[1] * m[1] + c1) * (va + vb + c2));
     });
-    return out;
+}
+
+}  // namespace
+
+std::vector<double> ssim_map(std::span<const float> a, std::span<const float> b, int width, int height) {
+    CompareScratch sc;
+    ssim_map_into(a, b, width, height, sc);
+    return std::move(sc.map);
 }
 
 ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, double normalisation) {
@@ -139,7 +160,11 @@ ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, d
     if (!(normalisation > 0.0) || !std::isfinite(normalisation))
         throw Error("error metric: the normalisation must be positive and finite");
     const std::size_t np = reference.value.size();
-    std::vector<float> a(np), b(np);
+    thread_local CompareScratch sc;
+    sc.a.resize(np);
+    sc.b.resize(np);
+    std::vector<float>& a = sc.a;
+    std::vector<float>& b = sc.b;
     const double inv = 1.0 / normalisation;
     for (std::size_t i = 0; i < np; ++i) {
         a[i] = static_cast<float>(reference.value[i] * inv);
@@ -155,7 +180,8 @@ ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, d
     }
     if (e.observed == 0) return e;
     e.mse = sum / double(e.observed);
-    const std::vector<double> map = ssim_map(a, b, reference.width, reference.height);
+    ssim_map_into(a, b, reference.width, reference.height, sc);
+    const std::vector<double>& map = sc.map;
     double ssum = 0.0;
     for (std::size_t i = 0; i < np; ++i)
         if (reference.value[i] != 0.0f || test.value[i] != 0.0f) ssum += map[i];
@@ -196,6 +222,7 @@ XrayErrorMetric::XrayErrorMetric(Renderer& reference, const Bounds& bounds, Xray
     }
     reference_seconds_ = render_all(reference, reference_);
     for (const XrayImage& image : reference_) normalisation_.push_back(xray_normalisation(std::span(&image, 1)));
+    scratch_ = reference_;  // the first measure() then finds its image memory faulted in
 }
 
 double XrayErrorMetric::render_all(Renderer& renderer, std::vector<XrayImage>& out) const {
@@ -208,9 +235,8 @@ double XrayErrorMetric::render_all(Renderer& renderer, std::vector<XrayImage>& o
     return seconds_since(t0);
 }
 
-XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* images) const {
-    std::vector<XrayImage> own;
-    std::vector<XrayImage>& decimated = images ? *images : own;
+XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* images) {
+    std::vector<XrayImage>& decimated = images ? *images : scratch_;
     XrayError e;
     e.render_seconds = render_all(test, decimated);
     const auto t0 = std::chrono::steady_clock::now();

@@ -98,8 +98,10 @@ public:
     /// match the ramps, a size below 1 or views outside 1..16.
     XrayErrorMetric(Renderer& reference, const Bounds& bounds, XrayErrorOptions options);
 
-    /// `images`, when given, receives the test images (view-major, as XrayError::views).
-    XrayError measure(Renderer& test, std::vector<XrayImage>* images = nullptr) const;
+    /// `images`, when given, receives the test images (view-major, as XrayError::views);
+    /// otherwise they go to a buffer of this object's, reused from call to call (new image
+    /// memory each time would cost a fifth of the rendering in page faults).
+    XrayError measure(Renderer& test, std::vector<XrayImage>* images = nullptr);
 
     const XrayErrorOptions& options() const { return options_; }
     const std::vector<glm::dvec3>& directions() const { return directions_; }
@@ -118,6 +120,7 @@ private:
     std::vector<XrayImage> reference_;
     std::vector<double> normalisation_;
     double reference_seconds_ = 0.0;
+    std::vector<XrayImage> scratch_;
 };
 
 /// The difference image of a pair for viewing: |reference - test| / normalisation, scaled
