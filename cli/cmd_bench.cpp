@@ -22,7 +22,6 @@
 #include "line_plot.hpp"
 #include "option_error.hpp"
 #include "polyvol/convert/file_io.hpp"
-#include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"
 #include "polyvol/render/memory_estimate.hpp"
@@ -225,13 +224,7 @@ void run(const BenchArgs& a) {
     tf.set_field(field);
     const std::vector<double> tf_points = control_point_values(tf);
 
-    Scene scene = a.scene.load();
-    if (scene.size() == 0) throw Error("the scene has no grid");
-    if (a.tetrahedra) {
-        Scene tets;
-        for (const Grid& g : scene.grids()) tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
-        scene = std::move(tets);
-    }
+    Scene scene = a.scene.load_grids(a.tetrahedra);
     check_memory(estimate_render_bytes(scene, std::max(a.size, width), std::max(a.size, height), 4 * a.views),
                  "the bench's images");
     const SceneDecimation prepared(scene, field, any_local);
@@ -243,8 +236,7 @@ void run(const BenchArgs& a) {
     setup.field = field;
     Renderer renderer(scene, setup);
     RenderOptions ropt;
-    ropt.overlap = a.overlap == "sum" ? OverlapRule::sum : a.overlap == "priority" ? OverlapRule::priority
-                                                                                  : OverlapRule::average;
+    ropt.overlap = parse_overlap_rule(a.overlap);
     const Bounds bounds = scene.grid_bounds();
     RenderOptions colour_options = ropt;
     colour_options.skip_empty = !a.no_skip_empty;

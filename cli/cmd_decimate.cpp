@@ -15,7 +15,6 @@
 #include "commands.hpp"
 #include "histogram_plot.hpp"
 #include "polyvol/convert/polydata.hpp"
-#include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render/transfer_function.hpp"
 #include "scene_options.hpp"
@@ -84,14 +83,7 @@ void run(const DecimateArgs& a) {
     if (!a.tf.empty()) tf = read_transfer_function(a.tf);
     const std::string field = !a.field.empty() ? a.field : tf && !tf->field().empty() ? tf->field() : "density";
 
-    Scene scene = a.scene.load();
-    if (scene.size() == 0) throw Error("the scene has no grid");
-    if (a.split_tets) {
-        Scene tets;
-        for (const Grid& g : scene.grids())
-            tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
-        scene = std::move(tets);
-    }
+    Scene scene = a.scene.load_grids(a.split_tets);
     const SceneDecimation prepared(scene, field, a.buckets.uses_local_fits(), regions);
     const Histogram& hist = prepared.histogram();
     const SceneDecimationResult result =

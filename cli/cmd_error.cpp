@@ -15,7 +15,6 @@
 
 #include "bucket_choice.hpp"
 #include "commands.hpp"
-#include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"
 #include "polyvol/render/memory_estimate.hpp"
@@ -73,13 +72,7 @@ void run(const ErrorArgs& a) {
     if (!a.tf.empty()) tf = read_transfer_function(a.tf);
     const std::string field = !a.field.empty() ? a.field : tf && !tf->field().empty() ? tf->field() : "density";
 
-    Scene scene = a.scene.load();
-    if (scene.size() == 0) throw Error("the scene has no grid");
-    if (a.tetrahedra) {
-        Scene tets;
-        for (const Grid& g : scene.grids()) tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
-        scene = std::move(tets);
-    }
+    Scene scene = a.scene.load_grids(a.tetrahedra);
     check_memory(estimate_render_bytes(scene, a.size, a.size, 4 * a.views),
                  "the error metric's " + std::to_string(a.views) + " views at " + std::to_string(a.size) + " x " +
                      std::to_string(a.size));
@@ -99,8 +92,7 @@ void run(const ErrorArgs& a) {
     o.ramp_names = ramps.names;
     o.size = a.size;
     o.views = a.views;
-    o.render.overlap = a.overlap == "sum" ? OverlapRule::sum : a.overlap == "priority" ? OverlapRule::priority
-                                                                                     : OverlapRule::average;
+    o.render.overlap = parse_overlap_rule(a.overlap);
     XrayErrorMetric metric(renderer, scene.grid_bounds(), o);
     for (std::size_t g = 0; g < scene.size(); ++g) renderer.set_face_active(g, dec.masks[g].face_active);
     std::vector<XrayImage> decimated;

@@ -20,7 +20,6 @@
 #include "commands.hpp"
 #include "option_error.hpp"
 #include "progress.hpp"
-#include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"
 #include "polyvol/render/memory_estimate.hpp"
@@ -145,13 +144,7 @@ void run(const RenderArgs& a) {
         throw Error("--field " + a.field + " but the transfer function is for '" + tf->field() + "'");
     if (tf) tf->set_field(field);
 
-    Scene scene = a.scene.load();
-    if (scene.size() == 0) throw Error("the scene has no grid");
-    if (a.tetrahedra) {
-        Scene tets;
-        for (const Grid& g : scene.grids()) tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
-        scene = std::move(tets);
-    }
+    Scene scene = a.scene.load_grids(a.tetrahedra);
     const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
     // Before the renderer's cache and buffers: a size or scene that cannot fit fails here.
@@ -172,7 +165,7 @@ void run(const RenderArgs& a) {
     }
 
     RenderOptions opt;
-    opt.overlap = a.overlap == "sum" ? OverlapRule::sum : a.overlap == "priority" ? OverlapRule::priority : OverlapRule::average;
+    opt.overlap = parse_overlap_rule(a.overlap);
     opt.priority = a.priority;
     opt.termination_opacity = a.termination;
     opt.skip_empty = !a.no_skip_empty;

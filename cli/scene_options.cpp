@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "scene_options.hpp"
 
+#include "polyvol/convert/tetrahedralize.hpp"
+
 namespace polyvol::cli {
 
 namespace {
@@ -44,5 +46,15 @@ LoadOptions SceneOptions::load_options() const {
 }
 
 Scene SceneOptions::load() const { return load_scene(inputs, load_options()); }
+
+Scene SceneOptions::load_grids(bool tetrahedra) const {
+    Scene scene = load();
+    if (scene.size() == 0) throw Error("the scene has no grid");
+    if (!tetrahedra) return scene;
+    Scene tets;
+    for (const Grid& g : scene.grids()) tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
+    for (const Surface& s : scene.surfaces()) tets.add_surface(s);
+    return tets;
+}
 
 }  // namespace polyvol::cli

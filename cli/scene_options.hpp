@@ -26,6 +26,9 @@ struct SceneOptions {
     void add_to(CLI::App& cmd, bool with_inputs = true);
     LoadOptions load_options() const;
     Scene load() const;
+    /// load(), for the commands that work on grids: an error when the scene has none, and
+    /// with `tetrahedra` every curvilinear block split 5 tetrahedra a hexahedron (--tetrahedra).
+    Scene load_grids(bool tetrahedra) const;
 };
 
 }  // namespace polyvol::cli

@@ -168,3 +168,10 @@ TEST(RenderSetup, MissingFieldIsAnErrorThatListsTheFields) {
     const auto top = block_wall_faces(s.grids()[0], "kmax");
     EXPECT_EQ(std::count(top.begin(), top.end(), std::uint8_t{1}), 1);
 }
+
+TEST(RenderOverlap, RuleNames) {
+    EXPECT_EQ(polyvol::parse_overlap_rule("average"), polyvol::OverlapRule::average);
+    EXPECT_EQ(polyvol::parse_overlap_rule("sum"), polyvol::OverlapRule::sum);
+    EXPECT_EQ(polyvol::parse_overlap_rule("priority"), polyvol::OverlapRule::priority);
+    EXPECT_THROW(polyvol::parse_overlap_rule("max"), polyvol::Error);
+}

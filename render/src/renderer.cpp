@@ -158,6 +158,13 @@ bool skips_empty(const SceneCache& c, const RenderOptions& options) {
 
 }  // namespace
 
+OverlapRule parse_overlap_rule(std::string_view name) {
+    if (name == "average") return OverlapRule::average;
+    if (name == "sum") return OverlapRule::sum;
+    if (name == "priority") return OverlapRule::priority;
+    throw Error("overlap rule '" + std::string(name) + "': it is average, sum or priority");
+}
+
 FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
                             const RenderOptions& options, Image& out) {
     if (!tf.field().empty() && tf.field() != impl_->setup.field)

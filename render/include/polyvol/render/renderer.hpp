@@ -54,6 +54,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -74,6 +75,8 @@ enum class CellData {
 };
 
 enum class OverlapRule { average, sum, priority };
+/// "average", "sum" or "priority"; throws polyvol::Error naming the three otherwise.
+OverlapRule parse_overlap_rule(std::string_view name);
 
 /// What the renderer caches: does not depend on the view or the transfer function.
 struct RenderSetup {
