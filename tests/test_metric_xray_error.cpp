@@ -142,43 +142,48 @@ TEST(ErrorMetric, OneVertexAlteredGivesTheClosedFormError) {
     // (0,0,1) along the diagonal to (1,1,1), so the corner's weight there is min(x, y), the
     // ray's mean rises by 0.2 min(x, y) and the normalised difference is 0.4 min(x, y). The
     // error is the root of the mean of 0.16 min(x, y)^2 over the pixel centres in the cube.
-    auto make = [](double corner) {
-        Grid g = test::make_block({2, 2, 2}, {0, 0, 0}, {1, 1, 1}, 0.0, [](const glm::dvec3&) { return 0.5; });
-        auto& v = *g.vertex_properties.find<double>("density");
-        v[7] = corner;  // (i, j, k) = (1, 1, 1), i fastest
-        Scene s;
-        s.add(std::move(g));
-        return s;
-    };
-    Scene ref = make(0.5), alt = make(0.9);
-    ASSERT_EQ(ref.grids()[0].positions[7], glm::dvec3(1, 1, 1));
-    Renderer rr(ref, {}), ra(alt, {});
-    XrayErrorOptions o;
-    o.ramps = {{0.0, 1.0}};
-    o.size = 60;
-    o.directions = {{0, 0, 1}};
-    XrayErrorMetric metric(rr, ref.grids()[0].bounds(), o);
-    EXPECT_NEAR(metric.normalisation()[0], 0.5, 1e-6);
-    const XrayError e = metric.measure(ra);
+    // The cube scaled by 1e-3 or 1e4 gives the same error: the normalisation takes the path
+    // length out.
+    for (double scale : {1.0, 1e-3, 1e4}) {
+        auto make = [&](double corner) {
+            Grid g = test::make_block({2, 2, 2}, {0, 0, 0}, {scale, scale, scale}, 0.0,
+                                      [](const glm::dvec3&) { return 0.5; });
+            auto& v = *g.vertex_properties.find<double>("density");
+            v[7] = corner;  // (i, j, k) = (1, 1, 1), i fastest
+            Scene s;
+            s.add(std::move(g));
+            return s;
+        };
+        Scene ref = make(0.5), alt = make(0.9);
+        ASSERT_EQ(ref.grids()[0].positions[7], glm::dvec3(scale));
+        Renderer rr(ref, {}), ra(alt, {});
+        XrayErrorOptions o;
+        o.ramps = {{0.0, 1.0}};
+        o.size = 60;
+        o.directions = {{0, 0, 1}};
+        XrayErrorMetric metric(rr, ref.grids()[0].bounds(), o);
+        EXPECT_NEAR(metric.normalisation()[0], 0.5 * scale, 1e-6 * scale);
+        const XrayError e = metric.measure(ra);
 
-    const Camera cam = error_view_camera(ref.grids()[0].bounds(), {0, 0, 1}, o.size);
-    const double h = cam.ortho_height;
-    double sum = 0.0;
-    std::size_t inside = 0;
-    for (int py = 0; py < o.size; ++py)
-        for (int px = 0; px < o.size; ++px) {
-            const double x = 0.5 - 0.5 * h + (px + 0.5) * h / o.size;
-            const double y = 0.5 + 0.5 * h - (py + 0.5) * h / o.size;
-            if (x < 0 || x > 1 || y < 0 || y > 1) continue;
-            const double d = 0.4 * std::min(x, y);
-            sum += d * d;
-            ++inside;
-        }
-    ASSERT_GT(inside, 300u);
-    ASSERT_EQ(e.views.size(), 1u);
-    EXPECT_EQ(e.views[0].pair.observed, inside);
-    EXPECT_NEAR(e.views[0].pair.mse, sum / double(inside), 1e-6);
-    EXPECT_NEAR(e.error, std::sqrt(sum / double(inside)), 1e-6);
+        const Camera cam = error_view_camera(ref.grids()[0].bounds(), {0, 0, 1}, o.size);
+        const double h = cam.ortho_height / scale;  // in cube units
+        double sum = 0.0;
+        std::size_t inside = 0;
+        for (int py = 0; py < o.size; ++py)
+            for (int px = 0; px < o.size; ++px) {
+                const double x = 0.5 - 0.5 * h + (px + 0.5) * h / o.size;
+                const double y = 0.5 + 0.5 * h - (py + 0.5) * h / o.size;
+                if (x < 0 || x > 1 || y < 0 || y > 1) continue;
+                const double d = 0.4 * std::min(x, y);
+                sum += d * d;
+                ++inside;
+            }
+        ASSERT_GT(inside, 300u);
+        ASSERT_EQ(e.views.size(), 1u);
+        EXPECT_EQ(e.views[0].pair.observed, inside) << scale;
+        EXPECT_NEAR(e.views[0].pair.mse, sum / double(inside), 1e-6) << scale;
+        EXPECT_NEAR(e.error, std::sqrt(sum / double(inside)), 1e-6) << scale;
+    }
 }
 
 TEST(ErrorMetric, DecimatingALinearFieldCostsNothing) {
