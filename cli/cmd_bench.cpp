@@ -201,9 +201,7 @@ void run(const BenchArgs& a) {
     if (a.tf.empty()) throw Error("polyvol bench needs --tf FILE: the colour frames are timed with it");
     if (a.strategies.empty()) throw Error("--strategies needs at least one strategy");
     if (!(a.linear_tolerance >= 0.0)) throw Error("--linear-tolerance must be >= 0");
-    if (a.views < 1 || a.views > max_error_views)
-        throw Error("--views must be 1 to " + std::to_string(max_error_views) + ", got " + std::to_string(a.views));
-    if (a.size < 8 || a.size > 8192) throw Error("--size must be 8 to 8192 pixels, got " + std::to_string(a.size));
+    check_metric_size(a.views, a.size);
     if (a.frames < 1) throw Error("--frames must be at least 1");
     if (a.view.size() != 2 || !std::isfinite(a.view[0]) || !std::isfinite(a.view[1]))
         throw Error("--view needs AZIMUTH,ELEVATION in degrees");
@@ -250,12 +248,7 @@ void run(const BenchArgs& a) {
         return median(t);
     };
 
-    XrayErrorOptions xo;
-    xo.ramps = ramps.ramps;
-    xo.ramp_names = ramps.names;
-    xo.size = a.size;
-    xo.views = a.views;
-    xo.render = ropt;
+    const XrayErrorOptions xo = metric_options(ramps, a.views, a.size, ropt);
     Progress progress("bench level", levels.size() + 1);
     progress.step(1);
     XrayErrorMetric metric(renderer, bounds, xo);

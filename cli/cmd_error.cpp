@@ -61,9 +61,7 @@ void run(const ErrorArgs& a) {
     const auto t_start = std::chrono::steady_clock::now();
     a.buckets.check("--strategy", !a.tf.empty());
     if (a.buckets.strategy != "tf" && !a.tf.empty()) throw Error("--tf goes with --strategy tf");
-    if (a.views < 1 || a.views > max_error_views)
-        throw Error("--views must be 1 to " + std::to_string(max_error_views) + ", got " + std::to_string(a.views));
-    if (a.size < 8 || a.size > 8192) throw Error("--size must be 8 to 8192 pixels, got " + std::to_string(a.size));
+    check_metric_size(a.views, a.size);
     if (!(a.difference_gain > 0.0)) throw Error("--difference-gain must be positive");
     std::optional<tbb::global_control> threads;
     if (a.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(a.threads));
@@ -87,12 +85,9 @@ void run(const ErrorArgs& a) {
     RenderSetup setup;
     setup.field = field;
     Renderer renderer(scene, setup);
-    XrayErrorOptions o;
-    o.ramps = ramps.ramps;
-    o.ramp_names = ramps.names;
-    o.size = a.size;
-    o.views = a.views;
-    o.render.overlap = parse_overlap_rule(a.overlap);
+    RenderOptions render;
+    render.overlap = parse_overlap_rule(a.overlap);
+    const XrayErrorOptions o = metric_options(ramps, a.views, a.size, render);
     XrayErrorMetric metric(renderer, scene.grid_bounds(), o);
     for (std::size_t g = 0; g < scene.size(); ++g) renderer.set_face_active(g, dec.masks[g].face_active);
     std::vector<XrayImage> decimated;

@@ -20,17 +20,11 @@ std::size_t SceneDecimationResult::faces_kept() const {
 SceneDecimation::SceneDecimation(Scene& scene, const std::string& field, bool local,
                                  std::vector<ImportanceRegion> regions)
     : scene_(scene) {
-    for (const auto& r : regions)
-        if (!r.grid.empty()) (void)scene.grid(r.grid);  // a region naming no grid fails here
+    check_region_grids(scene, regions);
     prepare_neighbours(scene);
     for (Grid& g : scene.grids()) {
-        const bool implicit = uses_implicit_neighbours(g);
         if (local) g.topology.build_vertex_neighbours();
-        PerGrid p{&g, field_values(g, field), {}};
-        p.options.keep = regions_for(regions, g.name);
-        p.options.positions = g.positions;
-        if (implicit) p.options.block_dims = g.dims;
-        grids_.push_back(std::move(p));
+        grids_.push_back({&g, field_values(g, field), decimate_options(g, regions)});
     }
     std::vector<std::span<const double>> spans;
     for (const auto& p : grids_) spans.emplace_back(p.values);
@@ -71,8 +65,17 @@ SceneDecimationResult SceneDecimation::run(const BucketChoice& choice, std::span
     const bool is_local = choice.strategy == "local";
     auto rule_of = [&](std::span<const double> b) { return choice.linear_given ? linear_relaxed(b, choice.linear) : rule(b); };
     if (!is_local) {
-        ChosenBoundaries chosen = choose_boundaries(
-            choice, histogram_, tf_points, [&](std::span<const double> b) { return decimation(rule_of(b)); });
+        // A target search evaluates many boundary sets: with --linear, fit the planes once.
+        std::vector<Mask> fits;
+        if (choice.linear_given && choice.target_given) fits = local(choice.linear);
+        auto decimation_of = [&](std::span<const double> b) {
+            if (fits.empty()) return decimation(rule_of(b));
+            std::vector<Mask> masks = rule(b);
+            for (std::size_t g = 0; g < masks.size(); ++g)
+                masks[g] = remove_either(grids_[g].grid->topology, std::move(masks[g]), fits[g]);
+            return decimation(masks);
+        };
+        ChosenBoundaries chosen = choose_boundaries(choice, histogram_, tf_points, decimation_of);
         out.boundaries = std::move(chosen.boundaries);
         out.n = chosen.n;
         out.target = std::move(chosen.target);

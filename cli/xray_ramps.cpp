@@ -40,4 +40,20 @@ MetricRamps metric_ramps(const Scene& scene, const std::string& field, const His
     return out;
 }
 
+void check_metric_size(int views, int size) {
+    if (views < 1 || views > max_error_views)
+        throw Error("--views must be 1 to " + std::to_string(max_error_views) + ", got " + std::to_string(views));
+    if (size < 8 || size > 8192) throw Error("--size must be 8 to 8192 pixels, got " + std::to_string(size));
+}
+
+XrayErrorOptions metric_options(const MetricRamps& ramps, int views, int size, const RenderOptions& render) {
+    XrayErrorOptions o;
+    o.ramps = ramps.ramps;
+    o.ramp_names = ramps.names;
+    o.views = views;
+    o.size = size;
+    o.render = render;
+    return o;
+}
+
 }  // namespace polyvol::cli

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// The error metric's x-ray ramps for `error` and `bench`: for CFD data one falling ramp over
-/// the values below free stream and one rising ramp over those above (paper, section 4);
-/// without a free stream, one ramp over the whole range.
+/// The error metric's set-up for `error` and `bench`: its option checks, and its x-ray ramps:
+/// for CFD data one falling ramp over the values below free stream and one rising ramp over
+/// those above (paper, section 4); without a free stream, one ramp over the whole range.
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "polyvol/decimate/histogram.hpp"
 #include "polyvol/mesh/scene.hpp"
-#include "polyvol/render/segment_integration.hpp"
+#include "polyvol/render/xray_error.hpp"
 
 namespace polyvol::cli {
 
@@ -26,5 +26,11 @@ struct MetricRamps {
 /// values is left out. Throws polyvol::Error when a given free stream is not finite.
 MetricRamps metric_ramps(const Scene& scene, const std::string& field, const Histogram& range,
                          std::optional<double> given, double gamma);
+
+/// --views (1..16) and --size (8..8192), checked before any file is read.
+void check_metric_size(int views, int size);
+
+/// The metric's options: these ramps and names, views and size, rendered with `render`.
+XrayErrorOptions metric_options(const MetricRamps& ramps, int views, int size, const RenderOptions& render);
 
 }  // namespace polyvol::cli

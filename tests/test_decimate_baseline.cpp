@@ -90,6 +90,7 @@ TEST(LinearRelaxed, RemovesTheBandTheBucketRuleKeepsWhereTheFieldIsLinear) {
             EXPECT_EQ(all.face_active[f], keep);
         }
         EXPECT_EQ(all.faces_kept, faces_kept);
+        EXPECT_THROW(remove_either(g.topology, Mask{}, all), Error);  // masks of another size
     }
 }
 

@@ -111,6 +111,19 @@ TEST(ErrorCli, LinearRelaxationRemovesMoreAndTheTextReportIsShort) {
     };
     const double plain = decimation_of(""), relaxed = decimation_of(" --linear 0.005");
     EXPECT_GT(relaxed, plain + 0.05);  // measured: 62.3 % -> 74.6 %
+    // A target search with --linear fits the planes once and unites each bucket mask with
+    // them: the rate it reports is the one the chosen N gives when run alone.
+    const auto t = run_cli("decimate " + bluntfin_spec() + " --strategy features --target 0.7 --linear 0.005 --json");
+    ASSERT_EQ(t.code, 0) << t.err;
+    const auto tj = nlohmann::json::parse(t.out);
+    const int n = tj["target"]["buckets"].get<int>();
+    const auto alone = run_cli("decimate " + bluntfin_spec() + " --strategy features --buckets " + std::to_string(n) +
+                               " --linear 0.005 --json");
+    ASSERT_EQ(alone.code, 0) << alone.err;
+    const auto aj = nlohmann::json::parse(alone.out);
+    EXPECT_EQ(tj["target"]["reached"], aj["decimation"]);
+    EXPECT_EQ(tj["decimation"], aj["decimation"]);
+    EXPECT_GT(tj["target"]["evaluations"].get<int>(), 5);
     const auto text = run_cli("error " + bluntfin_spec() + " --strategy features --buckets 4 --views 2 --size 32");
     ASSERT_EQ(text.code, 0) << text.err;
     EXPECT_NE(text.out.find("x-ray error"), std::string::npos);

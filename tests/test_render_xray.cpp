@@ -29,45 +29,46 @@ std::string temp_path(const std::string& name) {
 
 }  // namespace
 
+/// A slab z in [0, 0.5] over [0, 1]^2 whose value is linear in z, 0.1 (z = 0) to 0.9, as
+/// hexahedra or tetrahedra, and a camera looking down z whose rays all cross it.
+Scene slab(bool tets, Index nz) {
+    Grid g = test::make_block({3, 3, nz}, {0, 0, 0}, {1, 1, 0.5}, 0.0, [](const glm::dvec3& p) { return 0.1 + 1.6 * p.z; });
+    Scene s;
+    s.add(tets ? split_to_tetrahedra(g) : std::move(g));
+    return s;
+}
+
+Camera slab_camera() {
+    Camera cam;
+    cam.eye = {0.5, 0.5, 4};
+    cam.centre = {0.5, 0.5, 0};
+    cam.width = cam.height = 10;
+    cam.ortho_height = 0.8;
+    return cam;
+}
+
 TEST(RenderXray, SlabIntegralIsRampTimesThickness) {
-    // Value linear in z from 0.1 (z = 0) to 0.9 (z = 0.5): ramp [0.3, 0.7] along a vertical
-    // ray gives 0.5 * (0.1 * 0 ... ) exactly: the ramp is 0 for z < 0.125, 1 above 0.375 and
+    // Ramp [0.3, 0.7] along a vertical ray: the ramp is 0 for z < 0.125, 1 above 0.375 and
     // linear between, so the integral is 0.125 + 0.125 = 0.25 (0.125 of ramp-up at mean 0.5).
     for (bool tets : {false, true}) {
-        Grid g = test::make_block({3, 3, 3}, {0, 0, 0}, {1, 1, 0.5}, 0.0,
-                                  [](const glm::dvec3& p) { return 0.1 + 1.6 * p.z; });
-        Scene s;
-        s.add(tets ? split_to_tetrahedra(g) : std::move(g));
+        const Scene s = slab(tets, 3);
         Renderer r(s, {});
-        Camera cam;
-        cam.eye = {0.5, 0.5, 4};
-        cam.centre = {0.5, 0.5, 0};
-        cam.width = cam.height = 10;
-        cam.ortho_height = 0.8;
         XrayImage im;
-        r.render_xray(cam, {0.3, 0.7}, {}, im);
+        r.render_xray(slab_camera(), {0.3, 0.7}, {}, im);
         for (float v : im.value) EXPECT_NEAR(v, 0.25, 1e-6);
     }
 }
 
 TEST(RenderXray, FallingRampIsThicknessLessTheRisingOne) {
-    // Same slab: s = 0.1 + 1.6 z on z in [0, 0.5]. Rising [0.4, 0.8] is 0 below z = 0.1875,
-    // 1 above 0.4375, so its integral is 0.125 + 0.0625 = 0.1875; the falling ramp over the
-    // same values (lo = 0.8, hi = 0.4) is its complement: 0.5 - 0.1875 = 0.3125.
+    // Rising [0.4, 0.8] is 0 below z = 0.1875, 1 above 0.4375, so its integral is
+    // 0.125 + 0.0625 = 0.1875; the falling ramp over the same values (lo = 0.8, hi = 0.4) is
+    // its complement: 0.5 - 0.1875 = 0.3125.
     for (bool tets : {false, true}) {
-        Grid g = test::make_block({3, 3, 5}, {0, 0, 0}, {1, 1, 0.5}, 0.0,
-                                  [](const glm::dvec3& p) { return 0.1 + 1.6 * p.z; });
-        Scene s;
-        s.add(tets ? split_to_tetrahedra(g) : std::move(g));
+        const Scene s = slab(tets, 5);
         Renderer r(s, {});
-        Camera cam;
-        cam.eye = {0.5, 0.5, 4};
-        cam.centre = {0.5, 0.5, 0};
-        cam.width = cam.height = 10;
-        cam.ortho_height = 0.8;
         const XrayRamp ramps[2] = {{0.4, 0.8}, {0.8, 0.4}};
         XrayImage im[2];
-        r.render_xray(cam, ramps, {}, im);
+        r.render_xray(slab_camera(), ramps, {}, im);
         for (float v : im[0].value) EXPECT_NEAR(v, 0.1875, 1e-6);
         for (float v : im[1].value) EXPECT_NEAR(v, 0.3125, 1e-6);
         EXPECT_DOUBLE_EQ(ramps[1].at(0.3), 1.0);

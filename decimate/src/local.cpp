@@ -107,13 +107,19 @@ Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, st
 Mask decimate_linear_relaxed(const Topology& t, std::span<const glm::dvec3> positions, std::span<const double> values,
                              std::span<const double> boundaries, const DecimateOptions& bucket_options,
                              const LocalOptions& options) {
-    Mask mask = decimate(t, values, boundaries, bucket_options);
-    const Mask linear = decimate_local(t, positions, values, options);
+    return remove_either(t, decimate(t, values, boundaries, bucket_options), decimate_local(t, positions, values, options));
+}
+
+Mask remove_either(const Topology& t, Mask a, const Mask& b) {
+    const std::size_t nv = t.n_vertices();
+    if (a.vertex_active.size() != nv || b.vertex_active.size() != nv)
+        throw Error("remove_either: masks of " + std::to_string(a.vertex_active.size()) + " and " +
+                    std::to_string(b.vertex_active.size()) + " vertices for " + std::to_string(nv));
     std::size_t kept = 0;
-    for (std::size_t v = 0; v < mask.vertex_active.size(); ++v) kept += (mask.vertex_active[v] &= linear.vertex_active[v]);
-    mask.vertices_kept = kept;
-    apply_face_rule(t, mask);
-    return mask;
+    for (std::size_t v = 0; v < nv; ++v) kept += (a.vertex_active[v] &= b.vertex_active[v]);
+    a.vertices_kept = kept;
+    apply_face_rule(t, a);
+    return a;
 }
 
 }  // namespace polyvol

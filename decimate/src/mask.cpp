@@ -237,20 +237,27 @@ void prepare_neighbours(Scene& scene) {
         if (!uses_implicit_neighbours(g)) g.topology.build_vertex_neighbours();
 }
 
-Mask decimate(const Grid& grid, std::string_view field, std::span<const double> boundaries,
-              std::span<const ImportanceRegion> keep) {
-    const auto values = field_values(grid, field);
+DecimateOptions decimate_options(const Grid& grid, std::span<const ImportanceRegion> keep) {
     DecimateOptions o;
     o.keep = regions_for(keep, grid.name);
     o.positions = grid.positions;
     if (uses_implicit_neighbours(grid)) o.block_dims = grid.dims;
-    return decimate(grid.topology, values, boundaries, o);
+    return o;
+}
+
+void check_region_grids(const Scene& scene, std::span<const ImportanceRegion> keep) {
+    for (const auto& r : keep)
+        if (!r.grid.empty()) (void)scene.grid(r.grid);  // throws naming the grids there are
+}
+
+Mask decimate(const Grid& grid, std::string_view field, std::span<const double> boundaries,
+              std::span<const ImportanceRegion> keep) {
+    return decimate(grid.topology, field_values(grid, field), boundaries, decimate_options(grid, keep));
 }
 
 std::vector<Mask> decimate(const Scene& scene, std::string_view field, std::span<const double> boundaries,
                            std::span<const ImportanceRegion> keep) {
-    for (const auto& r : keep)
-        if (!r.grid.empty()) (void)scene.grid(r.grid);  // throws naming the grids there are
+    check_region_grids(scene, keep);
     std::vector<Mask> masks;
     for (const Grid& g : scene.grids()) masks.push_back(decimate(g, field, boundaries, keep));
     return masks;

@@ -97,8 +97,9 @@ ShadeParams base_params(const Renderer::Impl& R, const RenderOptions& o) {
 /// range. So emptiness is decided per region: cells joined across inactive faces
 /// (union-find), each region's range the union of its cells'. Without a mask every region
 /// is one cell.
-/// `key` identifies what decides emptiness (the transfer function's knots, or the x-ray
-/// ramps); `empty_between(lo, hi)` says whether a scalar range adds nothing.
+/// `key` identifies what decides emptiness (a tag, 0 colour or 1 x-ray, then the transfer
+/// function's knots or the x-ray ramps); `empty_between(lo, hi)` says whether a scalar range
+/// adds nothing.
 template <class EmptyBetween>
 void update_face_clear(const SceneCache& cache, Frame& F, std::vector<double> key, const EmptyBetween& empty_between) {
     key.push_back(static_cast<double>(cache.mask_version));
@@ -179,9 +180,9 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
     const SceneCache& c = impl_->cache;
     P.skip_empty = skips_empty(c, options);
     if (P.skip_empty) {
-        std::vector<double> key(tf.knots());
+        std::vector<double> key{0.0};  // colour, then the knots and their extinctions
+        key.insert(key.end(), tf.knots().begin(), tf.knots().end());
         key.insert(key.end(), tf.knot_extinction().begin(), tf.knot_extinction().end());
-        key.push_back(0.0);  // colour
         update_face_clear(c, impl_->frame, std::move(key),
                           [&](double lo, double hi) { return tf.transparent_between(lo, hi); });
     }
@@ -212,7 +213,7 @@ FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp>
     // zero, is most of the blunt fin's faces).
     P.skip_empty = skips_empty(impl_->cache, options);
     if (P.skip_empty) {
-        std::vector<double> key{1.0};  // x-ray
+        std::vector<double> key{1.0};  // x-ray, then the ramps
         for (const XrayRamp& r : ramps) key.insert(key.end(), {r.lo, r.hi});
         update_face_clear(impl_->cache, impl_->frame, std::move(key), [&](double lo, double hi) {
             for (const XrayRamp& r : ramps)

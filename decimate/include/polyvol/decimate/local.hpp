@@ -41,8 +41,15 @@ Mask decimate_local(const Topology& topology, std::span<const glm::dvec3> positi
 /// not. Exterior vertices and regions stay (both rules keep them). Works with the boundaries
 /// of any strategy; needs the CSR (for the fits); `bucket_options` gives the bucket rule its
 /// neighbourhood (CSR or block_dims) and regions.
+/// = remove_either(topology, decimate(...bucket_options), decimate_local(...options)).
 Mask decimate_linear_relaxed(const Topology& topology, std::span<const glm::dvec3> positions,
                              std::span<const double> values, std::span<const double> boundaries,
                              const DecimateOptions& bucket_options, const LocalOptions& options);
+
+/// Two masks of one grid united by their removals: a vertex stays only when both keep it;
+/// faces follow the face rule. The plane fits do not depend on the boundaries, so a search
+/// over boundaries (a target rate) fits once and unites each bucket mask with that one.
+/// Throws polyvol::Error when the masks are not of the topology's size.
+Mask remove_either(const Topology& topology, Mask a, const Mask& b);
 
 }  // namespace polyvol

@@ -89,8 +89,14 @@ bool uses_implicit_neighbours(const Grid& grid);
 /// curvilinear blocks), so the Grid and Scene forms of decimate() can run on it.
 void prepare_neighbours(Scene& scene);
 
-/// One grid: the field by name, the grid's positions, the regions whose `grid` is empty
-/// or this grid's name, and the implicit neighbourhood when uses_implicit_neighbours().
+/// The rule's options for one grid: the regions whose `grid` is empty or this grid's name,
+/// the grid's positions, and the implicit neighbourhood when uses_implicit_neighbours().
+DecimateOptions decimate_options(const Grid& grid, std::span<const ImportanceRegion> keep);
+
+/// Throws polyvol::Error when a region names a grid the scene does not have.
+void check_region_grids(const Scene& scene, std::span<const ImportanceRegion> keep);
+
+/// One grid: the field by name and decimate_options(grid, keep).
 Mask decimate(const Grid& grid, std::string_view field, std::span<const double> boundaries,
               std::span<const ImportanceRegion> keep = {});
 
