@@ -11,3 +11,7 @@ add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE polyvol::mesh polyvol::convert polyvol::decimate polyvol::render
                                            benchmark::benchmark polyvol_warnings)
 target_compile_definitions(bench_render PRIVATE POLYVOL_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_link_libraries(bench_pipeline PRIVATE polyvol::pipeline benchmark::benchmark polyvol_warnings)
+target_compile_definitions(bench_pipeline PRIVATE POLYVOL_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")

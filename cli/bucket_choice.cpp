@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "option_error.hpp"
 
 namespace polyvol::cli {
 

@@ -20,7 +20,6 @@
 #include "bucket_choice.hpp"
 #include "commands.hpp"
 #include "line_plot.hpp"
-#include "option_error.hpp"
 #include "polyvol/convert/file_io.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"

@@ -18,7 +18,6 @@
 #include "bucket_choice.hpp"
 #include "scene_decimation.hpp"
 #include "commands.hpp"
-#include "option_error.hpp"
 #include "progress.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"

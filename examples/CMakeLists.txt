@@ -15,3 +15,9 @@ if(POLYVOL_BUILD_TESTS)
 endif()
 polyvol_add_example(decimate_tetrahedral polyvol::mesh polyvol::convert polyvol::decimate)
 polyvol_add_example(render_overlapping polyvol::mesh polyvol::convert polyvol::render)
+# The pipeline's public header alone: load, decimate to 60%, render, measure.
+polyvol_add_example(pipeline_bluntfin polyvol::pipeline)
+if(POLYVOL_BUILD_TESTS)
+  set_tests_properties(example.pipeline_bluntfin PROPERTIES
+    PASS_REGULAR_EXPRESSION "features N=[0-9]+: 6[0-9]\\.[0-9]% of 115816 faces removed.*x-ray error 0\\.[0-9]+ over 32 image pairs")
+endif()

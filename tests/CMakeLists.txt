@@ -83,11 +83,17 @@ if(POLYVOL_SANITIZE)
   target_compile_definitions(test_stress_render PRIVATE POLYVOL_TEST_SANITIZED=1)  # smaller big cases
 endif()
 
+# The pipeline library (what every front end calls), without the command line.
+polyvol_add_test(test_pipeline test_pipeline.cpp LIBS polyvol::pipeline)
+
 # The command line, end to end.
 polyvol_add_test(test_cli test_cli.cpp CLI)
 polyvol_add_test(test_format_convert_cli test_format_convert_cli.cpp LIBS ${convert} CLI)
 polyvol_add_test(test_decimate_cli test_decimate_cli.cpp LIBS ${decimate} CLI)
 polyvol_add_test(test_render_cli test_render_cli.cpp CLI)
+# Every command's --json on the blunt fin against committed copies (tests/golden/).
+polyvol_add_test(test_cli_json_golden test_cli_json_golden.cpp CLI)
+target_compile_definitions(test_cli_json_golden PRIVATE POLYVOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 polyvol_add_test(test_error_cli test_error_cli.cpp LIBS ${convert} CLI)
 polyvol_add_test(test_tetrahedralize_cli test_tetrahedralize_cli.cpp CLI)
 if(TARGET polyvol-tetgen)

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace polyvol {
 
@@ -52,5 +53,19 @@ private:
     Where where_ = Where::none;
     std::uint64_t position_ = 0;
 };
+
+/// Checks deep in the library do not know which option a value came from; this puts the
+/// option's name in front of their message ("--size: image size must be WxH ..."), unless the
+/// error is about a file (it says where already) or names the option already.
+template <class F>
+decltype(auto) naming_option(const std::string& option, F&& f) {
+    try {
+        return std::forward<F>(f)();
+    } catch (const Error& e) {
+        if (!e.file().empty()) throw;
+        if (e.message().rfind(option, 0) == 0) throw;
+        throw Error(option + ": " + e.message());
+    }
+}
 
 }  // namespace polyvol

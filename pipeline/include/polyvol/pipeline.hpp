@@ -1,0 +1,358 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// polyvol::pipeline — the one front door for every front end (the `polyvol` command, the
+/// web viewer, the Python module). It puts convert/, decimate/ and render/ together; nothing
+/// above it holds pipeline logic. Depends on those three and mesh/.
+///
+/// A session of work, in the order a front end calls it:
+///
+///   Scene scene = pipeline::load_grids({{"grid.xyz+grid.q"}});        // specs -> one scene
+///   pipeline::Session s(std::move(scene), pipeline::SessionSetup("density"));
+///   pipeline::Level lv = s.decimate({.strategy = "features", .buckets = 4});
+///   s.show(lv);                                                      // masks on, no recompute
+///   pipeline::RenderResult r = s.render({.tf = &tf, .width = 500, .height = 500}, on_frame);
+///   XrayError e = s.error(lv, {});                                   // the paper's metric
+///
+/// - Scenes: load() / load_grids() read specs ("grid.xyz+grid.q", "mesh.vtu", ...) with the
+///   PLOT3D layout options, optionally split curvilinear blocks into tetrahedra; wall_flags()
+///   turns "k=1" / "2:jmax" specs into per-face opaque flags.
+/// - Levels: a LevelRequest (strategy and its N, a target fraction, user boundaries, the
+///   linear relaxation, the local baseline, importance regions) checked by check(), turned
+///   into a Level (one Mask per grid, the boundaries, timings) by a PreparedDecimation, which
+///   builds the field values, the scene-wide histogram and the neighbour lists once and reuses
+///   them for every level. Levels are plain values: keep as many as you like and show() any.
+/// - Rendering: a RenderRequest (camera from an orbit or eye/centre/up, transfer function or
+///   x-ray ramp, render options, size, frames of a turntable) gives a RenderResult (per-frame
+///   FrameStats, the x-ray images and their shared normalisation).
+/// - Quality: the paper's x-ray error metric of a level (MetricRequest -> XrayError, with the
+///   free-stream ramps), and the sweep over strategies (SweepRequest -> SweepRow per level).
+/// - Reports: polyvol/pipeline/report.hpp gives the JSON every command prints with --json.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "polyvol/convert/scene_io.hpp"
+#include "polyvol/decimate.hpp"
+#include "polyvol/mesh/scene.hpp"
+#include "polyvol/render.hpp"
+
+namespace polyvol::pipeline {
+
+/// Called with (done, total) as long work advances; may be empty.
+using Progress = std::function<void(std::size_t done, std::size_t total)>;
+
+// ---------------------------------------------------------------------------------- scenes
+
+struct SceneRequest {
+    std::vector<std::string> specs;  ///< input specs, one grid file each, '+' before its data files
+    LoadOptions load;                ///< forced format, PLOT3D layout, gamma
+    bool tetrahedra = false;         ///< split every curvilinear block into 5 tetrahedra a hexahedron
+};
+
+/// Every spec read into one scene (grids and surfaces). Throws polyvol::Error naming the file.
+Scene load(const SceneRequest& request);
+/// load(), for work on grids: an error when the scene has none; with `tetrahedra` each
+/// curvilinear block split (surfaces kept).
+Scene load_grids(const SceneRequest& request);
+
+/// Walls from specs: "k=1" (every curvilinear grid), "N:k=1" (grid N, from 1); per grid one
+/// flag per face, empty for a grid without walls. Throws polyvol::Error naming the spec.
+std::vector<std::vector<std::uint8_t>> wall_flags(const Scene& scene, std::span<const std::string> specs);
+
+/// The field a command works on: the requested one, else the transfer function's, else
+/// "density".
+std::string field_for(const std::string& requested, const TransferFunction* tf);
+
+/// Limits the threads of every parallel step while it lives (0: all cores).
+class ThreadLimit {
+public:
+    explicit ThreadLimit(int threads);
+    ~ThreadLimit();
+    ThreadLimit(const ThreadLimit&) = delete;
+    ThreadLimit& operator=(const ThreadLimit&) = delete;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// ---------------------------------------------------------------------------------- levels
+
+/// What decimation to do: one of the paper's bucket strategies (or the local baseline) with
+/// its parameter. Option names in messages are the command line's.
+struct LevelRequest {
+    /// uniform-range, uniform-histogram, curvature, features, tf, user or local; "" = none.
+    std::string strategy;
+    std::optional<int> buckets;        ///< N of the counted strategies
+    std::vector<double> boundaries;    ///< the user strategy's, ascending
+    std::vector<int> use;              ///< keep only these boundaries (indices from 0)
+    std::optional<double> target;      ///< wanted fraction of faces removed: searches N
+    std::vector<ImportanceRegion> keep;  ///< regions kept whole
+    std::optional<double> tolerance;   ///< the local baseline's (default 0.01 of the range)
+    std::optional<double> linear;      ///< polyvol's linear relaxation of a bucket strategy
+
+    /// Throws polyvol::Error for impossible combinations; `flag` names the strategy option in
+    /// messages ("--strategy", "--decimate"), `has_tf` whether a transfer function was given.
+    void check(const std::string& flag, bool has_tf) const;
+    bool is_local() const { return strategy == "local"; }
+    /// Plane fits to neighbourhoods (the local baseline, or linear): needs every grid's CSR.
+    bool uses_local_fits() const { return is_local() || linear.has_value(); }
+    /// A name for reports: the strategy, "+linear" when relaxed.
+    std::string label() const { return linear ? strategy + "+linear" : strategy; }
+    double local_tolerance() const { return tolerance.value_or(0.01); }
+};
+
+/// One decimation level over a scene: a mask per grid, and how it was reached.
+struct Level {
+    std::vector<Mask> masks;         ///< one per grid, in the scene's order
+    std::vector<double> boundaries;  ///< empty for the local baseline
+    std::optional<int> n;            ///< the strategy's N, where it has one
+    std::optional<TargetResult> target;
+    double search_seconds = 0.0;     ///< the target search
+    double seconds = 0.0;            ///< the rule itself, second run (warm)
+    double seconds_first_run = 0.0;  ///< first run, which also starts the thread pool
+
+    double decimation() const { return polyvol::decimation(masks); }
+    std::size_t faces() const;
+    std::size_t faces_kept() const;
+    std::size_t vertices() const;
+    std::size_t vertices_kept() const;
+    /// Fraction of vertices removed over all grids, 0..1.
+    double vertex_decimation() const;
+};
+
+/// A scene and field prepared for decimation: each grid's field values and the histogram
+/// over all grids, built once; the vertex-neighbour lists built the first time a level needs
+/// them (the bucket rule uses a whole block's implicit 26-neighbourhood; plane fits need the
+/// lists everywhere). The scene must outlive it.
+class PreparedDecimation {
+public:
+    PreparedDecimation(Scene& scene, std::string field);
+
+    const Scene& scene() const { return scene_; }
+    const std::string& field() const { return field_; }
+    const Histogram& histogram() const { return histogram_; }
+    std::span<const double> values(std::size_t grid) const { return grids_[grid].values; }
+
+    /// The level a request gives (check() it first). `tf_points`: the transfer function's
+    /// control-point values, for the tf strategy.
+    Level level(const LevelRequest& request, std::span<const double> tf_points = {});
+    /// How many grid neighbour lists this object has built (each at most once).
+    std::size_t neighbour_builds() const { return neighbour_builds_; }
+
+private:
+    struct PerGrid {
+        Grid* grid;
+        std::vector<double> values;
+    };
+    void need_neighbour_lists();
+    std::vector<DecimateOptions> options_for(std::span<const ImportanceRegion> keep) const;
+    std::vector<Mask> rule(std::span<const double> boundaries, std::span<const DecimateOptions> options) const;
+    std::vector<Mask> local(double tolerance, std::span<const DecimateOptions> options) const;
+    std::vector<Mask> linear_relaxed(std::span<const double> boundaries, double tolerance,
+                                     std::span<const DecimateOptions> options) const;
+
+    Scene& scene_;
+    std::string field_;
+    std::vector<PerGrid> grids_;
+    Histogram histogram_;
+    bool all_lists_ = false;
+    std::size_t neighbour_builds_ = 0;
+};
+
+/// The kept faces of every grid as one polygon set over all grids' points, with the field,
+/// as polydata (.vtk legacy or .vtp XML, by the extension).
+void write_kept_faces(const std::string& path, const PreparedDecimation& prepared, const Level& level);
+
+// ------------------------------------------------------------------------------- rendering
+
+/// Where the camera is: an orbit around the scene's centre, or an explicit eye.
+struct CameraRequest {
+    double azimuth = 30.0, elevation = 20.0;  ///< degrees, y up
+    double zoom = 1.0;                        ///< 1 fits the bounding sphere
+    bool perspective = false;
+    double fov = 30.0;                        ///< perspective vertical field of view, degrees
+    double near = 0.0;                        ///< near plane (0: the renderer's default)
+    std::optional<glm::dvec3> eye, centre, up;  ///< eye replaces the orbit; centre and up need it
+};
+
+/// The camera of `request` over `bounds`, `extra_azimuth` degrees further round the orbit.
+/// Throws polyvol::Error when centre or up is given without eye.
+Camera make_camera(const Bounds& bounds, const CameraRequest& request, int width, int height,
+                   double extra_azimuth = 0.0);
+
+struct RenderRequest {
+    const TransferFunction* tf = nullptr;  ///< colour; or
+    std::optional<XrayRamp> xray;          ///< x-ray through this ramp
+    CameraRequest camera;
+    int width = 500, height = 500;
+    RenderOptions options;
+    int frames = 1;          ///< frames of a turntable
+    double orbit = 360.0;    ///< degrees of azimuth the frames cover
+    bool keep_xray = true;   ///< keep the x-ray frames (they share one normalisation)
+};
+
+struct RenderResult {
+    std::vector<FrameStats> frames;
+    std::vector<XrayImage> xray;     ///< with keep_xray
+    double xray_normalisation = 1.0; ///< the largest value of the kept x-ray frames
+    double median_frame_seconds() const;
+    std::vector<double> frame_seconds() const;
+    std::size_t fragments_all_frames() const;
+};
+
+/// Each colour frame as it is rendered (frame number from 0), so a front end can write it.
+using ColourFrameSink = std::function<void(int frame, const Image& image)>;
+
+/// The memory guard before rendering `frames_kept` images of width x height; `what` says
+/// what in the message.
+void check_render_memory(const Scene& scene, int width, int height, int frames_kept, const std::string& what);
+
+// ----------------------------------------------------------------------------------- metric
+
+struct MetricRequest {
+    std::optional<double> free_stream;  ///< splits the two ramps (default: the Q file's)
+    double gamma = 1.4;                 ///< for the Q file's free stream
+    int views = max_error_views;
+    int size = 500;
+    RenderOptions render;               ///< overlap rule etc.
+};
+
+/// The metric's ramps: for CFD data one falling over the values below free stream and one
+/// rising over those above (paper, section 4); without a free stream one over the range.
+struct MetricRamps {
+    std::vector<XrayRamp> ramps;
+    std::vector<std::string> names;   ///< "below", "above" or "range"
+    std::optional<double> free_stream;
+    std::string free_stream_source;   ///< "--free-stream", "Q file (Mach M)" or ""
+};
+
+/// The free stream is `given` when set, else the PLOT3D Q file's for `field` (from the first
+/// grid with a Mach attribute), else none; a side with no values is left out. Throws
+/// polyvol::Error when a given free stream is not finite or the field is constant.
+MetricRamps metric_ramps(const Scene& scene, const std::string& field, const Histogram& range,
+                         std::optional<double> given, double gamma);
+/// views 1..16 and size 8..8192, naming --views and --size.
+void check_metric_size(int views, int size);
+
+/// Each pair's full, decimated and difference images (PNG, each pair on its reference's
+/// scale) into `dir` (created): view01_below_full.png, ... `decimated` as XrayError::views.
+/// Returns how many files it wrote.
+std::size_t write_error_images(const std::string& dir, const XrayErrorMetric& metric,
+                               std::span<const XrayImage> decimated, double difference_gain);
+
+// ------------------------------------------------------------------------------------ sweep
+
+/// One level of a sweep: the request, and its parameter for reports ("N=8", "tol=0.01").
+struct SweepLevel {
+    LevelRequest request;
+    std::string parameter;
+};
+
+struct SweepRequest {
+    /// Entries: a strategy; "S+linear" for S relaxed at linear_tolerance; "S:P" fixes S's N
+    /// (or local's tolerance) to P.
+    std::vector<std::string> strategies;
+    std::vector<int> buckets;          ///< the counted strategies' N values
+    std::vector<double> tolerances;    ///< the local baseline's
+    double linear_tolerance = 0.005;
+    std::vector<double> targets;       ///< instead of buckets: wanted decimations
+    std::vector<int> tf_use;           ///< thinning of the tf strategy's boundaries
+};
+
+/// The levels of a sweep, checked. Throws polyvol::Error naming --strategies etc.
+std::vector<SweepLevel> plan_sweep(const SweepRequest& request);
+
+/// One row of a sweep (strategy "none" is the undecimated scene).
+struct SweepRow {
+    std::string strategy;
+    std::string parameter;
+    std::size_t boundaries = 0;
+    double decimation = 0.0;
+    std::size_t faces = 0, faces_kept = 0;
+    double decimation_seconds = 0.0;
+    double frame_seconds = 0.0;
+    double speedup = 1.0;
+    double error = 0.0, max_view_error = 0.0, mean_ssim = 1.0, min_psnr = 0.0;
+    double xray_seconds = 0.0;  ///< rendering the decimated x-ray images
+};
+
+/// How a sweep times its colour frames.
+struct SweepTiming {
+    const TransferFunction* tf = nullptr;
+    CameraRequest camera;     ///< an orbit view at zoom 1
+    int width = 500, height = 500;
+    int frames = 5;           ///< timed after a warm-up; the median is kept
+    bool skip_empty = true;
+};
+
+// ---------------------------------------------------------------------------------- session
+
+struct SessionSetup {
+    SessionSetup() = default;
+    explicit SessionSetup(std::string field_name) : field(std::move(field_name)) {}
+
+    std::string field = "density";
+    CellData cell_data = CellData::average_to_vertices;
+    std::vector<std::string> walls;  ///< wall specs (wall_flags)
+};
+
+/// A loaded scene with one field: decimate it to any number of levels, show one, render it,
+/// measure it. The decimation and the renderer are built on first use.
+class Session {
+public:
+    Session(Scene scene, SessionSetup setup);
+    ~Session();
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
+
+    const Scene& scene() const { return *scene_; }
+    const std::string& field() const { return setup_.field; }
+
+    PreparedDecimation& decimation();
+    /// decimation().level(request, tf_points).
+    Level decimate(const LevelRequest& request, std::span<const double> tf_points = {});
+
+    /// The renderer over the scene (setup timed in its setup_seconds()).
+    Renderer& renderer();
+    /// Draw this level's faces from now on (a copy of its masks: the level may go).
+    void show(const Level& level);
+    /// Draw every face again.
+    void show_all();
+
+    /// Renders a request's frames (colour frames go to `on_frame` one by one).
+    RenderResult render(const RenderRequest& request, const ColourFrameSink& on_frame = {},
+                        const Progress& progress = {});
+
+    /// The paper's error of `level` against the full scene. The reference images are rendered
+    /// once per MetricRequest and kept; `images`, when given, receives the level's.
+    XrayError error(const Level& level, const MetricRequest& request, std::vector<XrayImage>* images = nullptr);
+    /// The metric of the last error() call (its ramps, reference images, normalisation).
+    const XrayErrorMetric& metric() const;
+    const MetricRamps& metric_ramps() const;
+
+    /// Every level of `levels` decimated, its colour frames timed and its error measured,
+    /// after the undecimated scene's row. `tf_points` for the tf strategy.
+    std::vector<SweepRow> sweep(std::span<const SweepLevel> levels, const SweepTiming& timing,
+                                const MetricRequest& metric, std::span<const double> tf_points,
+                                const Progress& progress = {});
+
+private:
+    void prepare_metric(const MetricRequest& request);
+
+    std::unique_ptr<Scene> scene_;  // on the heap: the decimation and renderer point into it
+    SessionSetup setup_;
+    std::unique_ptr<PreparedDecimation> decimation_;
+    std::unique_ptr<Renderer> renderer_;
+    std::unique_ptr<XrayErrorMetric> metric_;
+    std::unique_ptr<MetricRamps> ramps_;
+    MetricRequest metric_request_;  // what metric_ was built for
+};
+
+}  // namespace polyvol::pipeline

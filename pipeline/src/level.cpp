@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: MIT
+// Decimation levels: a request's checks, its boundaries (count, target search, transfer
+// function, user list, thinning), and the rule, its linear relaxation or the local baseline
+// over every grid of a prepared scene.
+#include <chrono>
+#include <cmath>
+
+#include "polyvol/convert/polydata.hpp"
+#include "polyvol/pipeline.hpp"
+
+namespace polyvol::pipeline {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void LevelRequest::check(const std::string& flag, bool has_tf) const {
+    if (strategy.empty()) {
+        if (buckets || target || tolerance || linear || !boundaries.empty() || !use.empty() || !keep.empty())
+            throw Error("--buckets, --target, --tolerance, --linear, --boundaries, --use and --keep go with " + flag +
+                        " STRATEGY");
+        return;
+    }
+    const bool local = is_local();
+    const bool counted = !local && strategy_takes_count(parse_strategy(strategy));
+    if (target) naming_option("--target", [&] { check_target(*target); });
+    if (tolerance && !local) throw Error("--tolerance goes with " + flag + " local");
+    if (tolerance && !(*tolerance >= 0.0 && std::isfinite(*tolerance)))
+        throw Error("--tolerance must be >= 0, got " + std::to_string(*tolerance));
+    if (linear && local) throw Error("--linear relaxes a bucket strategy; the local method is all plane fits");
+    if (linear && !(*linear >= 0.0 && std::isfinite(*linear)))
+        throw Error("--linear must be >= 0, got " + std::to_string(*linear));
+    if (buckets && *buckets < 1) throw Error("--buckets must be at least 1, got " + std::to_string(*buckets));
+    if (counted && !buckets && !target) throw Error(flag + " " + strategy + " needs --buckets N or --target FRACTION");
+    if (buckets && target) throw Error("give --buckets or --target, not both");
+    if (!counted && buckets) throw Error("--buckets goes with uniform-range, uniform-histogram, curvature or features");
+    if (target && !counted)
+        throw Error("--target needs a strategy with a bucket count (uniform-range, uniform-histogram, "
+                    "curvature, features)");
+    if (strategy == "user" && boundaries.empty()) throw Error(flag + " user needs --boundaries v,...");
+    if (strategy != "user" && !boundaries.empty()) throw Error("--boundaries goes with " + flag + " user");
+    if (strategy == "user") check_boundaries(boundaries, "--boundaries");
+    if (strategy == "tf" && !has_tf) throw Error(flag + " tf needs --tf FILE");
+    if (local && !use.empty()) throw Error("--use thins bucket boundaries; the local method has none");
+    if (target && !use.empty())
+        throw Error("--use and --target do not combine: thinning would change the rate the search reached");
+}
+
+std::size_t Level::faces() const {
+    std::size_t total = 0;
+    for (const Mask& m : masks) total += m.n_faces();
+    return total;
+}
+
+std::size_t Level::faces_kept() const {
+    std::size_t total = 0;
+    for (const Mask& m : masks) total += m.faces_kept;
+    return total;
+}
+
+std::size_t Level::vertices() const {
+    std::size_t total = 0;
+    for (const Mask& m : masks) total += m.n_vertices();
+    return total;
+}
+
+std::size_t Level::vertices_kept() const {
+    std::size_t total = 0;
+    for (const Mask& m : masks) total += m.vertices_kept;
+    return total;
+}
+
+double Level::vertex_decimation() const {
+    const std::size_t nv = vertices();
+    return nv ? 1.0 - double(vertices_kept()) / double(nv) : 0.0;
+}
+
+void write_kept_faces(const std::string& path, const PreparedDecimation& prepared, const Level& level) {
+    std::vector<glm::dvec3> points;
+    std::vector<double> values;
+    RaggedArray polygons;
+    std::vector<Index> row;
+    const Scene& scene = prepared.scene();
+    for (std::size_t g = 0; g < scene.size(); ++g) {
+        const Grid& grid = scene.grids()[g];
+        const Index base = static_cast<Index>(points.size());
+        points.insert(points.end(), grid.positions.begin(), grid.positions.end());
+        values.insert(values.end(), prepared.values(g).begin(), prepared.values(g).end());
+        for (Index f = 0; f < grid.topology.n_faces(); ++f) {
+            if (!level.masks[g].face_active[f]) continue;
+            row.clear();
+            for (Index v : grid.topology.face_vertices(FaceHandle(f))) row.push_back(base + v);
+            polygons.push_back(row);
+        }
+    }
+    const PointScalars scalars[1] = {{prepared.field(), values}};
+    write_polydata(path, points, polygons, scalars);
+}
+
+PreparedDecimation::PreparedDecimation(Scene& scene, std::string field) : scene_(scene), field_(std::move(field)) {
+    // The bucket rule needs the CSR where a grid has no implicit 26-neighbourhood.
+    for (Grid& g : scene.grids())
+        if (!uses_implicit_neighbours(g) && !g.topology.has_vertex_neighbours()) {
+            g.topology.build_vertex_neighbours();
+            ++neighbour_builds_;
+        }
+    for (Grid& g : scene.grids()) grids_.push_back({&g, field_values(g, field_)});
+    std::vector<std::span<const double>> spans;
+    for (const auto& p : grids_) spans.emplace_back(p.values);
+    histogram_ = make_histogram(std::span<const std::span<const double>>(spans));
+}
+
+void PreparedDecimation::need_neighbour_lists() {
+    if (all_lists_) return;
+    for (PerGrid& p : grids_)
+        if (!p.grid->topology.has_vertex_neighbours()) {
+            p.grid->topology.build_vertex_neighbours();
+            ++neighbour_builds_;
+        }
+    all_lists_ = true;
+}
+
+std::vector<DecimateOptions> PreparedDecimation::options_for(std::span<const ImportanceRegion> keep) const {
+    check_region_grids(scene_, keep);
+    std::vector<DecimateOptions> out;
+    for (const PerGrid& p : grids_) out.push_back(decimate_options(*p.grid, keep));
+    return out;
+}
+
+std::vector<Mask> PreparedDecimation::rule(std::span<const double> boundaries,
+                                           std::span<const DecimateOptions> options) const {
+    std::vector<Mask> masks;
+    for (std::size_t g = 0; g < grids_.size(); ++g)
+        masks.push_back(decimate(grids_[g].grid->topology, grids_[g].values, boundaries, options[g]));
+    return masks;
+}
+
+namespace {
+LocalOptions local_options(const DecimateOptions& o, const Histogram& h, double tolerance) {
+    LocalOptions l;
+    l.tolerance = tolerance;
+    l.range = h.max - h.min;
+    l.keep = o.keep;
+    return l;
+}
+}  // namespace
+
+std::vector<Mask> PreparedDecimation::local(double tolerance, std::span<const DecimateOptions> options) const {
+    std::vector<Mask> masks;
+    for (std::size_t g = 0; g < grids_.size(); ++g)
+        masks.push_back(decimate_local(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values,
+                                       local_options(options[g], histogram_, tolerance)));
+    return masks;
+}
+
+std::vector<Mask> PreparedDecimation::linear_relaxed(std::span<const double> boundaries, double tolerance,
+                                                     std::span<const DecimateOptions> options) const {
+    std::vector<Mask> masks;
+    for (std::size_t g = 0; g < grids_.size(); ++g)
+        masks.push_back(decimate_linear_relaxed(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values,
+                                                boundaries, options[g],
+                                                local_options(options[g], histogram_, tolerance)));
+    return masks;
+}
+
+Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> tf_points) {
+    if (r.uses_local_fits()) need_neighbour_lists();
+    const std::vector<DecimateOptions> options = options_for(r.keep);
+    Level out;
+    auto rule_of = [&](std::span<const double> b) {
+        return r.linear ? linear_relaxed(b, *r.linear, options) : rule(b, options);
+    };
+    if (!r.is_local()) {
+        const Strategy s = parse_strategy(r.strategy);
+        if (r.target) {
+            // A target search evaluates many boundary sets: with linear, fit the planes once.
+            std::vector<Mask> fits;
+            if (r.linear) fits = local(*r.linear, options);
+            auto decimation_of = [&](std::span<const double> b) {
+                if (fits.empty()) return decimation(rule_of(b));
+                std::vector<Mask> masks = rule(b, options);
+                for (std::size_t g = 0; g < masks.size(); ++g)
+                    masks[g] = remove_either(grids_[g].grid->topology, std::move(masks[g]), fits[g]);
+                return decimation(masks);
+            };
+            const auto t0 = std::chrono::steady_clock::now();
+            const auto [lo, hi] = target_range(s);
+            out.target = find_target(
+                *r.target, lo, hi, [&](int n) { return strategy_boundaries(s, histogram_, n); }, decimation_of);
+            out.boundaries = out.target->boundaries;
+            out.n = out.target->n;
+            out.search_seconds = seconds_since(t0);
+        } else if (strategy_takes_count(s)) {
+            out.boundaries = strategy_boundaries(s, histogram_, *r.buckets);
+            out.n = *r.buckets;
+        } else if (s == Strategy::transfer_function) {
+            out.boundaries = transfer_function_boundaries(tf_points);
+        } else {
+            out.boundaries = user_boundaries(r.boundaries);
+        }
+        if (!r.use.empty()) out.boundaries = thin_boundaries(out.boundaries, r.use);
+    }
+    auto timed = [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        out.masks = r.is_local() ? local(r.local_tolerance(), options) : rule_of(out.boundaries);
+        return seconds_since(t0);
+    };
+    out.seconds_first_run = timed();
+    out.seconds = timed();
+    return out;
+}
+
+}  // namespace polyvol::pipeline
