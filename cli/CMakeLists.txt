@@ -3,8 +3,7 @@ add_executable(polyvol
   main.cpp
   memory_option.cpp
   scene_options.cpp
-  bucket_choice.cpp
-  scene_decimation.cpp
+  level_options.cpp
   histogram_plot.cpp
   plot_canvas.cpp
   line_plot.cpp
@@ -14,10 +13,8 @@ add_executable(polyvol
   cmd_decimate.cpp
   cmd_render.cpp
   cmd_error.cpp
-  cmd_bench.cpp
-  xray_ramps.cpp)
-target_link_libraries(polyvol PRIVATE polyvol::mesh polyvol::convert polyvol::decimate polyvol::render
-                                      CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb polyvol_warnings)
+  cmd_bench.cpp)
+target_link_libraries(polyvol PRIVATE polyvol::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json polyvol_warnings)
 if(TARGET polyvol-tetgen)
   add_dependencies(polyvol polyvol-tetgen)  # built beside polyvol, where it is looked for first
 endif()

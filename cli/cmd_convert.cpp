@@ -76,7 +76,7 @@ void run(ConvertOptions& o) {
     };
     std::future<std::vector<CellVolumeCheck>> volumes_future;
     if (*format == FileFormat::plot3d || *format == FileFormat::surface) {
-        scene = o.input.load();
+        scene = pipeline::load(o.input.request());
         views = std::vector<MeshView>(scene.grids().begin(), scene.grids().end());
         volumes_future = std::async(std::launch::async, check_volumes);
         write_scene(scene, out, *format, w);

@@ -1,27 +1,20 @@
 // SPDX-License-Identifier: MIT
 // polyvol render: one image (or a turntable of frames) of a scene, colour through a transfer
-// function or x-ray through a grey ramp, optionally decimated first; timings as JSON.
-#include <algorithm>
+// function or x-ray through a grey ramp, optionally decimated first; timings as JSON. The
+// options become a pipeline::RenderRequest; the pipeline does the work.
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 
-#include <glm/common.hpp>
-#include <glm/geometric.hpp>
-#include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
-
-#include "bucket_choice.hpp"
-#include "scene_decimation.hpp"
 #include "commands.hpp"
+#include "level_options.hpp"
+#include "polyvol/pipeline.hpp"
+#include "polyvol/pipeline/report.hpp"
 #include "progress.hpp"
-#include "polyvol/decimate.hpp"
-#include "polyvol/render.hpp"
-#include "polyvol/render/memory_estimate.hpp"
 #include "scene_options.hpp"
 
 namespace polyvol::cli {
@@ -55,7 +48,7 @@ struct RenderArgs {
     int threads = 0;
     std::string out;
     bool json = false;
-    BucketChoice decimate;  ///< .strategy is --decimate; "" renders everything
+    LevelOptions decimate;  ///< .strategy is --decimate; "" renders everything
 };
 
 glm::dvec3 vec3_of(const std::vector<double>& v, const char* what) {
@@ -63,10 +56,9 @@ glm::dvec3 vec3_of(const std::vector<double>& v, const char* what) {
     return {v[0], v[1], v[2]};
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+std::optional<glm::dvec3> optional_vec3(const std::vector<double>& v, const char* what) {
+    if (v.empty()) return std::nullopt;
+    return vec3_of(v, what);
 }
 
 /// "frame.png" -> "frame_007.png" for frame 7 of several.
@@ -79,37 +71,7 @@ std::string frame_path(const std::string& out, int frame, int frames) {
     return out.substr(0, dot) + num + out.substr(dot);
 }
 
-/// Walls: "k=1" for every curvilinear grid, or "N:k=1" for grid N (from 1).
-std::vector<std::vector<std::uint8_t>> wall_flags(const Scene& scene, const std::vector<std::string>& specs) {
-    std::vector<std::vector<std::uint8_t>> walls(scene.size());
-    for (const auto& spec : specs) {
-        std::string face = spec;
-        std::optional<std::size_t> only;
-        if (const auto colon = spec.find(':'); colon != std::string::npos) {
-            try {
-                only = std::stoul(spec.substr(0, colon)) - 1;
-            } catch (...) {
-                throw Error("--wall '" + spec + "': the grid number before ':' is not a number");
-            }
-            if (*only >= scene.size()) throw Error("--wall '" + spec + "': the scene has " + std::to_string(scene.size()) + " grids");
-            face = spec.substr(colon + 1);
-        }
-        for (std::size_t g = 0; g < scene.size(); ++g) {
-            if (only && *only != g) continue;
-            const Grid& grid = scene.grids()[g];
-            if (grid.kind != GridKind::curvilinear) {
-                if (only) throw Error("--wall '" + spec + "': grid '" + grid.name + "' is not a curvilinear block");
-                continue;
-            }
-            auto f = block_wall_faces(grid, face);
-            if (walls[g].empty()) walls[g].assign(f.size(), 0);
-            for (std::size_t i = 0; i < f.size(); ++i) walls[g][i] |= f[i];
-        }
-    }
-    return walls;
-}
-
-void run(const RenderArgs& a) {
+void run(const RenderArgs& a, const CLI::App& cmd) {
     const auto t_start = std::chrono::steady_clock::now();
     const bool xray = !a.xray.empty();
     if (xray && a.xray.size() != 2) throw Error("--xray needs LO,HI");
@@ -127,9 +89,9 @@ void run(const RenderArgs& a) {
             throw Error("--out " + a.out + ": the image is written as .png" + std::string(xray ? " or .pfm" : "") +
                         ", not '" + ext + "'");
     }
-    a.decimate.check("--decimate", !a.tf.empty());
-    std::optional<tbb::global_control> threads;
-    if (a.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(a.threads));
+    const pipeline::LevelRequest level_request = a.decimate.request(cmd);
+    level_request.check("--decimate", !a.tf.empty());
+    const pipeline::ThreadLimit threads(a.threads);
 
     std::optional<TransferFunction> tf;
     if (!a.tf.empty()) {
@@ -138,162 +100,91 @@ void run(const RenderArgs& a) {
         o.opacity_unit_length = a.opacity_unit;
         tf = read_transfer_function(a.tf, o);
     }
-    const std::string field = !a.field.empty() ? a.field : tf && !tf->field().empty() ? tf->field() : "density";
+    const std::string field = pipeline::field_for(a.field, tf ? &*tf : nullptr);
     if (tf && !a.field.empty() && !tf->field().empty() && tf->field() != a.field)
         throw Error("--field " + a.field + " but the transfer function is for '" + tf->field() + "'");
     if (tf) tf->set_field(field);
 
-    Scene scene = a.scene.load_grids(a.tetrahedra);
+    Scene scene = pipeline::load_grids(a.scene.request(a.tetrahedra));
     const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
     // Before the renderer's cache and buffers: a size or scene that cannot fit fails here.
-    check_memory(estimate_render_bytes(scene, width, height, xray && !a.out.empty() ? a.frames : 1),
-                 "rendering " + std::to_string(width) + " x " + std::to_string(height) +
-                     (xray && a.frames > 1 ? " x " + std::to_string(a.frames) + " frames" : ""));
-    RenderSetup setup;
+    pipeline::check_render_memory(scene, width, height, xray && !a.out.empty() ? a.frames : 1,
+                                  "rendering " + std::to_string(width) + " x " + std::to_string(height) +
+                                      (xray && a.frames > 1 ? " x " + std::to_string(a.frames) + " frames" : ""));
+    pipeline::SessionSetup setup;
     setup.field = field;
     setup.cell_data = a.cell_data == "constant" ? CellData::constant_per_cell : CellData::average_to_vertices;
-    setup.walls = naming_option("--wall", [&] { return wall_flags(scene, a.walls); });
-    Renderer renderer(scene, setup);
+    setup.walls = a.walls;
+    pipeline::Session session(std::move(scene), setup);
+    session.renderer();  // walls and the field's values checked before the decimation's work
 
-    std::optional<SceneDecimationResult> dec;
-    if (!a.decimate.strategy.empty()) {
-        const SceneDecimation prepared(scene, field, a.decimate.uses_local_fits(), a.decimate.regions());
-        dec = prepared.run(a.decimate, tf ? control_point_values(*tf) : std::vector<double>{});
-        for (std::size_t g = 0; g < scene.size(); ++g) renderer.set_face_active(g, dec->masks[g].face_active);
+    std::optional<pipeline::Level> level;
+    if (!level_request.strategy.empty()) {
+        level = session.decimate(level_request, tf ? control_point_values(*tf) : std::vector<double>{});
+        session.show(*level);
     }
 
-    RenderOptions opt;
-    opt.overlap = parse_overlap_rule(a.overlap);
-    opt.priority = a.priority;
-    opt.termination_opacity = a.termination;
-    opt.skip_empty = !a.no_skip_empty;
-    if (!a.background.empty()) opt.background = vec3_of(a.background, "--background");
+    pipeline::RenderRequest request;
+    request.tf = tf ? &*tf : nullptr;
+    if (xray) request.xray = XrayRamp{a.xray[0], a.xray[1]};
+    request.camera.azimuth = a.view[0];
+    request.camera.elevation = a.view[1];
+    request.camera.zoom = a.zoom;
+    request.camera.perspective = a.perspective;
+    request.camera.fov = a.fov;
+    request.camera.near = a.near;
+    request.camera.eye = optional_vec3(a.eye, "--eye");
+    request.camera.centre = optional_vec3(a.centre, "--centre");
+    request.camera.up = optional_vec3(a.up, "--up");
+    request.width = width;
+    request.height = height;
+    request.options.overlap = parse_overlap_rule(a.overlap);
+    request.options.priority = a.priority;
+    request.options.termination_opacity = a.termination;
+    request.options.skip_empty = !a.no_skip_empty;
+    if (!a.background.empty()) request.options.background = vec3_of(a.background, "--background");
+    request.frames = a.frames;
+    request.orbit = a.orbit;
+    request.keep_xray = !a.out.empty();
 
-    const Bounds bounds = scene.grid_bounds();
-    const Projection proj = a.perspective ? Projection::perspective : Projection::orthographic;
-    auto camera_for = [&](int frame) {
-        const double az = a.view[0] + (a.frames > 1 ? a.orbit * frame / a.frames : 0.0);
-        Camera c = orbit_camera(bounds, az, a.view[1], a.zoom, width, height, proj, a.fov);
-        if (!a.eye.empty() || !a.centre.empty() || !a.up.empty()) {
-            if (a.eye.empty()) throw Error("--centre and --up need --eye");
-            c.eye = vec3_of(a.eye, "--eye");
-            if (!a.centre.empty()) c.centre = vec3_of(a.centre, "--centre");
-            c.up = a.up.empty() ? glm::dvec3(0, 1, 0) : vec3_of(a.up, "--up");
-            if (proj == Projection::orthographic) c.ortho_height = 2.0 * 0.5 * glm::length(bounds.max - bounds.min) / a.zoom;
-        }
-        c.near_distance = a.near;
-        return c;
-    };
-
-    std::vector<double> frame_seconds;
-    std::vector<FrameStats> stats;
-    std::vector<XrayImage> xrays;
-    Image image;
     Progress progress("rendering frame", static_cast<std::size_t>(a.frames));
-    for (int f = 0; f < a.frames; ++f) {
-        progress.step(static_cast<std::size_t>(f) + 1);
-        const Camera cam = camera_for(f);
-        FrameStats st;
-        if (xray) {
-            XrayImage x;
-            st = renderer.render_xray(cam, XrayRamp{a.xray[0], a.xray[1]}, opt, x);
-            if (!a.out.empty()) xrays.push_back(std::move(x));
-        } else {
-            st = renderer.render(cam, *tf, opt, image);
+    const pipeline::RenderResult result = session.render(
+        request,
+        [&](int f, const Image& image) {
             if (!a.out.empty()) write_png(frame_path(a.out, f, a.frames), image);
-        }
-        frame_seconds.push_back(st.total_seconds);
-        stats.push_back(st);
-    }
-    // X-ray frames share one normalisation: the largest value of the set.
-    double norm = 1.0;
-    if (xray && !xrays.empty()) {
-        norm = xray_normalisation(xrays);
-        for (std::size_t f = 0; f < xrays.size(); ++f) write_xray(frame_path(a.out, static_cast<int>(f), a.frames), xrays[f], norm, a.bits);
-    }
-    const FrameStats& st = stats.front();
-    std::size_t fragments = 0;
-    for (const auto& s : stats) fragments += s.fragments;
+        },
+        [&](std::size_t done, std::size_t) { progress.step(done); });
+    for (std::size_t f = 0; f < result.xray.size(); ++f)
+        write_xray(frame_path(a.out, static_cast<int>(f), a.frames), result.xray[f], result.xray_normalisation, a.bits);
 
     if (a.json) {
-        using nlohmann::json;
-        json assoc = json::array();
-        for (std::size_t g = 0; g < scene.size(); ++g)
-            assoc.push_back({{"grid", scene.grids()[g].name},
-                             {"field", field},
-                             {"association", renderer.field_association(g)},
-                             {"nonfinite_values", renderer.nonfinite_values(g)}});
-        json j = {{"width", width},
-                  {"height", height},
-                  {"mode", xray ? "xray" : "colour"},
-                  {"projection", a.perspective ? "perspective" : "orthographic"},
-                  {"field", field},
-                  {"fields", assoc},
-                  {"grids", scene.size()},
-                  {"faces", st.faces},
-                  {"load_seconds", load_seconds},
-                  {"setup_seconds", renderer.setup_seconds()},
-                  {"frame_seconds", median(frame_seconds)},
-                  {"frame_seconds_all", frame_seconds},
-                  {"frames", a.frames},
-                  {"orbit_degrees", a.frames > 1 ? a.orbit : 0.0},
-                  {"faces_drawn", st.faces_drawn},
-                  {"faces_culled",
-                   {{"empty", st.culled_empty},
-                    {"inactive", st.culled_inactive},
-                    {"behind", st.culled_behind},
-                    {"outside", st.culled_outside},
-                    {"no_pixel_centre", st.culled_no_pixel}}},
-                  {"faces_clipped", st.faces_clipped},
-                  {"cap_triangles", st.cap_triangles},
-                  {"triangles_drawn", st.triangles_drawn},
-                  {"fragments", st.fragments},
-                  {"fragments_all_frames", fragments},
-                  {"tiles", st.tiles},
-                  {"tiles_empty", st.tiles_empty},
-                  {"rays_terminated", st.rays_terminated},
-                  {"segments", st.segments},
-                  {"segments_transparent", st.segments_transparent},
-                  {"phase_seconds", {{"project_cull", st.project_seconds}, {"bin", st.bin_seconds}, {"tiles", st.tile_seconds}}},
-                  {"overlap", a.overlap},
-                  {"decimation", nullptr}};
-        if (tf && !tf->notes().empty()) j["transfer_function_notes"] = tf->notes();
-        if (xray) j["xray"] = {{"lo", a.xray[0]}, {"hi", a.xray[1]}, {"normalisation", norm}};
+        nlohmann::json j = pipeline::render_report(session, request, result, level ? &level_request : nullptr,
+                                                   level ? &*level : nullptr, load_seconds);
         if (!a.out.empty()) j["out"] = a.out;
-        if (dec) {
-            json grids = json::array();
-            for (std::size_t g = 0; g < scene.size(); ++g)
-                grids.push_back({{"name", scene.grids()[g].name}, {"faces", dec->masks[g].n_faces()},
-                                 {"faces_kept", dec->masks[g].faces_kept}, {"decimation", dec->masks[g].decimation()}});
-            j["decimation"] = {{"strategy", a.decimate.strategy},
-                               {"fraction", decimation(dec->masks)},
-                               {"boundaries", dec->boundaries},
-                               {"seconds", dec->seconds},
-                               {"seconds_first_run", dec->seconds_first_run},
-                               {"grids", grids}};
-            if (dec->n) j["decimation"]["buckets"] = *dec->n;
-        }
         std::cout << j.dump(2) << "\n";
         return;
     }
-    for (std::size_t g = 0; g < scene.size(); ++g) {
-        std::printf("%s: field %s (%s)", scene.grids()[g].name.c_str(), field.c_str(), renderer.field_association(g).c_str());
+    const Scene& shown = session.scene();
+    Renderer& renderer = session.renderer();
+    for (std::size_t g = 0; g < shown.size(); ++g) {
+        std::printf("%s: field %s (%s)", shown.grids()[g].name.c_str(), field.c_str(), renderer.field_association(g).c_str());
         if (const std::size_t n = renderer.nonfinite_values(g))
             std::printf(", %zu NaN or infinite values drawn as missing data (transparent)", n);
         std::printf("\n");
     }
     if (tf)
         for (const auto& n : tf->notes()) std::printf("transfer function: %s\n", n.c_str());
-    if (dec) std::printf("decimation %s: %.1f%% of faces removed\n", a.decimate.strategy.c_str(), 100.0 * decimation(dec->masks));
+    if (level) std::printf("decimation %s: %.1f%% of faces removed\n", level_request.strategy.c_str(), 100.0 * level->decimation());
+    const FrameStats& st = result.frames.front();
     std::printf("%d x %d, %d frame%s: median %.2f ms a frame (setup %.2f ms)\n", width, height, a.frames,
-                a.frames > 1 ? "s" : "", 1e3 * median(frame_seconds), 1e3 * renderer.setup_seconds());
+                a.frames > 1 ? "s" : "", 1e3 * result.median_frame_seconds(), 1e3 * renderer.setup_seconds());
     std::printf("faces %zu: drawn %zu, culled empty %zu, inactive %zu, behind %zu, outside %zu, no pixel centre %zu\n",
                 st.faces, st.faces_drawn, st.culled_empty, st.culled_inactive, st.culled_behind, st.culled_outside,
                 st.culled_no_pixel);
     std::printf("fragments %zu, rays terminated %zu, tiles empty %zu of %zu\n", st.fragments, st.rays_terminated,
                 st.tiles_empty, st.tiles);
-    if (xray) std::printf("x-ray normalisation %.6g\n", norm);
+    if (xray) std::printf("x-ray normalisation %.6g\n", result.xray_normalisation);
     if (!a.out.empty()) std::printf("wrote %s\n", a.frames > 1 ? frame_path(a.out, 0, a.frames).c_str() : a.out.c_str());
 }
 
@@ -343,10 +234,7 @@ void add_render_command(CLI::App& app) {
     d->add_option("--decimate", a->decimate.strategy, "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user")
         ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user"}));
     a->decimate.add_to(*d);
-    cmd->callback([a, cmd] {
-        a->decimate.note_given(*cmd);
-        run(*a);
-    });
+    cmd->callback([a, cmd] { run(*a, *cmd); });
 }
 
 }  // namespace polyvol::cli

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "scene_options.hpp"
 
-#include "polyvol/convert/tetrahedralize.hpp"
-
 namespace polyvol::cli {
 
 namespace {
@@ -45,16 +43,8 @@ LoadOptions SceneOptions::load_options() const {
     return o;
 }
 
-Scene SceneOptions::load() const { return load_scene(inputs, load_options()); }
-
-Scene SceneOptions::load_grids(bool tetrahedra) const {
-    Scene scene = load();
-    if (scene.size() == 0) throw Error("the scene has no grid");
-    if (!tetrahedra) return scene;
-    Scene tets;
-    for (const Grid& g : scene.grids()) tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
-    for (const Surface& s : scene.surfaces()) tets.add_surface(s);
-    return tets;
+pipeline::SceneRequest SceneOptions::request(bool tetrahedra) const {
+    return {inputs, load_options(), tetrahedra};
 }
 
 }  // namespace polyvol::cli

@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "polyvol/convert/scene_io.hpp"
+#include "polyvol/pipeline.hpp"
 
 namespace polyvol::cli {
 
@@ -25,10 +25,8 @@ struct SceneOptions {
     /// positional is its output).
     void add_to(CLI::App& cmd, bool with_inputs = true);
     LoadOptions load_options() const;
-    Scene load() const;
-    /// load(), for the commands that work on grids: an error when the scene has none, and
-    /// with `tetrahedra` every curvilinear block split 5 tetrahedra a hexahedron (--tetrahedra).
-    Scene load_grids(bool tetrahedra) const;
+    /// The pipeline's request for these specs; `tetrahedra` is the command's --tetrahedra.
+    pipeline::SceneRequest request(bool tetrahedra = false) const;
 };
 
 }  // namespace polyvol::cli

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The decimation options `decimate`, `render --decimate` and `error` share, registered on a
+/// command and read into the pipeline's LevelRequest.
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "polyvol/pipeline.hpp"
+
+namespace polyvol::cli {
+
+struct LevelOptions {
+    std::string strategy;  ///< the command's own option: --strategy or --decimate; "" = none
+    int buckets = 0;
+    std::vector<double> boundaries;
+    std::vector<int> use;
+    double target = 0.0;
+    std::vector<std::string> keep;
+    double tolerance = 0.01;
+    double linear = 0.0;
+
+    /// Registers --buckets, --boundaries, --use, --target, --keep, --tolerance and --linear.
+    void add_to(CLI::App& cmd);
+    /// The request of the options given on `cmd` (call in its callback); parses --keep.
+    pipeline::LevelRequest request(const CLI::App& cmd) const;
+};
+
+}  // namespace polyvol::cli
