@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "line_plot.hpp"
+#include "metric_options.hpp"
 #include "polyvol/convert/file_io.hpp"
 #include "polyvol/pipeline.hpp"
 #include "polyvol/pipeline/report.hpp"
@@ -27,22 +28,13 @@ struct BenchArgs {
     SceneOptions scene;
     std::string tf;
     std::string field;
-    std::vector<std::string> strategies{"uniform-range", "uniform-histogram", "curvature",      "features", "tf",
-                                        "local",         "features+linear",   "curvature+linear"};
-    std::vector<int> buckets{2, 3, 4, 6, 8, 12, 16, 24};
-    std::vector<double> tolerances{0.002, 0.005, 0.01, 0.02, 0.04};
-    double linear_tolerance = 0.005;
-    std::vector<double> targets;
-    std::vector<int> tf_use;
-    double free_stream = 0.0;
-    int views = max_error_views;
-    int size = 500;
+    pipeline::SweepRequest sweep;
+    MetricOptions metric;
     std::string render_size = "500x500";
     std::vector<double> view{30.0, 20.0};
     int frames = 5;
     bool tetrahedra = false;
     bool no_skip_empty = false;
-    std::string overlap = "average";
     std::string csv, markdown;
     std::vector<std::string> plots;
     std::vector<std::string> decimation_plots;
@@ -98,9 +90,9 @@ std::string markdown_of(std::span<const pipeline::SweepRow> rows) {
 
 void run(const BenchArgs& a, const CLI::App& cmd) {
     if (a.tf.empty()) throw Error("polyvol bench needs --tf FILE: the colour frames are timed with it");
-    if (a.strategies.empty()) throw Error("--strategies needs at least one strategy");
-    if (!(a.linear_tolerance >= 0.0)) throw Error("--linear-tolerance must be >= 0");
-    pipeline::check_metric_size(a.views, a.size);
+    if (a.sweep.strategies.empty()) throw Error("--strategies needs at least one strategy");
+    if (!(a.sweep.linear_tolerance >= 0.0)) throw Error("--linear-tolerance must be >= 0");
+    pipeline::check_metric_size(a.metric.views, a.metric.size);
     if (a.frames < 1) throw Error("--frames must be at least 1");
     if (a.view.size() != 2 || !std::isfinite(a.view[0]) || !std::isfinite(a.view[1]))
         throw Error("--view needs AZIMUTH,ELEVATION in degrees");
@@ -109,15 +101,8 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
         for (const std::string& plot : *list)
             if (lower_extension(plot) != ".png" && lower_extension(plot) != ".svg")
                 throw Error("--plot: the file must end in .png or .svg", plot);
-    for (double t : a.targets) naming_option("--targets", [&] { check_target(t); });
-    pipeline::SweepRequest sweep;
-    sweep.strategies = a.strategies;
-    sweep.buckets = a.buckets;
-    sweep.tolerances = a.tolerances;
-    sweep.linear_tolerance = a.linear_tolerance;
-    sweep.targets = a.targets;
-    sweep.tf_use = a.tf_use;
-    const std::vector<pipeline::SweepLevel> levels = pipeline::plan_sweep(sweep);
+    for (double t : a.sweep.targets) naming_option("--targets", [&] { check_target(t); });
+    const std::vector<pipeline::SweepLevel> levels = pipeline::plan_sweep(a.sweep);
     const pipeline::ThreadLimit threads(a.threads);
 
     TransferFunction tf = read_transfer_function(a.tf);
@@ -125,16 +110,11 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
     tf.set_field(field);
 
     Scene scene = pipeline::load_grids(a.scene.request(a.tetrahedra));
-    pipeline::check_render_memory(scene, std::max(a.size, width), std::max(a.size, height), 4 * a.views,
+    pipeline::check_render_memory(scene, std::max(a.metric.size, width), std::max(a.metric.size, height), 4 * a.metric.views,
                                   "the bench's images");
     pipeline::Session session(std::move(scene), pipeline::SessionSetup(field));
 
-    pipeline::MetricRequest metric;
-    if (cmd.count("--free-stream") > 0) metric.free_stream = a.free_stream;
-    metric.gamma = a.scene.gamma;
-    metric.views = a.views;
-    metric.size = a.size;
-    metric.render.overlap = parse_overlap_rule(a.overlap);
+    const pipeline::MetricRequest metric = a.metric.request(cmd, a.scene.gamma);
     pipeline::SweepTiming timing;
     timing.tf = &tf;
     timing.camera.azimuth = a.view[0];
@@ -156,7 +136,7 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
         LinePlot p;
         p.title = title;
         p.x_label = "x-ray error, " + std::to_string(m.directions().size() * m.options().ramps.size()) + " image pairs of " +
-                    std::to_string(a.size) + " x " + std::to_string(a.size);
+                    std::to_string(a.metric.size) + " x " + std::to_string(a.metric.size);
         p.y_label = y_label;
         p.series.push_back({"undecimated", {{0.0, none_y}}, false});
         for (const pipeline::SweepRow& r : rows) {
@@ -202,27 +182,27 @@ void add_bench_command(CLI::App& app) {
     a->scene.add_to(*cmd);
     cmd->add_option("--tf", a->tf, "Transfer function for the timed colour frames and the tf strategy")->required();
     cmd->add_option("--field", a->field, "Vertex field (default: the transfer function's, else density)");
-    cmd->add_option("--strategies", a->strategies,
+    cmd->add_option("--strategies", a->sweep.strategies,
                     "Comma-separated: uniform-range, uniform-histogram, curvature, features, tf, local; S+linear for "
                     "strategy S relaxed by plane fits (polyvol's own); S:P fixes S's N (or local's tolerance) to P")
         ->delimiter(',');
-    cmd->add_option("--buckets", a->buckets, "The counted strategies' N values, comma-separated")->delimiter(',');
-    cmd->add_option("--targets", a->targets, "Instead of --buckets: wanted decimations (0..1), N searched")
+    cmd->add_option("--buckets", a->sweep.buckets, "The counted strategies' N values, comma-separated")->delimiter(',');
+    cmd->add_option("--targets", a->sweep.targets, "Instead of --buckets: wanted decimations (0..1), N searched")
         ->delimiter(',');
-    cmd->add_option("--tf-use", a->tf_use, "Thin the tf strategy's boundaries to these indices (as decimate --use)")
+    cmd->add_option("--tf-use", a->sweep.tf_use, "Thin the tf strategy's boundaries to these indices (as decimate --use)")
         ->delimiter(',');
-    cmd->add_option("--tolerances", a->tolerances, "The local baseline's tolerances, comma-separated")->delimiter(',');
-    cmd->add_option("--linear-tolerance", a->linear_tolerance, "The plane-fit tolerance of the S+linear strategies");
-    cmd->add_option("--free-stream", a->free_stream, "Free-stream value splitting the two x-ray ramps");
-    cmd->add_option("--views", a->views, "Error-metric viewpoints, 1 to 16");
-    cmd->add_option("--size", a->size, "Error-metric image side in pixels");
+    cmd->add_option("--tolerances", a->sweep.tolerances, "The local baseline's tolerances, comma-separated")->delimiter(',');
+    cmd->add_option("--linear-tolerance", a->sweep.linear_tolerance, "The plane-fit tolerance of the S+linear strategies");
+    cmd->add_option("--free-stream", a->metric.free_stream, "Free-stream value splitting the two x-ray ramps");
+    cmd->add_option("--views", a->metric.views, "Error-metric viewpoints, 1 to 16");
+    cmd->add_option("--size", a->metric.size, "Error-metric image side in pixels");
     cmd->add_option("--render-size", a->render_size, "Colour frame size WxH");
     cmd->add_option("--view", a->view, "Colour frame AZIMUTH,ELEVATION in degrees")->delimiter(',');
     cmd->add_option("--frames", a->frames, "Colour frames timed per level (median reported)");
     cmd->add_flag("--tetrahedra", a->tetrahedra, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");
     cmd->add_flag("--no-skip-empty", a->no_skip_empty,
                   "Time the colour frames without empty-space skipping (as the paper's renderer, which had none)");
-    cmd->add_option("--overlap", a->overlap, "Where grids overlap: average, sum or priority")
+    cmd->add_option("--overlap", a->metric.overlap, "Where grids overlap: average, sum or priority")
         ->check(CLI::IsMember({"average", "sum", "priority"}));
     cmd->add_option("--csv", a->csv, "Write the rows as CSV");
     cmd->add_option("--plot", a->plots, "Plot frame time against error (.png or .svg; repeatable)");

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "level_options.hpp"
+#include "metric_options.hpp"
 #include "polyvol/pipeline.hpp"
 #include "polyvol/pipeline/report.hpp"
 #include "scene_options.hpp"
@@ -24,11 +25,8 @@ struct ErrorArgs {
     LevelOptions buckets;  ///< .strategy is --strategy
     std::string tf;
     std::string field;
-    double free_stream = 0.0;
-    int views = max_error_views;
-    int size = 500;
+    MetricOptions metric;
     bool tetrahedra = false;
-    std::string overlap = "average";
     std::string images;
     double difference_gain = 4.0;
     int threads = 0;
@@ -44,7 +42,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     const pipeline::LevelRequest request = a.buckets.request(cmd);
     request.check("--strategy", !a.tf.empty());
     if (a.buckets.strategy != "tf" && !a.tf.empty()) throw Error("--tf goes with --strategy tf");
-    pipeline::check_metric_size(a.views, a.size);
+    pipeline::check_metric_size(a.metric.views, a.metric.size);
     if (!(a.difference_gain > 0.0)) throw Error("--difference-gain must be positive");
     const pipeline::ThreadLimit threads(a.threads);
 
@@ -53,18 +51,13 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     const std::string field = pipeline::field_for(a.field, tf ? &*tf : nullptr);
 
     Scene scene = pipeline::load_grids(a.scene.request(a.tetrahedra));
-    pipeline::check_render_memory(scene, a.size, a.size, 4 * a.views,
-                                  "the error metric's " + std::to_string(a.views) + " views at " +
-                                      std::to_string(a.size) + " x " + std::to_string(a.size));
+    pipeline::check_render_memory(scene, a.metric.size, a.metric.size, 4 * a.metric.views,
+                                  "the error metric's " + std::to_string(a.metric.views) + " views at " +
+                                      std::to_string(a.metric.size) + " x " + std::to_string(a.metric.size));
     pipeline::Session session(std::move(scene), pipeline::SessionSetup(field));
     const pipeline::Level level = session.decimate(request, tf ? control_point_values(*tf) : std::vector<double>{});
 
-    pipeline::MetricRequest metric;
-    if (cmd.count("--free-stream") > 0) metric.free_stream = a.free_stream;
-    metric.gamma = a.scene.gamma;
-    metric.views = a.views;
-    metric.size = a.size;
-    metric.render.overlap = parse_overlap_rule(a.overlap);
+    const pipeline::MetricRequest metric = a.metric.request(cmd, a.scene.gamma);
     std::vector<XrayImage> decimated;
     const XrayError err = session.error(level, metric, a.images.empty() ? nullptr : &decimated);
     std::size_t images_written = 0;
@@ -87,7 +80,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     if (ramps.free_stream)
         std::printf("free stream %s = %.6g (%s)\n", field.c_str(), *ramps.free_stream, ramps.free_stream_source.c_str());
     std::printf("x-ray error %.4f over %zu image pairs (%zu views x %zu ramps, %d x %d), max view error %.4f\n",
-                err.error, err.views.size(), m.directions().size(), ramps.ramps.size(), a.size, a.size,
+                err.error, err.views.size(), m.directions().size(), ramps.ramps.size(), a.metric.size, a.metric.size,
                 err.max_view_error);
     std::printf("view ramp    error    psnr    ssim  direction\n");
     for (std::size_t i = 0; i < err.views.size(); ++i) {
@@ -116,13 +109,13 @@ void add_error_command(CLI::App& app) {
     a->buckets.add_to(*cmd);
     cmd->add_option("--tf", a->tf, "Transfer function file for --strategy tf");
     cmd->add_option("--field", a->field, "Vertex field (default: the transfer function's, else density)");
-    cmd->add_option("--free-stream", a->free_stream,
+    cmd->add_option("--free-stream", a->metric.free_stream,
                     "Free-stream value splitting the two ramps (default: from the PLOT3D Q file; without either, "
                     "one ramp over the range)");
-    cmd->add_option("--views", a->views, "Viewpoints on the hemisphere, 1 to 16 (two ramps each for CFD data)");
-    cmd->add_option("--size", a->size, "Image side in pixels");
+    cmd->add_option("--views", a->metric.views, "Viewpoints on the hemisphere, 1 to 16 (two ramps each for CFD data)");
+    cmd->add_option("--size", a->metric.size, "Image side in pixels");
     cmd->add_flag("--tetrahedra", a->tetrahedra, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");
-    cmd->add_option("--overlap", a->overlap, "Where grids overlap: average, sum or priority")
+    cmd->add_option("--overlap", a->metric.overlap, "Where grids overlap: average, sum or priority")
         ->check(CLI::IsMember({"average", "sum", "priority"}));
     cmd->add_option("--images", a->images,
                     "Directory for each pair's full, decimated and difference images (PNG, each pair on its reference's scale)");

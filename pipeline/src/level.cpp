@@ -50,29 +50,19 @@ void LevelRequest::check(const std::string& flag, bool has_tf) const {
         throw Error("--use and --target do not combine: thinning would change the rate the search reached");
 }
 
-std::size_t Level::faces() const {
+namespace {
+template <class Count>
+std::size_t sum_over(std::span<const Mask> masks, Count count) {
     std::size_t total = 0;
-    for (const Mask& m : masks) total += m.n_faces();
+    for (const Mask& m : masks) total += count(m);
     return total;
 }
+}  // namespace
 
-std::size_t Level::faces_kept() const {
-    std::size_t total = 0;
-    for (const Mask& m : masks) total += m.faces_kept;
-    return total;
-}
-
-std::size_t Level::vertices() const {
-    std::size_t total = 0;
-    for (const Mask& m : masks) total += m.n_vertices();
-    return total;
-}
-
-std::size_t Level::vertices_kept() const {
-    std::size_t total = 0;
-    for (const Mask& m : masks) total += m.vertices_kept;
-    return total;
-}
+std::size_t Level::faces() const { return sum_over(masks, [](const Mask& m) { return m.n_faces(); }); }
+std::size_t Level::faces_kept() const { return sum_over(masks, [](const Mask& m) { return m.faces_kept; }); }
+std::size_t Level::vertices() const { return sum_over(masks, [](const Mask& m) { return m.n_vertices(); }); }
+std::size_t Level::vertices_kept() const { return sum_over(masks, [](const Mask& m) { return m.vertices_kept; }); }
 
 double Level::vertex_decimation() const {
     const std::size_t nv = vertices();

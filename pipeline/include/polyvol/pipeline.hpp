@@ -258,9 +258,10 @@ struct SweepLevel {
 struct SweepRequest {
     /// Entries: a strategy; "S+linear" for S relaxed at linear_tolerance; "S:P" fixes S's N
     /// (or local's tolerance) to P.
-    std::vector<std::string> strategies;
-    std::vector<int> buckets;          ///< the counted strategies' N values
-    std::vector<double> tolerances;    ///< the local baseline's
+    std::vector<std::string> strategies{"uniform-range", "uniform-histogram", "curvature",       "features",
+                                        "tf",            "local",             "features+linear", "curvature+linear"};
+    std::vector<int> buckets{2, 3, 4, 6, 8, 12, 16, 24};  ///< the counted strategies' N values
+    std::vector<double> tolerances{0.002, 0.005, 0.01, 0.02, 0.04};  ///< the local baseline's
     double linear_tolerance = 0.005;
     std::vector<double> targets;       ///< instead of buckets: wanted decimations
     std::vector<int> tf_use;           ///< thinning of the tf strategy's boundaries
