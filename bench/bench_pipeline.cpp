@@ -6,8 +6,11 @@
 // built by the preparation, which later levels do not add to.
 // Run from the build directory:
 //   bench/bench_pipeline --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <cmath>
+
 #include <benchmark/benchmark.h>
 
+#include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/pipeline.hpp"
 
 namespace {
@@ -70,6 +73,57 @@ void BM_SwitchLevel(benchmark::State& state) {
     for (auto _ : state) s.show(++i % 2 ? a : b);
 }
 BENCHMARK(BM_SwitchLevel)->Unit(benchmark::kMillisecond);
+
+/// A block of n^3 points split 5 tetrahedra a hexahedron (n = 60: 1,026,895; n = 127:
+/// 10,001,880) with a smooth density.
+polyvol::Scene tetrahedral_block(polyvol::Index n) {
+    std::vector<glm::dvec3> positions;
+    std::vector<double> density;
+    for (polyvol::Index k = 0; k < n; ++k)
+        for (polyvol::Index j = 0; j < n; ++j)
+            for (polyvol::Index i = 0; i < n; ++i) {
+                positions.emplace_back(i, j, k);
+                density.push_back(std::sin(i * 0.05) * std::cos(j * 0.04) + 0.5 * std::sin(k * 0.03 + i * 0.01));
+            }
+    polyvol::Grid g("block", std::move(positions), polyvol::block_tetrahedra({n, n, n}));
+    g.vertex_properties.add("density", std::move(density));
+    polyvol::Scene scene;
+    scene.add(std::move(g));
+    return scene;
+}
+
+/// At scale, args: points a side. The first level of a session (values, histogram, lists,
+/// rule) and each level after it (uniform-range N = 16 and 17 alternating), in one run.
+void BM_BlockFirstLevel(benchmark::State& state) {
+    const polyvol::Scene block = tetrahedral_block(static_cast<polyvol::Index>(state.range(0)));
+    pl::LevelRequest r;
+    r.strategy = "uniform-range";
+    r.buckets = 16;
+    for (auto _ : state) {
+        state.PauseTiming();
+        pl::Session s(polyvol::Scene(block), {});
+        state.ResumeTiming();
+        benchmark::DoNotOptimize(s.decimate(r));
+    }
+    state.counters["tets"] = static_cast<double>(block.grids()[0].topology.n_cells());
+}
+BENCHMARK(BM_BlockFirstLevel)->Arg(60)->Arg(127)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+void BM_BlockNextLevel(benchmark::State& state) {
+    pl::Session s(tetrahedral_block(static_cast<polyvol::Index>(state.range(0))), {});
+    pl::LevelRequest r;
+    r.strategy = "uniform-range";
+    r.buckets = 16;
+    s.decimate(r);
+    int i = 0;
+    for (auto _ : state) {
+        r.buckets = ++i % 2 ? 17 : 16;
+        benchmark::DoNotOptimize(s.decimate(r));
+    }
+    state.counters["neighbour_builds"] = static_cast<double>(s.decimation().neighbour_builds());
+    state.counters["tets"] = static_cast<double>(s.scene().grids()[0].topology.n_cells());
+}
+BENCHMARK(BM_BlockNextLevel)->Arg(60)->Arg(127)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 }  // namespace
 

@@ -55,7 +55,7 @@ void run(const DecimateArgs& a, const CLI::App& cmd) {
     const std::string field = pipeline::field_for(a.field, tf ? &*tf : nullptr);
 
     pipeline::Session session(pipeline::load_grids(a.scene.request(a.split_tets)), pipeline::SessionSetup(field));
-    const pipeline::Level level = session.decimate(request, tf ? control_point_values(*tf) : std::vector<double>{});
+    const pipeline::Level level = session.decimate(request, tf ? control_point_values(*tf) : std::vector<double>{}, true);
     const Histogram& hist = session.decimation().histogram();
 
     if (!a.out.empty()) pipeline::write_kept_faces(a.out, session.decimation(), level);

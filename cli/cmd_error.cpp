@@ -55,7 +55,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
                                   "the error metric's " + std::to_string(a.metric.views) + " views at " +
                                       std::to_string(a.metric.size) + " x " + std::to_string(a.metric.size));
     pipeline::Session session(std::move(scene), pipeline::SessionSetup(field));
-    const pipeline::Level level = session.decimate(request, tf ? control_point_values(*tf) : std::vector<double>{});
+    const pipeline::Level level = session.decimate(request, tf ? control_point_values(*tf) : std::vector<double>{}, true);
 
     const pipeline::MetricRequest metric = a.metric.request(cmd, a.scene.gamma);
     std::vector<XrayImage> decimated;

@@ -121,7 +121,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
 
     std::optional<pipeline::Level> level;
     if (!level_request.strategy.empty()) {
-        level = session.decimate(level_request, tf ? control_point_values(*tf) : std::vector<double>{});
+        level = session.decimate(level_request, tf ? control_point_values(*tf) : std::vector<double>{}, true);
         session.show(*level);
     }
 

@@ -157,7 +157,7 @@ std::vector<Mask> PreparedDecimation::linear_relaxed(std::span<const double> bou
     return masks;
 }
 
-Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> tf_points) {
+Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> tf_points, bool time_warm_run) {
     if (r.uses_local_fits()) need_neighbour_lists();
     const std::vector<DecimateOptions> options = options_for(r.keep);
     Level out;
@@ -199,8 +199,8 @@ Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> t
         out.masks = r.is_local() ? local(r.local_tolerance(), options) : rule_of(out.boundaries);
         return seconds_since(t0);
     };
-    out.seconds_first_run = timed();
-    out.seconds = timed();
+    out.seconds = out.seconds_first_run = timed();
+    if (time_warm_run) out.seconds = timed();
     return out;
 }
 

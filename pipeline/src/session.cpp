@@ -15,8 +15,8 @@ PreparedDecimation& Session::decimation() {
     return *decimation_;
 }
 
-Level Session::decimate(const LevelRequest& request, std::span<const double> tf_points) {
-    return decimation().level(request, tf_points);
+Level Session::decimate(const LevelRequest& request, std::span<const double> tf_points, bool time_warm_run) {
+    return decimation().level(request, tf_points, time_warm_run);
 }
 
 Renderer& Session::renderer() {

@@ -120,7 +120,7 @@ std::vector<SweepRow> Session::sweep(std::span<const SweepLevel> levels, const S
     for (std::size_t i = 0; i < levels.size(); ++i) {
         if (progress) progress(i + 2, steps);
         const SweepLevel& l = levels[i];
-        const Level d = decimate(l.request, tf_points);
+        const Level d = decimate(l.request, tf_points, true);
         show(d);
         SweepRow r;
         r.strategy = l.request.label();

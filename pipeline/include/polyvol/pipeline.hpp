@@ -115,8 +115,8 @@ struct Level {
     std::optional<int> n;            ///< the strategy's N, where it has one
     std::optional<TargetResult> target;
     double search_seconds = 0.0;     ///< the target search
-    double seconds = 0.0;            ///< the rule itself, second run (warm)
-    double seconds_first_run = 0.0;  ///< first run, which also starts the thread pool
+    double seconds = 0.0;            ///< the rule itself (its second run with time_warm_run)
+    double seconds_first_run = 0.0;  ///< its first run, which may also start the thread pool
 
     double decimation() const { return polyvol::decimation(masks); }
     std::size_t faces() const;
@@ -141,8 +141,9 @@ public:
     std::span<const double> values(std::size_t grid) const { return grids_[grid].values; }
 
     /// The level a request gives (check() it first). `tf_points`: the transfer function's
-    /// control-point values, for the tf strategy.
-    Level level(const LevelRequest& request, std::span<const double> tf_points = {});
+    /// control-point values, for the tf strategy. `time_warm_run` runs the rule a second time
+    /// to time it warm (as the commands report), at twice the cost.
+    Level level(const LevelRequest& request, std::span<const double> tf_points = {}, bool time_warm_run = false);
     /// How many grid neighbour lists this object has built (each at most once).
     std::size_t neighbour_builds() const { return neighbour_builds_; }
 
@@ -317,8 +318,8 @@ public:
     const std::string& field() const { return setup_.field; }
 
     PreparedDecimation& decimation();
-    /// decimation().level(request, tf_points).
-    Level decimate(const LevelRequest& request, std::span<const double> tf_points = {});
+    /// decimation().level(request, tf_points, time_warm_run).
+    Level decimate(const LevelRequest& request, std::span<const double> tf_points = {}, bool time_warm_run = false);
 
     /// The renderer over the scene (setup timed in its setup_seconds()).
     Renderer& renderer();
