@@ -72,6 +72,8 @@ polyvol_add_test(test_render_camera test_render_camera.cpp LIBS ${render})
 polyvol_add_test(test_render_raster test_render_raster.cpp render_reference.cpp LIBS ${render})
 polyvol_add_test(test_render_overlap test_render_overlap.cpp render_reference.cpp LIBS ${render})
 polyvol_add_test(test_render_xray test_render_xray.cpp render_reference.cpp LIBS ${render})
+# Triangle set-ups kept for the frame, or made again tile by tile: the same bits.
+polyvol_add_test(test_render_tile_setup test_render_tile_setup.cpp LIBS ${render} polyvol::decimate)
 # The paper's image-based error metric (section 4).
 polyvol_add_test(test_metric_xray_error test_metric_xray_error.cpp render_reference.cpp LIBS ${render} polyvol::decimate)
 # The CLI's line plots (for `polyvol bench`), from their sources; PNG::PNG reads the PNG back.
@@ -105,3 +107,6 @@ endif()
 polyvol_add_test(test_cli_errors test_cli_errors.cpp CLI)
 polyvol_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ${convert} polyvol::render)
 target_compile_definitions(test_fuzz_regressions PRIVATE POLYVOL_FUZZ_CRASHES="${PROJECT_SOURCE_DIR}/fuzz/crashes")
+
+# Issue 20: what mutation testing of decimate/ found untested (scripts/mutants.py).
+polyvol_add_test(test_mutants_decimate test_mutants_decimate.cpp LIBS ${decimate})

@@ -19,7 +19,7 @@ using polyvol::testing::slurp;
 namespace {
 
 /// Drops what varies from run to run: timings (keys containing "seconds"), the speed-up
-/// (a ratio of timings) and paths of temporary outputs; the data directory, which depends
+/// (a ratio of timings), the process's peak memory and paths of temporary outputs; the data directory, which depends
 /// on the checkout, becomes "$DATA".
 void drop_volatile(nlohmann::json& j) {
     if (j.is_string()) {
@@ -36,7 +36,8 @@ void drop_volatile(nlohmann::json& j) {
     if (!j.is_object()) return;
     for (auto it = j.begin(); it != j.end();) {
         const std::string& k = it.key();
-        if (k.find("seconds") != std::string::npos || k == "speedup" || k == "out" || k == "output" || k == "images")
+        if (k.find("seconds") != std::string::npos || k == "speedup" || k == "peak_memory_bytes" || k == "out" ||
+            k == "output" || k == "images")
             it = j.erase(it);
         else
             drop_volatile(*it++);

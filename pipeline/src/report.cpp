@@ -6,6 +6,7 @@
 #include <glm/common.hpp>
 
 #include "polyvol/mesh/cell_volume.hpp"
+#include "polyvol/mesh/memory.hpp"
 
 namespace polyvol::pipeline {
 
@@ -154,6 +155,11 @@ json render_report(Session& session, const RenderRequest& request, const RenderR
               {"triangles_drawn", st.triangles_drawn},
               {"fragments", st.fragments},
               {"fragments_all_frames", result.fragments_all_frames()},
+              {"fragments_per_pixel",
+               {{"mean", double(st.fragments) / (double(request.width) * double(request.height))},
+                {"max", st.max_pixel_fragments}}},
+              {"setups_stored", st.setups_stored},
+              {"peak_memory_bytes", peak_resident_bytes()},
               {"tiles", st.tiles},
               {"tiles_empty", st.tiles_empty},
               {"rays_terminated", st.rays_terminated},

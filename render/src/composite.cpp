@@ -309,6 +309,7 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
         for (int x = x0; x < x1; ++x) {
             const std::size_t p = static_cast<std::size_t>((y - y0) * tile_size + (x - x0));
             const std::uint32_t b = s.pixel_start[p], e = s.pixel_start[p + 1];
+            s.max_pixel_fragments = std::max<std::size_t>(s.max_pixel_fragments, e - b);
             PixelResult r;
             if (e > b) {
                 sort_keys(s.keys.data() + b, e - b);

@@ -104,6 +104,7 @@ struct Fragment {
 /// Per-thread pooled buffers for tile work.
 struct TileScratch {
     std::vector<Fragment> raw;      // pooled: only the first raw_count are this tile's
+    std::vector<TriSetup> face_tris;  // the current face's triangles
     std::size_t raw_count = 0;
     std::vector<std::uint32_t> pixel_start;
     std::vector<std::uint64_t> keys;
@@ -115,7 +116,17 @@ struct TileScratch {
     std::vector<std::uint16_t> active;
     std::vector<double> s0, s1;
     std::size_t fragments = 0, rays_terminated = 0, segments = 0, segments_transparent = 0;
+    std::size_t max_pixel_fragments = 0;
 };
+
+/// A drawn face, or one triangle set up ahead (a near-plane cap, a piece of a clipped face),
+/// and the tiles it covers.
+struct BinItem {
+    std::uint32_t ref;  // face index, or extra_bit | index into Frame::extra
+    std::uint16_t tx0, tx1, ty0, ty1;
+};
+inline constexpr std::uint32_t extra_bit = 0x80000000u;
+
 
 struct CullCounts {
     std::size_t drawn = 0, empty = 0, inactive = 0, behind = 0, outside = 0, no_pixel = 0, triangles = 0;
@@ -131,16 +142,19 @@ struct Frame {
     /// in front gets near-plane caps).
     std::vector<std::size_t> part_behind;
     std::vector<std::vector<TriSetup>> cap_tris;     // per grid and chunk of cells
-    /// Triangle set-up per chunk of faces: chunk k writes its region of `setup_pool` (room
-    /// for its faces' own triangles; one buffer in huge pages, so a first frame does not
-    /// fault a page at a time) and what clipping adds beyond it to chunk_overflow[k].
-    std::vector<TriSetup> setup_pool;
-    std::vector<std::size_t> chunk_used;             // triangles in chunk k's region
-    std::vector<std::vector<TriSetup>> chunk_overflow;
+    /// Per chunk of faces, in face order: an item per drawn face, or per triangle of a face
+    /// the clipper cut or of every face while store_setups (its set-up in chunk_extra, then
+    /// in `extra`). Faces without stored set-ups are set up again in each tile they cover,
+    /// so what a frame holds for them is one 12-byte item and its tile entries.
+    std::vector<std::vector<BinItem>> chunk_items;
+    std::vector<std::vector<TriSetup>> chunk_extra;
+    std::vector<BinItem> cap_items;                  // the caps, ahead of every face
+    std::vector<TriSetup> extra;                     // caps, then the clipped faces' pieces
+    const std::uint8_t* face_clear_used = nullptr;   // what cull_and_setup was given
+    bool store_setups = true;                        // this frame keeps every triangle's set-up
     std::vector<CullCounts> chunk_counts;
-    std::vector<TriSetup> tris;                      // all drawn triangles, in face order
     std::vector<std::uint32_t> tile_start;           // tiles + 1
-    std::vector<std::uint32_t> tile_tris;            // triangle indices, per tile in order
+    std::vector<std::uint32_t> tile_items;           // BinItem refs, per tile in order
     std::vector<std::uint32_t> bin_offset;           // binning: per block of triangles and tile
     /// Empty-space skipping, rebuilt when the transfer function's opacity changes: per face,
     /// bit s set when the cell on side s is empty (zero extinction over its value range, or
@@ -264,20 +278,25 @@ struct ShadeParams {
     double termination_transmittance = 0.0;
     glm::dvec3 background{0.0};
     std::vector<glm::dvec3> opaque_rgb;  // per part
+    std::size_t max_stored_setup_bytes = 0;
 };
 
 // projection.cpp
 void project_vertices(const SceneCache& cache, Frame& frame);
-/// Culls faces and sets up their triangles; faces crossing the near plane or the guard band
+/// Culls faces and makes their bin items; faces crossing the near plane or the guard band
 /// are clipped, and grids cut by the near plane get caps (their cells' cross-sections at
-/// the near plane, fragments that enter the grid there), first in frame.tris.
+/// the near plane, fragments that enter the grid there), first in the bins.
 /// `face_clear` (Frame::face_clear, or null: no empty-space skipping): interior faces with
 /// both sides empty are culled, the others mark fragments frag_clear_behind.
-CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear);
-// binning.cpp
-void bin_triangles(Frame& frame);
+CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear,
+                          std::size_t max_stored_setup_bytes);
+/// The triangles of a drawn face that the clipper does not cut, set up as cull_and_setup set
+/// them up (the tile pass calls it for each face item).
+void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out);
+// binning.cpp: the items to screen tiles, each tile keeping the items' order.
+void bin_items(Frame& frame);
 // rasterize.cpp: the fragments of one tile into scratch.raw[0, raw_count); returns raw_count.
-std::size_t rasterize_tile(const Frame& frame, int tile, TileScratch& scratch);
+std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile, TileScratch& scratch);
 // composite.cpp: sorts scratch.raw[0, raw_count) per pixel and writes the tile's pixels.
 void composite_tile(const SceneCache& cache, const Frame& frame, const ShadeParams& params,
                     int tile, TileScratch& scratch, Image* image, XrayImage* xrays);

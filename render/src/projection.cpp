@@ -103,20 +103,8 @@ int clip_polygon(const ClipPlanes& planes, unsigned plane_mask, CameraPoint* pol
     return n;
 }
 
-/// Where set-up triangles go: a fixed region first, then a vector.
-struct TriSink {
-    TriSetup* at = nullptr;
-    TriSetup* limit = nullptr;
-    std::vector<TriSetup>* overflow = nullptr;
-    std::size_t count = 0;
-
-    void push_back(const TriSetup& t) {
-        if (at < limit) *at++ = t;
-        else overflow->push_back(t);
-        ++count;
-    }
-    std::size_t size() const { return count; }
-};
+/// Where set-up triangles go.
+using TriSink = std::vector<TriSetup>;
 
 /// What a triangle needs on screen.
 struct ScreenVertex {
@@ -359,105 +347,151 @@ void project_vertices(const SceneCache& cache, Frame& frame) {
     }
 }
 
-CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear) {
-    const Index n_faces = static_cast<Index>(cache.face_part.size());
-    const Index n_chunks = (n_faces + face_chunk - 1) / face_chunk;
-    frame.chunk_overflow.resize(n_chunks);
-    frame.chunk_used.assign(n_chunks, 0);
-    reserve_huge(frame.setup_pool, cache.tris.size());
-    frame.setup_pool.resize(cache.tris.size());
-    frame.chunk_counts.assign(n_chunks, CullCounts{});
+namespace {
+
+/// What setting up one face's triangles gave.
+struct FaceOutcome {
+    bool drawn = false;         // at least one triangle
+    bool all_behind = false;    // every triangle behind the near plane
+    bool outside = true;        // no piece overlaps the image
+    bool clipped = false;       // drawn through the clipper
+    bool used_clipper = false;  // some triangle went through it (drawn or not)
+};
+
+/// The triangles of active face f (not culled as empty) set up into `out`.
+FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes,
+                       const std::uint8_t* face_clear, Index f, TriSink& out) {
     const CameraFrame& cam = frame.camera;
     const bool persp = cam.perspective;
-    const bool cell_constant = !cache.face_side_value.empty();
-    const ClipPlanes planes(cam);
+    TriangleKind kind;
+    kind.part = cache.face_part[f];
+    const Part& P = cache.parts[kind.part];
+    kind.face_flags = cache.face_flags[f];
+    if (face_clear) kind.clear_sides = face_clear[f];
+    kind.cell_constant = !cache.face_side_value.empty() && P.cell_constant;
+    if (kind.cell_constant) kind.side_value = cache.face_side_value[f];
+    FaceOutcome r;
+    r.all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
+    for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
+        const auto& tri = cache.tris[t];
+        const ProjectedVertex* v[3] = {&frame.vertices[tri[0]], &frame.vertices[tri[1]], &frame.vertices[tri[2]]};
+        const unsigned states = v[0]->state | v[1]->state | v[2]->state;
+        const bool tri_behind =
+            v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind;
+        r.all_behind &= tri_behind;
+        if (tri_behind) continue;
+        if (kind.face_flags & face_opaque) {
+            const glm::dvec3 a = P.positions[tri[0] - P.vertex_begin];
+            const glm::dvec3 b = P.positions[tri[1] - P.vertex_begin];
+            const glm::dvec3 c = P.positions[tri[2] - P.vertex_begin];
+            const glm::dvec3 n = glm::cross(b - a, c - a);
+            const double len = glm::length(n);
+            glm::dvec3 view = cam.forward;
+            if (persp) view = glm::normalize((a + b + c) / 3.0 - cam.eye);
+            const double cosang = len > 0.0 ? std::abs(glm::dot(n, view)) / len : 1.0;
+            kind.shade = static_cast<float>(0.25 + 0.75 * cosang);
+        }
+        if (states == vertex_ok) {
+            const ScreenVertex sv[3] = {{v[0]->x, v[0]->y, v[0]->depth, v[0]->inv_depth, cache.vertex_value[tri[0]]},
+                                        {v[1]->x, v[1]->y, v[1]->depth, v[1]->inv_depth, cache.vertex_value[tri[1]]},
+                                        {v[2]->x, v[2]->y, v[2]->depth, v[2]->inv_depth, cache.vertex_value[tri[2]]}};
+            const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
+            const SetupResult res = setup_triangle(svp, 0, kind, cam, out);
+            if (res != SetupResult::outside) r.outside = false;
+            r.drawn |= res == SetupResult::drawn;
+            continue;
+        }
+        // Behind the near plane or beyond the guard band: clip in camera space.
+        r.used_clipper = true;
+        CameraPoint poly[max_clip_vertices];
+        for (int k = 0; k < 3; ++k)
+            poly[k] = camera_point(cam, P.positions[tri[k] - P.vertex_begin], cache.vertex_value[tri[k]], tri[k]);
+        const int orientation = screen_orientation(poly, persp);
+        if (orientation == 0) continue;  // seen edge-on
+        const unsigned mask = (states & vertex_behind) ? 0x1fu : 0x1eu;
+        if (setup_clipped(cache, frame, planes, mask, poly, 3, orientation, kind, r.outside, out)) r.drawn = r.clipped = true;
+    }
+    return r;
+}
 
+/// The tiles the triangles [t, end) cover.
+BinItem bin_item(std::uint32_t ref, const TriSetup* t, const TriSetup* end) {
+    BinItem item{ref, UINT16_MAX, 0, UINT16_MAX, 0};
+    for (; t != end; ++t) {
+        item.tx0 = std::min<std::uint16_t>(item.tx0, static_cast<std::uint16_t>(t->px0 / tile_size));
+        item.tx1 = std::max<std::uint16_t>(item.tx1, static_cast<std::uint16_t>(t->px1 / tile_size));
+        item.ty0 = std::min<std::uint16_t>(item.ty0, static_cast<std::uint16_t>(t->py0 / tile_size));
+        item.ty1 = std::max<std::uint16_t>(item.ty1, static_cast<std::uint16_t>(t->py1 / tile_size));
+    }
+    return item;
+}
+
+}  // namespace
+
+void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out) {
+    out.clear();
+    setup_face(cache, frame, ClipPlanes(frame.camera), frame.face_clear_used, face, out);
+}
+
+CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear,
+                          std::size_t max_stored_setup_bytes) {
+    const Index n_faces = static_cast<Index>(cache.face_part.size());
+    const Index n_chunks = (n_faces + face_chunk - 1) / face_chunk;
+    frame.face_clear_used = face_clear;
+    // Keep every drawn triangle's set-up (read once per tile it covers) while the scene's
+    // triangles' set-ups fit; beyond, set faces up again in each tile they cover, so the
+    // frame's memory stays a few bytes a face.
+    frame.store_setups = cache.tris.size() * sizeof(TriSetup) <= max_stored_setup_bytes;
+    frame.chunk_items.resize(n_chunks);
+    frame.chunk_extra.resize(n_chunks);
+    frame.chunk_counts.assign(n_chunks, CullCounts{});
+    const ClipPlanes planes(frame.camera);
+
+    // Each drawn face becomes one item, its triangles set up again tile by tile; or, with
+    // store_setups and for a face the clipper cut, its triangles are kept in chunk_extra,
+    // an item each.
     tbb::parallel_for(tbb::blocked_range<Index>(0, n_chunks, 1), [&](const tbb::blocked_range<Index>& r) {
+        TriSink tris;
         for (Index chunk = r.begin(); chunk != r.end(); ++chunk) {
             CullCounts& cc = frame.chunk_counts[chunk];
+            std::vector<BinItem>& items = frame.chunk_items[chunk];
+            std::vector<TriSetup>& extra = frame.chunk_extra[chunk];
+            items.clear();
+            extra.clear();
             const Index f_end = std::min(n_faces, (chunk + 1) * face_chunk);
-            // The region holds every triangle of the chunk's faces (clipping may add more).
-            frame.chunk_overflow[chunk].clear();
-            TriSink out{frame.setup_pool.data() + cache.tri_begin[chunk * face_chunk],
-                        frame.setup_pool.data() + cache.tri_begin[f_end], &frame.chunk_overflow[chunk]};
             for (Index f = chunk * face_chunk; f < f_end; ++f) {
                 if (!cache.face_active[f]) {
                     ++cc.inactive;
                     continue;
                 }
-                TriangleKind kind;
-                kind.part = cache.face_part[f];
-                const Part& P = cache.parts[kind.part];
-                kind.face_flags = cache.face_flags[f];
-                if (face_clear) {
-                    kind.clear_sides = face_clear[f];
-                    // Between two empty cells: nothing to integrate on either side. Boundary
-                    // faces stay (they count the ray in and out of the grid).
-                    if (kind.clear_sides == 3 && !(kind.face_flags & (face_boundary | face_opaque))) {
-                        ++cc.empty;
-                        continue;
-                    }
+                // Between two empty cells: nothing to integrate on either side. Boundary
+                // faces stay (they count the ray in and out of the grid).
+                if (face_clear && face_clear[f] == 3 && !(cache.face_flags[f] & (face_boundary | face_opaque))) {
+                    ++cc.empty;
+                    continue;
                 }
-                kind.cell_constant = cell_constant && P.cell_constant;
-                if (kind.cell_constant) kind.side_value = cache.face_side_value[f];
-                bool all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
-                bool outside = true, any = false, clipped = false;
-                const std::size_t before = out.size();
-                for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
-                    const auto& tri = cache.tris[t];
-                    const ProjectedVertex* v[3] = {&frame.vertices[tri[0]], &frame.vertices[tri[1]],
-                                                   &frame.vertices[tri[2]]};
-                    const unsigned states = v[0]->state | v[1]->state | v[2]->state;
-                    const bool tri_behind =
-                        v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind;
-                    all_behind &= tri_behind;
-                    if (tri_behind) continue;
-                    if (kind.face_flags & face_opaque) {
-                        const glm::dvec3 a = P.positions[tri[0] - P.vertex_begin];
-                        const glm::dvec3 b = P.positions[tri[1] - P.vertex_begin];
-                        const glm::dvec3 c = P.positions[tri[2] - P.vertex_begin];
-                        const glm::dvec3 n = glm::cross(b - a, c - a);
-                        const double len = glm::length(n);
-                        glm::dvec3 view = cam.forward;
-                        if (persp) view = glm::normalize((a + b + c) / 3.0 - cam.eye);
-                        const double cosang = len > 0.0 ? std::abs(glm::dot(n, view)) / len : 1.0;
-                        kind.shade = static_cast<float>(0.25 + 0.75 * cosang);
-                    }
-                    if (states == vertex_ok) {
-                        const ScreenVertex sv[3] = {{v[0]->x, v[0]->y, v[0]->depth, v[0]->inv_depth, cache.vertex_value[tri[0]]},
-                                                    {v[1]->x, v[1]->y, v[1]->depth, v[1]->inv_depth, cache.vertex_value[tri[1]]},
-                                                    {v[2]->x, v[2]->y, v[2]->depth, v[2]->inv_depth, cache.vertex_value[tri[2]]}};
-                        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
-                        const SetupResult res = setup_triangle(svp, 0, kind, cam, out);
-                        if (res != SetupResult::outside) outside = false;
-                        any |= res == SetupResult::drawn;
-                        continue;
-                    }
-                    // Behind the near plane or beyond the guard band: clip in camera space.
-                    CameraPoint poly[max_clip_vertices];
-                    for (int k = 0; k < 3; ++k)
-                        poly[k] = camera_point(cam, P.positions[tri[k] - P.vertex_begin], cache.vertex_value[tri[k]], tri[k]);
-                    const int orientation = screen_orientation(poly, persp);
-                    if (orientation == 0) continue;  // seen edge-on
-                    const unsigned mask = (states & vertex_behind) ? 0x1fu : 0x1eu;
-                    if (setup_clipped(cache, frame, planes, mask, poly, 3, orientation, kind, outside, out)) {
-                        any = true;
-                        clipped = true;
-                    }
-                }
-                if (any) {
+                tris.clear();
+                const FaceOutcome o = setup_face(cache, frame, planes, face_clear, f, tris);
+                if (o.drawn) {
                     ++cc.drawn;
-                    cc.clipped += clipped;
-                    cc.triangles += out.size() - before;
-                } else if (all_behind) {
+                    cc.clipped += o.clipped;
+                    cc.triangles += tris.size();
+                    if (!o.used_clipper && !frame.store_setups) {
+                        items.push_back(bin_item(f, tris.data(), tris.data() + tris.size()));
+                    } else {
+                        for (const TriSetup& t : tris) {
+                            items.push_back(bin_item(extra_bit | static_cast<std::uint32_t>(extra.size()), &t, &t + 1));
+                            extra.push_back(t);
+                        }
+                    }
+                } else if (o.all_behind) {
                     ++cc.behind;
-                } else if (outside) {
+                } else if (o.outside) {
                     ++cc.outside;
                 } else {
                     ++cc.no_pixel;
                 }
             }
-            frame.chunk_used[chunk] = static_cast<std::size_t>(out.at - (frame.setup_pool.data() + cache.tri_begin[chunk * face_chunk]));
         }
     });
     // Near-plane caps of the grids the near plane cuts, ahead of every face's triangles: at
@@ -473,9 +507,8 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
         tbb::parallel_for(tbb::blocked_range<Index>(0, n_cell_chunks, 1), [&](const tbb::blocked_range<Index>& r) {
             for (Index chunk = r.begin(); chunk != r.end(); ++chunk) {
                 frame.cap_tris[first + chunk].clear();
-                TriSink out{nullptr, nullptr, &frame.cap_tris[first + chunk]};
                 build_caps(cache, frame, planes, g, chunk * cell_chunk, std::min(n_cells, (chunk + 1) * cell_chunk),
-                           face_clear != nullptr, out);
+                           face_clear != nullptr, frame.cap_tris[first + chunk]);
             }
         });
     }
@@ -490,21 +523,28 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
         total.triangles += cc.triangles;
         total.clipped += cc.clipped;
     }
-    for (const auto& ct : frame.cap_tris) total.cap_triangles += ct.size();
-    // Caps, then faces in chunk order (each chunk's region, then its overflow), copied into
-    // one list in parallel.
-    std::vector<std::span<const TriSetup>> lists;
-    for (const auto& ct : frame.cap_tris) lists.emplace_back(ct);
-    for (Index chunk = 0; chunk < n_chunks; ++chunk) {
-        lists.emplace_back(frame.setup_pool.data() + cache.tri_begin[chunk * face_chunk], frame.chunk_used[chunk]);
-        lists.emplace_back(frame.chunk_overflow[chunk]);
+    // The kept set-ups in one list: caps, then each chunk's; the chunks' items point into it.
+    frame.extra.clear();
+    frame.cap_items.clear();
+    for (const auto& ct : frame.cap_tris) {
+        total.cap_triangles += ct.size();
+        for (const TriSetup& t : ct) {
+            frame.cap_items.push_back(bin_item(extra_bit | static_cast<std::uint32_t>(frame.extra.size()), &t, &t + 1));
+            frame.extra.push_back(t);
+        }
     }
-    std::vector<std::size_t> at{0};
-    for (const auto& l : lists) at.push_back(at.back() + l.size());
-    reserve_huge(frame.tris, at.back());  // first touch in huge pages
-    frame.tris.resize(at.back());
-    tbb::parallel_for(std::size_t{0}, lists.size(), [&](std::size_t i) {
-        std::copy(lists[i].begin(), lists[i].end(), frame.tris.begin() + static_cast<std::ptrdiff_t>(at[i]));
+    std::size_t n_extra = frame.extra.size();
+    std::vector<std::size_t> base(n_chunks);
+    for (Index chunk = 0; chunk < n_chunks; ++chunk) base[chunk] = n_extra, n_extra += frame.chunk_extra[chunk].size();
+    reserve_huge(frame.extra, n_extra);  // first touch in huge pages
+    frame.extra.resize(n_extra);
+    tbb::parallel_for(Index{0}, n_chunks, [&](Index chunk) {
+        const std::vector<TriSetup>& extra = frame.chunk_extra[chunk];
+        if (extra.empty()) return;
+        const auto b = static_cast<std::uint32_t>(base[chunk]);
+        for (BinItem& item : frame.chunk_items[chunk])
+            if (item.ref & extra_bit) item.ref += b;
+        std::copy(extra.begin(), extra.end(), frame.extra.begin() + static_cast<std::ptrdiff_t>(base[chunk]));
     });
     return total;
 }

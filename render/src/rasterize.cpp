@@ -108,7 +108,7 @@ Fragment* raster_triangle(const TriSetup& t, int x0, int x1, int y0, int y1, int
 
 }  // namespace
 
-std::size_t rasterize_tile(const Frame& frame, int tile, TileScratch& s) {
+std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile, TileScratch& s) {
     const int tx = tile % frame.tiles_x, ty = tile / frame.tiles_x;
     const int tile_x0 = tx * tile_size, tile_y0 = ty * tile_size;
     const int tile_x1 = std::min(frame.camera.width, tile_x0 + tile_size) - 1;
@@ -118,13 +118,10 @@ std::size_t rasterize_tile(const Frame& frame, int tile, TileScratch& s) {
     const std::uint32_t e = frame.tile_start[static_cast<std::size_t>(tile) + 1];
     // s.raw is a pooled buffer used up to `n`; it only grows.
     std::size_t n = 0;
-    for (std::uint32_t k = b; k < e; ++k) {
-        // Triangles of a tile are scattered over the frame's list: fetch ahead.
-        if (k + 8 < e) __builtin_prefetch(&frame.tris[frame.tile_tris[k + 8]]);
-        const TriSetup& t = frame.tris[frame.tile_tris[k]];
+    auto draw = [&](const TriSetup& t) {
         const int x0 = std::max<int>(t.px0, tile_x0), x1 = std::min<int>(t.px1, tile_x1);
         const int y0 = std::max<int>(t.py0, tile_y0), y1 = std::min<int>(t.py1, tile_y1);
-        if (x0 > x1 || y0 > y1) continue;
+        if (x0 > x1 || y0 > y1) return;
         const std::size_t room = static_cast<std::size_t>(x1 - x0 + 1) * static_cast<std::size_t>(y1 - y0 + 1);
         if (s.raw.size() < n + room) s.raw.resize(std::max(2 * s.raw.size(), n + room));
         Fragment* out = s.raw.data() + n;
@@ -134,6 +131,35 @@ std::size_t rasterize_tile(const Frame& frame, int tile, TileScratch& s) {
         else
             end = raster_triangle<false>(t, x0, x1, y0, y1, tile_x0, tile_y0, out);
         n = static_cast<std::size_t>(end - s.raw.data());
+    };
+    // A tile's faces are scattered over the scene's arrays, and setting one up reads its
+    // triangle list, then its vertices: fetch ahead in three stages (the triangle offsets
+    // 24 items ahead, the triangles 16 ahead, the projected vertices and values 8 ahead).
+    auto face_ahead = [&](std::uint32_t at) -> const std::uint32_t* {
+        if (at >= e) return nullptr;
+        const std::uint32_t ref = frame.tile_items[at];
+        return ref & extra_bit ? nullptr : &frame.tile_items[at];
+    };
+    for (std::uint32_t k = b; k < e; ++k) {
+        if (k + 8 < e && (frame.tile_items[k + 8] & extra_bit))
+            __builtin_prefetch(&frame.extra[frame.tile_items[k + 8] & ~extra_bit]);
+        if (const std::uint32_t* r = face_ahead(k + 24)) __builtin_prefetch(&cache.tri_begin[*r]);
+        if (const std::uint32_t* r = face_ahead(k + 16)) __builtin_prefetch(&cache.tris[cache.tri_begin[*r]]);
+        if (const std::uint32_t* r = face_ahead(k + 8)) {
+            const auto& tri = cache.tris[cache.tri_begin[*r]];
+            for (Index v : tri) {
+                __builtin_prefetch(&frame.vertices[v]);
+                __builtin_prefetch(&cache.vertex_value[v]);
+            }
+        }
+        const std::uint32_t ref = frame.tile_items[k];
+        if (ref & extra_bit) {
+            draw(frame.extra[ref & ~extra_bit]);
+            continue;
+        }
+        // A face: its triangles set up again here (the same arithmetic as the cull pass).
+        setup_face_triangles(cache, frame, static_cast<Index>(ref), s.face_tris);
+        for (const TriSetup& t : s.face_tris) draw(t);
     }
     s.raw_count = n;
     return n;

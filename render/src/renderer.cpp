@@ -32,21 +32,22 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
     for (std::size_t r = 0; xrays && r < P.n_ramps; ++r) xrays[r].resize(camera.width, camera.height);
 
     project_vertices(R.cache, F);
-    const CullCounts cc = cull_and_setup(R.cache, F, P.skip_empty ? F.face_clear.data() : nullptr);
+    const CullCounts cc =
+        cull_and_setup(R.cache, F, P.skip_empty ? F.face_clear.data() : nullptr, P.max_stored_setup_bytes);
     st.project_seconds = seconds_since(t0);
     const auto t1 = Clock::now();
-    bin_triangles(F);
+    bin_items(F);
     st.bin_seconds = seconds_since(t1);
     const auto t2 = Clock::now();
 
-    for (auto& s : F.scratch) s.fragments = s.rays_terminated = s.segments = s.segments_transparent = 0;
+    for (auto& s : F.scratch) s.fragments = s.rays_terminated = s.segments = s.segments_transparent = s.max_pixel_fragments = 0;
     const int n_tiles = F.tiles_x * F.tiles_y;
     tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
         TileScratch& s = F.scratch.local();
         for (int tile = r.begin(); tile != r.end(); ++tile) {
             s.raw_count = 0;
             if (F.tile_start[static_cast<std::size_t>(tile)] != F.tile_start[static_cast<std::size_t>(tile) + 1])
-                rasterize_tile(F, tile, s);
+                rasterize_tile(R.cache, F, tile, s);
             composite_tile(R.cache, F, P, tile, s, image, xrays);
         }
     });
@@ -70,7 +71,9 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
         st.rays_terminated += s.rays_terminated;
         st.segments += s.segments;
         st.segments_transparent += s.segments_transparent;
+        st.max_pixel_fragments = std::max(st.max_pixel_fragments, s.max_pixel_fragments);
     }
+    st.setups_stored = F.store_setups;
     st.total_seconds = seconds_since(t0);
     return st;
 }
@@ -86,6 +89,7 @@ ShadeParams base_params(const Renderer::Impl& R, const RenderOptions& o) {
     for (std::size_t g = 0; g < G; ++g) P.priority[g] = o.priority.empty() ? -static_cast<int>(g) : o.priority[g];
     P.termination_transmittance = o.termination_opacity >= 1.0 ? -1.0 : 1.0 - o.termination_opacity;
     P.background = o.background;
+    P.max_stored_setup_bytes = o.max_stored_setup_bytes;
     for (const Part& p : R.cache.parts) P.opaque_rgb.push_back(p.surface ? p.rgb : o.wall_rgb);
     return P;
 }

@@ -7,6 +7,7 @@
 /// system killing the process halfway. The default is 80% of the machine's physical memory;
 /// the polyvol command sets it from --max-memory. Estimates are of the data structures
 /// themselves, not a bound on every temporary.
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -24,6 +25,13 @@ inline std::uint64_t physical_memory_bytes() {
     const long page = ::sysconf(_SC_PAGE_SIZE);
     if (pages <= 0 || page <= 0) return 0;
     return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
+}
+
+/// The most memory this process has held resident so far (getrusage), 0 when unknown.
+inline std::uint64_t peak_resident_bytes() {
+    struct rusage u {};
+    if (::getrusage(RUSAGE_SELF, &u) != 0 || u.ru_maxrss < 0) return 0;
+    return static_cast<std::uint64_t>(u.ru_maxrss) * 1024;  // Linux: kilobytes
 }
 
 /// 80% of physical memory, or no limit when that is unknown.

@@ -101,6 +101,11 @@ struct RenderOptions {
     /// whose whole value range has zero extinction are not drawn, and the span behind a face
     /// into such a cell costs nothing. The image is the same either way.
     bool skip_empty = true;
+    /// A frame keeps every drawn triangle's set-up for its tiles while the scene's triangles'
+    /// set-ups fit this many bytes (about 68 a triangle); beyond, each face is set up again
+    /// in each tile it covers, a little slower and a few bytes a face. The image is the same
+    /// either way.
+    std::size_t max_stored_setup_bytes = std::size_t{256} << 20;
 };
 
 /// What one frame did. Face counts add up: drawn + all culled = faces of the scene.
@@ -116,6 +121,10 @@ struct FrameStats {
     std::size_t triangles_drawn = 0;
     std::size_t cap_triangles = 0;     ///< near-plane caps: cross-sections of the cells it cuts
     std::size_t fragments = 0;
+    std::size_t max_pixel_fragments = 0;  ///< the most fragments one pixel received
+    /// Whether the frame kept every drawn triangle's set-up or set faces up again in each
+    /// tile they cover (RenderOptions::max_stored_setup_bytes).
+    bool setups_stored = true;
     std::size_t tiles = 0;
     std::size_t tiles_empty = 0;
     std::size_t rays_terminated = 0;   ///< by opacity or an opaque surface
