@@ -3,16 +3,25 @@
 """Mutation testing for polyvol (issue 20): how many small wrong changes to a module's
 sources does the test suite notice?
 
-It never touches the repository it is run from. It copies the committed tree
-(`git archive HEAD`, or with --tree worktree the tracked files as they are on disk) into
-a scratch directory (--work, default /tmp/polyvol-mutants), overlays the new test files
+It never writes in the repository it is run from. It copies the committed tree
+(`git archive HEAD`, or --rev COMMIT, or with --tree worktree the tracked files as they are
+on disk) into a scratch directory (--work, default /tmp/polyvol-mutants; only files that
+differ are rewritten, so a second run rebuilds little), overlays the new test files
 tests/test_mutants_*.cpp of the working tree (and their lines of tests/CMakeLists.txt),
-configures it once with CMake (Ninja, Release, no benchmarks), builds it once, runs the
-selected tests once unmutated (they must pass), then for each mutant:
+configures it once with CMake (Ninja, Release, no benchmarks), builds the executables the
+test regex names (--build-all: everything), runs the selected tests once unmutated (they
+must pass; their times split them into a quick tier, under --fast-limit seconds, and the
+rest), then for each mutant:
 
-  write the mutated source file into the copy -> ninja (rebuilds only what it touches,
-  and only the targets of the selected tests) -> ctest on the selected tests, stopping at
-  the first failure -> restore the file (also on Ctrl-C / SIGTERM).
+  write the mutated source file into the copy -> ninja on the selected tests' targets
+  (rebuilds only what the file touches) -> ctest on the quick tier, then on the rest, each
+  stopping at its first failure (--timeout per test) -> restore the file and put back its
+  unmutated object file, so the next mutant costs one compile (also on Ctrl-C / SIGTERM).
+
+--tests is a regex on the tests' names or on their executables' names (the script turns it
+into the exact list of test names for ctest -R); the default per module is in
+DEFAULT_TESTS below. A sample (--max N, --seed S) runs in its random order, so an
+interrupted run is still a fair sample (--sorted for file order).
 
   build failure          -> stillborn (not counted)
   test failure / timeout -> killed
@@ -48,6 +57,7 @@ Typical use:
 
   scripts/mutants.py --module decimate --max 80 --seed 1 --jobs 2 \
       --json /tmp/mutants.json --markdown /tmp/mutants.md
+  scripts/mutants.py --files decimate/src/mask.cpp --tests 'test_decimate_mask' --ops cmp,logic
   scripts/mutants.py --module decimate --list
   scripts/mutants.py --module decimate --rerun /tmp/mutants.json   # survivors of a report again
 
