@@ -127,7 +127,6 @@ struct BinItem {
 };
 inline constexpr std::uint32_t extra_bit = 0x80000000u;
 
-
 struct CullCounts {
     std::size_t drawn = 0, empty = 0, inactive = 0, behind = 0, outside = 0, no_pixel = 0, triangles = 0;
     std::size_t clipped = 0, cap_triangles = 0;
@@ -149,13 +148,13 @@ struct Frame {
     std::vector<std::vector<BinItem>> chunk_items;
     std::vector<std::vector<TriSetup>> chunk_extra;
     std::vector<BinItem> cap_items;                  // the caps, ahead of every face
-    std::vector<TriSetup> extra;                     // caps, then the clipped faces' pieces
+    std::vector<TriSetup> extra;                     // caps, then each chunk's kept set-ups
     const std::uint8_t* face_clear_used = nullptr;   // what cull_and_setup was given
     bool store_setups = true;                        // this frame keeps every triangle's set-up
     std::vector<CullCounts> chunk_counts;
     std::vector<std::uint32_t> tile_start;           // tiles + 1
     std::vector<std::uint32_t> tile_items;           // BinItem refs, per tile in order
-    std::vector<std::uint32_t> bin_offset;           // binning: per block of triangles and tile
+    std::vector<std::uint32_t> bin_offset;           // binning: per group of item lists and tile
     /// Empty-space skipping, rebuilt when the transfer function's opacity changes: per face,
     /// bit s set when the cell on side s is empty (zero extinction over its value range, or
     /// no cell). `face_clear_for` holds the knots and extinctions it was built for.
