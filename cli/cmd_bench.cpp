@@ -102,6 +102,11 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
             if (lower_extension(plot) != ".png" && lower_extension(plot) != ".svg")
                 throw Error("--plot: the file must end in .png or .svg", plot);
     for (double t : a.sweep.targets) naming_option("--targets", [&] { check_target(t); });
+    // Every output before the sweep: a long run must not fail at its end.
+    if (!a.csv.empty()) check_output_file(a.csv, "--csv");
+    if (!a.markdown.empty()) check_output_file(a.markdown, "--markdown");
+    for (const std::string& plot : a.plots) check_output_file(plot, "--plot");
+    for (const std::string& plot : a.decimation_plots) check_output_file(plot, "--decimation-plot");
     const std::vector<pipeline::SweepLevel> levels = pipeline::plan_sweep(a.sweep);
     const pipeline::ThreadLimit threads(a.threads);
 

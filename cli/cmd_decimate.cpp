@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "polyvol/mesh/atomic_file.hpp"
 #include "histogram_plot.hpp"
 #include "level_options.hpp"
 #include "polyvol/pipeline.hpp"
@@ -42,6 +43,8 @@ void check_args(const DecimateArgs& a, const pipeline::LevelRequest& request) {
         throw Error("--plot: the file must end in .png or .svg", a.plot);
     if (!a.out.empty() && ext(a.out) != ".vtk" && ext(a.out) != ".vtp")
         throw Error("--out: the file must end in .vtk (legacy) or .vtp (XML polydata)", a.out);
+    if (!a.out.empty()) check_output_file(a.out, "--out");
+    if (!a.plot.empty()) check_output_file(a.plot, "--plot");
 }
 
 double percent(double fraction) { return 100.0 * fraction; }

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "polyvol/mesh/atomic_file.hpp"
 #include "level_options.hpp"
 #include "metric_options.hpp"
 #include "polyvol/pipeline.hpp"
@@ -44,6 +45,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     if (a.buckets.strategy != "tf" && !a.tf.empty()) throw Error("--tf goes with --strategy tf");
     pipeline::check_metric_size(a.metric.views, a.metric.size);
     if (!(a.difference_gain > 0.0)) throw Error("--difference-gain must be positive");
+    if (!a.images.empty()) check_output_directory(a.images, "--images");
     const pipeline::ThreadLimit threads(a.threads);
 
     std::optional<TransferFunction> tf;

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "polyvol/mesh/atomic_file.hpp"
 #include "level_options.hpp"
 #include "polyvol/pipeline.hpp"
 #include "polyvol/pipeline/report.hpp"
@@ -88,6 +89,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
         if (ext != ".png" && !(xray && ext == ".pfm"))
             throw Error("--out " + a.out + ": the image is written as .png" + std::string(xray ? " or .pfm" : "") +
                         ", not '" + ext + "'");
+        check_output_file(frame_path(a.out, 0, a.frames), "--out");
     }
     const pipeline::LevelRequest level_request = a.decimate.request(cmd);
     level_request.check("--decimate", !a.tf.empty());

@@ -66,6 +66,7 @@ class CliErrorFiles : public ::testing::Environment {
 public:
     void SetUp() override {
         fs::create_directories(dir());
+        fs::create_directories(dir() / "adir.png");  // a directory where an image would go
         write("tiny.xyz", plot3d_grid(3, 2, 2));
         write("tiny.q", plot3d_q(3, 2, 2));
         write("other.xyz", plot3d_grid(4, 2, 2));  // 16 points: tiny.q has 12
@@ -229,6 +230,23 @@ const Case cases[] = {
      "bench " + tiny + " --tf {d}/tf.json --strategies uniform-range --buckets 2 --views 1 --size 16 --render-size 16x16 "
      "--frames 1 --plot {d}/nodir/sweep.svg",
      "{d}/nodir/sweep.svg", "{d}/nodir/sweep.svg"},
+    // Outputs are checked before the work (issue 19): a long run does not fail at its end,
+    // and a command with several outputs writes none when one cannot be written.
+    {"BenchCsvIntoMissingDirectory",
+     "bench " + tiny + " --tf {d}/tf.json --strategies uniform-range --buckets 2 --views 1 --size 16 --render-size 16x16 "
+     "--frames 1 --csv {d}/nodir/sweep.csv",
+     "--csv: cannot write here: directory '{d}/nodir' does not exist", "{d}/nodir/sweep.csv"},
+    {"BenchCsvWrittenOnlyWithTheMarkdown",
+     "bench " + tiny + " --tf {d}/tf.json --strategies uniform-range --buckets 2 --views 1 --size 16 --render-size 16x16 "
+     "--frames 1 --csv {d}/sweep_ok.csv --markdown {d}/nodir/sweep.md",
+     "--markdown: cannot write here", "{d}/sweep_ok.csv"},
+    {"ErrorImagesUnderAFile",
+     "error " + tiny + " --strategy uniform-range --buckets 2 --views 1 --size 16 --images {d}/tf.json/images",
+     "--images: cannot create the directory: '{d}/tf.json' is not a writable directory", ""},
+    {"RenderOutCheckedBeforeRendering", "render " + tiny + " --tf {d}/tf.json --size 16x16 --out {d}/nodir/img.png",
+     "--out: cannot write here: directory '{d}/nodir' does not exist", "{d}/nodir/img.png"},
+    {"RenderOntoADirectory", "render " + tiny + " --tf {d}/tf.json --size 16x16 --out {d}/adir.png",
+     "--out: is a directory, not a file", ""},
     {"RenderMaxMemoryOnBluntFin", "render " + fin + " --tf {d}/tf.json --max-memory 1M --out {d}/img.png", "memory limit",
      "{d}/img.png"},
 };

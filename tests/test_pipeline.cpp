@@ -76,7 +76,7 @@ TEST(PipelineScene, WallsNameTheirSpec) {
         pl::wall_flags(scene, std::vector<std::string>{"3:k=1"});
         FAIL();
     } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "--wall '3:k=1': the scene has 1 grids");
+        EXPECT_STREQ(e.what(), "--wall '3:k=1': the scene has 1 grid");
     }
 }
 

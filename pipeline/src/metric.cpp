@@ -58,7 +58,9 @@ std::string view_file(const std::string& dir, std::size_t view, const std::strin
 
 std::size_t write_error_images(const std::string& dir, const XrayErrorMetric& metric,
                                std::span<const XrayImage> decimated, double difference_gain) {
-    std::filesystem::create_directories(dir);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw Error("cannot create the directory: " + ec.message(), dir);
     const XrayErrorOptions& o = metric.options();
     const std::size_t nr = o.ramps.size();
     std::size_t written = 0;

@@ -32,7 +32,8 @@ std::vector<std::vector<std::uint8_t>> wall_flags(const Scene& scene, std::span<
             } catch (...) {
                 throw Error("--wall '" + spec + "': the grid number before ':' is not a number");
             }
-            if (*only >= scene.size()) throw Error("--wall '" + spec + "': the scene has " + std::to_string(scene.size()) + " grids");
+            if (*only >= scene.size()) throw Error("--wall '" + spec + "': the scene has " + std::to_string(scene.size()) +
+                                                      (scene.size() == 1 ? " grid" : " grids"));
             face = spec.substr(colon + 1);
         }
         for (std::size_t g = 0; g < scene.size(); ++g) {
