@@ -103,6 +103,19 @@ TEST(PipelineLevel, ChecksNameTheOption) {
     pl::LevelRequest t;
     t.strategy = "tf";
     EXPECT_EQ(message(t), "--strategy tf needs --tf FILE");
+    // Without a strategy every level option is refused, each alone.
+    const std::string alone = "--buckets, --target, --tolerance, --linear, --boundaries, --use and --keep go with "
+                              "--strategy STRATEGY";
+    pl::LevelRequest none;
+    EXPECT_EQ(message(none), "");
+    none.buckets = 4;
+    EXPECT_EQ(message(none), alone);
+    none = {};
+    none.target = 0.5;
+    EXPECT_EQ(message(none), alone);
+    none = {};
+    none.use = {0};
+    EXPECT_EQ(message(none), alone);
 }
 
 TEST(PipelineLevel, EqualsTheRuleCalledByHand) {
@@ -281,6 +294,16 @@ TEST(PipelineMetric, ErrorEqualsTheMetricCalledByHand) {
     const XrayError other = s.error(s.decimate(counted("uniform-range", 16)), m);
     EXPECT_EQ(s.metric().reference_seconds(), reference_seconds);
     EXPECT_NE(other.error, e.error);
+
+    // Another request (one more view, then another size) renders its own reference.
+    pl::MetricRequest three = m;
+    three.views = 3;
+    EXPECT_EQ(s.error(level, three).views.size(), 6u);
+    EXPECT_EQ(s.metric().directions().size(), 3u);
+    pl::MetricRequest larger = three;
+    larger.size = 48;
+    s.error(level, larger);
+    EXPECT_EQ(s.metric().reference().front().width, 48);
 }
 
 TEST(PipelineSweep, PlansEveryEntry) {
