@@ -50,8 +50,6 @@ void check_render_memory(const Scene& scene, int width, int height, int frames_k
 
 RenderResult Session::render(const RenderRequest& r, const ColourFrameSink& on_frame, const Progress& progress) {
     if (!r.tf && !r.xray) throw Error("a render request needs a transfer function or an x-ray ramp");
-    if (r.tf && !r.tf->field().empty() && r.tf->field() != field())
-        throw Error("the transfer function is for '" + r.tf->field() + "', the session's field is '" + field() + "'");
     Renderer& rd = renderer();
     const Bounds bounds = scene_->grid_bounds();
     RenderResult out;

@@ -86,7 +86,6 @@ std::vector<SweepRow> Session::sweep(std::span<const SweepLevel> levels, const S
                                      const MetricRequest& metric_request, std::span<const double> tf_points,
                                      const Progress& progress) {
     if (!timing.tf) throw Error("a sweep times colour frames: it needs a transfer function");
-    decimation();  // the values and histogram first: the metric's ramps need them
     RenderRequest colour;
     colour.tf = timing.tf;
     colour.camera = timing.camera;
