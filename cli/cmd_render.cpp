@@ -14,6 +14,7 @@
 #include "polyvol/mesh/atomic_file.hpp"
 #include "level_options.hpp"
 #include "polyvol/pipeline.hpp"
+#include "polyvol/pipeline/budget.hpp"
 #include "polyvol/pipeline/report.hpp"
 #include "progress.hpp"
 #include "scene_options.hpp"
@@ -49,6 +50,7 @@ struct RenderArgs {
     int threads = 0;
     std::string out;
     bool json = false;
+    std::string budget;     ///< "30ms": the frame budget's level and resolution
     LevelOptions decimate;  ///< .strategy is --decimate; "" renders everything
 };
 
@@ -93,6 +95,11 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     }
     const pipeline::LevelRequest level_request = a.decimate.request(cmd);
     level_request.check("--decimate", !a.tf.empty());
+    std::optional<double> budget;
+    if (!a.budget.empty()) {
+        budget = naming_option("--budget", [&] { return pipeline::parse_duration_seconds(a.budget); });
+        if (a.frames != 1) throw Error("--budget renders one frame: it cannot be given with --frames");
+    }
     const pipeline::ThreadLimit threads(a.threads);
 
     std::optional<TransferFunction> tf;
@@ -122,7 +129,11 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     session.renderer();  // walls and the field's values checked before the decimation's work
 
     std::optional<pipeline::Level> level;
-    if (!level_request.strategy.empty()) {
+    std::vector<pipeline::Level> ladder;
+    if (budget) {
+        ladder = pipeline::budget_ladder(session.decimation(), level_request,
+                                         tf ? control_point_values(*tf) : std::vector<double>{});
+    } else if (!level_request.strategy.empty()) {
         level = session.decimate(level_request, tf ? control_point_values(*tf) : std::vector<double>{}, true);
         session.show(*level);
     }
@@ -150,13 +161,20 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     request.orbit = a.orbit;
     request.keep_xray = !a.out.empty();
 
-    Progress progress("rendering frame", static_cast<std::size_t>(a.frames));
-    const pipeline::RenderResult result = session.render(
-        request,
-        [&](int f, const Image& image) {
-            if (!a.out.empty()) write_png(frame_path(a.out, f, a.frames), image);
-        },
-        [&](std::size_t done, std::size_t) { progress.step(done); });
+    const auto write_frame = [&](int f, const Image& image) {
+        if (!a.out.empty()) write_png(frame_path(a.out, f, a.frames), image);
+    };
+    std::optional<pipeline::BudgetRender> budgeted;
+    pipeline::RenderResult result;
+    if (budget) {
+        budgeted = pipeline::render_within_budget(session, request, ladder, *budget, write_frame);
+        result = budgeted->result;
+        request.width = std::max(1, static_cast<int>(std::lround(width * budgeted->choice.scale)));
+        request.height = std::max(1, static_cast<int>(std::lround(height * budgeted->choice.scale)));
+    } else {
+        Progress progress("rendering frame", static_cast<std::size_t>(a.frames));
+        result = session.render(request, write_frame, [&](std::size_t done, std::size_t) { progress.step(done); });
+    }
     for (std::size_t f = 0; f < result.xray.size(); ++f)
         write_xray(frame_path(a.out, static_cast<int>(f), a.frames), result.xray[f], result.xray_normalisation, a.bits);
 
@@ -164,6 +182,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
         nlohmann::json j = pipeline::render_report(session, request, result, level ? &level_request : nullptr,
                                                    level ? &*level : nullptr, load_seconds);
         if (!a.out.empty()) j["out"] = a.out;
+        if (budgeted) j["budget"] = pipeline::budget_report(*budgeted, ladder, *budget);
         std::cout << j.dump(2) << "\n";
         return;
     }
@@ -178,8 +197,14 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     if (tf)
         for (const auto& n : tf->notes()) std::printf("transfer function: %s\n", n.c_str());
     if (level) std::printf("decimation %s: %.1f%% of faces removed\n", level_request.strategy.c_str(), 100.0 * level->decimation());
+    if (budgeted)
+        std::printf("budget %.1f ms: level %zu of %zu (%.1f%% of faces removed) at %.0f%% resolution, predicted %.1f ms, "
+                    "measured %.1f ms\n",
+                    1e3 * *budget, budgeted->choice.level, ladder.size(), 100.0 * budgeted->decimation,
+                    100.0 * budgeted->choice.scale, 1e3 * budgeted->choice.predicted_seconds,
+                    1e3 * result.frames.front().total_seconds);
     const FrameStats& st = result.frames.front();
-    std::printf("%d x %d, %d frame%s: median %.2f ms a frame (setup %.2f ms)\n", width, height, a.frames,
+    std::printf("%d x %d, %d frame%s: median %.2f ms a frame (setup %.2f ms)\n", request.width, request.height, a.frames,
                 a.frames > 1 ? "s" : "", 1e3 * result.median_frame_seconds(), 1e3 * renderer.setup_seconds());
     std::printf("faces %zu: drawn %zu, culled empty %zu, inactive %zu, behind %zu, outside %zu, no pixel centre %zu\n",
                 st.faces, st.faces_drawn, st.culled_empty, st.culled_inactive, st.culled_behind, st.culled_outside,
@@ -232,6 +257,9 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::PositiveNumber);
     cmd->add_option("--out", a->out, "Image file (.png; x-ray also .pfm); frames get _000, _001, ...");
     cmd->add_flag("--json", a->json, "Print one JSON object with timings and statistics");
+    cmd->add_option("--budget", a->budget,
+                    "Frame time (e.g. 30ms): render the finest level (of --decimate's, then coarser ones) and "
+                    "resolution predicted to fit, from probe frames");
     auto* d = cmd->add_option_group("Decimation", "Decimate before rendering (polyvol decimate's strategies)");
     d->add_option("--decimate", a->decimate.strategy, "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user")
         ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user"}));

@@ -8,6 +8,7 @@ add_library(polyvol_pipeline
   src/metric.cpp
   src/sweep.cpp
   src/session.cpp
+  src/budget.cpp
   src/report.cpp)
 add_library(polyvol::pipeline ALIAS polyvol_pipeline)
 target_include_directories(polyvol_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

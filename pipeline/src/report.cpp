@@ -288,4 +288,23 @@ json sweep_report(Session& session, const SweepTiming& timing, const MetricReque
                 {"rows", jr}};
 }
 
+nlohmann::json budget_report(const BudgetRender& render, std::span<const Level> ladder, double budget_seconds) {
+    nlohmann::json levels = nlohmann::json::array();
+    for (const Level& l : ladder) levels.push_back({{"decimation", l.decimation()}, {"faces_kept", l.faces_kept()}});
+    nlohmann::json probes = nlohmann::json::array();
+    for (const BudgetProbe& p : render.probes)
+        probes.push_back({{"level", p.level}, {"scale", p.scale}, {"seconds", p.seconds}});
+    const auto& c = render.coefficients;
+    return {{"budget_seconds", budget_seconds},
+            {"ladder", levels},
+            {"probes", probes},
+            {"level", render.choice.level},
+            {"decimation", render.decimation},
+            {"scale", render.choice.scale},
+            {"fits", render.choice.fits},
+            {"predicted_seconds", render.choice.predicted_seconds},
+            {"measured_seconds", render.result.frames.empty() ? 0.0 : render.result.frames.front().total_seconds},
+            {"cost_model_seconds", {{"per_face", c[0]}, {"per_fragment", c[1]}, {"per_frame", c[2]}}}};
+}
+
 }  // namespace polyvol::pipeline

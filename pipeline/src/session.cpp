@@ -6,7 +6,11 @@
 namespace polyvol::pipeline {
 
 Session::Session(Scene scene, SessionSetup setup)
-    : scene_(std::make_unique<Scene>(std::move(scene))), setup_(std::move(setup)) {}
+    : scene_(std::make_shared<Scene>(std::move(scene))), setup_(std::move(setup)) {}
+
+Session::Session(std::shared_ptr<Scene> scene, SessionSetup setup) : scene_(std::move(scene)), setup_(std::move(setup)) {
+    if (!scene_) throw Error("a session needs a scene");
+}
 
 Session::~Session() = default;
 

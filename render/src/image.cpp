@@ -16,13 +16,25 @@ double xray_normalisation(std::span<const XrayImage> images) {
     return m > 0.0 ? m : 1.0;
 }
 
-void write_png(const std::string& path, const Image& image) {
+std::vector<std::uint8_t> to_rgb8(const Image& image) {
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(image.width) * image.height * 3);
     for (std::size_t i = 0, n = bytes.size() / 3; i < n; ++i)
         for (std::size_t c = 0; c < 3; ++c)
             bytes[3 * i + c] = static_cast<std::uint8_t>(
                 std::lround(std::clamp(image.rgba[4 * i + c], 0.0f, 1.0f) * 255.0f));
-    write_png(path, image.width, image.height, 3, bytes, 8);
+    return bytes;
+}
+
+std::vector<std::uint8_t> to_grey8(const XrayImage& image, double normalisation) {
+    const double inv = normalisation > 0.0 ? 1.0 / normalisation : 1.0;
+    std::vector<std::uint8_t> v(image.value.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v[i] = static_cast<std::uint8_t>(std::lround(std::clamp(image.value[i] * inv, 0.0, 1.0) * 255.0));
+    return v;
+}
+
+void write_png(const std::string& path, const Image& image) {
+    write_png(path, image.width, image.height, 3, to_rgb8(image), 8);
 }
 
 void write_xray(const std::string& path, const XrayImage& image, double normalisation,
@@ -44,10 +56,7 @@ void write_xray(const std::string& path, const XrayImage& image, double normalis
         return;
     }
     if (bit_depth != 8) throw Error("x-ray bit depth must be 8 or 16", path);
-    std::vector<std::uint8_t> v(n);
-    for (std::size_t i = 0; i < n; ++i)
-        v[i] = static_cast<std::uint8_t>(std::lround(std::clamp(image.value[i] * inv, 0.0, 1.0) * 255.0));
-    write_png(path, image.width, image.height, 1, v, 8);
+    write_png(path, image.width, image.height, 1, to_grey8(image, normalisation), 8);
 }
 
 double rms_difference(const Image& a, const Image& b) {

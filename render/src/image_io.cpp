@@ -25,9 +25,15 @@ void png_error_handler(png_structp png, png_const_charp message) {
 }
 void png_warning_handler(png_structp, png_const_charp) {}
 
+void png_append(png_structp png, png_bytep data, png_size_t length) {
+    auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
+    out->insert(out->end(), data, data + length);
+}
+void png_flush(png_structp) {}
+
 /// Runs libpng in a function of its own: setjmp must not share a frame with C++ objects
 /// whose destructors would be skipped by the longjmp.
-bool png_encode(std::FILE* f, int width, int height, int color_type, int bit_depth,
+bool png_encode(std::vector<std::uint8_t>* out, int width, int height, int color_type, int bit_depth,
                 png_bytep* rows, PngWriteContext* ctx) {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, ctx, png_error_handler,
                                               png_warning_handler);
@@ -41,7 +47,7 @@ bool png_encode(std::FILE* f, int width, int height, int color_type, int bit_dep
         png_destroy_write_struct(&png, &info);
         return false;
     }
-    png_init_io(png, f);
+    png_set_write_fn(png, out, png_append, png_flush);
     png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
                  bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
@@ -56,8 +62,8 @@ bool png_encode(std::FILE* f, int width, int height, int color_type, int bit_dep
 
 }  // namespace
 
-void write_png(const std::string& path, int width, int height, int channels,
-               std::span<const std::uint8_t> data, int bit_depth) {
+std::vector<std::uint8_t> encode_png(int width, int height, int channels, std::span<const std::uint8_t> data,
+                                     int bit_depth, const std::string& path) {
     if (width <= 0 || height <= 0) throw Error("PNG size must be positive", path);
     if (channels < 1 || channels > 4) throw Error("PNG channels must be 1 to 4", path);
     if (bit_depth != 8 && bit_depth != 16) throw Error("PNG bit depth must be 8 or 16", path);
@@ -72,11 +78,19 @@ void write_png(const std::string& path, int width, int height, int channels,
     std::vector<png_bytep> rows(static_cast<std::size_t>(height));
     for (std::size_t y = 0; y < rows.size(); ++y)
         rows[y] = const_cast<png_bytep>(data.data() + y * row_bytes);
+    std::vector<std::uint8_t> out;
+    out.reserve(data.size() / 2 + 1024);
+    PngWriteContext ctx;
+    if (!png_encode(&out, width, height, color_types[channels - 1], bit_depth, rows.data(), &ctx))
+        throw Error("PNG encoding failed: " + (ctx.error.empty() ? std::string("libpng") : ctx.error), path);
+    return out;
+}
+
+void write_png(const std::string& path, int width, int height, int channels,
+               std::span<const std::uint8_t> data, int bit_depth) {
+    const std::vector<std::uint8_t> png = encode_png(width, height, channels, data, bit_depth, path);
     write_file_atomically(path, [&](std::FILE* f) {
-        PngWriteContext ctx;
-        if (!png_encode(f, width, height, color_types[channels - 1], bit_depth, rows.data(), &ctx))
-            throw Error("PNG encoding failed: " + (ctx.error.empty() ? std::string("libpng") : ctx.error),
-                        path);
+        if (std::fwrite(png.data(), 1, png.size(), f) != png.size()) throw Error("write failed", path);
     });
 }
 

@@ -310,6 +310,10 @@ struct SessionSetup {
 class Session {
 public:
     Session(Scene scene, SessionSetup setup);
+    /// A session over a scene shared with other sessions (the web viewer's tabs: each has its
+    /// own field, levels and renderer). Building a level's neighbour lists writes to the
+    /// scene's grids: callers that decimate from several threads serialise decimate().
+    Session(std::shared_ptr<Scene> scene, SessionSetup setup);
     ~Session();
     Session(const Session&) = delete;
     Session& operator=(const Session&) = delete;
@@ -348,7 +352,7 @@ public:
 private:
     void prepare_metric(const MetricRequest& request);
 
-    std::unique_ptr<Scene> scene_;  // on the heap: the decimation and renderer point into it
+    std::shared_ptr<Scene> scene_;  // on the heap: the decimation and renderer point into it
     SessionSetup setup_;
     std::unique_ptr<PreparedDecimation> decimation_;
     std::unique_ptr<Renderer> renderer_;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "polyvol/pipeline.hpp"
+#include "polyvol/pipeline/budget.hpp"
 
 namespace polyvol::pipeline {
 
@@ -40,6 +41,10 @@ nlohmann::json error_report(Session& session, const LevelRequest& request, const
 /// polyvol bench --json: the sweep's rows and how it was measured.
 nlohmann::json sweep_report(Session& session, const SweepTiming& timing, const MetricRequest& metric,
                             std::span<const SweepRow> rows);
+
+/// render --budget's choice: the ladder (decimation and faces kept a level), the probe
+/// frames, the chosen level and resolution, predicted and measured times, the cost model.
+nlohmann::json budget_report(const BudgetRender& render, std::span<const Level> ladder, double budget_seconds);
 
 /// PSNR as JSON: null when infinite.
 nlohmann::json psnr_json(double psnr);

@@ -42,6 +42,10 @@ struct XrayImage {
 /// value is 0), so that value / normalisation is in [0, 1] in every image of the set.
 double xray_normalisation(std::span<const XrayImage> images);
 
+/// The 8-bit RGB samples write_png() stores: rgb clamped to [0, 1], times 255, rounded.
+std::vector<std::uint8_t> to_rgb8(const Image& image);
+/// The 8-bit grey samples write_xray() stores: value / normalisation clamped to [0, 1].
+std::vector<std::uint8_t> to_grey8(const XrayImage& image, double normalisation);
 /// Writes a colour image as an 8-bit RGB PNG (rgb clamped to [0, 1], no gamma).
 void write_png(const std::string& path, const Image& image);
 /// Writes value / normalisation as a grey PNG of bit_depth 8 or 16, or, for a path ending

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace polyvol {
 
@@ -15,6 +16,10 @@ namespace polyvol {
 /// bytes); data.size() must be width * height * channels * bit_depth / 8.
 void write_png(const std::string& path, int width, int height, int channels,
                std::span<const std::uint8_t> data, int bit_depth = 8);
+/// The PNG file write_png() writes, in memory (for a network front end). `path` only names
+/// the output in messages.
+std::vector<std::uint8_t> encode_png(int width, int height, int channels, std::span<const std::uint8_t> data,
+                                     int bit_depth = 8, const std::string& path = "PNG image");
 
 /// Writes a portable float map (".pfm": grey "Pf" for channels 1, colour "PF" for 3), the
 /// float output of x-ray images. data: height rows of width x channels floats, top row first.
