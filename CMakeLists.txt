@@ -45,6 +45,7 @@ add_subdirectory(convert)
 add_subdirectory(render)
 add_subdirectory(decimate)
 add_subdirectory(pipeline)
+add_subdirectory(viewer)
 
 add_subdirectory(cli)
 if(POLYVOL_BUILD_FUZZ)

@@ -13,8 +13,9 @@ add_executable(polyvol
   cmd_decimate.cpp
   cmd_render.cpp
   cmd_error.cpp
-  cmd_bench.cpp)
-target_link_libraries(polyvol PRIVATE polyvol::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json polyvol_warnings)
+  cmd_bench.cpp
+  cmd_serve.cpp)
+target_link_libraries(polyvol PRIVATE polyvol::pipeline polyvol::viewer CLI11::CLI11 nlohmann_json::nlohmann_json polyvol_warnings)
 if(TARGET polyvol-tetgen)
   add_dependencies(polyvol polyvol-tetgen)  # built beside polyvol, where it is looked for first
 endif()

@@ -129,7 +129,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     session.renderer();  // walls and the field's values checked before the decimation's work
 
     std::optional<pipeline::Level> level;
-    std::vector<pipeline::Level> ladder;
+    pipeline::BudgetLadder ladder;
     if (budget) {
         ladder = pipeline::budget_ladder(session.decimation(), level_request,
                                          tf ? control_point_values(*tf) : std::vector<double>{});
@@ -167,7 +167,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     std::optional<pipeline::BudgetRender> budgeted;
     pipeline::RenderResult result;
     if (budget) {
-        budgeted = pipeline::render_within_budget(session, request, ladder, *budget, write_frame);
+        budgeted = pipeline::render_within_budget(session, request, ladder.levels, *budget, write_frame);
         result = budgeted->result;
         request.width = std::max(1, static_cast<int>(std::lround(width * budgeted->choice.scale)));
         request.height = std::max(1, static_cast<int>(std::lround(height * budgeted->choice.scale)));
@@ -182,7 +182,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
         nlohmann::json j = pipeline::render_report(session, request, result, level ? &level_request : nullptr,
                                                    level ? &*level : nullptr, load_seconds);
         if (!a.out.empty()) j["out"] = a.out;
-        if (budgeted) j["budget"] = pipeline::budget_report(*budgeted, ladder, *budget);
+        if (budgeted) j["budget"] = pipeline::budget_report(*budgeted, ladder.levels, *budget);
         std::cout << j.dump(2) << "\n";
         return;
     }
@@ -200,7 +200,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     if (budgeted)
         std::printf("budget %.1f ms: level %zu of %zu (%.1f%% of faces removed) at %.0f%% resolution, predicted %.1f ms, "
                     "measured %.1f ms\n",
-                    1e3 * *budget, budgeted->choice.level, ladder.size(), 100.0 * budgeted->decimation,
+                    1e3 * *budget, budgeted->choice.level, ladder.levels.size(), 100.0 * budgeted->decimation,
                     100.0 * budgeted->choice.scale, 1e3 * budgeted->choice.predicted_seconds,
                     1e3 * result.frames.front().total_seconds);
     const FrameStats& st = result.frames.front();

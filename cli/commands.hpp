@@ -13,5 +13,6 @@ void add_render_command(CLI::App& app);
 void add_error_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_tetrahedralize_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
 
 }  // namespace polyvol::cli

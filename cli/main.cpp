@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
     polyvol::cli::add_error_command(app);
     polyvol::cli::add_bench_command(app);
     polyvol::cli::add_tetrahedralize_command(app);
+    polyvol::cli::add_serve_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -165,9 +165,9 @@ double parse_duration_seconds(const std::string& text) {
     return seconds;
 }
 
-std::vector<Level> budget_ladder(PreparedDecimation& prepared, const LevelRequest& finest,
-                                 std::span<const double> tf_points) {
-    std::vector<Level> ladder;
+BudgetLadder budget_ladder(PreparedDecimation& prepared, const LevelRequest& finest,
+                           std::span<const double> tf_points) {
+    BudgetLadder ladder;
     if (finest.strategy.empty()) {
         Level all;
         for (const Grid& g : prepared.scene().grids()) {
@@ -178,20 +178,24 @@ std::vector<Level> budget_ladder(PreparedDecimation& prepared, const LevelReques
             m.faces_kept = m.face_active.size();
             all.masks.push_back(std::move(m));
         }
-        ladder.push_back(std::move(all));
+        ladder.levels.push_back(std::move(all));
     } else {
-        ladder.push_back(prepared.level(finest, tf_points));
+        ladder.levels.push_back(prepared.level(finest, tf_points));
     }
+    ladder.requests.push_back(finest);
     static constexpr const char* counted[] = {"uniform-range", "uniform-histogram", "curvature", "features"};
     const bool is_counted = std::find(std::begin(counted), std::end(counted), finest.strategy) != std::end(counted);
     LevelRequest coarse;
     coarse.strategy = is_counted ? finest.strategy : "features";
     coarse.keep = finest.keep;
     for (const double target : ladder_targets) {
-        if (target <= ladder.back().decimation() + 0.05) continue;
+        if (target <= ladder.levels.back().decimation() + 0.05) continue;
         coarse.target = target;
         Level l = prepared.level(coarse, tf_points);
-        if (l.faces_kept() < ladder.back().faces_kept()) ladder.push_back(std::move(l));
+        if (l.faces_kept() < ladder.levels.back().faces_kept()) {
+            ladder.levels.push_back(std::move(l));
+            ladder.requests.push_back(coarse);
+        }
     }
     return ladder;
 }

@@ -93,8 +93,12 @@ inline constexpr std::array<double, 5> ladder_targets{0.5, 0.7, 0.85, 0.93, 0.97
 /// A budget's ladder: `finest` (no decimation when its strategy is empty), then the levels
 /// of ladder_targets that remove more, by finest's strategy when it has an N (else features)
 /// and with its importance regions.
-std::vector<Level> budget_ladder(PreparedDecimation& prepared, const LevelRequest& finest,
-                                 std::span<const double> tf_points = {});
+struct BudgetLadder {
+    std::vector<Level> levels;
+    std::vector<LevelRequest> requests;  ///< what gave each level (strategy "" for none)
+};
+BudgetLadder budget_ladder(PreparedDecimation& prepared, const LevelRequest& finest,
+                           std::span<const double> tf_points = {});
 std::vector<std::size_t> faces_kept(std::span<const Level> ladder);
 
 struct BudgetProbe {
