@@ -506,6 +506,7 @@ void ViewTab::apply_settings(const json& body, std::optional<std::int64_t>) {
     }
     const Settings old = settings_;
     settings_ = std::move(s);
+    ++settings_version_;
     try {
         if (new_session) {
             rebuild_session();
@@ -647,6 +648,7 @@ void ViewTab::render_view(const ViewRequest& view, bool still, const char* purpo
     const pipeline::Level& level = ladder_.levels[choice.level];
     json header{{"type", "frame"},
                 {"purpose", purpose},
+                {"settings", settings_version_},
                 {"id", view.id},
                 {"format", png ? "png" : "jpeg"},
                 {"still", still},
@@ -745,7 +747,8 @@ json ViewTab::state_json() const {
     const pipeline::Level& finest = ladder_.levels.front();
     json level{{"decimation", finest.decimation()}, {"faces", finest.faces()}, {"faces_kept", finest.faces_kept()},
                {"boundaries", finest.boundaries}, {"n", finest.n ? json(*finest.n) : json(nullptr)}};
-    return {{"field", settings_.field},
+    return {{"version", settings_version_},
+            {"field", settings_.field},
             {"xray", settings_.xray},
             {"xray_range", settings_.xray_range ? json(*settings_.xray_range) : json(nullptr)},
             {"overlap", pipeline::overlap_rule_name(settings_.overlap)},

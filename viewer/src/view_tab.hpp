@@ -117,6 +117,7 @@ private:
 
     // Render thread side.
     Settings settings_;
+    std::int64_t settings_version_ = 0;  ///< counts settings applied; frames and states carry it
     std::unique_ptr<pipeline::Session> session_;
     std::optional<TransferFunction> tf_;
     pipeline::BudgetLadder ladder_;
