@@ -87,6 +87,29 @@ endif()
 
 # The pipeline library (what every front end calls), without the command line.
 polyvol_add_test(test_pipeline test_pipeline.cpp LIBS polyvol::pipeline)
+polyvol_add_test(test_pipeline_budget test_pipeline_budget.cpp LIBS polyvol::pipeline)
+
+# The web viewer: its protocol through a WebSocket client, and the page in a real browser.
+polyvol_add_test(test_viewer_protocol test_viewer_protocol.cpp LIBS polyvol::viewer nlohmann_json::nlohmann_json)
+# POLYVOL_BROWSER_TESTS (on in scripts/dev.sh) requires Chromium, ChromeDriver and Selenium;
+# without it the browser test is left out and CMake says so.
+option(POLYVOL_BROWSER_TESTS "Run the viewer's test in headless Chromium (needs chromium, chromium-driver, python3-selenium, python3-pil)" OFF)
+if(POLYVOL_BROWSER_TESTS)
+  find_program(POLYVOL_CHROMIUM chromium REQUIRED)
+  find_program(POLYVOL_CHROMEDRIVER chromedriver REQUIRED)
+  find_program(POLYVOL_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+  execute_process(COMMAND ${POLYVOL_DEBIAN_PYTHON} -c "import selenium, PIL, numpy" RESULT_VARIABLE have_selenium)
+  if(NOT have_selenium EQUAL 0)
+    message(FATAL_ERROR "POLYVOL_BROWSER_TESTS needs python3-selenium, python3-pil and python3-numpy for ${POLYVOL_DEBIAN_PYTHON}")
+  endif()
+  add_test(NAME viewer_in_browser
+           COMMAND ${POLYVOL_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_viewer.py
+                   --polyvol $<TARGET_FILE:polyvol> --data ${PROJECT_SOURCE_DIR}/examples/data
+                   --out ${CMAKE_BINARY_DIR}/browser --chromium ${POLYVOL_CHROMIUM} --chromedriver ${POLYVOL_CHROMEDRIVER})
+  set_tests_properties(viewer_in_browser PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+else()
+  message(STATUS "polyvol: the viewer's browser test is off (-DPOLYVOL_BROWSER_TESTS=ON runs it)")
+endif()
 
 # The command line, end to end.
 polyvol_add_test(test_cli test_cli.cpp CLI)

@@ -24,6 +24,7 @@ add_library(polyvol_viewer
   src/server.cpp
   src/view_tab.cpp
   src/encode.cpp
+  src/client.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
 add_library(polyvol::viewer ALIAS polyvol_viewer)
 target_include_directories(polyvol_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
