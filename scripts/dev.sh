@@ -17,6 +17,8 @@ packages=(
   libglm-dev libopenmesh-dev libtet1.5-dev zlib1g-dev libpng-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev libexpat1-dev libdeflate-dev
   libgtest-dev libbenchmark-dev
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib python3-vtk9
+  libboost1.81-dev libturbojpeg0-dev chromium chromium-driver python3-selenium python3-pil
 )
 
 missing=()
@@ -31,7 +33,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+# The viewer's browser test (headless Chromium) runs in the Release pass.
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPOLYVOL_BROWSER_TESTS=ON
 cmake --build "$build" --parallel "$(nproc)"
 
 case "$mode" in
