@@ -15,3 +15,7 @@ target_compile_definitions(bench_render PRIVATE POLYVOL_DATA_DIR="${PROJECT_SOUR
 add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE polyvol::pipeline benchmark::benchmark polyvol_warnings)
 target_compile_definitions(bench_pipeline PRIVATE POLYVOL_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+
+# The web viewer end to end (camera message to frame received), not a Google Benchmark.
+add_executable(bench_viewer bench_viewer.cpp)
+target_link_libraries(bench_viewer PRIVATE polyvol::viewer nlohmann_json::nlohmann_json polyvol_warnings)

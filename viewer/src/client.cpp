@@ -23,6 +23,11 @@ struct Client::Impl {
     net::io_context ioc;
     websocket::stream<beast::tcp_stream> ws{ioc};
     beast::flat_buffer buffer;
+    // One read stays outstanding across receive() calls that time out: cancelling it would
+    // leave the WebSocket unusable.
+    bool reading = false;
+    bool read_done = false;
+    beast::error_code read_error;
 };
 
 Client::Client(const std::string& host, unsigned short port, const std::string& token) : impl_(std::make_unique<Impl>()) {
@@ -48,26 +53,24 @@ void Client::send_binary(const std::string& data) {
 }
 
 std::optional<Received> Client::receive(std::chrono::milliseconds timeout) {
-    beast::error_code result = net::error::would_block;
-    bool done = false;
-    impl_->buffer.consume(impl_->buffer.size());
-    impl_->ws.async_read(impl_->buffer, [&](beast::error_code ec, std::size_t) {
-        result = ec;
-        done = true;
-    });
-    impl_->ioc.restart();
-    impl_->ioc.run_for(timeout);
-    if (!done) {
-        // Timed out: cancel the read and let its handler run.
-        beast::get_lowest_layer(impl_->ws).cancel();
-        impl_->ioc.restart();
-        impl_->ioc.run();
-        return std::nullopt;
+    Impl& m = *impl_;
+    if (!m.reading) {
+        m.buffer.consume(m.buffer.size());
+        m.reading = true;
+        m.read_done = false;
+        m.ws.async_read(m.buffer, [&m](beast::error_code ec, std::size_t) {
+            m.read_error = ec;
+            m.read_done = true;
+        });
     }
-    if (result) return std::nullopt;
+    m.ioc.restart();
+    m.ioc.run_for(timeout);
+    if (!m.read_done) return std::nullopt;  // still reading; the next call goes on
+    m.reading = false;
+    if (m.read_error) return std::nullopt;
     Received r;
-    r.binary = impl_->ws.got_binary();
-    const auto data = impl_->buffer.cdata();
+    r.binary = m.ws.got_binary();
+    const auto data = m.buffer.cdata();
     const std::string bytes(static_cast<const char*>(data.data()), data.size());
     if (!r.binary) {
         r.text = bytes;
