@@ -3,7 +3,7 @@
 // real WebSocket, with the server in this process on its own threads.
 //
 //   bench_viewer SPEC... [--tf F] [--size 800] [--budget-ms 50] [--drag-frames 120]
-//                        [--still-frames 15] [--send-hz 60] [--json]
+//                        [--still-frames 15] [--send-hz 60] [--no-budget] [--json]
 //
 // Three phases on one tab: still views with no budget (each a full-quality PNG: the time a
 // user waits without a budget); a drag, camera messages sent at --send-hz turning the view
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     std::string tf;
     int size = 800, drag_frames = 120, still_frames = 15;
     double budget_ms = 50, send_hz = 60;
-    bool as_json = false;
+    bool as_json = false, budget = true;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         const auto next = [&] {
@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
         else if (a == "--still-frames") still_frames = std::stoi(next());
         else if (a == "--send-hz") send_hz = std::stod(next());
         else if (a == "--json") as_json = true;
+        else if (a == "--no-budget") budget = false;
         else specs.push_back(a);
     }
     if (specs.empty()) {
@@ -124,7 +125,13 @@ int main(int argc, char** argv) {
             if (k > 0) still.push_back(ms_since(t));  // the first warms the buffers
         }
 
-        // 2. A drag: camera messages at send_hz, frames read between sends.
+        // 2. A drag: camera messages at send_hz, frames read between sends; with --no-budget
+        //    every moving frame is the user's level at full size (still JPEG).
+        if (!budget) {
+            client.send_json({{"type", "settings"}, {"budget", false}});
+            if (!client.receive_type("state", std::chrono::minutes(5))) throw Error("no state after turning the budget off");
+            if (!client.receive_type("frame", std::chrono::minutes(5))) throw Error("no redraw after turning the budget off");
+        }
         std::map<std::int64_t, Clock::time_point> sent;
         std::vector<double> drag;
         std::map<std::string, int> chosen;
@@ -177,6 +184,7 @@ int main(int argc, char** argv) {
         json out{{"specs", specs},
                  {"size", size},
                  {"budget_ms", budget_ms},
+                 {"budget", budget},
                  {"send_hz", send_hz},
                  {"still_no_budget", summary(still)},
                  {"drag", summary(drag)},
@@ -194,7 +202,8 @@ int main(int argc, char** argv) {
             std::printf("%s\n", out.dump(2).c_str());
             return 0;
         }
-        std::printf("%dx%d, budget %.0f ms, camera messages at %.0f Hz\n", size, size, budget_ms, send_hz);
+        if (budget) std::printf("%dx%d, budget %.0f ms, camera messages at %.0f Hz\n", size, size, budget_ms, send_hz);
+        else std::printf("%dx%d, no budget, camera messages at %.0f Hz\n", size, size, send_hz);
         std::printf("still, no budget: median %.1f ms, p95 %.1f ms (camera message to PNG frame received)\n",
                     out["still_no_budget"]["median_ms"].get<double>(), out["still_no_budget"]["p95_ms"].get<double>());
         std::printf("drag: %zu of %d frames drawn, %zu dropped as stale; latency median %.1f ms, p95 %.1f ms; "

@@ -140,3 +140,45 @@ TEST(CliRender, NearPlaneClipsInsideTheVolume) {
 
     EXPECT_EQ(run_cli(common + " --near -1").code, 2);
 }
+
+// render --budget: probe frames, then the finest level and resolution predicted to fit.
+TEST(CliRender, BudgetPicksTheFinestLevelThatFitsAndSaysSo) {
+    const std::string base = "render " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") + " --size 200x160 --json";
+    // A minute fits anything: the user's level (here features N=4) at full size.
+    const auto loose = run_cli(base + " --decimate features --buckets 4 --budget 60s");
+    ASSERT_EQ(loose.code, 0) << loose.err;
+    const auto j = nlohmann::json::parse(loose.out);
+    const auto& b = j["budget"];
+    EXPECT_EQ(b["level"], 0);
+    EXPECT_EQ(b["scale"], 1.0);
+    EXPECT_EQ(b["fits"], true);
+    EXPECT_EQ(b["budget_seconds"], 60.0);
+    EXPECT_EQ(b["probes"].size(), 4u);
+    EXPECT_EQ(j["width"], 200);
+    const auto& ladder = b["ladder"];
+    ASSERT_GE(ladder.size(), 2u);
+    EXPECT_NEAR(ladder[0]["decimation"].get<double>(), 0.6232, 1e-3);  // features N=4, as decimate gives
+    for (std::size_t l = 1; l < ladder.size(); ++l)
+        EXPECT_LT(ladder[l]["faces_kept"].get<double>(), ladder[l - 1]["faces_kept"].get<double>());
+    EXPECT_EQ(b["decimation"], ladder[0]["decimation"]);
+    // A microsecond fits nothing: the coarsest level at the smallest scale, and says so.
+    const auto tight = run_cli(base + " --budget 0.001ms");
+    ASSERT_EQ(tight.code, 0) << tight.err;
+    const auto t = nlohmann::json::parse(tight.out);
+    EXPECT_EQ(t["budget"]["fits"], false);
+    EXPECT_EQ(t["budget"]["level"].get<std::size_t>() + 1, t["budget"]["ladder"].size());
+    EXPECT_EQ(t["budget"]["scale"], 0.25);
+    EXPECT_EQ(t["width"], 50);
+    EXPECT_EQ(t["height"], 40);
+    EXPECT_EQ(t["budget"]["ladder"][0]["decimation"], 0.0);  // no --decimate: the finest is everything
+}
+
+TEST(CliRender, BudgetRefusesWhatItCannotDo) {
+    const std::string base = "render " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") + " --size 32x32 --json";
+    const auto word = run_cli(base + " --budget fast");
+    EXPECT_EQ(word.code, 2);
+    EXPECT_NE(word.err.find("--budget: 'fast' is not a time (say 30ms or 0.03s)"), std::string::npos) << word.err;
+    const auto frames = run_cli(base + " --budget 30ms --frames 3");
+    EXPECT_EQ(frames.code, 2);
+    EXPECT_NE(frames.err.find("--budget renders one frame"), std::string::npos) << frames.err;
+}
