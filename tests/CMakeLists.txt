@@ -135,3 +135,6 @@ target_compile_definitions(test_fuzz_regressions PRIVATE POLYVOL_FUZZ_CRASHES="$
 polyvol_add_test(test_mutants_decimate test_mutants_decimate.cpp LIBS ${decimate})
 # Issue 20: the mistakes planted by hand that the suite missed (PNG decoded by libpng here).
 polyvol_add_test(test_mutants_planted test_mutants_planted.cpp render_reference.cpp LIBS polyvol::pipeline PNG::PNG CLI)
+# The README's headline figures, recomputed by the command.
+polyvol_add_test(test_readme_figures test_readme_figures.cpp CLI)
+target_compile_definitions(test_readme_figures PRIVATE POLYVOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
