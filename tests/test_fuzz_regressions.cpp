@@ -112,7 +112,7 @@ void read_like_target(const std::string& target, const std::string& bytes) {
 TEST(FuzzRegressions, EveryKeptInputIsRejectedWithAnError) {
     const fs::path root = POLYVOL_FUZZ_CRASHES;
     std::size_t n = 0;
-    if (!fs::exists(root)) GTEST_SKIP() << "no " << root;
+    ASSERT_TRUE(fs::exists(root)) << "no " << root << ": the repository ships it";
     for (const auto& target : fs::directory_iterator(root)) {
         // open/: found and not fixed yet (see BENCHMARKS.md, Fuzzing); replaying them would hang.
         if (!target.is_directory() || target.path().filename() == "open") continue;

@@ -84,12 +84,8 @@ TEST(RenderOverlap, PriorityPicksTheGridAndChecksItsList) {
 TEST(RenderOverlap, MultiGridPlot3dSample) {
     const std::string dir = POLYVOL_DATA_DIR;
     const std::string spec = dir + "/multi-bin.xyz+" + dir + "/multi-bin.q";
-    Scene scene;
-    try {
-        scene = load_scene(std::span<const std::string>(&spec, 1));
-    } catch (const Error& e) {
-        GTEST_SKIP() << "PLOT3D reader not available yet: " << e.what();
-    }
+    // Bundled data: failing to load it is a failure, not a skip.
+    const Scene scene = load_scene(std::span<const std::string>(&spec, 1));
     ASSERT_EQ(scene.size(), 2u);
     Renderer r(scene, {});
     Bounds b = scene.grids()[0].bounds();
