@@ -397,3 +397,46 @@ TEST(Planted, RenderOverlapAndBackgroundAct) {
     EXPECT_EQ(px[2], 153);
     for (const auto& p : {out, png, a, c}) std::filesystem::remove(p);
 }
+
+// Seen by reading: nothing checked that empty-space flags follow the transfer function.
+TEST(Planted, EmptySpaceSkippingFollowsTheTransferFunction) {
+    Scene scene;
+    scene.add(test::make_block({6, 6, 6}, {0, 0, 0}, {1, 1, 1}, 0.1, [](const glm::dvec3& p) { return p.x; }));
+    // First opaque only where x > 0.5, then only where x < 0.5: faces skipped as empty
+    // under the first must be drawn under the second.
+    const TransferFunction right("density", {{0.0, {1, 0, 0}}, {1.0, {0, 1, 0}}}, {{0.0, 0.0}, {0.55, 0.0}, {0.6, 3.0}});
+    const TransferFunction left("density", {{0.0, {1, 0, 0}}, {1.0, {0, 1, 0}}}, {{0.4, 3.0}, {0.45, 0.0}, {1.0, 0.0}});
+    const Camera cam = hand_camera(scene.grid_bounds(), 30, 20, 1, 40);
+    Renderer reused(scene, {});
+    Image first, second, fresh;
+    const FrameStats a = reused.render(cam, right, {}, first);
+    const FrameStats b = reused.render(cam, left, {}, second);
+    Renderer other(scene, {});
+    other.render(cam, left, {}, fresh);
+    EXPECT_GT(a.culled_empty, 0u);
+    EXPECT_GT(b.culled_empty, 0u);
+    EXPECT_EQ(second.rgba, fresh.rgba);
+    EXPECT_NE(first.rgba, second.rgba);
+}
+
+// Seen by reading: nothing checked that the CLI's histogram spans every grid of a scene.
+TEST(Planted, TheHistogramSpansEveryGrid) {
+    const std::string spec = data("multi-bin.xyz") + "+" + data("multi-bin.q");
+    const auto info = run_cli("info " + spec + " --json");
+    ASSERT_EQ(info.code, 0) << info.err;
+    double lo = 1e300, hi = -1e300;
+    const auto grids = nlohmann::json::parse(info.out)["grids"];
+    ASSERT_EQ(grids.size(), 2u);
+    for (const auto& g : grids) {
+        lo = std::min(lo, g["fields"]["density"]["min"].get<double>());
+        hi = std::max(hi, g["fields"]["density"]["max"].get<double>());
+    }
+    const auto dec = run_cli("decimate " + spec + " --strategy uniform-range --buckets 4 --json");
+    ASSERT_EQ(dec.code, 0) << dec.err;
+    const auto j = nlohmann::json::parse(dec.out);
+    EXPECT_EQ(j["range"][0].get<double>(), lo);
+    EXPECT_EQ(j["range"][1].get<double>(), hi);
+    // Uniform by range: the boundaries split [lo, hi] into four equal buckets.
+    ASSERT_EQ(j["boundaries"].size(), 3u);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(j["boundaries"][k].get<double>(), lo + (k + 1) * (hi - lo) / 4, 1e-12 * (hi - lo));
+}
