@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The fast renderer against the slow reference ray marcher (render_reference.cpp) on small
-// tetrahedral and hexahedral scenes: colour and x-ray images agree to RMS < 1e-3.
+// tetrahedral and hexahedral scenes: colour and x-ray images agree to RMS < 1e-5 for one grid
+// (measured: at most 4.3e-6), 1e-4 with IBLANK holes (1.4e-5) and 5e-4 where grids overlap (6.6e-5).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -50,7 +51,7 @@ Camera view(const Scene& s, double az, double el, int n = 48,
 double compare(const Image& fast, const Image& slow, const char* name) {
     const double rms = rms_difference(fast, slow);
     std::printf("[ rms      ] %-28s %.2e\n", name, rms);
-    if (rms >= 1e-3 && std::getenv("POLYVOL_RENDER_DUMP")) {
+    if (rms >= 1e-5 && std::getenv("POLYVOL_RENDER_DUMP")) {
         write_png(std::string("/tmp/") + name + "_fast.png", fast);
         write_png(std::string("/tmp/") + name + "_slow.png", slow);
     }
@@ -88,7 +89,7 @@ TEST(RenderReference, TetrahedralSceneColour) {
         const FrameStats st = r.render(cam, tf, exact_options(), fast);
         EXPECT_GT(st.fragments, 0u);
         const Image slow = reference_render(ref, cam, tf);
-        EXPECT_LT(compare(fast, slow, "tet colour"), 1e-3) << "az " << az << " el " << el;
+        EXPECT_LT(compare(fast, slow, "tet colour"), 1e-5) << "az " << az << " el " << el;
     }
 }
 
@@ -102,7 +103,7 @@ TEST(RenderReference, TetrahedralScenePerspective) {
     const Camera cam = view(scene, 40, 25, 48, Projection::perspective);
     Image fast;
     r.render(cam, tf, exact_options(), fast);
-    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "tet perspective"), 1e-3);
+    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "tet perspective"), 1e-5);
 }
 
 TEST(RenderReference, HexahedralSceneColourAndXray) {
@@ -118,7 +119,7 @@ TEST(RenderReference, HexahedralSceneColourAndXray) {
     const Camera cam = view(scene, 25, 30);
     Image fast;
     r.render(cam, tf, exact_options(), fast);
-    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "hex colour"), 1e-3);
+    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "hex colour"), 1e-5);
 
     const XrayRamp ramp{0.2, 0.7};
     XrayImage xf;
@@ -127,7 +128,7 @@ TEST(RenderReference, HexahedralSceneColourAndXray) {
     const XrayImage both[2] = {xf, xs};
     const double norm = xray_normalisation(both);
     EXPECT_GT(norm, 0.1);
-    EXPECT_LT(compare_xray(xf, xs, "hex x-ray"), 1e-3);
+    EXPECT_LT(compare_xray(xf, xs, "hex x-ray"), 1e-5);
 }
 
 TEST(RenderReference, TetrahedralXray) {
@@ -140,7 +141,7 @@ TEST(RenderReference, TetrahedralXray) {
     const Camera cam = view(scene, 60, -15);
     XrayImage xf;
     r.render_xray(cam, ramp, {}, xf);
-    EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, ramp), "tet x-ray"), 1e-3);
+    EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, ramp), "tet x-ray"), 1e-5);
 }
 
 TEST(RenderReference, TwoOverlappingGridsEveryRule) {
@@ -165,10 +166,10 @@ TEST(RenderReference, TwoOverlappingGridsEveryRule) {
                                    {"overlap sum colour", "overlap sum x-ray"},
                                    {"overlap priority colour", "overlap priority x-ray"}};
         const auto& name = names[static_cast<int>(rule)];
-        EXPECT_LT(compare(fast, reference_render(ref, cam, tf, ro), name[0]), 1e-3);
+        EXPECT_LT(compare(fast, reference_render(ref, cam, tf, ro), name[0]), 5e-4);
         XrayImage xf;
         r.render_xray(cam, {0.2, 0.9}, o, xf);
-        EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, {0.2, 0.9}, ro), name[1]), 1e-3);
+        EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, {0.2, 0.9}, ro), name[1]), 5e-4);
     }
 }
 
@@ -189,7 +190,7 @@ TEST(RenderReference, OpaqueWallEndsRays) {
     Image fast;
     const FrameStats st = r.render(cam, tf, exact_options(), fast);
     EXPECT_GT(st.rays_terminated, 100u);
-    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "opaque wall"), 1e-3);
+    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "opaque wall"), 1e-5);
 }
 
 TEST(RenderReference, IblankHoleInConcaveBlock) {
@@ -212,7 +213,7 @@ TEST(RenderReference, IblankHoleInConcaveBlock) {
         const Camera cam = view(scene, 70, 15);
         Image fast;
         r.render(cam, tf, exact_options(), fast);
-        EXPECT_LT(compare(fast, reference_render(ref, cam, tf), hexahedra ? "iblank hex" : "iblank tet"), 1e-3);
+        EXPECT_LT(compare(fast, reference_render(ref, cam, tf), hexahedra ? "iblank hex" : "iblank tet"), 1e-4);
     }
 }
 
@@ -242,10 +243,10 @@ TEST(RenderReference, CameraInsideTetrahedralBlock) {
                       st.culled_no_pixel,
                   st.faces);
         EXPECT_LT(compare(fast, reference_render(ref, cam, tf), near == 0.0 ? "inside, perspective" : "inside, near 0.15"),
-                  1e-3);
+                  1e-5);
         XrayImage xf;
         r.render_xray(cam, {0.3, 0.8}, exact_options(), xf);
-        EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, {0.3, 0.8}), "inside, x-ray"), 1e-3);
+        EXPECT_LT(compare_xray(xf, reference_xray(ref, cam, {0.3, 0.8}), "inside, x-ray"), 1e-5);
     }
     // Orthographic, the eye plane through the middle of the block.
     Camera ortho;
@@ -256,7 +257,7 @@ TEST(RenderReference, CameraInsideTetrahedralBlock) {
     Image fast;
     const FrameStats st = r.render(ortho, tf, exact_options(), fast);
     EXPECT_GT(st.cap_triangles, 0u);
-    EXPECT_LT(compare(fast, reference_render(ref, ortho, tf), "inside, orthographic"), 1e-3);
+    EXPECT_LT(compare(fast, reference_render(ref, ortho, tf), "inside, orthographic"), 1e-5);
 }
 
 TEST(RenderReference, CameraInsideHexahedralBlock) {
@@ -278,7 +279,7 @@ TEST(RenderReference, CameraInsideHexahedralBlock) {
     Image fast;
     const FrameStats st = r.render(cam, tf, exact_options(), fast);
     EXPECT_GT(st.cap_triangles, 0u);
-    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "inside hex"), 1e-3);
+    EXPECT_LT(compare(fast, reference_render(ref, cam, tf), "inside hex"), 1e-5);
 }
 
 namespace {
@@ -340,7 +341,7 @@ TEST(RenderReference, EmptySpaceSkippingChangesNothingButTheWork) {
             if (&cam != &inside) EXPECT_EQ(sa.culled_empty, expected_empty);  // inside: some are behind the eye
             else EXPECT_GT(sa.cap_triangles, 0u);
             EXPECT_EQ(a.rgba, b.rgba) << (tets ? "tets" : "hex");
-            EXPECT_LT(compare(a, reference_render(ref, cam, tf), tets ? "empty skip, tets" : "empty skip, hex"), 1e-3);
+            EXPECT_LT(compare(a, reference_render(ref, cam, tf), tets ? "empty skip, tets" : "empty skip, hex"), 2e-5);
         }
         // With a decimation mask: emptiness per region of cells the removed faces join.
         // (1) A mask off on every other face between two empty cells: the regions stay
