@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "line_plot.hpp"
 #include "metric_options.hpp"
+#include "option_checks.hpp"
 #include "polyvol/convert/file_io.hpp"
 #include "polyvol/pipeline.hpp"
 #include "polyvol/pipeline/report.hpp"
@@ -46,12 +47,6 @@ std::string format(const char* fmt, double v) {
     char buf[64];
     std::snprintf(buf, sizeof buf, fmt, v);
     return buf;
-}
-
-std::string lower_extension(const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return e;
 }
 
 void write_text(const std::string& path, const std::string& text) {
@@ -88,10 +83,41 @@ std::string markdown_of(std::span<const pipeline::SweepRow> rows) {
     return o.str();
 }
 
+/// The sweep's parameter lists apply to some entries of --strategies only: one that no
+/// entry takes is refused, naming it.
+void check_parameter_lists(const BenchArgs& a, const CLI::App& cmd) {
+    bool local = false, counted = false, tf = false, relaxed = false;
+    for (const std::string& entry : a.sweep.strategies) {
+        const bool fixed = entry.find(':') != std::string::npos;
+        std::string name = entry.substr(0, entry.find(':'));
+        if (name.ends_with("+linear")) {
+            relaxed = true;
+            name.resize(name.size() - 7);
+        }
+        if (name == "tf") tf = true;
+        if (fixed) continue;  // S:P takes its parameter from the entry
+        if (name == "local") local = true;
+        if (name == "uniform-range" || name == "uniform-histogram" || name == "curvature" || name == "features")
+            counted = true;
+    }
+    if (given(cmd, "--buckets") && given(cmd, "--targets"))
+        throw Error("--targets replaces --buckets (N is searched for each target): give one");
+    const std::string counted_entries =
+        "uniform-range, uniform-histogram, curvature or features entry without ':N' in --strategies";
+    refuse_if_given(cmd, "--buckets", !counted, "are the N values of each " + counted_entries + "; there is none");
+    refuse_if_given(cmd, "--targets", !counted, "are searched for by each " + counted_entries + "; there is none");
+    refuse_if_given(cmd, "--tolerances", !local,
+                    "are the local baseline's; --strategies has no 'local' entry (local:P fixes its own)");
+    refuse_if_given(cmd, "--tf-use", !tf, "thins the tf strategy's boundaries; --strategies has no 'tf' entry");
+    refuse_if_given(cmd, "--linear-tolerance", !relaxed,
+                    "is the tolerance of the S+linear entries; --strategies has none");
+}
+
 void run(const BenchArgs& a, const CLI::App& cmd) {
     if (a.tf.empty()) throw Error("polyvol bench needs --tf FILE: the colour frames are timed with it");
     if (a.sweep.strategies.empty()) throw Error("--strategies needs at least one strategy");
     if (!(a.sweep.linear_tolerance >= 0.0)) throw Error("--linear-tolerance must be >= 0");
+    check_parameter_lists(a, cmd);
     pipeline::check_metric_size(a.metric.views, a.metric.size);
     if (a.frames < 1) throw Error("--frames must be at least 1");
     if (a.view.size() != 2 || !std::isfinite(a.view[0]) || !std::isfinite(a.view[1]))
@@ -117,6 +143,7 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
     Scene scene = pipeline::load_grids(a.scene.request(a.tetrahedra));
     pipeline::check_render_memory(scene, std::max(a.metric.size, width), std::max(a.metric.size, height), 4 * a.metric.views,
                                   "the bench's images");
+    refuse_if_given(cmd, "--overlap", scene.size() < 2, "is the rule where grids overlap; the scene has one grid");
     pipeline::Session session(std::move(scene), pipeline::SessionSetup(field));
 
     const pipeline::MetricRequest metric = a.metric.request(cmd, a.scene.gamma);
@@ -169,7 +196,10 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
     }
 
     if (a.json) {
-        std::cout << pipeline::sweep_report(session, timing, metric, rows).dump(2) << "\n";
+        nlohmann::json j = pipeline::sweep_report(session, timing, metric, rows);
+        j["view"] = a.view;  // the colour frames' view, as "render_size" their size
+        if (a.threads > 0) j["threads"] = a.threads;
+        std::cout << j.dump(2) << "\n";
         return;
     }
     std::printf("%s", markdown_of(rows).c_str());

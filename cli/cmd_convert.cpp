@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // polyvol convert IN... OUT: read a scene, write it in the format OUT's extension names.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "commands.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/mesh/cell_volume.hpp"
+#include "option_checks.hpp"
 #include "scene_options.hpp"
 
 namespace polyvol::cli {
@@ -46,16 +48,67 @@ nlohmann::json summary(const MeshView& g, const RepeatedVertexCheck& repeated, c
             {"cell_fields", g.cell_properties.names()}};
 }
 
-void run(ConvertOptions& o) {
+/// The encodings a format writes: VTK XML all three; text formats (TetGen, tetrahedral OFF,
+/// .mesh, .obj and .off surfaces) ascii only; .meshb binary only; the others ascii or binary.
+std::vector<std::string> encodings_of(FileFormat format, const std::string& ext) {
+    switch (format) {
+        case FileFormat::vtu:
+        case FileFormat::vts:
+        case FileFormat::vtm: return {"ascii", "binary", "compressed"};
+        case FileFormat::tetgen:
+        case FileFormat::off: return {"ascii"};
+        case FileFormat::medit:
+            if (ext == ".mesh") return {"ascii"};
+            if (ext == ".meshb") return {"binary"};
+            return {"ascii", "binary"};
+        case FileFormat::surface:
+            if (ext == ".stl" || ext == ".ply") return {"ascii", "binary"};
+            return {"ascii"};
+        case FileFormat::vtk_legacy:
+        case FileFormat::gmsh:
+        case FileFormat::plot3d: return {"ascii", "binary"};
+    }
+    return {"ascii", "binary"};
+}
+
+/// The writer options this output uses; one given that it would ignore is refused, naming
+/// it. Returns the encoding the file is written in.
+std::string check_write_options(const ConvertOptions& o, const CLI::App& cmd, FileFormat format, const std::string& out) {
+    const std::string ext = lower_extension(out);
+    const std::string what = std::string(format_name(format)) + (ext.empty() ? "" : " (" + ext + ")");
+    const std::vector<std::string> encodings = encodings_of(format, ext);
+    std::string encoding = o.encoding;
+    if (std::find(encodings.begin(), encodings.end(), encoding) == encodings.end()) {
+        if (given(cmd, "--encoding")) {
+            std::string list;
+            for (const std::string& e : encodings) list += (list.empty() ? "" : " or ") + e;
+            throw Error("--encoding " + o.encoding + ": a " + what + " file is written " + list +
+                        (o.encoding == "compressed" ? " (zlib compression is VTK XML's: .vtu .vts .vtm)" : "") +
+                        (format == FileFormat::medit ? " (.mesh is text, .meshb binary)" : ""));
+        }
+        encoding = encodings.front();  // the default "binary" where the format has none
+    }
+    const bool xml = format == FileFormat::vtu || format == FileFormat::vts || format == FileFormat::vtm;
+    refuse_if_given(cmd, "--compression-level", encoding != "compressed", "goes with --encoding compressed (VTK XML)");
+    refuse_if_given(cmd, "--vtk-header", !xml, "sizes VTK XML's binary headers; a " + what + " file has none");
+    refuse_if_given(cmd, "--vtk-header", xml && encoding == "ascii", "sizes binary data headers; --encoding ascii has none");
+    refuse_if_given(cmd, "--vtk-inline", !xml, "places VTK XML's binary data; a " + what + " file has no such choice");
+    refuse_if_given(cmd, "--vtk-inline", xml && encoding == "ascii", "places binary data; --encoding ascii is inline text");
+    refuse_if_given(cmd, "--gmsh-version", format != FileFormat::gmsh, "is for Gmsh output (.msh), not " + what);
+    return encoding;
+}
+
+void run(ConvertOptions& o, const CLI::App& cmd) {
     const auto start = std::chrono::steady_clock::now();
     const std::string& out = o.files.back();
     const std::vector<std::string> inputs(o.files.begin(), o.files.end() - 1);
     o.input.inputs = inputs;
     std::optional<FileFormat> format = o.format.empty() ? format_from_extension(out) : format_from_name(o.format);
     if (!format) throw Error("cannot tell the output format from the extension; give --format", out);
+    const std::string encoding = check_write_options(o, cmd, *format, out);
 
     WriteOptions w;
-    w.encoding = o.encoding == "ascii" ? Encoding::ascii : o.encoding == "compressed" ? Encoding::compressed : Encoding::binary;
+    w.encoding = encoding == "ascii" ? Encoding::ascii : encoding == "compressed" ? Encoding::compressed : Encoding::binary;
     w.fields = o.fields;
     w.gmsh_version = o.gmsh_version;
     w.vtk_header_bytes = o.vtk_header;
@@ -108,7 +161,7 @@ void run(ConvertOptions& o) {
         std::cout << nlohmann::json{{"inputs", inputs},
                                     {"output", out},
                                     {"format", std::string(format_name(*format))},
-                                    {"encoding", o.encoding},
+                                    {"encoding", encoding},
                                     {"grids", grids},
                                     {"seconds", seconds}}
                          .dump(2)
@@ -145,7 +198,7 @@ void add_convert_command(CLI::App& app) {
         ->check(CLI::IsMember({4, 8}));
     cmd->add_flag("--vtk-inline", o->vtk_inline, "VTK XML: inline base64 data instead of one appended section");
     cmd->add_flag("--json", o->json, "Print a JSON summary");
-    cmd->callback([o] { run(*o); });
+    cmd->callback([o, cmd] { run(*o, *cmd); });
 }
 
 }  // namespace polyvol::cli

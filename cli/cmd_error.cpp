@@ -13,6 +13,7 @@
 #include "polyvol/mesh/atomic_file.hpp"
 #include "level_options.hpp"
 #include "metric_options.hpp"
+#include "option_checks.hpp"
 #include "polyvol/pipeline.hpp"
 #include "polyvol/pipeline/report.hpp"
 #include "scene_options.hpp"
@@ -46,6 +47,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     pipeline::check_metric_size(a.metric.views, a.metric.size);
     if (!(a.difference_gain > 0.0)) throw Error("--difference-gain must be positive");
     if (!a.images.empty()) check_output_directory(a.images, "--images");
+    refuse_if_given(cmd, "--difference-gain", a.images.empty(), "scales the difference images of --images DIR");
     const pipeline::ThreadLimit threads(a.threads);
 
     std::optional<TransferFunction> tf;
@@ -56,6 +58,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     pipeline::check_render_memory(scene, a.metric.size, a.metric.size, 4 * a.metric.views,
                                   "the error metric's " + std::to_string(a.metric.views) + " views at " +
                                       std::to_string(a.metric.size) + " x " + std::to_string(a.metric.size));
+    refuse_if_given(cmd, "--overlap", scene.size() < 2, "is the rule where grids overlap; the scene has one grid");
     pipeline::Session session(std::move(scene), pipeline::SessionSetup(field));
     const pipeline::Level level = session.decimate(request, tf ? control_point_values(*tf) : std::vector<double>{}, true);
 
@@ -70,6 +73,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     if (a.json) {
         nlohmann::json j = pipeline::error_report(session, request, level, metric, err, seconds);
         if (!a.images.empty()) j["images"] = a.images;
+        if (a.threads > 0) j["threads"] = a.threads;
         std::cout << j.dump(2) << "\n";
         return;
     }

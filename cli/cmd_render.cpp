@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "polyvol/mesh/atomic_file.hpp"
 #include "level_options.hpp"
+#include "option_checks.hpp"
 #include "polyvol/pipeline.hpp"
 #include "polyvol/pipeline/budget.hpp"
 #include "polyvol/pipeline/report.hpp"
@@ -74,12 +75,44 @@ std::string frame_path(const std::string& out, int frame, int frames) {
     return out.substr(0, dot) + num + out.substr(dot);
 }
 
+/// Options the rest of the command line would ignore, refused before any file is read.
+void check_ignored_options(const RenderArgs& a, const CLI::App& cmd, bool xray, bool pfm) {
+    refuse_if_given(cmd, "--bits", !xray, "sets the x-ray PNG's bit depth; colour images are 8-bit RGB");
+    refuse_if_given(cmd, "--bits", xray && pfm, "sets a PNG's bit depth; a .pfm --out holds 32-bit floats");
+    refuse_if_given(cmd, "--bits", a.out.empty(), "sets the bit depth of the --out image; without --out none is written");
+    refuse_if_given(cmd, "--opacity-unit", xray, "scales a ParaView colour map's opacity; x-ray has no opacity");
+    refuse_if_given(cmd, "--opacity-unit", !a.tf.empty() && !is_paraview_colour_map(a.tf),
+                    "is for ParaView colour maps; " + a.tf +
+                        " is polyvol JSON, which gives its own \"opacity_unit_length\" (edit that instead)");
+    refuse_if_given(cmd, "--termination", xray, "stops a ray at an opacity; x-ray rays have none and go through");
+    refuse_if_given(cmd, "--background", xray, "is the colour image's; an x-ray image has no background colour");
+    refuse_if_given(cmd, "--priority", a.overlap != "priority", "goes with --overlap priority");
+    refuse_if_given(cmd, "--orbit", a.frames == 1, "is the angle a turntable of --frames N (N > 1) covers");
+    refuse_if_given(cmd, "--fov", !a.perspective, "is the perspective field of view; give --perspective");
+    refuse_if_given(cmd, "--view", !a.eye.empty(), "orbits the scene's centre; --eye places the camera instead");
+    refuse_if_given(cmd, "--zoom", !a.eye.empty() && a.perspective,
+                    "with --eye in perspective does nothing: the eye's distance sets the view");
+    for (double c : a.background)
+        if (!(c >= 0.0 && c <= 1.0))
+            throw Error("--background r,g,b: each in 0..1, got " + std::to_string(c));
+}
+
+/// An x-ray frame: a .pfm (any case) as 32-bit floats, else a PNG of `bits`.
+void write_xray_file(const std::string& path, const XrayImage& image, double normalisation, int bits) {
+    if (lower_extension(path) != ".pfm") return write_xray(path, image, normalisation, bits);
+    std::vector<float> v(image.value.size());
+    const double inv = normalisation > 0.0 ? 1.0 / normalisation : 1.0;
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(image.value[i] * inv);
+    write_pfm(path, image.width, image.height, 1, v);
+}
+
 void run(const RenderArgs& a, const CLI::App& cmd) {
     const auto t_start = std::chrono::steady_clock::now();
     const bool xray = !a.xray.empty();
-    if (xray && a.xray.size() != 2) throw Error("--xray needs LO,HI");
+    if (xray && a.xray.size() != 2) throw Error("--xray needs LO,HI in one word, e.g. --xray 0.2,2");
     if (xray && !(a.xray[1] > a.xray[0])) throw Error("--xray needs LO < HI");
     if (!xray && a.tf.empty()) throw Error("give --tf FILE (colour) or --xray LO,HI");
+    if (xray && !a.tf.empty()) throw Error("--xray renders a grey ramp, --tf colour: give one, not both");
     if (a.frames < 1) throw Error("--frames must be at least 1");
     if (a.view.size() != 2) throw Error("--view needs AZIMUTH,ELEVATION in degrees");
     if (a.out.empty() && !a.json) throw Error("give --out image.png (or --json for timings only)");
@@ -87,12 +120,13 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     if (!std::isfinite(a.view[0]) || !std::isfinite(a.view[1])) throw Error("--view needs finite AZIMUTH,ELEVATION in degrees");
     if (!a.out.empty()) {
         // write_png / write_xray write what they are asked to whatever the name says.
-        const std::string ext = std::filesystem::path(a.out).extension().string();
+        const std::string ext = lower_extension(a.out);
         if (ext != ".png" && !(xray && ext == ".pfm"))
             throw Error("--out " + a.out + ": the image is written as .png" + std::string(xray ? " or .pfm" : "") +
                         ", not '" + ext + "'");
         check_output_file(frame_path(a.out, 0, a.frames), "--out");
     }
+    check_ignored_options(a, cmd, xray, lower_extension(a.out) == ".pfm");
     const pipeline::LevelRequest level_request = a.decimate.request(cmd);
     level_request.check("--decimate", !a.tf.empty());
     std::optional<double> budget;
@@ -115,6 +149,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     if (tf) tf->set_field(field);
 
     Scene scene = pipeline::load_grids(a.scene.request(a.tetrahedra));
+    refuse_if_given(cmd, "--overlap", scene.size() < 2, "is the rule where grids overlap; the scene has one grid");
     const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
     // Before the renderer's cache and buffers: a size or scene that cannot fit fails here.
@@ -126,7 +161,14 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     setup.cell_data = a.cell_data == "constant" ? CellData::constant_per_cell : CellData::average_to_vertices;
     setup.walls = a.walls;
     pipeline::Session session(std::move(scene), setup);
-    session.renderer();  // walls and the field's values checked before the decimation's work
+    Renderer& built = session.renderer();  // walls and the field's values checked before the decimation's work
+    if (setup.cell_data == CellData::constant_per_cell) {
+        bool any_cell_field = false;
+        for (std::size_t g = 0; g < session.scene().size(); ++g)
+            any_cell_field |= built.field_association(g).starts_with("cell");
+        if (!any_cell_field)
+            throw Error("--cell-data constant is for cell fields; '" + field + "' is a vertex field in every grid");
+    }
 
     std::optional<pipeline::Level> level;
     pipeline::BudgetLadder ladder;
@@ -176,12 +218,19 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
         result = session.render(request, write_frame, [&](std::size_t done, std::size_t) { progress.step(done); });
     }
     for (std::size_t f = 0; f < result.xray.size(); ++f)
-        write_xray(frame_path(a.out, static_cast<int>(f), a.frames), result.xray[f], result.xray_normalisation, a.bits);
+        write_xray_file(frame_path(a.out, static_cast<int>(f), a.frames), result.xray[f], result.xray_normalisation,
+                        a.bits);
 
     if (a.json) {
         nlohmann::json j = pipeline::render_report(session, request, result, level ? &level_request : nullptr,
                                                    level ? &*level : nullptr, load_seconds);
-        if (!a.out.empty()) j["out"] = a.out;
+        // The files written: one name, or each frame's (o_000.png, ...).
+        if (!a.out.empty() && a.frames == 1) j["out"] = a.out;
+        if (!a.out.empty() && a.frames > 1) {
+            j["out"] = nlohmann::json::array();
+            for (int f = 0; f < a.frames; ++f) j["out"].push_back(frame_path(a.out, f, a.frames));
+        }
+        if (a.threads > 0) j["threads"] = a.threads;
         if (budgeted) j["budget"] = pipeline::budget_report(*budgeted, ladder.levels, *budget);
         std::cout << j.dump(2) << "\n";
         return;
@@ -212,7 +261,10 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     std::printf("fragments %zu, rays terminated %zu, tiles empty %zu of %zu\n", st.fragments, st.rays_terminated,
                 st.tiles_empty, st.tiles);
     if (xray) std::printf("x-ray normalisation %.6g\n", result.xray_normalisation);
-    if (!a.out.empty()) std::printf("wrote %s\n", a.frames > 1 ? frame_path(a.out, 0, a.frames).c_str() : a.out.c_str());
+    if (!a.out.empty() && a.frames == 1) std::printf("wrote %s\n", a.out.c_str());
+    if (!a.out.empty() && a.frames > 1)
+        std::printf("wrote %s .. %s\n", frame_path(a.out, 0, a.frames).c_str(),
+                    frame_path(a.out, a.frames - 1, a.frames).c_str());
 }
 
 }  // namespace
@@ -261,8 +313,10 @@ void add_render_command(CLI::App& app) {
                     "Frame time (e.g. 30ms): render the finest level (of --decimate's, then coarser ones) and "
                     "resolution predicted to fit, from probe frames");
     auto* d = cmd->add_option_group("Decimation", "Decimate before rendering (polyvol decimate's strategies)");
-    d->add_option("--decimate", a->decimate.strategy, "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user")
-        ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user"}));
+    d->add_option("--decimate", a->decimate.strategy,
+                  "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user, or local (the "
+                  "local-linearity baseline, with --tolerance)")
+        ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local"}));
     a->decimate.add_to(*d);
     cmd->callback([a, cmd] { run(*a, *cmd); });
 }

@@ -13,6 +13,7 @@
 #include "polyvol/pipeline.hpp"
 #include "polyvol/pipeline/budget.hpp"
 #include "polyvol/viewer.hpp"
+#include "option_checks.hpp"
 #include "scene_options.hpp"
 
 namespace polyvol::cli {
@@ -36,7 +37,7 @@ struct ServeArgs {
     bool json = false;
 };
 
-void run(const ServeArgs& a) {
+void run(const ServeArgs& a, const CLI::App& cmd) {
     viewer::ServeOptions o;
     o.bind = a.bind;
     if (a.port < 0 || a.port > 65535) throw Error("--port must be 0..65535 (0: any free port)");
@@ -60,9 +61,12 @@ void run(const ServeArgs& a) {
         o.tf_json = text.str();
         (void)read_transfer_function(a.tf);  // its errors name the file
     }
+    refuse_if_given(cmd, "--opacity-unit", a.tf.empty() || !is_paraview_colour_map(a.tf),
+                    "is for a ParaView colour map given with --tf; polyvol JSON gives its own \"opacity_unit_length\"");
     viewer::check(o);
     const pipeline::ThreadLimit threads(a.threads);
     auto scene = std::make_shared<Scene>(pipeline::load_grids(a.scene.request(a.tetrahedra)));
+    (void)pipeline::wall_flags(*scene, a.walls);  // a wall on no block fails now, not in the first tab
     viewer::Server server(std::move(scene), o);
     if (a.json) {
         std::cout << nlohmann::json{{"url", server.url()}, {"port", server.port()}, {"bind", a.bind}}.dump() << std::endl;
@@ -98,7 +102,7 @@ void add_serve_command(CLI::App& app) {
     cmd->add_flag("--tetrahedra", a->tetrahedra, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");
     cmd->add_option("--threads", a->threads, "Render threads (default: all cores)")->check(CLI::PositiveNumber);
     cmd->add_flag("--json", a->json, "Print {\"url\", \"port\"} as one JSON line when listening");
-    cmd->callback([a] { run(*a); });
+    cmd->callback([a, cmd] { run(*a, *cmd); });
 }
 
 }  // namespace polyvol::cli

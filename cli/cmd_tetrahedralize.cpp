@@ -2,6 +2,7 @@
 // polyvol tetrahedralize IN OUT: a tetrahedral mesh from a grid (split, no TetGen), a closed
 // surface (TetGen quality mesh) or scattered points with values (TetGen Delaunay).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -77,6 +78,26 @@ void run(const TetrahedralizeOptions& o) {
             throw Error("tetrahedralize writes tetrahedra, which this format cannot hold", o.output);
     }
     if (o.merge && kind != InputKind::points) throw Error("--merge-points is for point sets", o.input);
+    // TetGen's own checks name its fields (max_radius_edge): the options are checked here first.
+    const auto check_number = [](const char* option, double v) {
+        if (!std::isfinite(v) || v < 0.0) throw Error(std::string(option) + " must be a finite number >= 0");
+    };
+    if (o.quality) check_number("--quality", *o.quality);
+    check_number("--min-dihedral", o.min_dihedral);
+    check_number("--max-volume", o.max_volume);
+    check_number("--time-limit", o.time_limit);
+    if (o.quality && *o.quality > 0.0 && *o.quality <= 1.0)
+        throw Error("--quality: the radius-edge bound must be above 1 (or 0 for none): TetGen would not end");
+    if (o.min_dihedral >= 70.0) throw Error("--min-dihedral must be below 70 degrees");
+    if (o.min_dihedral > 0.0 && o.quality.value_or(kind == InputKind::surface ? 1.5 : 0.0) == 0.0)
+        throw Error("--min-dihedral needs a --quality bound (quality meshing)");
+    if (o.points) {
+        TetrahedralizeOptions plain = o;
+        plain.points = false;
+        if (input_kind(plain) == InputKind::points) throw Error("--points: the input is a point set already", o.input);
+    }
+    if (kind == InputKind::grid && o.time_limit > 0.0)
+        throw Error("--time-limit stops TetGen; a grid is split without TetGen", o.input);
     if (kind != InputKind::grid && !o.split.empty())
         throw Error("--split is for grids; the input is a " + std::string(kind == InputKind::points ? "point set" : "surface"),
                     o.input);

@@ -44,6 +44,36 @@ void reexec_with_huge_page_malloc(char** argv) {
 #endif
 }
 
+/// A multi-value option takes one token each time it is given: its values are separated by
+/// commas (--view 30,20) and a repeatable one is repeated (--keep A --keep B). CLI11 would
+/// otherwise let it take every following token, so `--keep box:... SPEC` swallowed the
+/// input spec and `--xray 0 5 SPEC` read the spec as a number. Applied to every command's
+/// options (and their groups), so a new option follows the rule without being told.
+void one_token_per_use(CLI::App& app) {
+    for (CLI::Option* opt : app.get_options())
+        if (opt->nonpositional() && opt->get_items_expected_max() > 1) opt->allow_extra_args(false);
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) one_token_per_use(*sub);
+}
+
+/// The first word that is not an option (nor --max-memory's value) must name a command;
+/// CLI11 would say only "A subcommand is required".
+void check_command_name(CLI::App& app, int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--max-memory") {
+            ++i;
+            continue;
+        }
+        if (arg.starts_with("-")) continue;
+        std::string names;
+        for (const CLI::App* sub : app.get_subcommands([](const CLI::App* s) { return !s->get_name().empty(); })) {
+            if (sub->get_name() == arg) return;
+            names += (names.empty() ? "" : ", ") + sub->get_name();
+        }
+        throw polyvol::Error("unknown command '" + arg + "'; the commands are: " + names);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,7 +90,9 @@ int main(int argc, char** argv) {
     polyvol::cli::add_bench_command(app);
     polyvol::cli::add_tetrahedralize_command(app);
     polyvol::cli::add_serve_command(app);
+    one_token_per_use(app);
     try {
+        check_command_name(app, argc, argv);
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         // CLI11 exits 0 for --help; option errors become exit code 2 like every other failure.

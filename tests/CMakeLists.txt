@@ -128,6 +128,12 @@ endif()
 
 # Robustness: every command's clear failures (one table), and the inputs fuzzing found.
 polyvol_add_test(test_cli_errors test_cli_errors.cpp CLI)
+# Issue 19: every option of every command acts or is refused; a new option needs a row.
+polyvol_add_test(test_cli_options test_cli_options.cpp CLI)
+if(TARGET polyvol-tetgen)
+  add_dependencies(test_cli_options polyvol-tetgen)
+  target_compile_definitions(test_cli_options PRIVATE POLYVOL_HAVE_TETGEN=1)
+endif()
 polyvol_add_test(test_fuzz_regressions test_fuzz_regressions.cpp LIBS ${convert} polyvol::render)
 target_compile_definitions(test_fuzz_regressions PRIVATE POLYVOL_FUZZ_CRASHES="${PROJECT_SOURCE_DIR}/fuzz/crashes")
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Scenes from specs, walls from their specs, the field a command works on, thread limits.
+#include <algorithm>
 #include <optional>
 
 #include <tbb/global_control.h>
@@ -15,6 +16,11 @@ Scene load_grids(const SceneRequest& request) {
     Scene scene = load(request);
     if (scene.size() == 0) throw Error("the scene has no grid");
     if (!request.tetrahedra) return scene;
+    // Every option acts or is refused: with no block to split, --tetrahedra would do nothing.
+    if (std::none_of(scene.grids().begin(), scene.grids().end(),
+                     [](const Grid& g) { return g.kind == GridKind::curvilinear; }))
+        throw Error("--tetrahedra splits curvilinear blocks into tetrahedra; the scene has none (its grids are "
+                    "unstructured already)");
     Scene tets;
     for (const Grid& g : scene.grids()) tets.add(g.kind == GridKind::curvilinear ? split_to_tetrahedra(g) : Grid(g));
     for (const Surface& s : scene.surfaces()) tets.add_surface(s);
@@ -36,6 +42,7 @@ std::vector<std::vector<std::uint8_t>> wall_flags(const Scene& scene, std::span<
                                                       (scene.size() == 1 ? " grid" : " grids"));
             face = spec.substr(colon + 1);
         }
+        bool any_block = false;
         for (std::size_t g = 0; g < scene.size(); ++g) {
             if (only && *only != g) continue;
             const Grid& grid = scene.grids()[g];
@@ -43,10 +50,15 @@ std::vector<std::vector<std::uint8_t>> wall_flags(const Scene& scene, std::span<
                 if (only) throw Error("--wall '" + spec + "': grid '" + grid.name + "' is not a curvilinear block");
                 continue;
             }
+            any_block = true;
             auto f = block_wall_faces(grid, face);
             if (walls[g].empty()) walls[g].assign(f.size(), 0);
             for (std::size_t i = 0; i < f.size(); ++i) walls[g][i] |= f[i];
         }
+        // A wall on no block would be accepted and ignored.
+        if (!any_block)
+            throw Error("--wall '" + spec + "': walls are faces of curvilinear blocks (i, j, k); the scene has no "
+                        "block (unstructured grids, or blocks split by --tetrahedra)");
     }
     return walls;
 }

@@ -59,6 +59,12 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
             }
             continue;
         }
+        static constexpr std::string_view sweepable[] = {"uniform-range", "uniform-histogram", "curvature",
+                                                         "features",      "tf",                "local"};
+        if (s != "user" && std::find(std::begin(sweepable), std::end(sweepable), s) == std::end(sweepable))
+            throw Error("--strategies: unknown strategy '" + entry +
+                        "' (there are: uniform-range, uniform-histogram, curvature, features, tf, local; S+linear "
+                        "relaxes S (not local); S:P fixes S's N, or local's tolerance, to P)");
         const Strategy st = naming_option("--strategies", [&] { return parse_strategy(s); });
         if (st == Strategy::user) throw Error("--strategies: 'user' needs its own boundaries; use polyvol error");
         if (st == Strategy::transfer_function) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -92,8 +93,18 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
             throw Error("grid '" + g.name + "' has " + std::to_string(g.positions.size()) +
                         " positions for " + std::to_string(g.n_vertices()) + " vertices");
         // The field: per vertex, or per cell (averaged to vertices, or kept per cell).
+        // A vector field is rendered by its magnitude, as every command uses it (README, "Options").
+        std::vector<double> vertex_magnitude, cell_magnitude;
+        const auto magnitude = [](const std::vector<glm::dvec3>* v, std::vector<double>& out) -> const std::vector<double>* {
+            if (!v) return nullptr;
+            out.resize(v->size());
+            for (std::size_t i = 0; i < v->size(); ++i) out[i] = glm::length((*v)[i]);
+            return &out;
+        };
         const auto* vprop = g.vertex_properties.find<double>(s.field);
         const auto* cprop = g.cell_properties.find<double>(s.field);
+        if (!vprop) vprop = magnitude(g.vertex_properties.find<glm::dvec3>(s.field), vertex_magnitude);
+        if (!cprop) cprop = magnitude(g.cell_properties.find<glm::dvec3>(s.field), cell_magnitude);
         if (!vprop && !cprop) {
             std::string names;
             for (const auto& n : g.vertex_properties.names()) names += (names.empty() ? "" : ", ") + n;
@@ -109,7 +120,7 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         std::vector<double> vertex_values;
         if (vprop && !p.cell_constant) {
             vertex_values = *vprop;
-            c.association.push_back("vertex");
+            c.association.push_back(vprop == &vertex_magnitude ? "vertex, magnitude" : "vertex");
         } else {
             const auto& cv = *cprop;
             vertex_values.assign(g.n_vertices(), 0.0);
@@ -118,7 +129,8 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
                 for (Index v : t.cell_vertices(CellHandle(ci))) vertex_values[v] += cv[ci], ++count[v];
             for (Index v = 0; v < g.n_vertices(); ++v)
                 if (count[v]) vertex_values[v] /= count[v];
-            c.association.push_back(p.cell_constant ? "cell, constant per cell" : "cell, averaged to vertices");
+            c.association.push_back(std::string(cprop == &cell_magnitude ? "cell, magnitude, " : "cell, ") +
+                                    (p.cell_constant ? "constant per cell" : "averaged to vertices"));
         }
         c.nonfinite.push_back(p.cell_constant ? check_values(g, s.field, *cprop, "cell")
                                               : check_values(g, s.field, vertex_values, "vertex"));

@@ -67,10 +67,13 @@ std::vector<std::string> common_fields(const Scene& scene) {
     if (scene.grids().empty()) return out;
     const auto scalar_names = [](const Grid& g) {
         std::vector<std::string> n;
+        // Scalar and vector fields (a vector field is shown by its magnitude, as every command
+        // uses it); integer arrays (iblank, tags) are not fields to render.
+        const auto renderable = [](const PropertyArray& arr) { return !std::holds_alternative<std::vector<std::int32_t>>(arr); };
         for (const auto& [name, arr] : g.vertex_properties.all())
-            if (std::holds_alternative<std::vector<double>>(arr) && name != "iblank") n.push_back(name);
+            if (renderable(arr)) n.push_back(name);
         for (const auto& [name, arr] : g.cell_properties.all())
-            if (std::holds_alternative<std::vector<double>>(arr)) n.push_back(name);
+            if (renderable(arr)) n.push_back(name);
         std::sort(n.begin(), n.end());
         n.erase(std::unique(n.begin(), n.end()), n.end());
         return n;
