@@ -550,10 +550,14 @@ json ViewTab::render_args(const ViewRequest& view, std::size_t level, int width,
     } else {
         a.push_back("--tf");
         a.push_back("TF.json");  // the state's tf_json, saved
-        a.push_back("--opacity-unit");
-        a.push_back(g17(settings_.opacity_unit));
+        if (settings_.tf_json.find("RGBPoints") != std::string::npos) {  // ParaView's: no unit of its own
+            a.push_back("--opacity-unit");
+            a.push_back(g17(settings_.opacity_unit));
+        }
         a.push_back("--field");
         a.push_back(settings_.field);
+        a.push_back("--background");
+        a.push_back(vec_arg(settings_.background));
     }
     for (const std::string& w : settings_.walls) {
         a.push_back("--wall");
@@ -565,8 +569,10 @@ json ViewTab::render_args(const ViewRequest& view, std::size_t level, int width,
     a.push_back(vec_arg(*cam.centre));
     a.push_back("--up");
     a.push_back(vec_arg(*cam.up));
-    a.push_back("--zoom");
-    a.push_back(g17(cam.zoom));
+    if (!cam.perspective) {  // with an eye, zoom frames an orthographic view only
+        a.push_back("--zoom");
+        a.push_back(g17(cam.zoom));
+    }
     if (cam.perspective) {
         a.push_back("--perspective");
         a.push_back("--fov");
@@ -574,10 +580,10 @@ json ViewTab::render_args(const ViewRequest& view, std::size_t level, int width,
     }
     a.push_back("--size");
     a.push_back(std::to_string(width) + "x" + std::to_string(height));
-    a.push_back("--overlap");
-    a.push_back(pipeline::overlap_rule_name(settings_.overlap));
-    a.push_back("--background");
-    a.push_back(vec_arg(settings_.background));
+    if (shared_->scene->size() > 1) {
+        a.push_back("--overlap");
+        a.push_back(pipeline::overlap_rule_name(settings_.overlap));
+    }
     const pipeline::LevelRequest& r = ladder_.requests.at(level);
     if (!r.strategy.empty()) {
         a.push_back("--decimate");
