@@ -139,7 +139,10 @@ int main(int argc, char** argv) {
         const auto period = std::chrono::duration<double>(1.0 / send_hz);
         const auto drag_start = Clock::now();
         std::int64_t last_drag_id = 0;
+        std::map<std::string, std::vector<double>> parts;  // the server's own timings of drag frames
         const auto on_drag_frame = [&](const viewer::Received& m) {
+            for (const char* k : {"queued_ms", "show_ms", "render_call_ms", "frame_ms", "encode_ms"})
+                parts[k].push_back(m.header.value(k, 0.0));
             drag.push_back(ms_since(sent.at(m.header["id"].get<std::int64_t>())));
             within += m.header["frame_ms"].get<double>() <= 1.5 * budget_ms;
             char key[64];
@@ -193,6 +196,11 @@ int main(int argc, char** argv) {
                  {"drag_dropped", dropped},
                  {"drag_render_within_1.5x_budget", drag.empty() ? 0.0 : static_cast<double>(within) / static_cast<double>(drag.size())},
                  {"drag_levels", chosen},
+                 {"drag_server_median_ms", [&] {
+                      json j;
+                      for (const auto& [k, v] : parts) j[k] = percentile(v, 0.5);
+                      return j;
+                  }()},
                  {"release_to_full_quality_ms", release_ms},
                  {"full_quality_frame_ms", f->header["frame_ms"]}};
         client.close();

@@ -176,6 +176,7 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
         throw Error("transfer function is for field '" + tf.field() + "', the renderer was set up for '" +
                     impl_->setup.field + "'");
     if (tf.knots().empty()) throw Error("transfer function has no control points");
+    const auto t_start = Clock::now();
     ShadeParams P = base_params(*impl_, options);
     P.tf = &tf;
     P.tf_pieces.build(tf);
@@ -190,7 +191,11 @@ FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
         update_face_clear(c, impl_->frame, std::move(key),
                           [&](double lo, double hi) { return tf.transparent_between(lo, hi); });
     }
-    return run_frame(*impl_, camera, P, &out, nullptr);
+    const double empty_space_seconds = seconds_since(t_start);
+    FrameStats st = run_frame(*impl_, camera, P, &out, nullptr);
+    st.empty_space_seconds = empty_space_seconds;
+    st.total_seconds += empty_space_seconds;
+    return st;
 }
 
 FrameStats Renderer::render_xray(const Camera& camera, const XrayRamp& ramp,
@@ -207,6 +212,7 @@ FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp>
     for (const XrayRamp& ramp : ramps)
         if (!std::isfinite(ramp.lo) || !std::isfinite(ramp.hi) || ramp.hi == ramp.lo)
             throw Error("x-ray ramp needs finite LO and HI, LO != HI");
+    const auto t_start = Clock::now();
     ShadeParams P = base_params(*impl_, options);
     P.xray = true;
     std::copy(ramps.begin(), ramps.end(), P.ramps.begin());
@@ -225,7 +231,11 @@ FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp>
             return true;
         });
     }
-    return run_frame(*impl_, camera, P, nullptr, out.data());
+    const double empty_space_seconds = seconds_since(t_start);
+    FrameStats st = run_frame(*impl_, camera, P, nullptr, out.data());
+    st.empty_space_seconds = empty_space_seconds;
+    st.total_seconds += empty_space_seconds;
+    return st;
 }
 
 }  // namespace polyvol

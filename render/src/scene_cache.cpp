@@ -240,19 +240,22 @@ std::size_t Renderer::nonfinite_values(std::size_t grid) const { return impl_->c
 void Renderer::set_face_active(std::size_t grid, std::span<const std::uint8_t> face_active) {
     SceneCache& c = impl_->cache;
     if (grid >= c.n_grids) throw Error("no grid " + std::to_string(grid) + " to mask");
-    ++c.mask_version;
     const Part& p = c.parts[grid];
     const std::size_t n = p.face_end - p.face_begin;
     auto dst = c.face_active.begin() + p.face_begin;
-    if (face_active.empty()) {
-        std::fill(dst, dst + static_cast<std::ptrdiff_t>(n), std::uint8_t{1});
-        c.n_inactive = static_cast<std::size_t>(std::count(c.face_active.begin(), c.face_active.end(), std::uint8_t{0}));
-        return;
-    }
-    if (face_active.size() != n)
+    if (!face_active.empty() && face_active.size() != n)
         throw Error("mask for grid " + std::to_string(grid) + " has " + std::to_string(face_active.size()) +
                     " flags for " + std::to_string(n) + " faces");
-    for (std::size_t i = 0; i < n; ++i) dst[static_cast<std::ptrdiff_t>(i)] = face_active[i] ? 1 : 0;
+    // The version (what the empty-space regions are built for) moves only when a flag does:
+    // showing the same level again, as a viewer does every frame, rebuilds nothing.
+    bool changed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t on = face_active.empty() || face_active[i] ? 1 : 0;
+        changed |= dst[static_cast<std::ptrdiff_t>(i)] != on;
+        dst[static_cast<std::ptrdiff_t>(i)] = on;
+    }
+    if (!changed) return;
+    ++c.mask_version;
     c.n_inactive = static_cast<std::size_t>(std::count(c.face_active.begin(), c.face_active.end(), std::uint8_t{0}));
 }
 

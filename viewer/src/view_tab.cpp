@@ -620,7 +620,10 @@ void ViewTab::render_view(const ViewRequest& view, bool still, const char* purpo
     if (!still && settings_.budget) choice = budget_->choose(settings_.budget_seconds);
     const int width = std::max(1, static_cast<int>(std::lround(view.width * choice.scale)));
     const int height = std::max(1, static_cast<int>(std::lround(view.height * choice.scale)));
+    const auto t_show = std::chrono::steady_clock::now();
     show(choice.level);
+    const double show_seconds = seconds_since(t_show);
+    const auto t_render = std::chrono::steady_clock::now();
 
     pipeline::RenderRequest req;
     req.camera = camera_of(shared_->scene->grid_bounds(), view);
@@ -643,6 +646,7 @@ void ViewTab::render_view(const ViewRequest& view, bool still, const char* purpo
         pixels = to_grey8(result.xray.front(), result.xray_normalisation);
         channels = 1;
     }
+    const double render_call_seconds = seconds_since(t_render);
     const FrameStats& st = result.frames.front();
     budget_->record(choice.level, choice.scale, st);
 
@@ -674,6 +678,8 @@ void ViewTab::render_view(const ViewRequest& view, bool still, const char* purpo
                 {"budget_ms", 1e3 * settings_.budget_seconds},
                 {"queued_ms", 1e3 * waited},
                 {"encode_ms", 1e3 * encode_seconds},
+                {"show_ms", 1e3 * show_seconds},
+                {"render_call_ms", 1e3 * render_call_seconds},
                 {"xray_normalisation", settings_.xray ? result.xray_normalisation : 1.0},
                 {"render_args", render_args(view, choice.level, width, height)}};
     const pipeline::CameraRequest cam = req.camera;

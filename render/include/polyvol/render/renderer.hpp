@@ -130,6 +130,9 @@ struct FrameStats {
     std::size_t rays_terminated = 0;   ///< by opacity or an opaque surface
     std::size_t segments = 0;          ///< spans integrated with a grid holding the ray
     std::size_t segments_transparent = 0;  ///< of which had zero extinction (cost nothing)
+    /// Rebuilding the empty-space regions (RenderOptions::skip_empty) for a new transfer
+    /// function or mask; 0 when they were kept from the last frame. Part of total_seconds.
+    double empty_space_seconds = 0.0;
     double project_seconds = 0.0;      ///< projection, culling and triangle setup
     double bin_seconds = 0.0;
     double tile_seconds = 0.0;         ///< rasterise, sort, integrate
