@@ -58,7 +58,6 @@ if(POLYVOL_BUILD_TESTS)
       PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}
       POLYVOL_CLI=$<TARGET_FILE:polyvol>
       POLYVOL_DATA=${PROJECT_SOURCE_DIR}/examples/data
-      POLYVOL_SHARED_DATA=/work/shared/data
       MPLBACKEND=Agg)
   add_test(NAME python_pytest
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)

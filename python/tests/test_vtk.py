@@ -41,9 +41,7 @@ def test_unstructured_round_trip_with_cell_fields(fin):
 
 
 def test_multiblock_round_trip():
-    s = polyvol.load(os.path.join(DATA, "multi-bin.xyz") + "+" + os.path.join(DATA, "multi-bin.q")) \
-        if os.path.exists(os.path.join(DATA, "multi-bin.xyz")) else \
-        polyvol.load("/work/shared/data/multi-bin.xyz+/work/shared/data/multi-bin.q")
+    s = polyvol.load(os.path.join(DATA, "multi-bin.xyz") + "+" + os.path.join(DATA, "multi-bin.q"))
     v = polyvol.to_vtk(s)
     assert v.GetClassName() == "vtkMultiBlockDataSet" and v.GetNumberOfBlocks() == len(s) == 2
     back = polyvol.from_vtk(v)
