@@ -23,7 +23,7 @@ import numpy as np
 import polyvol
 
 here = os.path.dirname(os.path.abspath(__file__))
-data = os.path.join(here, "..", "..", "examples", "data")
+data = os.path.join(here, "..", "examples", "data")
 fin = os.path.join(data, "bluntfinxyz.bin") + "+" + os.path.join(data, "bluntfinq.bin")
 tf_path = os.path.join(data, "bluntfin_density_tf.json")
 
