@@ -183,8 +183,8 @@ BudgetLadder budget_ladder(PreparedDecimation& prepared, const LevelRequest& fin
         ladder.levels.push_back(prepared.level(finest, tf_points));
     }
     ladder.requests.push_back(finest);
-    static constexpr const char* counted[] = {"uniform-range", "uniform-histogram", "curvature", "features"};
-    const bool is_counted = std::find(std::begin(counted), std::end(counted), finest.strategy) != std::end(counted);
+    const bool is_counted = !finest.strategy.empty() && !finest.is_local() &&
+                            strategy_takes_count(parse_strategy(finest.strategy));
     LevelRequest coarse;
     coarse.strategy = is_counted ? finest.strategy : "features";
     coarse.keep = finest.keep;

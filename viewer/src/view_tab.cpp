@@ -320,7 +320,7 @@ void ViewTab::run_command(const Command& c) {
         return;
     }
     if (c.type == "settings") {
-        apply_settings(c.body, id);
+        apply_settings(c.body);
         json j = state_json();
         j["type"] = "state";
         if (id) j["id"] = *id;
@@ -397,7 +397,7 @@ void ViewTab::rebuild_ladder() {
     budget_ = std::make_unique<pipeline::BudgetController>(pipeline::faces_kept(ladder_.levels));
 }
 
-void ViewTab::apply_settings(const json& body, std::optional<std::int64_t>) {
+void ViewTab::apply_settings(const json& body) {
     // Validate into a copy; the tab keeps its old settings when anything is refused.
     Settings s = settings_;
     bool new_session = false, new_ladder = false;

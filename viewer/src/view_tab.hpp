@@ -94,7 +94,7 @@ private:
     void send_json(const nlohmann::json& j);
     void run();
     void run_command(const Command& c);
-    void apply_settings(const nlohmann::json& body, std::optional<std::int64_t> id);
+    void apply_settings(const nlohmann::json& body);
     void rebuild_session();
     void rebuild_ladder();
     void show(std::size_t level);

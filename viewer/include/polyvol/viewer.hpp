@@ -33,7 +33,6 @@ struct ServeOptions {
     std::size_t max_message_bytes = std::size_t{1} << 20;  ///< larger messages get an error
     int max_clients = 8;              ///< tabs at once; more get 503
     int max_image_side = 4096;        ///< pixels, for views and screenshots
-    int threads = 0;                  ///< render threads of all tabs (0: all cores)
     /// The first transfer function of every tab: its JSON text (polyvol or ParaView), "" for
     /// a default over the field's range.
     std::string tf_json;
