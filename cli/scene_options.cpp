@@ -28,6 +28,7 @@ void SceneOptions::add_to(CLI::App& cmd, bool with_inputs) {
     g->add_flag("--ascii", ascii, "Text PLOT3D files");
     g->add_option("--gamma", gamma, "Ratio of specific heats for pressure and Mach number")
         ->check(CLI::Range(1.0001, 10.0));
+    cmd.add_option("--time", time, "Time to read from an OpenFOAM case or Exodus file: 'latest' (default) or a value");
 }
 
 LoadOptions SceneOptions::load_options() const {
@@ -40,6 +41,7 @@ LoadOptions SceneOptions::load_options() const {
     o.plot3d.multi_grid = yes_no(multi_grid);
     if (ascii) o.plot3d.ascii = true;
     o.plot3d.gamma = gamma;
+    o.time = time;
     return o;
 }
 

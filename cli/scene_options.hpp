@@ -20,6 +20,7 @@ struct SceneOptions {
     std::string multi_grid;      ///< "", "yes", "no"
     bool ascii = false;
     double gamma = 1.4;
+    std::string time;            ///< --time: "latest" or a value (OpenFOAM, Exodus)
 
     /// with_inputs = false: the command takes the input specs itself (convert's last
     /// positional is its output).

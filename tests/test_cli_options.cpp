@@ -162,6 +162,8 @@ std::vector<Row> scene_rows(const std::string& command, const std::string& base)
     // The ratio of specific heats changes the derived pressure (and Mach number).
     if (command == "serve") rows.push_back(refused(command, "--gamma", base + " --gamma 20", "--gamma"));
     else rows.push_back(differs(command, "--gamma", base + " --field pressure", base + " --field pressure --gamma 1.3"));
+    // The blunt fin holds one time: --time is refused there.
+    rows.push_back(refused(command, "--time", base + " --time latest", "--time"));
     return rows;
 }
 

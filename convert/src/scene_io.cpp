@@ -249,7 +249,26 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
 
 }  // namespace
 
+namespace {
+/// --time names a time of formats that hold several; refused where no input has any.
+void check_time_option(std::span<const std::string> specs, const LoadOptions& options) {
+    if (options.time.empty()) return;
+    for (const std::string& spec : specs) {
+        const auto format = options.format ? options.format : format_from_extension(split_spec(spec)[0]);
+        if (format && takes_time(*format)) return;
+    }
+    throw Error("--time " + options.time + ": no input holds several times (OpenFOAM cases and Exodus files do)");
+}
+}  // namespace
+
+bool takes_time(FileFormat format) {
+    switch (format) {
+        default: return false;
+    }
+}
+
 Scene load_scene(std::span<const std::string> specs, const LoadOptions& options) {
+    check_time_option(specs, options);
     Scene scene;
     const SpecSink sink{[&](Grid g) { scene.add(std::move(g)); },
                         [&](MeshData m, const std::string& file) { scene.add(to_grid(std::move(m), file)); },
@@ -259,6 +278,7 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
 }
 
 std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options) {
+    check_time_option(specs, options);
     std::vector<MeshData> meshes;
     auto add = [&](MeshData m) {  // names made unique as Scene::add makes them
         m.name = unique_name(m.name, [&](const std::string& n) {

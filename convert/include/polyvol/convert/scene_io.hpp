@@ -45,10 +45,16 @@ struct LoadOptions {
     /// Forces the format of every spec's main file; detected from the extension otherwise.
     std::optional<FileFormat> format;
     Plot3dOptions plot3d;
+    /// The time to read from formats that hold several (OpenFOAM cases, Exodus files):
+    /// "latest" (also when empty) or a value that names one. Refused by the others.
+    std::string time;
 };
 
 /// The format a path's extension names, or std::nullopt.
 std::optional<FileFormat> format_from_extension(const std::string& path);
+
+/// Whether a format holds several times, one of which LoadOptions::time chooses.
+bool takes_time(FileFormat format);
 
 /// Throws polyvol::Error (naming the file, at byte 0) when the file's first bytes cannot be
 /// those of `format` (formats without a signature, such as PLOT3D, always pass).
