@@ -58,35 +58,36 @@ void write_text(const std::string& path, const std::string& text) {
 std::string csv_of(std::span<const pipeline::SweepRow> rows) {
     std::ostringstream o;
     o << "strategy,parameter,boundaries,decimation,faces,faces_kept,decimation_ms,frame_ms,speedup,error,"
-         "max_view_error,mean_ssim,min_psnr,xray_seconds\n";
+         "max_view_error,mean_ssim,min_psnr,xray_seconds,colour_error\n";
     for (const pipeline::SweepRow& r : rows)
         o << r.strategy << ',' << r.parameter << ',' << r.boundaries << ',' << format("%.6f", r.decimation) << ','
           << r.faces << ',' << r.faces_kept << ',' << format("%.4f", 1e3 * r.decimation_seconds) << ','
           << format("%.3f", 1e3 * r.frame_seconds) << ',' << format("%.4f", r.speedup) << ','
           << format("%.6f", r.error) << ',' << format("%.6f", r.max_view_error) << ',' << format("%.6f", r.mean_ssim)
           << ',' << (std::isfinite(r.min_psnr) ? format("%.3f", r.min_psnr) : std::string("inf")) << ','
-          << format("%.4f", r.xray_seconds) << '\n';
+          << format("%.4f", r.xray_seconds) << ',' << format("%.6f", r.colour_error) << '\n';
     return o.str();
 }
 
 std::string markdown_of(std::span<const pipeline::SweepRow> rows) {
     std::ostringstream o;
     o << "| strategy | parameter | decimation | faces kept | decimation ms | frame ms | speed-up | error | max view "
-         "error | mean SSIM |\n";
-    o << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+         "error | mean SSIM | colour error |\n";
+    o << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const pipeline::SweepRow& r : rows)
         o << "| " << r.strategy << " | " << (r.parameter.empty() ? "-" : r.parameter) << " | "
           << format("%.1f%%", 100.0 * r.decimation) << " | " << r.faces_kept << " | "
           << format("%.2f", 1e3 * r.decimation_seconds) << " | " << format("%.1f", 1e3 * r.frame_seconds) << " | "
           << format("%.2fx", r.speedup) << " | " << format("%.4f", r.error) << " | "
-          << format("%.4f", r.max_view_error) << " | " << format("%.4f", r.mean_ssim) << " |\n";
+          << format("%.4f", r.max_view_error) << " | " << format("%.4f", r.mean_ssim) << " | "
+          << format("%.4f", r.colour_error) << " |\n";
     return o.str();
 }
 
 /// The sweep's parameter lists apply to some entries of --strategies only: one that no
 /// entry takes is refused, naming it.
 void check_parameter_lists(const BenchArgs& a, const CLI::App& cmd) {
-    bool local = false, counted = false, tf = false, relaxed = false;
+    bool local = false, counted = false, tf = false, relaxed = false, automatic = false;
     for (const std::string& entry : a.sweep.strategies) {
         const bool fixed = entry.find(':') != std::string::npos;
         std::string name = entry.substr(0, entry.find(':'));
@@ -97,6 +98,7 @@ void check_parameter_lists(const BenchArgs& a, const CLI::App& cmd) {
         if (name == "tf") tf = true;
         if (fixed) continue;  // S:P takes its parameter from the entry
         if (name == "local") local = true;
+        if (name == "auto") automatic = true;
         if (name == "uniform-range" || name == "uniform-histogram" || name == "curvature" || name == "features")
             counted = true;
     }
@@ -105,7 +107,8 @@ void check_parameter_lists(const BenchArgs& a, const CLI::App& cmd) {
     const std::string counted_entries =
         "uniform-range, uniform-histogram, curvature or features entry without ':N' in --strategies";
     refuse_if_given(cmd, "--buckets", !counted, "are the N values of each " + counted_entries + "; there is none");
-    refuse_if_given(cmd, "--targets", !counted, "are searched for by each " + counted_entries + "; there is none");
+    refuse_if_given(cmd, "--targets", !counted && !automatic,
+                    "are searched for by each " + counted_entries + " or auto; there is none");
     refuse_if_given(cmd, "--tolerances", !local,
                     "are the local baseline's; --strategies has no 'local' entry (local:P fixes its own)");
     refuse_if_given(cmd, "--tf-use", !tf, "thins the tf strategy's boundaries; --strategies has no 'tf' entry");

@@ -50,11 +50,12 @@ void check_args(const DecimateArgs& a, const pipeline::LevelRequest& request) {
 double percent(double fraction) { return 100.0 * fraction; }
 
 void run(const DecimateArgs& a, const CLI::App& cmd) {
-    const pipeline::LevelRequest request = a.buckets.request(cmd);
+    pipeline::LevelRequest request = a.buckets.request(cmd);
     check_args(a, request);
 
     std::optional<TransferFunction> tf;
     if (!a.tf.empty()) tf = read_transfer_function(a.tf);
+    request.gamma = a.scene.gamma;
     const std::string field = pipeline::field_for(a.field, tf ? &*tf : nullptr);
 
     pipeline::Session session(pipeline::load_grids(a.scene.request(a.split_tets)), pipeline::SessionSetup(field));
@@ -105,9 +106,12 @@ void add_decimate_command(CLI::App& app) {
     cmd->add_option("--strategy", a->buckets.strategy,
                     "uniform-range, uniform-histogram (N buckets), curvature, features (N boundaries), "
                     "tf (a boundary per transfer-function control point), user (--boundaries), local "
-                    "(the paper's local-linearity baseline); --linear relaxes a bucket strategy")
+                    "(the paper's local-linearity baseline), auto (with --target: the paper strategy and linear "
+                    "relaxation that err least on this field, judged by a small error metric); --linear relaxes "
+                    "a bucket strategy")
         ->required()
-        ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local"}));
+        ->check(CLI::IsMember(std::vector<std::string>(pipeline::level_strategy_names().begin(),
+                                                        pipeline::level_strategy_names().end())));
     a->buckets.add_to(*cmd);
     cmd->add_option("--tf", a->tf, "Transfer function file (polyvol or ParaView JSON) for --strategy tf");
     cmd->add_option("--field", a->field, "Vertex field (default: the transfer function's, else density)");

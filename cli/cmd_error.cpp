@@ -41,9 +41,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 void run(const ErrorArgs& a, const CLI::App& cmd) {
     const auto t_start = std::chrono::steady_clock::now();
-    const pipeline::LevelRequest request = a.buckets.request(cmd);
+    pipeline::LevelRequest request = a.buckets.request(cmd);
     request.check("--strategy", !a.tf.empty());
-    if (a.buckets.strategy != "tf" && !a.tf.empty()) throw Error("--tf goes with --strategy tf");
+    request.free_stream = a.metric.free_stream;  // auto judges by the same ramps
+    request.gamma = a.scene.gamma;
     pipeline::check_metric_size(a.metric.views, a.metric.size);
     if (!(a.difference_gain > 0.0)) throw Error("--difference-gain must be positive");
     if (!a.images.empty()) check_output_directory(a.images, "--images");
@@ -65,6 +66,15 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     const pipeline::MetricRequest metric = a.metric.request(cmd, a.scene.gamma);
     std::vector<XrayImage> decimated;
     const XrayError err = session.error(level, metric, a.images.empty() ? nullptr : &decimated);
+    std::optional<pipeline::ColourError> colour;
+    if (tf) {
+        pipeline::ColourErrorRequest c;
+        c.tf = &*tf;
+        c.views = metric.views;
+        c.size = metric.size;
+        c.render = metric.render;
+        colour = session.colour_error(level, c);
+    }
     std::size_t images_written = 0;
     if (!a.images.empty())
         images_written = pipeline::write_error_images(a.images, session.metric(), decimated, a.difference_gain);
@@ -72,6 +82,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
 
     if (a.json) {
         nlohmann::json j = pipeline::error_report(session, request, level, metric, err, seconds);
+        if (colour) j["colour_error"] = pipeline::colour_error_json(*colour, a.tf);
         if (!a.images.empty()) j["images"] = a.images;
         if (a.threads > 0) j["threads"] = a.threads;
         std::cout << j.dump(2) << "\n";
@@ -95,6 +106,9 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
                     ramps.names[v.ramp].c_str(), v.pair.error(), std::isfinite(v.pair.psnr()) ? v.pair.psnr() : 999.99,
                     v.pair.ssim, v.direction.x, v.direction.y, v.direction.z);
     }
+    if (colour)
+        std::printf("colour error %.4f (rms of rgb over %zu views with %s), max view error %.4f\n", colour->error,
+                    colour->view_errors.size(), a.tf.c_str(), colour->max_view_error);
     std::printf("x-ray images: reference %.3f s, decimated %.3f s, compare %.3f s; total %.2f s\n",
                 m.reference_seconds(), err.render_seconds, err.compare_seconds, seconds);
     if (!a.images.empty()) std::printf("wrote %zu images to %s\n", images_written, a.images.c_str());
@@ -109,11 +123,15 @@ void add_error_command(CLI::App& app) {
     a->scene.add_to(*cmd);
     cmd->add_option("--strategy", a->buckets.strategy,
                     "uniform-range, uniform-histogram (N buckets), curvature, features (N boundaries), tf, user, "
-                    "or local (the paper's local-linearity baseline); --linear relaxes a bucket strategy")
+                    "local (the paper's local-linearity baseline) or auto (with --target: the strategy and relaxation "
+                    "that err least here); --linear relaxes a bucket strategy")
         ->required()
-        ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local"}));
+        ->check(CLI::IsMember(std::vector<std::string>(pipeline::level_strategy_names().begin(),
+                                                        pipeline::level_strategy_names().end())));
     a->buckets.add_to(*cmd);
-    cmd->add_option("--tf", a->tf, "Transfer function file for --strategy tf");
+    cmd->add_option("--tf", a->tf,
+                    "Transfer function file: also measure the colour error with it (rms of colour images from "
+                    "the same views), and the boundaries of --strategy tf");
     cmd->add_option("--field", a->field, "Vertex field (default: the transfer function's, else density)");
     cmd->add_option("--free-stream", a->metric.free_stream,
                     "Free-stream value splitting the two ramps (default: from the PLOT3D Q file; without either, "

@@ -127,8 +127,9 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
         check_output_file(frame_path(a.out, 0, a.frames), "--out");
     }
     check_ignored_options(a, cmd, xray, lower_extension(a.out) == ".pfm");
-    const pipeline::LevelRequest level_request = a.decimate.request(cmd);
+    pipeline::LevelRequest level_request = a.decimate.request(cmd);
     level_request.check("--decimate", !a.tf.empty());
+    level_request.gamma = a.scene.gamma;
     std::optional<double> budget;
     if (!a.budget.empty()) {
         budget = naming_option("--budget", [&] { return pipeline::parse_duration_seconds(a.budget); });
@@ -173,6 +174,8 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     std::optional<pipeline::Level> level;
     pipeline::BudgetLadder ladder;
     if (budget) {
+        // auto's choice (a paper strategy, perhaps relaxed) is the ladder's finest level.
+        if (level_request.is_auto()) level_request = session.resolve_auto(level_request);
         ladder = pipeline::budget_ladder(session.decimation(), level_request,
                                          tf ? control_point_values(*tf) : std::vector<double>{});
     } else if (!level_request.strategy.empty()) {
@@ -316,7 +319,8 @@ void add_render_command(CLI::App& app) {
     d->add_option("--decimate", a->decimate.strategy,
                   "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user, or local (the "
                   "local-linearity baseline, with --tolerance)")
-        ->check(CLI::IsMember({"uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local"}));
+        ->check(CLI::IsMember(std::vector<std::string>(pipeline::level_strategy_names().begin(),
+                                                        pipeline::level_strategy_names().end())));
     a->decimate.add_to(*d);
     cmd->callback([a, cmd] { run(*a, *cmd); });
 }

@@ -88,6 +88,7 @@ endif()
 # The pipeline library (what every front end calls), without the command line.
 polyvol_add_test(test_pipeline test_pipeline.cpp LIBS polyvol::pipeline)
 polyvol_add_test(test_pipeline_budget test_pipeline_budget.cpp LIBS polyvol::pipeline)
+polyvol_add_test(test_pipeline_auto test_pipeline_auto.cpp LIBS polyvol::pipeline)
 
 # The web viewer: its protocol through a WebSocket client, and the page in a real browser.
 polyvol_add_test(test_viewer_protocol test_viewer_protocol.cpp LIBS polyvol::viewer nlohmann_json::nlohmann_json)

@@ -212,3 +212,28 @@ TEST(BenchCli, SweepWritesCsvMarkdownAndPlot) {
     EXPECT_EQ(count_of(svg, "<polyline"), 2u);  // a curve for each strategy of two levels; tf, local and the undecimated scene are points
     EXPECT_EQ(slurp(dir / "d.png").substr(1, 3), "PNG");
 }
+
+TEST(ErrorCli, AutoReportsItsCandidatesAndTheColourErrorWithTheTransferFunction) {
+    const auto r = run_cli("error " + bluntfin_spec() + " --strategy auto --target 0.6 --tf " +
+                           data("bluntfin_density_tf.json") + " --views 2 --size 64 --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j.contains("auto"));
+    EXPECT_EQ(j["auto"]["candidates"].size(), 20u);
+    EXPECT_EQ(j["auto"]["chosen"], "uniform-histogram+linear");
+    EXPECT_EQ(j["auto"]["linear"], 0.005);
+    EXPECT_EQ(j["strategy"], "auto");
+    EXPECT_EQ(j["faces_kept"], 47123);
+    ASSERT_TRUE(j.contains("colour_error"));
+    EXPECT_EQ(j["colour_error"]["views"].size(), 2u);
+    EXPECT_GT(j["colour_error"]["error"].get<double>(), 0.0);
+    // The human form says both errors.
+    const auto h = run_cli("error " + bluntfin_spec() + " --strategy features --buckets 4 --tf " +
+                           data("bluntfin_density_tf.json") + " --views 1 --size 32");
+    ASSERT_EQ(h.code, 0) << h.err;
+    EXPECT_NE(h.out.find("colour error "), std::string::npos) << h.out;
+    EXPECT_NE(h.out.find("x-ray error "), std::string::npos) << h.out;
+    // auto needs a target, and chooses its own boundaries.
+    EXPECT_EQ(run_cli("error " + bluntfin_spec() + " --strategy auto").code, 2);
+    EXPECT_EQ(run_cli("error " + bluntfin_spec() + " --strategy auto --target 0.6 --buckets 4").code, 2);
+}

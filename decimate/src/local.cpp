@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
@@ -41,56 +42,91 @@ bool solve4(double m[4][4], double r[4], double tiny) {
 
 }  // namespace
 
-Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, std::span<const double> values,
-                    const LocalOptions& o) {
+NeighbourhoodFits fit_neighbourhoods(const Topology& t, std::span<const glm::dvec3> positions,
+                                     std::span<const double> values) {
     const std::size_t nv = t.n_vertices();
     if (positions.size() != nv || values.size() != nv)
-        throw Error("local decimation: " + std::to_string(positions.size()) + " positions and " +
+        throw Error("plane fits: " + std::to_string(positions.size()) + " positions and " +
                     std::to_string(values.size()) + " values for " + std::to_string(nv) + " vertices");
+    if (!t.has_vertex_neighbours())
+        throw Error("plane fits: the vertex neighbours are not built (call Topology::build_vertex_neighbours())");
+    NeighbourhoodFits fits;
+    fits.residual.assign(nv, std::numeric_limits<double>::infinity());
+    const auto& exterior = t.vertex_exterior();
+    const Index* offsets = t.neighbour_offsets().data();
+    const Index* nbrs = t.neighbour_indices().data();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t v = r.begin(); v < r.end(); ++v) {
+            if (exterior[v] || !std::isfinite(values[v])) continue;
+            const Index* nbr = nbrs + offsets[v];
+            const Index count = offsets[v + 1] - offsets[v];
+            if (count < 4) continue;
+            const glm::dvec3 pv = positions[v];
+            double scale2 = 0.0;
+            bool finite = true;
+            for (Index k = 0; k < count; ++k) {
+                const glm::dvec3 d = positions[nbr[k]] - pv;
+                scale2 = std::max(scale2, glm::dot(d, d));
+                finite = finite && std::isfinite(values[nbr[k]]);
+            }
+            if (!(scale2 > 0.0) || !finite) continue;
+            const double inv = 1.0 / std::sqrt(scale2);
+            // Normal equations of f(x) = a + g . (x - p_v) over the neighbours, in the
+            // neighbourhood's own scale (so the pivot test does not depend on the units);
+            // the matrix is symmetric: its 10 distinct entries are summed once.
+            double m[4][4] = {}, rhs[4] = {};
+            for (Index k = 0; k < count; ++k) {
+                const glm::dvec3 d = (positions[nbr[k]] - pv) * inv;
+                const double f = values[nbr[k]];
+                m[0][1] += d.x, m[0][2] += d.y, m[0][3] += d.z;
+                m[1][1] += d.x * d.x, m[1][2] += d.x * d.y, m[1][3] += d.x * d.z;
+                m[2][2] += d.y * d.y, m[2][3] += d.y * d.z, m[3][3] += d.z * d.z;
+                rhs[0] += f, rhs[1] += d.x * f, rhs[2] += d.y * f, rhs[3] += d.z * f;
+            }
+            m[0][0] = double(count);
+            for (int i = 1; i < 4; ++i)
+                for (int k = 0; k < i; ++k) m[i][k] = m[k][i];
+            if (!solve4(m, rhs, 1e-9 * double(count))) continue;
+            double worst = std::abs(rhs[0] - values[v]);
+            for (Index k = 0; k < count; ++k) {
+                const glm::dvec3 d = (positions[nbr[k]] - pv) * inv;
+                worst = std::max(worst, std::abs(rhs[0] + rhs[1] * d.x + rhs[2] * d.y + rhs[3] * d.z - values[nbr[k]]));
+            }
+            fits.residual[v] = worst;
+        }
+    });
+    return fits;
+}
+
+Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, std::span<const double> values,
+                    const LocalOptions& o) {
     if (!(o.tolerance >= 0.0) || !std::isfinite(o.tolerance))
         throw Error("local decimation: the tolerance must be a finite number >= 0, got " + std::to_string(o.tolerance));
-    if (!t.has_vertex_neighbours())
-        throw Error("local decimation: the vertex neighbours are not built (call Topology::build_vertex_neighbours())");
+    return decimate_local(t, positions, values, fit_neighbourhoods(t, positions, values), o);
+}
+
+Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, std::span<const double> values,
+                    const NeighbourhoodFits& fits, const LocalOptions& o) {
+    const std::size_t nv = t.n_vertices();
+    if (!(o.tolerance >= 0.0) || !std::isfinite(o.tolerance))
+        throw Error("local decimation: the tolerance must be a finite number >= 0, got " + std::to_string(o.tolerance));
+    if (fits.residual.size() != nv || positions.size() != nv)
+        throw Error("local decimation: plane fits of " + std::to_string(fits.residual.size()) + " vertices for " +
+                    std::to_string(nv));
     double range = o.range;
     if (!(range > 0.0)) {
         const auto r = value_range(values);
         range = r ? r->max - r->min : 0.0;
     }
     const double limit = o.tolerance * range;
-
     Mask mask;
     mask.vertex_active.assign(nv, 1);
-    const auto& exterior = t.vertex_exterior();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 8192), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t v = r.begin(); v < r.end(); ++v) {
-            if (exterior[v]) continue;
-            const auto nbr = t.vertex_neighbours(VertexHandle(static_cast<Index>(v)));
-            if (nbr.size() < 4 || !std::isfinite(values[v])) continue;
+            if (!(fits.residual[v] <= limit)) continue;
             bool keep = false;
             for (const auto& reg : o.keep) keep = keep || reg.contains(positions[v]);
-            if (keep) continue;
-            const glm::dvec3 pv = positions[v];
-            double scale = 0.0;
-            for (Index u : nbr) scale = std::max(scale, glm::length(positions[u] - pv));
-            if (!(scale > 0.0)) continue;
-            double m[4][4] = {}, rhs[4] = {};
-            bool finite = true;
-            for (Index u : nbr) {
-                const glm::dvec3 d = (positions[u] - pv) / scale;
-                const double row[4] = {1.0, d.x, d.y, d.z};
-                finite = finite && std::isfinite(values[u]);
-                for (int i = 0; i < 4; ++i) {
-                    rhs[i] += row[i] * values[u];
-                    for (int k = 0; k < 4; ++k) m[i][k] += row[i] * row[k];
-                }
-            }
-            if (!finite || !solve4(m, rhs, 1e-9 * double(nbr.size()))) continue;
-            double worst = std::abs(rhs[0] - values[v]);
-            for (Index u : nbr) {
-                const glm::dvec3 d = (positions[u] - pv) / scale;
-                worst = std::max(worst, std::abs(rhs[0] + rhs[1] * d.x + rhs[2] * d.y + rhs[3] * d.z - values[u]));
-            }
-            if (worst <= limit) mask.vertex_active[v] = 0;
+            mask.vertex_active[v] = keep;
         }
     });
     mask.vertices_kept = tbb::parallel_reduce(

@@ -2,6 +2,7 @@
 // Decimation levels: a request's checks, its boundaries (count, target search, transfer
 // function, user list, thinning), and the rule, its linear relaxation or the local baseline
 // over every grid of a prepared scene.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -18,6 +19,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+std::span<const std::string_view> level_strategy_names() {
+    static constexpr std::string_view names[] = {"uniform-range", "uniform-histogram", "curvature", "features",
+                                                 "tf",            "user",              "local",     "auto"};
+    return names;
+}
+
 void LevelRequest::check(const std::string& flag, bool has_tf) const {
     if (strategy.empty()) {
         if (buckets || target || tolerance || linear || !boundaries.empty() || !use.empty() || !keep.empty())
@@ -26,6 +33,16 @@ void LevelRequest::check(const std::string& flag, bool has_tf) const {
         return;
     }
     const bool local = is_local();
+    if (is_auto()) {
+        if (target) naming_option("--target", [&] { check_target(*target); });
+        if (!target) throw Error(flag + " auto needs --target FRACTION (the faces to remove)");
+        if (buckets) throw Error("--buckets: " + flag + " auto chooses its own boundaries; give --target FRACTION");
+        if (!boundaries.empty()) throw Error("--boundaries goes with " + flag + " user");
+        if (!use.empty()) throw Error("--use thins a strategy's boundaries; " + flag + " auto chooses its own");
+        if (tolerance) throw Error("--tolerance goes with " + flag + " local");
+        if (linear) throw Error("--linear relaxes a paper strategy; " + flag + " auto weighs linear regions itself");
+        return;
+    }
     const bool counted = !local && strategy_takes_count(parse_strategy(strategy));
     if (target) naming_option("--target", [&] { check_target(*target); });
     if (tolerance && !local) throw Error("--tolerance goes with " + flag + " local");
@@ -139,21 +156,30 @@ LocalOptions local_options(const DecimateOptions& o, const Histogram& h, double 
 }
 }  // namespace
 
-std::vector<Mask> PreparedDecimation::local(double tolerance, std::span<const DecimateOptions> options) const {
+const std::vector<NeighbourhoodFits>& PreparedDecimation::fits() {
+    if (fits_.empty()) {
+        need_neighbour_lists();
+        for (const PerGrid& p : grids_)
+            fits_.push_back(fit_neighbourhoods(p.grid->topology, p.grid->positions, p.values));
+    }
+    return fits_;
+}
+
+std::vector<Mask> PreparedDecimation::local(double tolerance, std::span<const DecimateOptions> options) {
+    const auto& f = fits();
     std::vector<Mask> masks;
     for (std::size_t g = 0; g < grids_.size(); ++g)
-        masks.push_back(decimate_local(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values,
+        masks.push_back(decimate_local(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values, f[g],
                                        local_options(options[g], histogram_, tolerance)));
     return masks;
 }
 
 std::vector<Mask> PreparedDecimation::linear_relaxed(std::span<const double> boundaries, double tolerance,
-                                                     std::span<const DecimateOptions> options) const {
-    std::vector<Mask> masks;
-    for (std::size_t g = 0; g < grids_.size(); ++g)
-        masks.push_back(decimate_linear_relaxed(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values,
-                                                boundaries, options[g],
-                                                local_options(options[g], histogram_, tolerance)));
+                                                     std::span<const DecimateOptions> options) {
+    std::vector<Mask> fitted = local(tolerance, options);
+    std::vector<Mask> masks = rule(boundaries, options);
+    for (std::size_t g = 0; g < masks.size(); ++g)
+        masks[g] = remove_either(grids_[g].grid->topology, std::move(masks[g]), fitted[g]);
     return masks;
 }
 
@@ -164,10 +190,12 @@ Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> t
     auto rule_of = [&](std::span<const double> b) {
         return r.linear ? linear_relaxed(b, *r.linear, options) : rule(b, options);
     };
+    if (r.is_auto())
+        throw Error("the automatic strategy renders its candidates: decimate it through a pipeline::Session");
     if (!r.is_local()) {
         const Strategy s = parse_strategy(r.strategy);
         if (r.target) {
-            // A target search evaluates many boundary sets: with linear, fit the planes once.
+            // A target search evaluates many boundary sets: with linear, threshold the fits once.
             std::vector<Mask> fits;
             if (r.linear) fits = local(*r.linear, options);
             auto decimation_of = [&](std::span<const double> b) {

@@ -101,6 +101,45 @@ json info_report(Scene& scene) {
 
 json psnr_json(double psnr) { return std::isfinite(psnr) ? json(psnr) : json(nullptr); }
 
+json colour_error_json(const ColourError& e, const std::string& tf_file) {
+    return {{"error", e.error},
+            {"max_view_error", e.max_view_error},
+            {"views", e.view_errors},
+            {"tf", tf_file},
+            {"reference_seconds", e.reference_seconds},
+            {"decimated_seconds", e.render_seconds}};
+}
+
+json auto_json(const AutoReport& r) {
+    json candidates = json::array();
+    for (const AutoCandidate& c : r.candidates) {
+        json cj = {{"strategy", c.request.strategy},
+                   {"linear", c.request.linear ? json(*c.request.linear) : json(nullptr)},
+                   {"decimation", c.decimation},
+                   {"eligible", c.eligible}};
+        if (c.eligible) cj["judged_error"] = c.judged_error;
+        candidates.push_back(cj);
+    }
+    const AutoCandidate& won = r.candidates.at(r.chosen);
+    return {{"chosen", won.request.label()},
+            {"linear", won.request.linear ? json(*won.request.linear) : json(nullptr)},
+            {"window", r.window},
+            {"judge", {{"size", r.judge_size}, {"views", r.judge_views}}},
+            {"seconds", r.judge_seconds},
+            {"candidates", candidates}};
+}
+
+namespace {
+/// What every report says of how a level was reached: its N, tolerance, relaxation, target
+/// search and the automatic strategy's choice.
+void add_level_origin(json& j, const LevelRequest& request, const Level& level) {
+    if (level.n) j["buckets"] = *level.n;
+    if (request.is_local()) j["tolerance"] = request.local_tolerance();
+    if (request.linear) j["linear"] = *request.linear;
+    if (level.automatic) j["auto"] = auto_json(*level.automatic);
+}
+}  // namespace
+
 json level_summary(const Scene& scene, const LevelRequest& request, const Level& level) {
     json grids = json::array();
     for (std::size_t g = 0; g < scene.size(); ++g)
@@ -112,7 +151,7 @@ json level_summary(const Scene& scene, const LevelRequest& request, const Level&
               {"seconds", level.seconds},
               {"seconds_first_run", level.seconds_first_run},
               {"grids", grids}};
-    if (level.n) j["buckets"] = *level.n;
+    add_level_origin(j, request, level);
     return j;
 }
 
@@ -194,9 +233,7 @@ json decimate_report(Session& session, const LevelRequest& request, const Level&
               {"boundaries", level.boundaries},
               {"range", {hist.min, hist.max}},
               {"grids", gj}};
-    if (level.n) j["buckets"] = *level.n;
-    if (request.is_local()) j["tolerance"] = request.local_tolerance();
-    if (request.linear) j["linear"] = *request.linear;
+    add_level_origin(j, request, level);
     if (level.target)
         j["target"] = {{"wanted", *request.target},       {"reached", level.target->reached},
                        {"buckets", level.target->n},      {"evaluations", level.target->evaluations},
@@ -252,9 +289,7 @@ json error_report(Session& session, const LevelRequest& request, const Level& le
               {"decimated_seconds", err.render_seconds},
               {"compare_seconds", err.compare_seconds},
               {"seconds", seconds}};
-    if (level.n) j["buckets"] = *level.n;
-    if (request.is_local()) j["tolerance"] = request.local_tolerance();
-    if (request.linear) j["linear"] = *request.linear;
+    add_level_origin(j, request, level);
     return j;
 }
 
@@ -273,6 +308,7 @@ json sweep_report(Session& session, const SweepTiming& timing, const MetricReque
                       {"speedup", r.speedup},
                       {"error", r.error},
                       {"max_view_error", r.max_view_error},
+                      {"colour_error", r.colour_error},
                       {"mean_ssim", r.mean_ssim},
                       {"min_psnr", psnr_json(r.min_psnr)},
                       {"xray_seconds", r.xray_seconds}});

@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 // A session: one scene and field, its prepared decimation, its renderer and its metric,
 // each built on first use and kept.
+#include <chrono>
+#include <algorithm>
+#include <cmath>
+
 #include "polyvol/pipeline.hpp"
 
 namespace polyvol::pipeline {
@@ -20,7 +24,67 @@ PreparedDecimation& Session::decimation() {
 }
 
 Level Session::decimate(const LevelRequest& request, std::span<const double> tf_points, bool time_warm_run) {
-    return decimation().level(request, tf_points, time_warm_run);
+    if (!request.is_auto()) return decimation().level(request, tf_points, time_warm_run);
+    const auto t0 = std::chrono::steady_clock::now();
+    AutoReport report;
+    const LevelRequest chosen = resolve_auto(request, &report);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Level level = decimation().level(chosen, tf_points, time_warm_run);
+    level.search_seconds = seconds;
+    level.automatic = std::move(report);
+    return level;
+}
+
+LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* report) {
+    if (!request.is_auto() || !request.target) throw Error("the automatic strategy needs --target FRACTION");
+    AutoReport r;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const char* s : {"uniform-range", "uniform-histogram", "curvature", "features"})
+        for (const double linear : {0.0, 0.002, 0.005, 0.01, 0.02}) {
+            AutoCandidate c;
+            c.request.strategy = s;
+            c.request.target = request.target;
+            c.request.keep = request.keep;
+            if (linear > 0.0) c.request.linear = linear;
+            c.decimation = decimation().level(c.request).decimation();
+            r.candidates.push_back(std::move(c));
+        }
+    // Only candidates near the target compete: a level that removes less errs less.
+    double nearest = 1.0;
+    for (const AutoCandidate& c : r.candidates) nearest = std::min(nearest, std::abs(c.decimation - *request.target));
+    for (AutoCandidate& c : r.candidates)
+        c.eligible = std::abs(c.decimation - *request.target) <= std::max(r.window, nearest + 1e-12);
+
+    MetricRequest judge;
+    judge.free_stream = request.free_stream;
+    judge.gamma = request.gamma;
+    judge.size = r.judge_size;
+    judge.views = r.judge_views;
+    if (!judge_ || !(judge_request_.free_stream == judge.free_stream && judge_request_.gamma == judge.gamma)) {
+        const MetricRamps ramps =
+            pipeline::metric_ramps(*scene_, setup_.field, decimation().histogram(), judge.free_stream, judge.gamma);
+        XrayErrorOptions o;
+        o.ramps = ramps.ramps;
+        o.ramp_names = ramps.names;
+        o.views = judge.views;
+        o.size = judge.size;
+        show_all();
+        judge_ = std::make_unique<XrayErrorMetric>(renderer(), scene_->grid_bounds(), std::move(o));
+        judge_request_ = judge;
+    }
+    bool have = false;
+    for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+        AutoCandidate& c = r.candidates[i];
+        if (!c.eligible) continue;
+        show(decimation().level(c.request));
+        c.judged_error = judge_->measure(renderer()).error;
+        if (!have || c.judged_error < r.candidates[r.chosen].judged_error) r.chosen = i, have = true;
+    }
+    show_all();
+    r.judge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    LevelRequest chosen = r.candidates[r.chosen].request;
+    if (report) *report = std::move(r);
+    return chosen;
 }
 
 Renderer& Session::renderer() {
@@ -77,6 +141,45 @@ XrayError Session::error(const Level& level, const MetricRequest& request, std::
     prepare_metric(request);
     show(level);
     return metric_->measure(renderer(), images);
+}
+
+ColourError Session::colour_error(const Level& level, const ColourErrorRequest& request) {
+    if (!request.tf) throw Error("the colour error needs a transfer function (--tf)");
+    check_metric_size(request.views, request.size);
+    const Bounds bounds = scene_->grid_bounds();
+    const std::vector<glm::dvec3> directions = hemisphere_view_directions();
+    auto render_all = [&](std::vector<Image>& out) {
+        const auto t0 = std::chrono::steady_clock::now();
+        out.resize(std::size_t(request.views));
+        for (int v = 0; v < request.views; ++v)
+            renderer().render(error_view_camera(bounds, directions[std::size_t(v)], request.size), *request.tf,
+                              request.render, out[std::size_t(v)]);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    ColourError e;
+    const ColourErrorRequest& k = colour_request_;
+    const bool same = !colour_reference_.empty() && k.tf == request.tf && k.views == request.views &&
+                      k.size == request.size && k.render.overlap == request.render.overlap &&
+                      k.render.priority == request.render.priority &&
+                      k.render.termination_opacity == request.render.termination_opacity &&
+                      k.render.skip_empty == request.render.skip_empty;
+    if (!same) {
+        show_all();
+        e.reference_seconds = render_all(colour_reference_);
+        colour_request_ = request;
+    }
+    std::vector<Image> images;
+    show(level);
+    e.render_seconds = render_all(images);
+    double mse = 0.0;
+    for (int v = 0; v < request.views; ++v) {
+        const double rms = rms_difference(colour_reference_[std::size_t(v)], images[std::size_t(v)]);
+        e.view_errors.push_back(rms);
+        e.max_view_error = std::max(e.max_view_error, rms);
+        mse += rms * rms;
+    }
+    e.error = std::sqrt(mse / request.views);
+    return e;
 }
 
 const XrayErrorMetric& Session::metric() const {

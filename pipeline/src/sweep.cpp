@@ -52,6 +52,16 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
             }
             levels.push_back(std::move(l));
         };
+        if (s == "auto") {
+            // auto takes targets: the sweep's (--targets), a fixed one ("auto:0.6"), or a ladder.
+            if (relaxed) throw Error("--strategies: auto+linear means nothing: auto weighs linear regions itself");
+            const std::vector<double> targets =
+                fixed ? std::vector<double>{*fixed}
+                      : !a.targets.empty() ? a.targets : std::vector<double>{0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+            for (double t : targets) add("target=" + format("%g", t), [&](LevelRequest& c) { c.target = t; });
+            for (std::size_t i = first; i < levels.size(); ++i) levels[i].request.check("--strategies", true);
+            continue;
+        }
         if (s == "local") {
             for (double t : fixed ? std::vector<double>{*fixed} : a.tolerances) {
                 if (!(t >= 0.0)) throw Error("--tolerances must be >= 0");
@@ -63,8 +73,8 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
                                                          "features",      "tf",                "local"};
         if (s != "user" && std::find(std::begin(sweepable), std::end(sweepable), s) == std::end(sweepable))
             throw Error("--strategies: unknown strategy '" + entry +
-                        "' (there are: uniform-range, uniform-histogram, curvature, features, tf, local; S+linear "
-                        "relaxes S (not local); S:P fixes S's N, or local's tolerance, to P)");
+                        "' (there are: uniform-range, uniform-histogram, curvature, features, tf, local, auto; S+linear "
+                        "relaxes S (not local or auto); S:P fixes S's N, local's tolerance or auto's target, to P)");
         const Strategy st = naming_option("--strategies", [&] { return parse_strategy(s); });
         if (st == Strategy::user) throw Error("--strategies: 'user' needs its own boundaries; use polyvol error");
         if (st == Strategy::transfer_function) {
@@ -125,7 +135,12 @@ std::vector<SweepRow> Session::sweep(std::span<const SweepLevel> levels, const S
     for (std::size_t i = 0; i < levels.size(); ++i) {
         if (progress) progress(i + 2, steps);
         const SweepLevel& l = levels[i];
-        const Level d = decimate(l.request, tf_points, true);
+        LevelRequest request = l.request;
+        if (request.is_auto()) {  // judged by the metric's ramps
+            request.free_stream = metric_request.free_stream;
+            request.gamma = metric_request.gamma;
+        }
+        const Level d = decimate(request, tf_points, true);
         show(d);
         SweepRow r;
         r.strategy = l.request.label();
@@ -146,6 +161,12 @@ std::vector<SweepRow> Session::sweep(std::span<const SweepLevel> levels, const S
         for (const ViewError& v : e.views) ssim += v.pair.ssim, psnr = std::min(psnr, v.pair.psnr());
         r.mean_ssim = ssim / double(e.views.size());
         r.min_psnr = psnr;
+        ColourErrorRequest c;
+        c.tf = timing.tf;
+        c.views = metric_request.views;
+        c.size = metric_request.size;
+        c.render = metric_request.render;
+        r.colour_error = colour_error(d, c).error;
         rows.push_back(r);
     }
     show_all();

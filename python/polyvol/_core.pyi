@@ -125,7 +125,7 @@ class Level:
     def write_kept_faces(self, path: _Path) -> None: ...
 
 
-_Strategy = Literal["uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local"]
+_Strategy = Literal["uniform-range", "uniform-histogram", "curvature", "features", "tf", "user", "local", "auto"]
 
 
 class Scene:

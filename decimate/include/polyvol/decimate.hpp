@@ -9,7 +9,8 @@
 ///   boundaries <= v).
 /// - Mask, decimate (topology, grid or scene), ImportanceRegion, parse_region.
 /// - find_target: the strategy parameter closest to a wanted decimation.
-/// - decimate_local: the paper's local-linearity baseline.
+/// - decimate_local: the paper's local-linearity baseline; fit_neighbourhoods, the plane fits
+///   it shares with the linear relaxation.
 #include "polyvol/decimate/buckets.hpp"
 #include "polyvol/decimate/histogram.hpp"
 #include "polyvol/decimate/local.hpp"

@@ -33,6 +33,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -87,7 +88,7 @@ private:
 /// What decimation to do: one of the paper's bucket strategies (or the local baseline) with
 /// its parameter. Option names in messages are the command line's.
 struct LevelRequest {
-    /// uniform-range, uniform-histogram, curvature, features, tf, user or local; "" = none.
+    /// uniform-range, uniform-histogram, curvature, features, tf, user, local or auto; "" = none.
     std::string strategy;
     std::optional<int> buckets;        ///< N of the counted strategies
     std::vector<double> boundaries;    ///< the user strategy's, ascending
@@ -96,16 +97,41 @@ struct LevelRequest {
     std::vector<ImportanceRegion> keep;  ///< regions kept whole
     std::optional<double> tolerance;   ///< the local baseline's (default 0.01 of the range)
     std::optional<double> linear;      ///< polyvol's linear relaxation of a bucket strategy
+    /// auto: the metric's x-ray ramps it judges candidates by (free stream given, or the Q
+    /// file's at gamma).
+    std::optional<double> free_stream;
+    double gamma = 1.4;
 
     /// Throws polyvol::Error for impossible combinations; `flag` names the strategy option in
     /// messages ("--strategy", "--decimate"), `has_tf` whether a transfer function was given.
     void check(const std::string& flag, bool has_tf) const;
     bool is_local() const { return strategy == "local"; }
-    /// Plane fits to neighbourhoods (the local baseline, or linear): needs every grid's CSR.
-    bool uses_local_fits() const { return is_local() || linear.has_value(); }
+    bool is_auto() const { return strategy == "auto"; }
+    /// Plane fits to neighbourhoods (the local baseline, linear, auto): needs every grid's CSR.
+    bool uses_local_fits() const { return is_local() || is_auto() || linear.has_value(); }
     /// A name for reports: the strategy, "+linear" when relaxed.
     std::string label() const { return linear ? strategy + "+linear" : strategy; }
     double local_tolerance() const { return tolerance.value_or(0.01); }
+};
+
+/// The names LevelRequest::strategy takes (for the front ends' option checks and menus).
+std::span<const std::string_view> level_strategy_names();
+
+/// One candidate of the automatic strategy: a paper strategy at the target, relaxed or not.
+struct AutoCandidate {
+    LevelRequest request;
+    double decimation = 0.0;
+    double judged_error = 0.0;  ///< the paper's metric at the judge's size and views
+    bool eligible = false;      ///< its decimation within AutoReport::window of the target
+};
+
+/// How the automatic strategy chose: every candidate, and which won.
+struct AutoReport {
+    std::vector<AutoCandidate> candidates;
+    std::size_t chosen = 0;     ///< index into candidates
+    double window = 0.02;       ///< candidates this close to the target compete
+    int judge_size = 96, judge_views = 8;
+    double judge_seconds = 0.0; ///< rendering and comparing the candidates (and the reference)
 };
 
 /// One decimation level over a scene: a mask per grid, and how it was reached.
@@ -114,7 +140,8 @@ struct Level {
     std::vector<double> boundaries;  ///< empty for the local baseline
     std::optional<int> n;            ///< the strategy's N, where it has one
     std::optional<TargetResult> target;
-    double search_seconds = 0.0;     ///< the target search
+    std::optional<AutoReport> automatic;  ///< the automatic strategy's candidates and choice
+    double search_seconds = 0.0;     ///< the target search (auto: every candidate's, and judging them)
     double seconds = 0.0;            ///< the rule itself (its second run with time_warm_run)
     double seconds_first_run = 0.0;  ///< its first run, which may also start the thread pool
 
@@ -155,9 +182,11 @@ private:
     void need_neighbour_lists();
     std::vector<DecimateOptions> options_for(std::span<const ImportanceRegion> keep) const;
     std::vector<Mask> rule(std::span<const double> boundaries, std::span<const DecimateOptions> options) const;
-    std::vector<Mask> local(double tolerance, std::span<const DecimateOptions> options) const;
+    std::vector<Mask> local(double tolerance, std::span<const DecimateOptions> options);
     std::vector<Mask> linear_relaxed(std::span<const double> boundaries, double tolerance,
-                                     std::span<const DecimateOptions> options) const;
+                                     std::span<const DecimateOptions> options);
+    /// Every grid's plane fits, made once (they depend on the field only).
+    const std::vector<NeighbourhoodFits>& fits();
 
     Scene& scene_;
     std::string field_;
@@ -165,6 +194,7 @@ private:
     Histogram histogram_;
     bool all_lists_ = false;
     std::size_t neighbour_builds_ = 0;
+    std::vector<NeighbourhoodFits> fits_;
 };
 
 /// The kept faces of every grid as one polygon set over all grids' points, with the field,
@@ -242,6 +272,25 @@ MetricRamps metric_ramps(const Scene& scene, const std::string& field, const His
 /// views 1..16 and size 8..8192, naming --views and --size.
 void check_metric_size(int views, int size);
 
+/// The colour-image error with the user's transfer function, beside the paper's x-ray metric:
+/// the decimated and the full scene rendered in colour from the metric's views (the same
+/// orthographic cameras), compared by RMS over the rgb channels of every pixel (background
+/// included: it is the same in both); the global error is sqrt(mean of the views' MSE).
+struct ColourErrorRequest {
+    const TransferFunction* tf = nullptr;
+    int views = max_error_views;
+    int size = 500;
+    RenderOptions render;
+};
+
+struct ColourError {
+    double error = 0.0;
+    double max_view_error = 0.0;
+    std::vector<double> view_errors;  ///< RMS per view, in the hemisphere's order
+    double reference_seconds = 0.0;   ///< the full scene's images (0 when kept from before)
+    double render_seconds = 0.0;      ///< the decimated images
+};
+
 /// Each pair's full, decimated and difference images (PNG, each pair on its reference's
 /// scale) into `dir` (created): view01_below_full.png, ... `decimated` as XrayError::views.
 /// Returns how many files it wrote.
@@ -259,8 +308,9 @@ struct SweepLevel {
 struct SweepRequest {
     /// Entries: a strategy; "S+linear" for S relaxed at linear_tolerance; "S:P" fixes S's N
     /// (or local's tolerance) to P.
-    std::vector<std::string> strategies{"uniform-range", "uniform-histogram", "curvature",       "features",
-                                        "tf",            "local",             "features+linear", "curvature+linear"};
+    /// "auto" takes the targets (or "auto:T", or 0.2 .. 0.9 without targets).
+    std::vector<std::string> strategies{"uniform-range", "uniform-histogram", "curvature",        "features", "tf",
+                                        "local",         "features+linear",   "curvature+linear", "auto"};
     std::vector<int> buckets{2, 3, 4, 6, 8, 12, 16, 24};  ///< the counted strategies' N values
     std::vector<double> tolerances{0.002, 0.005, 0.01, 0.02, 0.04};  ///< the local baseline's
     double linear_tolerance = 0.005;
@@ -282,6 +332,7 @@ struct SweepRow {
     double frame_seconds = 0.0;
     double speedup = 1.0;
     double error = 0.0, max_view_error = 0.0, mean_ssim = 1.0, min_psnr = 0.0;
+    double colour_error = 0.0;  ///< with the timed transfer function, over the metric's views
     double xray_seconds = 0.0;  ///< rendering the decimated x-ray images
 };
 
@@ -322,8 +373,17 @@ public:
     const std::string& field() const { return setup_.field; }
 
     PreparedDecimation& decimation();
-    /// decimation().level(request, tf_points, time_warm_run).
+    /// decimation().level(request, tf_points, time_warm_run); for the automatic strategy the
+    /// level of resolve_auto()'s choice, with its report in Level::automatic.
     Level decimate(const LevelRequest& request, std::span<const double> tf_points = {}, bool time_warm_run = false);
+    /// The automatic strategy: each paper strategy with a bucket count (uniform-range,
+    /// uniform-histogram, curvature, features), plain and with the linear relaxation at
+    /// 0.002, 0.005, 0.01 and 0.02, searched to the request's target; those within
+    /// AutoReport::window of it judged by the paper's metric at 96 x 96 pixels over its first
+    /// 8 views (which ranks levels as the full metric does: see BENCHMARKS.md); the lowest
+    /// error wins. Returns the winner's request (a plain strategy request); leaves every face
+    /// shown. Throws polyvol::Error unless the request is auto with a target.
+    LevelRequest resolve_auto(const LevelRequest& request, AutoReport* report = nullptr);
 
     /// The renderer over the scene (setup timed in its setup_seconds()).
     Renderer& renderer();
@@ -339,6 +399,10 @@ public:
     /// The paper's error of `level` against the full scene. The reference images are rendered
     /// once per MetricRequest and kept; `images`, when given, receives the level's.
     XrayError error(const Level& level, const MetricRequest& request, std::vector<XrayImage>* images = nullptr);
+    /// The colour error of `level` with request.tf (see ColourError). The reference images are
+    /// rendered once per request (the same transfer function object, views, size and options)
+    /// and kept. Throws polyvol::Error without a transfer function.
+    ColourError colour_error(const Level& level, const ColourErrorRequest& request);
     /// The metric of the last error() call (its ramps, reference images, normalisation).
     const XrayErrorMetric& metric() const;
     const MetricRamps& metric_ramps() const;
@@ -358,6 +422,10 @@ private:
     std::unique_ptr<Renderer> renderer_;
     std::unique_ptr<XrayErrorMetric> metric_;
     std::unique_ptr<MetricRamps> ramps_;
+    std::unique_ptr<XrayErrorMetric> judge_;  // the automatic strategy's small metric
+    std::vector<Image> colour_reference_;     // colour_error()'s full-scene images
+    ColourErrorRequest colour_request_;
+    MetricRequest judge_request_;
     MetricRequest metric_request_;  // what metric_ was built for
 };
 

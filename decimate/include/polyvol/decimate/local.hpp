@@ -5,6 +5,7 @@
 /// of decimated vertices along a view) and bleeding at strong transfer-function changes;
 /// it is here so the error metric can show that.
 #include <span>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -21,6 +22,20 @@ struct LocalOptions {
     std::vector<ImportanceRegion> keep;  ///< as DecimateOptions::keep
 };
 
+/// The plane fit of every vertex's neighbourhood, shared by the local baseline, the linear
+/// relaxation and the automatic strategy (the fits do not depend on the boundaries).
+struct NeighbourhoodFits {
+    /// max |f(p_u) - value_u| over u = v and its neighbours for the least-squares plane f of
+    /// v's neighbours; +inf where v has no fit (exterior, fewer than 4 neighbours, a
+    /// non-finite value, neighbours in one plane).
+    std::vector<double> residual;
+};
+
+/// Fits every vertex's neighbourhood (see NeighbourhoodFits). Needs the CSR; throws
+/// polyvol::Error when it is not built or the sizes disagree.
+NeighbourhoodFits fit_neighbourhoods(const Topology& topology, std::span<const glm::dvec3> positions,
+                                     std::span<const double> values);
+
 /// For each vertex v that is not exterior and not in a region: fit
 ///   f(x) = a + g . (x - p_v)     (4 unknowns: a, g)
 /// by least squares to the values at v's neighbours (CSR), and decimate v when
@@ -31,6 +46,9 @@ struct LocalOptions {
 /// when they are not, sizes disagree or tolerance < 0.
 Mask decimate_local(const Topology& topology, std::span<const glm::dvec3> positions,
                     std::span<const double> values, const LocalOptions& options = {});
+/// The same over fits made before (a search over tolerances fits once).
+Mask decimate_local(const Topology& topology, std::span<const glm::dvec3> positions,
+                    std::span<const double> values, const NeighbourhoodFits& fits, const LocalOptions& options);
 
 /// polyvol's own relaxation of the bucket rule, beyond the paper ("--linear TOL"): a vertex
 /// goes when the bucket rule removes it (same bucket as every neighbour) or the local fit

@@ -21,6 +21,14 @@ std::string overlap_rule_name(OverlapRule rule);
 /// and bounds.
 nlohmann::json info_report(Scene& scene);
 
+/// The colour error (the "colour_error" object of error's and bench's reports): global and
+/// per-view RMS, the transfer function's file, timings.
+nlohmann::json colour_error_json(const ColourError& error, const std::string& tf_file);
+
+/// The automatic strategy's choice: the winner, the judge, every candidate (the "auto" object
+/// of a level's report).
+nlohmann::json auto_json(const AutoReport& report);
+
 /// A level: its strategy, the fraction of faces removed, boundaries, timings and per grid
 /// faces and faces kept (the "decimation" object of render's report).
 nlohmann::json level_summary(const Scene& scene, const LevelRequest& request, const Level& level);

@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: MIT
+// The automatic strategy: its candidates, the judge's choice, and what it gives on the blunt fin.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "polyvol/pipeline.hpp"
+
+namespace polyvol::pipeline {
+namespace {
+
+const std::string data_dir = POLYVOL_DATA_DIR;
+const std::string fin = data_dir + "/bluntfinxyz.bin+" + data_dir + "/bluntfinq.bin";
+
+Session& fin_session() {
+    SceneRequest request;
+    request.specs = {fin};
+    static Session s(load_grids(request), SessionSetup("density"));
+    return s;
+}
+
+LevelRequest auto_at(double target) {
+    LevelRequest r;
+    r.strategy = "auto";
+    r.target = target;
+    return r;
+}
+
+TEST(AutoStrategy, RefusesWhatItChoosesItself) {
+    EXPECT_NO_THROW(auto_at(0.6).check("--strategy", false));
+    LevelRequest r = auto_at(0.6);
+    r.target.reset();
+    EXPECT_THROW(r.check("--strategy", false), Error);
+    r = auto_at(0.6);
+    r.buckets = 4;
+    EXPECT_THROW(r.check("--strategy", false), Error);
+    r = auto_at(0.6);
+    r.linear = 0.005;
+    EXPECT_THROW(r.check("--strategy", false), Error);
+    r = auto_at(0.6);
+    r.use = {0};
+    EXPECT_THROW(r.check("--strategy", false), Error);
+    r = auto_at(1.5);
+    EXPECT_THROW(r.check("--strategy", false), Error);
+    EXPECT_TRUE(auto_at(0.6).uses_local_fits());
+    // The prepared decimation cannot render: auto goes through a session.
+    EXPECT_THROW(fin_session().decimation().level(auto_at(0.6)), Error);
+}
+
+TEST(AutoStrategy, JudgesEveryCandidateNearTheTargetAndTakesTheLeastError) {
+    Session& s = fin_session();
+    AutoReport report;
+    const LevelRequest chosen = s.resolve_auto(auto_at(0.6), &report);
+    ASSERT_EQ(report.candidates.size(), 20u);  // 4 counted strategies x (plain + 4 relaxations)
+    EXPECT_EQ(report.judge_size, 96);
+    EXPECT_EQ(report.judge_views, 8);
+    std::size_t eligible = 0;
+    for (std::size_t i = 0; i < report.candidates.size(); ++i) {
+        const AutoCandidate& c = report.candidates[i];
+        // Each candidate is its strategy searched to the target: its level says the same.
+        EXPECT_DOUBLE_EQ(c.decimation, s.decimation().level(c.request).decimation());
+        EXPECT_EQ(c.eligible, std::abs(c.decimation - 0.6) <= report.window) << i;
+        if (!c.eligible) continue;
+        ++eligible;
+        EXPECT_GT(c.judged_error, 0.0);
+        EXPECT_LE(report.candidates[report.chosen].judged_error, c.judged_error);
+    }
+    EXPECT_EQ(eligible, 9u);
+    EXPECT_TRUE(report.candidates[report.chosen].eligible);
+    EXPECT_EQ(chosen.strategy, report.candidates[report.chosen].request.strategy);
+    EXPECT_EQ(chosen.linear, report.candidates[report.chosen].request.linear);
+    EXPECT_EQ(chosen.target, std::optional<double>(0.6));
+}
+
+TEST(AutoStrategy, OnTheBluntFinBeatsEveryPaperStrategyAtSixtyPercent) {
+    Session& s = fin_session();
+    const Level level = s.decimate(auto_at(0.6));
+    ASSERT_TRUE(level.automatic);
+    const AutoCandidate& won = level.automatic->candidates[level.automatic->chosen];
+    // Measured: uniform-histogram relaxed at 0.005 (N = 7), 59.3% of faces removed.
+    EXPECT_EQ(won.request.label(), "uniform-histogram+linear");
+    EXPECT_EQ(won.request.linear, std::optional<double>(0.005));
+    EXPECT_EQ(level.n, std::optional<int>(7));
+    EXPECT_EQ(level.faces(), 115816u);
+    EXPECT_EQ(level.faces_kept(), 47123u);
+    // The level is the winner's, mask for mask.
+    const Level again = s.decimation().level(won.request);
+    ASSERT_EQ(again.masks.size(), level.masks.size());
+    EXPECT_EQ(again.masks[0].face_active, level.masks[0].face_active);
+    EXPECT_EQ(again.boundaries, level.boundaries);
+    // The full metric (32 pairs at 500 x 500): at most today's best at 60% (features + linear,
+    // 0.043), and below plain features at the same target.
+    const XrayError e = s.error(level, MetricRequest{});
+    LevelRequest features;
+    features.strategy = "features";
+    features.target = 0.6;
+    const XrayError ef = s.error(s.decimate(features), MetricRequest{});
+    EXPECT_LE(e.error, 0.043);
+    EXPECT_LT(e.error, ef.error);
+}
+
+TEST(AutoStrategy, WithoutACandidateInTheWindowTakesTheNearest) {
+    Session& s = fin_session();
+    AutoReport report;
+    // 0.999: no strategy gets within 0.02 on the blunt fin; the nearest ones compete.
+    (void)s.resolve_auto(auto_at(0.999), &report);
+    double nearest = 1.0;
+    for (const AutoCandidate& c : report.candidates) nearest = std::min(nearest, std::abs(c.decimation - 0.999));
+    ASSERT_GT(nearest, report.window);
+    for (const AutoCandidate& c : report.candidates)
+        EXPECT_EQ(c.eligible, std::abs(c.decimation - 0.999) <= nearest + 1e-12);
+    EXPECT_TRUE(report.candidates[report.chosen].eligible);
+}
+
+}  // namespace
+}  // namespace polyvol::pipeline
+
+namespace polyvol::pipeline {
+namespace {
+
+TEST(ColourError, IsTheRmsOfTheColourImagesFromTheMetricsViews) {
+    Session& s = fin_session();
+    const TransferFunction tf = read_transfer_function(data_dir + "/bluntfin_density_tf.json");
+    ColourErrorRequest request;
+    request.tf = &tf;
+    request.views = 3;
+    request.size = 64;
+    LevelRequest features;
+    features.strategy = "features";
+    features.buckets = 4;
+    const Level level = s.decimate(features);
+
+    const ColourError e = s.colour_error(level, request);
+    ASSERT_EQ(e.view_errors.size(), 3u);
+    // Independently: the same cameras, rendered here, compared channel by channel.
+    const auto directions = hemisphere_view_directions();
+    Renderer& r = s.renderer();
+    double mse = 0.0;
+    for (int v = 0; v < 3; ++v) {
+        Image full, dec;
+        const Camera cam = error_view_camera(s.scene().grid_bounds(), directions[std::size_t(v)], 64);
+        s.show_all();
+        r.render(cam, tf, request.render, full);
+        s.show(level);
+        r.render(cam, tf, request.render, dec);
+        double sum = 0.0;
+        for (std::size_t i = 0; i < full.rgba.size(); ++i)
+            if (i % 4 != 3) sum += (double(full.rgba[i]) - dec.rgba[i]) * (double(full.rgba[i]) - dec.rgba[i]);
+        const double rms = std::sqrt(sum / (3.0 * 64 * 64));
+        EXPECT_NEAR(e.view_errors[std::size_t(v)], rms, 1e-12) << v;
+        mse += rms * rms;
+    }
+    EXPECT_NEAR(e.error, std::sqrt(mse / 3.0), 1e-12);
+    EXPECT_GT(e.error, 0.0);
+    // The reference is kept: a second call renders the decimated images only.
+    const ColourError again = s.colour_error(level, request);
+    EXPECT_EQ(again.reference_seconds, 0.0);
+    EXPECT_EQ(again.view_errors, e.view_errors);
+    // The undecimated scene has no error.
+    s.show_all();
+    Level all;
+    for (const Grid& g : s.scene().grids()) {
+        Mask m;
+        m.vertex_active.assign(std::size_t(g.topology.n_vertices()), 1);
+        m.face_active.assign(std::size_t(g.topology.n_faces()), 1);
+        all.masks.push_back(std::move(m));
+    }
+    EXPECT_EQ(s.colour_error(all, request).error, 0.0);
+    request.tf = nullptr;
+    EXPECT_THROW(s.colour_error(level, request), Error);
+}
+
+}  // namespace
+}  // namespace polyvol::pipeline
