@@ -279,6 +279,29 @@ TEST_F(ViewerProtocol, SettingsChangeTheLevelAndAreReportedInTheState) {
     EXPECT_EQ(again->header["decimation"]["strategy"], "features");
 }
 
+TEST_F(ViewerProtocol, AutoIsJudgedOnceAndShowsItsChoice) {
+    auto c = connect();
+    c->send_json(view(1, 100, 100));
+    frame(*c);
+    c->send_json({{"type", "settings"}, {"id", 2}, {"decimation", {{"strategy", "auto"}, {"target", 0.6}}}});
+    const auto state = c->receive_type("state");
+    ASSERT_TRUE(state);
+    // The level drawn is the one `polyvol decimate --strategy auto --target 0.6` gives.
+    pipeline::Session s(bluntfin(), pipeline::SessionSetup("density"));
+    pipeline::LevelRequest a;
+    a.strategy = "auto";
+    a.target = 0.6;
+    const pipeline::Level expected = s.decimate(a);
+    EXPECT_EQ(state->header["level"]["decimation"].get<double>(), expected.decimation());
+    EXPECT_EQ(state->header["level"]["faces_kept"].get<std::size_t>(), expected.faces_kept());
+    EXPECT_EQ(state->header["decimation"]["strategy"], "auto");
+    const Received f = frame(*c);
+    EXPECT_EQ(f.header["decimation"].get<double>(), expected.decimation());
+    // auto without a target is refused as the command line refuses it.
+    c->send_json({{"type", "settings"}, {"decimation", {{"strategy", "auto"}}}});
+    EXPECT_NE(error_of(*c).find("auto needs --target"), std::string::npos);
+}
+
 TEST_F(ViewerProtocol, EachTabHasItsOwnViewAndClosingFreesIt) {
     auto a = connect();
     auto b = connect();

@@ -83,7 +83,7 @@ json tf_points_json(const TransferFunction& tf, double opacity_unit) {
     return {{"color", color}, {"opacity", opacity}};
 }
 
-const char* strategies[] = {"", "uniform-range", "uniform-histogram", "curvature", "features", "tf", "local"};
+const char* strategies[] = {"", "uniform-range", "uniform-histogram", "curvature", "features", "tf", "local", "auto"};
 
 }  // namespace
 
@@ -393,7 +393,10 @@ void ViewTab::rebuild_session() {
 void ViewTab::rebuild_ladder() {
     settings_.level.check("strategy", true);
     std::lock_guard lk(shared_->decimate_mutex);
-    ladder_ = pipeline::budget_ladder(session_->decimation(), settings_.level, control_point_values(*tf_));
+    // auto's choice (judged once per change of the settings) is the ladder's finest level.
+    const pipeline::LevelRequest finest =
+        settings_.level.is_auto() ? session_->resolve_auto(settings_.level) : settings_.level;
+    ladder_ = pipeline::budget_ladder(session_->decimation(), finest, control_point_values(*tf_));
     budget_ = std::make_unique<pipeline::BudgetController>(pipeline::faces_kept(ladder_.levels));
 }
 

@@ -425,12 +425,15 @@
     const t = $('target').value;
     const counted = ['uniform-range', 'uniform-histogram', 'curvature', 'features'].includes(strategy);
     if (strategy && t !== '') d.target = Number(t);
-    else if (counted && n !== '') d.buckets = Number(n);
+    else if (strategy === 'auto') {
+      d.target = 0.6;  // auto searches a target; 60% until the user picks one
+      $('target').value = '0.6';
+    } else if (counted && n !== '') d.buckets = Number(n);
     else if (counted) {
       d.buckets = 4;  // the paper's usual N until the user picks one
       $('buckets').value = '4';
     }
-    if (strategy && $('linear').checked && strategy !== 'local') d.linear = Number($('linear-tolerance').value);
+    if (strategy && $('linear').checked && strategy !== 'local' && strategy !== 'auto') d.linear = Number($('linear-tolerance').value);
     return d;
   }
   function sendDecimation() { sendSettings({ decimation: decimationRequest() }); }
