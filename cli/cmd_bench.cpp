@@ -187,9 +187,21 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
         return p;
     };
     if (!a.plots.empty()) {
-        const LinePlot p = plot_of("Frame time against x-ray error",
-                                   "median frame time, ms (" + std::to_string(width) + " x " + std::to_string(height) + ")",
-                                   1e3 * none.frame_seconds, [](const pipeline::SweepRow& r) { return 1e3 * r.frame_seconds; });
+        LinePlot p = plot_of("Frame time against x-ray error",
+                             "median frame time, ms (" + std::to_string(width) + " x " + std::to_string(height) + ")",
+                             1e3 * none.frame_seconds, [](const pipeline::SweepRow& r) { return 1e3 * r.frame_seconds; });
+        // The frontier: the levels no other level beats in both error and frame time, that is
+        // the best error at each speed.
+        PlotSeries frontier{"frontier (best error at each speed)", {}, true};
+        for (const pipeline::SweepRow& r : rows) {
+            const bool beaten = std::any_of(rows.begin(), rows.end(), [&](const pipeline::SweepRow& o) {
+                return o.error <= r.error && o.frame_seconds <= r.frame_seconds &&
+                       (o.error < r.error || o.frame_seconds < r.frame_seconds);
+            });
+            if (!beaten) frontier.points.emplace_back(r.error, 1e3 * r.frame_seconds);
+        }
+        std::sort(frontier.points.begin(), frontier.points.end());
+        p.series.push_back(std::move(frontier));
         for (const std::string& plot : a.plots) write_line_plot(plot, p);
     }
     if (!a.decimation_plots.empty()) {
