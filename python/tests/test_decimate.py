@@ -84,3 +84,14 @@ def test_bad_level_requests_raise_the_cli_message(fin, kwargs, options):
 def test_bad_region_names_keep(fin):
     with pytest.raises(polyvol.Error, match="^keep: "):
         fin.decimate("features", buckets=4, keep=["cube:1,2,3"])
+
+
+def test_auto_chooses_as_the_cli_does(fin):
+    lv = fin.decimate("auto", target=0.6)
+    j = cli_json("decimate", FIN, "--strategy", "auto", "--target", 0.6)
+    assert lv.faces_kept == sum(g["faces_kept"] for g in j["grids"]) == 47123
+    rep = lv.report()
+    assert rep["auto"]["chosen"] == j["auto"]["chosen"] == "uniform-histogram+linear"
+    assert len(rep["auto"]["candidates"]) == 20
+    with pytest.raises(polyvol.Error, match="auto needs --target"):
+        fin.decimate("auto")
