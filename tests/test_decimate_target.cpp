@@ -80,5 +80,24 @@ TEST(Target, OnAGridTheResultIsTheBestOfEveryBucketCountTried) {
     }
 }
 
+TEST(Target, AllTheWayTriesOneBucket) {
+    // One bucket removes every vertex that is not exterior: the most the rule removes, so a
+    // target of 1 ends there (issue 19: the search began at two buckets).
+    Grid g = test::curvilinear_block({10, 9, 8});
+    const V values = test::field_of(g, [](const glm::dvec3& p) { return p.x + 0.5 * p.y * p.y; });
+    const Histogram h = make_histogram(values);
+    DecimateOptions o;
+    o.block_dims = g.dims;
+    auto rate = [&](std::span<const double> b) { return decimate(g.topology, values, b, o).decimation(); };
+    for (Strategy s : {Strategy::uniform_range, Strategy::uniform_histogram}) {
+        const auto [lo, hi] = target_range(s);
+        const auto r = find_target(1.0, lo, hi, [&](int n) { return strategy_boundaries(s, h, n); }, rate);
+        EXPECT_EQ(r.n, 1) << strategy_name(s);
+        EXPECT_TRUE(r.boundaries.empty());
+        EXPECT_DOUBLE_EQ(r.reached, rate({}));
+        EXPECT_GT(r.reached, rate(strategy_boundaries(s, h, 2)));
+    }
+}
+
 }  // namespace
 }  // namespace polyvol

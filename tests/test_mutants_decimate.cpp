@@ -58,8 +58,8 @@ TEST(MutantsTarget, TheLadderAndItsRefinementTryExactlyTheDocumentedCounts) {
 }
 
 TEST(MutantsTarget, DefaultSearchRanges) {
-    EXPECT_EQ(target_range(Strategy::uniform_range), (std::pair<int, int>{2, 256}));
-    EXPECT_EQ(target_range(Strategy::uniform_histogram), (std::pair<int, int>{2, 256}));
+    EXPECT_EQ(target_range(Strategy::uniform_range), (std::pair<int, int>{1, 256}));
+    EXPECT_EQ(target_range(Strategy::uniform_histogram), (std::pair<int, int>{1, 256}));
     EXPECT_EQ(target_range(Strategy::curvature), (std::pair<int, int>{1, 254}));
     EXPECT_THROW(target_range(Strategy::transfer_function), Error);
 }

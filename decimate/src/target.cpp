@@ -15,7 +15,7 @@ void check_target(double wanted) {
 std::pair<int, int> target_range(Strategy s) {
     switch (s) {
         case Strategy::uniform_range:
-        case Strategy::uniform_histogram: return {2, 256};
+        case Strategy::uniform_histogram: return {1, 256};
         case Strategy::curvature:
         case Strategy::features: return {1, histogram_bins - 2};
         case Strategy::transfer_function:

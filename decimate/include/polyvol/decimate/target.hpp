@@ -27,7 +27,8 @@ TargetResult find_target(double wanted, int n_min, int n_max,
                          const std::function<std::vector<double>(int)>& boundaries,
                          const std::function<double(std::span<const double>)>& evaluate);
 
-/// Default search range of a counted strategy: 2..256 for the uniform ones (buckets),
+/// Default search range of a counted strategy: 1..256 for the uniform ones (buckets; one
+/// bucket removes every vertex that is not exterior, the most the rule can),
 /// 1..254 for curvature and features (boundaries; 254 bins can hold one).
 std::pair<int, int> target_range(Strategy s);
 
