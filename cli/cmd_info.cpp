@@ -28,7 +28,9 @@ void print_text(const nlohmann::json& grids) {
             if (f["min"].is_null()) std::printf("  %-20s (no finite value)", name.c_str());
             else
                 std::printf("  %-20s %s %.6g .. %.6g", name.c_str(),
-                            f["type"] == "vector" ? "|v|" : "   ", f["min"].get<double>(), f["max"].get<double>());
+                            f["type"] == "vector" ? "|v|" : f["type"] == "integer" ? "int" : "   ",
+                            f["min"].get<double>(), f["max"].get<double>());
+            if (f["type"] == "integer") std::printf("  integer labels, not a field to render or decimate by");
             if (f["association"] == "cell") std::printf("  per cell, rendered averaged to vertices");
             if (f["nonfinite"].get<std::size_t>() > 0)
                 std::printf("  (%zu NaN or infinite: decimation keeps them, rendering treats them as transparent)",

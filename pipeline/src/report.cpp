@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/pipeline/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/common.hpp>
@@ -43,8 +44,14 @@ json describe(const Grid& g) {
             } else if (auto* v = std::get_if<std::vector<glm::dvec3>>(&array)) {
                 r = magnitude_range(*v), type = "vector";
                 for (const glm::dvec3& x : *v) nonfinite += !(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z));
-            } else {
-                continue;  // integer flags such as iblank are not fields
+            } else if (auto* l = std::get_if<std::vector<std::int32_t>>(&array)) {
+                // Integer labels (iblank, Gmsh tags, Medit refs, global ids): listed with their
+                // range, not fields to render or decimate by.
+                type = "integer";
+                if (!l->empty()) {
+                    const auto [lo, hi] = std::minmax_element(l->begin(), l->end());
+                    r = ValueRange{double(*lo), double(*hi)};
+                }
             }
             json f = {{"type", type}, {"association", association}, {"nonfinite", nonfinite}};
             if (std::string_view(association) == "cell") f["rendered"] = "averaged to vertices (render --cell-data constant: per cell)";
