@@ -192,7 +192,7 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
                              1e3 * none.frame_seconds, [](const pipeline::SweepRow& r) { return 1e3 * r.frame_seconds; });
         // The frontier: the levels no other level beats in both error and frame time, that is
         // the best error at each speed.
-        PlotSeries frontier{"frontier (best error at each speed)", {}, true};
+        PlotSeries frontier{"frontier", {}, true};
         for (const pipeline::SweepRow& r : rows) {
             const bool beaten = std::any_of(rows.begin(), rows.end(), [&](const pipeline::SweepRow& o) {
                 return o.error <= r.error && o.frame_seconds <= r.frame_seconds &&

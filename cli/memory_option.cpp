@@ -43,8 +43,9 @@ std::uint64_t parse_memory_size(const std::string& text) {
 void add_memory_option(CLI::App& app) {
     app.add_option_function<std::string>(
            "--max-memory", [](const std::string& s) { set_memory_limit(parse_memory_size(s)); },
-           "Refuse inputs and images predicted to need more memory than this (e.g. 4G, 500M, 50%); "
-           "default 80% of physical memory")
+           "Refuse inputs and images predicted to need more memory than this, beside what is already held "
+           "(e.g. 4G, 500M, 50%; a guard from the big structures' sizes, not a bound on every "
+           "temporary); default 80% of physical memory")
         ->type_name("SIZE");
     app.fallthrough();
 }

@@ -209,7 +209,10 @@ TEST(BenchCli, SweepWritesCsvMarkdownAndPlot) {
     EXPECT_NE(svg.find("<svg"), std::string::npos);
     for (const char* name : {"undecimated", "uniform-range", "features+linear", "tf", "local"})
         EXPECT_NE(svg.find(name), std::string::npos) << name;
-    EXPECT_EQ(count_of(svg, "<polyline"), 2u);  // a curve for each strategy of two levels; tf, local and the undecimated scene are points
+    // A curve for each strategy of two levels and the frontier; tf, local and the undecimated
+    // scene are points.
+    EXPECT_EQ(count_of(svg, "<polyline"), 3u);
+    EXPECT_NE(svg.find(">frontier<"), std::string::npos);
     EXPECT_EQ(slurp(dir / "d.png").substr(1, 3), "PNG");
 }
 

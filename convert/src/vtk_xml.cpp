@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/vtk_xml.hpp"
+#include "polyvol/mesh/memory.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -570,6 +571,10 @@ MeshData read_unstructured(const XmlReader& r) {
         const std::uint64_t np = parse_count(*piece, "NumberOfPoints", r.file());
         const std::uint64_t nc = parse_count(*piece, "NumberOfCells", r.file());
         if (np >= invalid_index || nc >= invalid_index) r.fail(*piece, "too many points or cells");
+        // The piece's points (24 bytes), cells (a type, an offset and up to 8 ids) and a
+        // scalar per point and cell, beside what is read so far.
+        check_memory(saturating_add(saturating_mul(np, 32), saturating_mul(nc, 1 + 9 * sizeof(Index) + 8)),
+                     "a piece of " + std::to_string(np) + " points and " + std::to_string(nc) + " cells", r.file());
         const std::size_t base = positions.size();
         if (base + np >= invalid_index) r.fail(*piece, "too many points");
         auto p = read_points(r, *piece, static_cast<std::size_t>(np));

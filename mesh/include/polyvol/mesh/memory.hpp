@@ -34,6 +34,17 @@ inline std::uint64_t peak_resident_bytes() {
     return static_cast<std::uint64_t>(u.ru_maxrss) * 1024;  // Linux: kilobytes
 }
 
+/// The memory this process holds resident now (/proc/self/statm), 0 when unknown.
+inline std::uint64_t resident_bytes() {
+    std::FILE* f = std::fopen("/proc/self/statm", "r");
+    if (!f) return 0;
+    unsigned long long size = 0, resident = 0;
+    const int got = std::fscanf(f, "%llu %llu", &size, &resident);
+    std::fclose(f);
+    const long page = ::sysconf(_SC_PAGE_SIZE);
+    return got == 2 && page > 0 ? static_cast<std::uint64_t>(resident) * static_cast<std::uint64_t>(page) : 0;
+}
+
 /// 80% of physical memory, or no limit when that is unknown.
 inline std::uint64_t default_memory_limit() {
     const std::uint64_t phys = physical_memory_bytes();
@@ -72,13 +83,20 @@ inline std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
     return a > UINT64_MAX - b ? UINT64_MAX : a + b;
 }
 
-/// Throws polyvol::Error (naming `file` when given) when `bytes` exceeds the budget;
-/// `what` says what would not fit, e.g. "the grid bluntfinxyz (40 x 32 x 32 points)".
+/// Throws polyvol::Error (naming `file` when given) when `bytes` more than what the process
+/// holds resident now exceeds the budget; `what` says what would not fit, e.g. "the grid
+/// bluntfinxyz (40 x 32 x 32 points)". What is held counts: a second structure built beside
+/// a first must fit beside it. Temporaries the estimates leave out are not bounded (see
+/// BENCHMARKS.md, "--max-memory against measured peaks").
 inline void check_memory(std::uint64_t bytes, const std::string& what, const std::string& file = "") {
     const std::uint64_t limit = memory_limit();
-    if (bytes <= limit) return;
-    throw Error(what + " would need " + format_bytes(bytes) + ", more than the memory limit of " +
-                    format_bytes(limit) + " (--max-memory; default 80% of physical memory)",
+    if (limit == UINT64_MAX) return;
+    const std::uint64_t held = resident_bytes();
+    if (saturating_add(bytes, held) <= limit) return;
+    throw Error(what + " would need " + format_bytes(bytes) +
+                    (held ? " beside the " + format_bytes(held) + " held" : std::string()) +
+                    ", more than the memory limit of " + format_bytes(limit) +
+                    " (--max-memory; default 80% of physical memory)",
                 file);
 }
 
