@@ -115,6 +115,7 @@ endif()
 # The command line, end to end.
 polyvol_add_test(test_cli test_cli.cpp CLI)
 polyvol_add_test(test_info_labels_cli test_info_labels_cli.cpp CLI)
+polyvol_add_test(test_plot3d_fields_cli test_plot3d_fields_cli.cpp LIBS ${convert} CLI)
 polyvol_add_test(test_format_convert_cli test_format_convert_cli.cpp LIBS ${convert} CLI)
 polyvol_add_test(test_decimate_cli test_decimate_cli.cpp LIBS ${decimate} CLI)
 polyvol_add_test(test_render_cli test_render_cli.cpp CLI)

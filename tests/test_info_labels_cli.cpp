@@ -6,6 +6,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -17,7 +18,7 @@ namespace {
 
 /// Two tetrahedra with a scalar field and an integer tag per point and per cell.
 fs::path labelled_tets() {
-    const fs::path p = fs::temp_directory_path() / "polyvol_test_info_labels.vtk";
+    const fs::path p = fs::temp_directory_path() / ("polyvol_test_info_labels_" + std::to_string(::getpid()) + ".vtk");
     std::ofstream o(p);
     o << "# vtk DataFile Version 3.0\nlabels\nASCII\nDATASET UNSTRUCTURED_GRID\n"
          "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\n"

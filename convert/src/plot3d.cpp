@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -138,6 +139,30 @@ void read_q_file(OpenFile& f, std::vector<Block>& blocks, const std::string& gri
     }
 }
 
+/// The names file of a function file: its stem with ".nam".
+std::string function_names_path(const std::string& function_path) {
+    return std::filesystem::path(function_path).replace_extension(".nam").string();
+}
+
+/// The names in a function file's names file, one a line (blank lines skipped); none when
+/// there is no such file. Throws polyvol::Error on a name repeated.
+std::vector<std::string> read_function_names(const std::string& function_path) {
+    const std::string path = function_names_path(function_path);
+    std::vector<std::string> names;
+    std::ifstream in(path);
+    if (!in) return names;
+    std::string line;
+    for (std::size_t n = 1; std::getline(in, line); ++n) {
+        const auto a = line.find_first_not_of(" \t\r"), b = line.find_last_not_of(" \t\r");
+        if (a == std::string::npos) continue;
+        std::string name = line.substr(a, b - a + 1);
+        if (std::find(names.begin(), names.end(), name) != names.end())
+            throw Error("function name '" + name + "' is given twice", path, Error::Where::line, n);
+        names.push_back(std::move(name));
+    }
+    return names;
+}
+
 /// Returns the number of variable names used.
 std::size_t read_function_file(OpenFile& f, std::vector<Block>& blocks, const std::string& grid_path,
                                const std::vector<std::string>& names, std::size_t first_name) {
@@ -245,7 +270,20 @@ std::vector<MeshData> read_blocks(const std::string& grid_path, const std::strin
     std::size_t names_used = 0;
     for (const std::string& path : function_paths) {
         OpenFile f = open_file(path, Plot3dFileKind::function, options);
-        names_used += read_function_file(f, blocks, grid_path, options.function_names, names_used);
+        // Without names given, a names file beside the function file (same stem, ".nam",
+        // one name a line, as polyvol writes it) names its variables.
+        const std::vector<std::string> sidecar =
+            options.function_names.empty() ? read_function_names(path) : std::vector<std::string>{};
+        if (!sidecar.empty()) {
+            for (const auto& b : f.detection.header.blocks)
+                if (std::size_t(b.nvar) != sidecar.size())
+                    throw Error(std::to_string(sidecar.size()) + " names for the " + std::to_string(b.nvar) +
+                                    " variables a block of " + path + " has",
+                                function_names_path(path));
+            (void)read_function_file(f, blocks, grid_path, sidecar, 0);
+        } else {
+            names_used += read_function_file(f, blocks, grid_path, options.function_names, names_used);
+        }
         reports.push_back(std::move(f.report));
     }
     if (!function_paths.empty() && !options.function_names.empty() &&

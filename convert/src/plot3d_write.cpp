@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "polyvol/convert/plot3d.hpp"
@@ -212,23 +213,45 @@ void write_plot3d(const std::string& xyz_path, const std::string& q_path, std::s
     e.write(q_path);
 }
 
+std::vector<std::string> plot3d_function_variables(std::span<const Grid> grids, std::span<const std::string> fields) {
+    std::vector<std::string> names;
+    for (const std::string& f : fields) {
+        const bool vector = !grids.empty() && grids[0].vertex_properties.find<glm::dvec3>(f);
+        if (!vector) names.push_back(f);
+        else
+            for (const char* axis : {"_x", "_y", "_z"}) names.push_back(f + axis);
+    }
+    return names;
+}
+
 void write_plot3d_function(const std::string& path, std::span<const Grid> grids,
                            std::span<const std::string> fields, const Plot3dLayout& layout) {
     check_grids(grids, layout, path);
     if (fields.empty()) throw Error("no fields to write as a PLOT3D function file", path);
+    const std::vector<std::string> variables = plot3d_function_variables(grids, fields);
     Plot3dLayout f_layout = layout;
     f_layout.iblank = false;
     Encoder e(f_layout, path);
-    put_header(e, grids, f_layout, static_cast<std::int32_t>(fields.size()));
+    put_header(e, grids, f_layout, static_cast<std::int32_t>(variables.size()));
     for (const Grid& g : grids) {
         e.begin_record();
         for (const std::string& name : fields) {
-            const auto& values = require_property<double>(g, name, path);
-            e.put_reals(values.size(), [&](std::size_t v) { return values[v]; });
+            if (grids[0].vertex_properties.find<glm::dvec3>(name)) {
+                const auto& values = require_property<glm::dvec3>(g, name, path);
+                for (int a = 0; a < 3; ++a) e.put_reals(values.size(), [&](std::size_t v) { return values[v][a]; });
+            } else {
+                const auto& values = require_property<double>(g, name, path);
+                e.put_reals(values.size(), [&](std::size_t v) { return values[v]; });
+            }
         }
         e.end_record();
     }
     e.write(path);
+    // The variables' names, one a line, beside the file (read back by read_plot3d_meshes).
+    const std::string names_path = std::filesystem::path(path).replace_extension(".nam").string();
+    write_file_atomically(names_path, [&](std::FILE* f) {
+        for (const std::string& n : variables) std::fprintf(f, "%s\n", n.c_str());
+    });
 }
 
 }  // namespace polyvol

@@ -321,16 +321,54 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
         return options.fields.empty() || std::find(options.fields.begin(), options.fields.end(), f) != options.fields.end();
     };
     const bool write_q = has_q && std::all_of(std::begin(q_fields), std::end(q_fields), asked);
+    auto in = [](std::string_view f, const auto& list) { return std::find(std::begin(list), std::end(list), f) != std::end(list); };
+    // The function file holds what the grid and Q files do not: the fields asked for, or every
+    // real field (a vector as its three components) that all grids have. What cannot be
+    // written is said, one line.
     std::vector<std::string> function_fields;
-    for (const std::string& f : options.fields) {
-        const bool in_q = std::find(std::begin(q_fields), std::end(q_fields), f) != std::end(q_fields);
-        const bool is_derived = std::find(std::begin(derived), std::end(derived), f) != std::end(derived);
-        if (in_q && write_q) continue;
-        if (is_derived && write_q) continue;  // recomputed from the Q file on reading
-        for (const Grid& g : grids)
-            if (!g.vertex_properties.find<double>(f))
-                throw Error("grid '" + g.name + "' has no scalar vertex field '" + f + "' to write", path);
-        function_fields.push_back(f);
+    std::vector<std::string> left;
+    const auto kind = [](const Grid& g, const std::string& f) {
+        return g.vertex_properties.find<double>(f) ? 1 : g.vertex_properties.find<glm::dvec3>(f) ? 3 : 0;
+    };
+    if (!options.fields.empty()) {
+        for (const std::string& f : options.fields) {
+            if (write_q && (in(f, q_fields) || in(f, derived))) continue;  // derived: recomputed on reading
+            for (const Grid& g : grids)
+                if (!kind(g, f) || kind(g, f) != kind(grids[0], f))
+                    throw Error("grid '" + g.name + "' has no real vertex field '" + f + "' to write", path);
+            function_fields.push_back(f);
+        }
+    } else {
+        for (const auto& [f, array] : grids[0].vertex_properties.all()) {
+            if (f == "iblank" && layout.iblank) continue;
+            if (write_q && (in(f, q_fields) || in(f, derived))) continue;
+            if (std::holds_alternative<std::vector<std::int32_t>>(array)) {
+                left.push_back(f + " (integer)");
+                continue;
+            }
+            const bool everywhere = std::all_of(grids.begin(), grids.end(), [&](const Grid& g) { return kind(g, f) == kind(grids[0], f); });
+            if (everywhere) function_fields.push_back(f);
+            else left.push_back(f + " (not on every grid)");
+        }
+        for (const Grid& g : grids) {
+            for (const auto& [f, array] : g.vertex_properties.all())
+                if (&g != &grids[0] && !grids[0].vertex_properties.contains(f)) left.push_back(f + " (not on every grid)");
+            for (const auto& [f, array] : g.cell_properties.all()) left.push_back(f + " (per cell)");
+        }
+        std::sort(left.begin(), left.end());
+        left.erase(std::unique(left.begin(), left.end()), left.end());
+    }
+    std::string vectors;
+    for (const std::string& f : function_fields)
+        if (kind(grids[0], f) == 3) vectors += (vectors.empty() ? "" : ", ") + f;
+    if (!vectors.empty())
+        std::fprintf(stderr, "polyvol: %s: vector fields written as their x, y and z components (NAME_x ...): %s\n",
+                     path.c_str(), vectors.c_str());
+    if (!left.empty()) {
+        std::string list;
+        for (const std::string& f : left) list += (list.empty() ? "" : ", ") + f;
+        std::fprintf(stderr, "polyvol: %s: not written (PLOT3D holds real vertex fields of every grid): %s\n",
+                     path.c_str(), list.c_str());
     }
     const std::filesystem::path base(path);
     const std::string q_path = write_q ? std::filesystem::path(base).replace_extension(".q").string() : "";

@@ -35,8 +35,9 @@
 /// gamma pressure / density <= 0 (no real, positive speed of sound) or is not finite.
 ///
 /// Function files: per block dims (ni, nj, nk, nvar), then nvar arrays, stored as scalar
-/// vertex properties named by Plot3dOptions::function_names or "f0", "f1", ... numbered on
-/// across several function files.
+/// vertex properties named by Plot3dOptions::function_names, else by the names file beside
+/// the function file (its stem with ".nam", one name a line, as write_plot3d_function writes
+/// it), else "f0", "f1", ... numbered on across several function files.
 ///
 /// Every failure is a polyvol::Error naming the file and the byte offset (binary) or line
 /// (ASCII).
@@ -136,8 +137,13 @@ std::optional<double> plot3d_free_stream(const Grid& grid, std::string_view fiel
 void write_plot3d(const std::string& xyz_path, const std::string& q_path, std::span<const Grid> grids,
                   const Plot3dLayout& layout);
 
-/// Writes the named scalar vertex properties of curvilinear grids as a function file.
+/// Writes the named vertex properties of curvilinear grids as a function file: a scalar as one
+/// variable, a vector as three (NAME_x, NAME_y, NAME_z), and their names one a line in a names
+/// file beside it (the function file's stem with ".nam"), which read_plot3d_meshes reads back
+/// when no function names are given.
 void write_plot3d_function(const std::string& path, std::span<const Grid> grids,
                            std::span<const std::string> fields, const Plot3dLayout& layout);
+/// The variable names write_plot3d_function gives `fields` (vectors as three).
+std::vector<std::string> plot3d_function_variables(std::span<const Grid> grids, std::span<const std::string> fields);
 
 }  // namespace polyvol
