@@ -109,7 +109,7 @@ void run(const TetrahedralizeOptions& o) {
     tetgen.time_limit_seconds = o.time_limit;
 
     Scene result;
-    std::size_t input_points = 0, merged = 0;
+    std::size_t input_points = 0, merged = 0, inverted = 0, flat = 0;  // inverted, flat: tetrahedra of a split
     std::string method;
     if (kind == InputKind::points) {
         PointSet set;
@@ -144,12 +144,27 @@ void run(const TetrahedralizeOptions& o) {
         const Scene scene = load_scene(std::vector<std::string>{o.input});
         for (const Grid& g : scene.grids()) {
             input_points += g.n_vertices();
-            HexSplit split = HexSplit::six;
-            if (o.split == "5" || (o.split.empty() && g.kind == GridKind::curvilinear)) split = HexSplit::five;
-            method = split == HexSplit::five ? "5 per hexahedron (parity)"
+            std::optional<HexSplit> asked;
+            if (o.split == "5") asked = HexSplit::five;
+            if (o.split == "6") asked = HexSplit::six;
+            CheckedSplit c = split_to_tetrahedra_checked(g, asked);
+            method = c.split == HexSplit::five ? "5 per hexahedron (parity)"
                      : g.kind == GridKind::curvilinear ? "6 per hexahedron (Kuhn)"
                                                        : "smallest-vertex rule (hexahedra 5 or 6)";
-            result.add(split_to_tetrahedra(g, split));
+            // Tetrahedra turned over by the split are said, with the other split's count
+            // when it was tried (and kept when it turns over fewer).
+            if (c.other && c.split == HexSplit::six)
+                std::fprintf(stderr, "polyvol: %s: grid '%s': the 5 split turns %zu tetrahedra over; split 6 per hexahedron instead (%zu)\n",
+                             o.input.c_str(), g.name.c_str(), c.other->inverted, c.volumes.inverted);
+            if (c.volumes.inverted > 0)
+                std::fprintf(stderr, "polyvol: %s: grid '%s': %zu of %zu tetrahedra inverted (first: %u)%s\n", o.input.c_str(),
+                             g.name.c_str(), c.volumes.inverted, std::size_t(c.grid.topology.n_cells()),
+                             unsigned(c.volumes.first_inverted),
+                             c.other ? "; the other split inverts as many or more" :
+                             g.kind == GridKind::curvilinear && asked ? "; try the other --split" : "");
+            inverted += c.volumes.inverted;
+            flat += c.volumes.flat;
+            result.add(std::move(c.grid));
         }
     }
 
@@ -172,7 +187,7 @@ void run(const TetrahedralizeOptions& o) {
                             {"output_vertices", vertices},
                             {"tetrahedra", tets},
                             {"seconds", seconds}};
-        if (kind == InputKind::grid) j["split"] = method;
+        if (kind == InputKind::grid) j["split"] = method, j["inverted_tetrahedra"] = inverted, j["flat_tetrahedra"] = flat;
         else j["tetgen_switches"] = method;
         if (kind == InputKind::points) j["merged_points"] = merged;
         std::cout << j.dump(2) << "\n";

@@ -2,6 +2,7 @@
 // `polyvol tetrahedralize`, end to end: the blunt fin split 5 and 6 per hexahedron, a surface
 // and a CSV point set through TetGen, and errors as exit code 2 with one message.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -146,4 +147,42 @@ TEST(TetrahedralizeCli, ErrorsAreExitCodeTwoWithOneMessage) {
     EXPECT_FALSE(std::filesystem::exists(out));
     std::filesystem::remove(in);
     std::filesystem::remove(out);
+}
+
+namespace {
+/// One hexahedron (a 2 x 2 x 2 block) whose corner (0, 1, 0) is pulled to (0.4, 0.6, 0.5):
+/// the 5 split (even parity) turns one tetrahedron over, the 6 split (Kuhn) none.
+std::filesystem::path warped_hexahedron() {
+    const auto p = std::filesystem::temp_directory_path() / ("polyvol_warped_hex_" + std::to_string(::getpid()) + ".vtk");
+    std::ofstream o(p);
+    o << "# vtk DataFile Version 3.0\nwarped\nASCII\nDATASET STRUCTURED_GRID\nDIMENSIONS 2 2 2\nPOINTS 8 double\n"
+         "0 0 0\n1 0 0\n0.4 0.6 0.5\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n";
+    return p;
+}
+}  // namespace
+
+TEST(TetrahedralizeCli, AWarpedHexahedronIsSplitSoThatNoTetrahedronTurnsOver) {
+    const auto in = warped_hexahedron();
+    const auto out = in.string() + ".vtu";
+    const auto r = run_cli("tetrahedralize " + in.string() + " " + out + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["split"], "6 per hexahedron (Kuhn)");
+    EXPECT_EQ(j["tetrahedra"], 6);
+    EXPECT_EQ(j["inverted_tetrahedra"], 0);
+    EXPECT_NE(r.err.find("the 5 split turns 1 tetrahedra over; split 6 per hexahedron instead (0)"), std::string::npos)
+        << r.err;
+    // Asked for, the 5 split is kept, and what it turns over is said.
+    const auto five = run_cli("tetrahedralize " + in.string() + " " + out + " --split 5 --json");
+    ASSERT_EQ(five.code, 0) << five.err;
+    const auto j5 = nlohmann::json::parse(five.out);
+    EXPECT_EQ(j5["tetrahedra"], 5);
+    EXPECT_EQ(j5["inverted_tetrahedra"], 1);
+    EXPECT_NE(five.err.find("1 of 5 tetrahedra inverted"), std::string::npos) << five.err;
+    EXPECT_NE(five.err.find("try the other --split"), std::string::npos) << five.err;
+    // An unwarped block: the 5 split, nothing said.
+    const auto fin = run_cli("tetrahedralize " + bluntfin_spec() + " " + out + " --json");
+    ASSERT_EQ(fin.code, 0) << fin.err;
+    EXPECT_EQ(nlohmann::json::parse(fin.out)["split"], "5 per hexahedron (parity)");
+    EXPECT_EQ(fin.err.find("inverted"), std::string::npos) << fin.err;
 }

@@ -263,4 +263,23 @@ Grid split_to_tetrahedra(const Grid& g, HexSplit split) {
     return tetrahedral_grid(g, std::move(cells), parent);
 }
 
+CheckedSplit split_to_tetrahedra_checked(const Grid& g, std::optional<HexSplit> split) {
+    CheckedSplit out;
+    out.split = split.value_or(g.kind == GridKind::curvilinear ? HexSplit::five : HexSplit::six);
+    out.grid = split_to_tetrahedra(g, out.split);
+    out.volumes = check_cell_volumes(out.grid);
+    if (split || g.kind != GridKind::curvilinear || out.volumes.inverted == 0) return out;
+    Grid six = split_to_tetrahedra(g, HexSplit::six);
+    const CellVolumeCheck v = check_cell_volumes(six);
+    out.other = out.volumes;
+    if (v.inverted < out.volumes.inverted || (v.inverted == out.volumes.inverted && v.flat < out.volumes.flat)) {
+        out.grid = std::move(six);
+        out.split = HexSplit::six;
+        out.volumes = v;
+    } else {
+        out.other = v;
+    }
+    return out;
+}
+
 }  // namespace polyvol

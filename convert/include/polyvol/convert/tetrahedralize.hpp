@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <optional>
 /// Hexahedral meshes split into conforming tetrahedra, without TetGen: curvilinear blocks 5
 /// per hexahedron (by parity) or 6 (Kuhn), unstructured meshes of hexahedra, wedges,
 /// pyramids and tetrahedra by the smallest-vertex rule.
 #include <array>
 #include <vector>
 
+#include "polyvol/mesh/cell_volume.hpp"
 #include "polyvol/mesh/grid.hpp"
 
 namespace polyvol {
@@ -48,5 +50,19 @@ enum class HexSplit {
 /// attributes; cell fields are copied to each cell's tetrahedra. HexSplit::five is the
 /// function above (blocks only: an unstructured grid is an error suggesting six).
 Grid split_to_tetrahedra(const Grid& grid, HexSplit split);
+
+/// A split with its tetrahedra's volumes checked.
+struct CheckedSplit {
+    Grid grid;
+    HexSplit split = HexSplit::five;
+    CellVolumeCheck volumes;               ///< of the tetrahedra kept
+    std::optional<CellVolumeCheck> other;  ///< of the other split, when it was tried
+};
+
+/// `split` when given; otherwise 5 on blocks and 6 elsewhere, and on a block whose 5 split
+/// inverts tetrahedra (warped hexahedra) the 6 split too, keeping the one that inverts fewer
+/// (then makes fewer flat; the 5 split on a tie). Why: a split of a warped hexahedron can turn
+/// a tetrahedron over where the other split keeps all of them positive.
+CheckedSplit split_to_tetrahedra_checked(const Grid& grid, std::optional<HexSplit> split);
 
 }  // namespace polyvol
