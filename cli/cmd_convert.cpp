@@ -56,6 +56,7 @@ std::vector<std::string> encodings_of(FileFormat format, const std::string& ext)
         case FileFormat::vts:
         case FileFormat::vtm: return {"ascii", "binary", "compressed"};
         case FileFormat::tetgen:
+        case FileFormat::openfoam:  // read only: writing one is refused
         case FileFormat::off: return {"ascii"};
         case FileFormat::medit:
             if (ext == ".mesh") return {"ascii"};

@@ -35,6 +35,7 @@ target_sources(polyvol_convert PRIVATE src/gmsh.cpp)
 target_sources(polyvol_convert PRIVATE src/tetgen_files.cpp)
 target_sources(polyvol_convert PRIVATE src/off.cpp)
 target_sources(polyvol_convert PRIVATE src/medit.cpp)
+target_sources(polyvol_convert PRIVATE src/openfoam.cpp)
 # TetGen meshing (tetgen.cpp) runs TetGen in its own helper executable, polyvol-tetgen
 # (tetgen_helper/, AGPL-3.0 when built); polyvol_convert never links TetGen. Surfaces via OpenMesh.
 option(POLYVOL_WITH_TETGEN "Build the TetGen helper (AGPL-3.0)" ON)

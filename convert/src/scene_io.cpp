@@ -11,6 +11,7 @@
 #include "polyvol/convert/gmsh.hpp"
 #include "polyvol/convert/medit.hpp"
 #include "polyvol/convert/off.hpp"
+#include "polyvol/convert/openfoam.hpp"
 #include "polyvol/convert/surface_io.hpp"
 #include "polyvol/convert/tetgen_files.hpp"
 #include "polyvol/convert/vtk_legacy.hpp"
@@ -49,7 +50,7 @@ struct FormatInfo {
     FileFormat format;
     std::string_view name;
 };
-constexpr std::array<FormatInfo, 10> formats{{{FileFormat::plot3d, "plot3d"},
+constexpr std::array<FormatInfo, 11> formats{{{FileFormat::plot3d, "plot3d"},
                                              {FileFormat::vtk_legacy, "vtk"},
                                              {FileFormat::vtu, "vtu"},
                                              {FileFormat::vts, "vts"},
@@ -58,9 +59,10 @@ constexpr std::array<FormatInfo, 10> formats{{{FileFormat::plot3d, "plot3d"},
                                              {FileFormat::tetgen, "tetgen"},
                                              {FileFormat::off, "off"},
                                              {FileFormat::medit, "medit"},
-                                             {FileFormat::surface, "surface"}}};
-constexpr std::array<std::string_view, 10> names{"plot3d", "vtk",    "vtu", "vts",   "vtm",
-                                                 "gmsh",   "tetgen", "off", "medit", "surface"};
+                                             {FileFormat::surface, "surface"},
+                                             {FileFormat::openfoam, "openfoam"}}};
+constexpr std::array<std::string_view, 11> names{"plot3d", "vtk",    "vtu", "vts",   "vtm",     "gmsh",
+                                                 "tetgen", "off", "medit", "surface", "openfoam"};
 
 /// The first bytes of a file (up to n).
 std::string head(const std::string& path, std::size_t n) {
@@ -108,6 +110,8 @@ std::optional<FileFormat> format_from_extension(const std::string& path) {
     // .off is both a surface and a tetrahedral format: the counts line tells them apart.
     if (ext == ".off") return std::filesystem::exists(path) && is_surface_off(path) ? FileFormat::surface : FileFormat::off;
     if (ext == ".mesh" || ext == ".meshb") return FileFormat::medit;
+    // A case directory (with constant/polyMesh), its system/controlDict, or a .foam marker.
+    if (openfoam_case_directory(path)) return FileFormat::openfoam;
     return std::nullopt;
 }
 
@@ -121,7 +125,8 @@ void check_magic(const std::string& path, FileFormat format) {
     switch (format) {
         case FileFormat::plot3d:
         case FileFormat::surface:  // OpenMesh checks its own formats
-        case FileFormat::tetgen: return;  // no signature
+        case FileFormat::tetgen:  // no signature
+        case FileFormat::openfoam: return;  // a directory: its reader checks each file's FoamFile header
         case FileFormat::off: {
             std::string h = head(path, 64);
             h.erase(0, h.find_first_not_of(" \t\r\n"));
@@ -236,6 +241,10 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
                 if (parts.size() > 2) throw Error("a Medit mesh takes one solution file", main_file);
                 sink.mesh(read_medit_data(main_file, parts.size() == 2 ? parts[1] : std::string()), main_file);
                 break;
+            case FileFormat::openfoam:
+                only_one_file(parts, "OpenFOAM case");
+                sink.mesh(read_openfoam_data(main_file, options.time), main_file);
+                break;
             case FileFormat::surface: {
                 only_one_file(parts, "surface");
                 Surface s = read_surface(main_file);
@@ -263,6 +272,7 @@ void check_time_option(std::span<const std::string> specs, const LoadOptions& op
 
 bool takes_time(FileFormat format) {
     switch (format) {
+        case FileFormat::openfoam: return true;
         default: return false;
     }
 }
@@ -361,6 +371,7 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
         case FileFormat::vtm:
         case FileFormat::plot3d:
         case FileFormat::surface:
+        case FileFormat::openfoam:
         case FileFormat::off: break;
     }
     throw Error("writing " + std::string(format_name(format)) + " files is not supported here", path);

@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <span>
 #include <type_traits>
+#include <variant>
 
 #include <glm/geometric.hpp>
+
+#include "byte_buffer.hpp"
 
 namespace polyvol {
 
@@ -208,10 +211,11 @@ CellArrays block_tetrahedra_kuhn(std::array<Index, 3> dims) {
     return tetra_cells(std::move(tets));
 }
 
-CellArrays tetrahedra_by_smallest_vertex(const CellArrays& cells, std::vector<Index>* parent) {
+CellArrays tetrahedra_by_smallest_vertex(const CellArrays& cells, std::vector<Index>* parent, Index first_centre) {
     std::vector<Index> tets;
     tets.reserve(cells.vertices.values().size() * 3);
     if (parent) parent->clear();
+    std::size_t poly = 0, poly_row = 0;
     for (std::size_t c = 0; c < cells.size(); ++c) {
         const auto v = cells.vertices[c];
         const std::size_t before = tets.size();
@@ -224,9 +228,19 @@ CellArrays tetrahedra_by_smallest_vertex(const CellArrays& cells, std::vector<In
                 break;
             }
             case CellType::pyramid: split_pyramid(v, tets); break;
-            case CellType::polyhedron:
-                throw Error("cell " + std::to_string(c) +
-                            " is a polyhedron; only tetrahedra, hexahedra, wedges and pyramids split into tetrahedra");
+            case CellType::polyhedron: {
+                if (first_centre == invalid_index)
+                    throw Error("cell " + std::to_string(c) +
+                                " is a polyhedron; only tetrahedra, hexahedra, wedges and pyramids split into "
+                                "tetrahedra without a vertex inside it");
+                const Index centre = first_centre + static_cast<Index>(poly);
+                const Index nf = cells.polyhedron_face_count[poly++];
+                for (Index f = 0; f < nf; ++f)
+                    detail::triangulate_from_smallest(cells.polyhedron_faces[poly_row++], [&](Index a, Index b, Index d) {
+                        tets.insert(tets.end(), {a, d, b, centre});  // (a, b, d) faces out: VTK order
+                    });
+                break;
+            }
         }
         if (parent) parent->insert(parent->end(), (tets.size() - before) / 4, static_cast<Index>(c));
     }
@@ -259,8 +273,42 @@ Grid split_to_tetrahedra(const Grid& g, HexSplit split) {
         }
         return tetrahedral_grid(g, tetra_cells(std::move(tets)), parent);
     }
-    CellArrays cells = tetrahedra_by_smallest_vertex(g.topology.cells(), &parent);
-    return tetrahedral_grid(g, std::move(cells), parent);
+    const CellArrays& in = g.topology.cells();
+    if (in.polyhedron_face_count.empty())
+        return tetrahedral_grid(g, tetrahedra_by_smallest_vertex(in, &parent), parent);
+    // A vertex inside each polyhedron, its fields the mean of the polyhedron's vertices'.
+    Grid with_centres;
+    with_centres.name = g.name;
+    with_centres.positions = g.positions;
+    std::vector<std::span<const Index>> polys;
+    for (std::size_t c = 0; c < in.size(); ++c)
+        if (in.type[c] == CellType::polyhedron) polys.push_back(in.vertices[c]);
+    for (const auto& pv : polys) {
+        glm::dvec3 sum(0.0);
+        for (Index v : pv) sum += g.positions[v];
+        with_centres.positions.push_back(sum / double(pv.size()));
+    }
+    with_centres.vertex_properties.set_n_entities(with_centres.positions.size());
+    for (const auto& [name, array] : g.vertex_properties.all())
+        std::visit(
+            [&, &n = name](const auto& v) {
+                using T = typename std::remove_cvref_t<decltype(v)>::value_type;
+                std::vector<T> out(v.begin(), v.end());
+                for (const auto& pv : polys) {
+                    if constexpr (std::is_same_v<T, std::int32_t>) out.push_back(v[pv[0]]);
+                    else {
+                        T sum{};
+                        for (Index k : pv) sum += v[k];
+                        out.push_back(sum / double(pv.size()));
+                    }
+                }
+                with_centres.vertex_properties.add(n, std::move(out));
+            },
+            array);
+    with_centres.attributes = g.attributes;
+    with_centres.cell_properties = g.cell_properties;
+    CellArrays cells = tetrahedra_by_smallest_vertex(in, &parent, static_cast<Index>(g.positions.size()));
+    return tetrahedral_grid(with_centres, std::move(cells), parent);
 }
 
 }  // namespace polyvol

@@ -32,6 +32,7 @@ enum class FileFormat {
     medit,       ///< .mesh .meshb (+ .sol .solb)
     surface,     ///< .obj .ply .stl, and .off with three counts: an opaque surface of the scene
                  ///< (read), a grid's boundary surface (write); through OpenMesh
+    openfoam,    ///< a case directory, its system/controlDict or a .foam file (read only)
 };
 
 /// Lower-case name used by --from, --format and in messages: "plot3d", "vtk", "vtu", ...

@@ -35,9 +35,13 @@ CellArrays block_tetrahedra_kuhn(std::array<Index, 3> dims);
 /// wedges, each split into 3), and 5 when none has (a corner-cut split around a central
 /// tetrahedron); no configuration needs a Steiner point. A wedge gives 3, a pyramid 2, a
 /// tetrahedron itself. Orientation follows the cell's (VTK order). `parent`, when given,
-/// receives the index of the cell each tetrahedron comes from. Throws polyvol::Error on a
-/// polyhedron.
-CellArrays tetrahedra_by_smallest_vertex(const CellArrays& cells, std::vector<Index>* parent = nullptr);
+/// receives the index of the cell each tetrahedron comes from. A polyhedron needs a vertex
+/// inside it: the p-th polyhedron's is vertex `first_centre + p` (the caller adds them);
+/// each of its faces, fanned from its smallest vertex index (as its neighbour cuts it), is
+/// coned to that vertex, which is valid for a cell star-shaped from it (every convex one).
+/// Without first_centre a polyhedron is an error.
+CellArrays tetrahedra_by_smallest_vertex(const CellArrays& cells, std::vector<Index>* parent = nullptr,
+                                         Index first_centre = invalid_index);
 
 enum class HexSplit {
     five,  ///< blocks only: 5 per hexahedron by parity (block_tetrahedra)
@@ -46,7 +50,9 @@ enum class HexSplit {
 
 /// A grid as a tetrahedral grid over the same vertices, with its vertex fields and grid
 /// attributes; cell fields are copied to each cell's tetrahedra. HexSplit::five is the
-/// function above (blocks only: an unstructured grid is an error suggesting six).
+/// function above (blocks only: an unstructured grid is an error suggesting six). Each
+/// polyhedron adds one vertex after the grid's, at the mean of its vertices, where vertex
+/// fields are the mean of its vertices' values (int32 ones: its first vertex's value).
 Grid split_to_tetrahedra(const Grid& grid, HexSplit split);
 
 }  // namespace polyvol

@@ -1,0 +1,954 @@
+// SPDX-License-Identifier: MIT
+#include "polyvol/convert/openfoam.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <system_error>
+#include <variant>
+
+#include <libdeflate.h>
+
+#include "byte_buffer.hpp"
+
+namespace polyvol {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_space(char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+bool is_punct(char c) { return c == '(' || c == ')' || c == '{' || c == '}' || c == ';' || c == '[' || c == ']'; }
+
+/// One OpenFOAM file's bytes: mapped, or gunzipped from name.gz.
+class FoamBytes {
+public:
+    explicit FoamBytes(const std::string& path) {
+        if (fs::exists(path) || !fs::exists(path + ".gz")) {
+            map_ = std::make_unique<MappedFile>(path);
+            data_ = map_->data(), size_ = map_->size();
+            file_ = path;
+            return;
+        }
+        file_ = path + ".gz";
+        const std::vector<std::uint8_t> gz = read_file_bytes(file_);
+        if (gz.size() < 18) throw Error::at_byte("file ends early: not a gzip file", file_, gz.size());
+        // ISIZE, the last 4 bytes, is the size modulo 2^32; a larger file takes a bigger buffer.
+        std::size_t out = std::size_t(gz[gz.size() - 4]) | std::size_t(gz[gz.size() - 3]) << 8 |
+                          std::size_t(gz[gz.size() - 2]) << 16 | std::size_t(gz[gz.size() - 1]) << 24;
+        std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> d(
+            libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
+        for (;;) {
+            copy_.resize(out);
+            std::size_t got = 0;
+            const auto r = libdeflate_gzip_decompress(d.get(), gz.data(), gz.size(), copy_.data(), copy_.size(), &got);
+            if (r == LIBDEFLATE_SUCCESS) {
+                copy_.resize(got);
+                break;
+            }
+            if (r != LIBDEFLATE_INSUFFICIENT_SPACE || out > (std::size_t(1) << 40))
+                throw Error::at_byte("not a valid gzip stream", file_, 0);
+            out += std::size_t(1) << 32;
+        }
+        data_ = copy_.data(), size_ = copy_.size();
+    }
+    const std::uint8_t* data() const { return data_; }
+    std::size_t size() const { return size_; }
+    /// The file named in messages (name.gz when gunzipped).
+    const std::string& file() const { return file_; }
+    void drop_before(std::size_t offset) const {
+        if (map_) map_->drop_before(offset);
+    }
+
+private:
+    std::unique_ptr<MappedFile> map_;
+    std::vector<std::uint8_t> copy_;
+    const std::uint8_t* data_ = nullptr;
+    std::size_t size_ = 0;
+    std::string file_;
+};
+
+/// The FoamFile dictionary at the top of every file.
+struct FoamHeader {
+    std::string cls, object, note;
+    bool binary = false;
+    int label_bytes = 4;
+    int scalar_bytes = 8;
+    Endian endian = Endian::little;
+    std::uint64_t line = 1;  ///< where the header starts
+};
+
+/// Tokens of OpenFOAM's dictionary syntax ('//' and '/* */' comments, punctuation as
+/// tokens, quoted strings) over a whole file, with the line of every token; in binary blocks
+/// it reads raw values and reports byte offsets.
+class FoamCursor {
+public:
+    explicit FoamCursor(const FoamBytes& b)
+        : bytes_(b), p_(reinterpret_cast<const char*>(b.data())), n_(b.size()), file_(b.file()) {}
+
+    const std::string& file() const { return file_; }
+    std::size_t offset() const { return pos_; }
+    std::uint64_t line() const { return line_; }
+
+    void skip() {
+        while (pos_ < n_) {
+            const char c = p_[pos_];
+            if (c == '\n') ++line_, ++pos_;
+            else if (is_space(c)) ++pos_;
+            else if (c == '/' && pos_ + 1 < n_ && p_[pos_ + 1] == '/') {
+                while (pos_ < n_ && p_[pos_] != '\n') ++pos_;
+            } else if (c == '/' && pos_ + 1 < n_ && p_[pos_ + 1] == '*') {
+                const std::uint64_t start = line_;
+                pos_ += 2;
+                while (pos_ + 1 < n_ && !(p_[pos_] == '*' && p_[pos_ + 1] == '/')) line_ += p_[pos_++] == '\n';
+                if (pos_ + 1 >= n_) throw Error::at_line("a '/*' comment is not closed", file_, start);
+                pos_ += 2;
+            } else break;
+        }
+    }
+    bool at_end() {
+        skip();
+        return pos_ >= n_;
+    }
+    char peek() {
+        skip();
+        return pos_ < n_ ? p_[pos_] : '\0';
+    }
+    void expect(char c, const std::string& what) {
+        skip();
+        if (pos_ >= n_) fail_end(what);
+        if (p_[pos_] != c) fail("expected '" + std::string(1, c) + "' " + what + ", found '" + snippet() + "'");
+        ++pos_;
+    }
+    /// A word, a quoted string (without its quotes) or one punctuation character.
+    std::string_view word(const std::string& what) {
+        skip();
+        if (pos_ >= n_) fail_end(what);
+        const std::size_t b = pos_;
+        if (is_punct(p_[pos_])) return {p_ + pos_++, 1};
+        if (p_[pos_] == '"') {
+            const std::size_t e = std::string_view(p_, n_).find('"', pos_ + 1);
+            if (e == std::string_view::npos) fail("a quoted string is not closed");
+            for (std::size_t i = pos_; i < e; ++i) line_ += p_[i] == '\n';
+            pos_ = e + 1;
+            return {p_ + b + 1, e - b - 1};
+        }
+        while (pos_ < n_ && !is_space(p_[pos_]) && !is_punct(p_[pos_])) ++pos_;
+        return {p_ + b, pos_ - b};
+    }
+    template <class T>
+    T number(const char* what) {
+        skip();
+        if (pos_ >= n_) fail_end(what);
+        const char* b = p_ + pos_;
+        const char* e = p_ + n_;
+        if (*b == '+') ++b;
+        T v{};
+        std::from_chars_result r;
+        if constexpr (std::is_floating_point_v<T>) r = std::from_chars(b, e, v, std::chars_format::general);
+        else r = std::from_chars(b, e, v);
+        if (r.ec != std::errc() || (r.ptr < e && !is_space(*r.ptr) && !is_punct(*r.ptr)))
+            fail(std::string("expected ") + what + ", found '" + snippet() + "'");
+        pos_ = static_cast<std::size_t>(r.ptr - p_);
+        return v;
+    }
+    /// n raw values of type T (in `endian`) at the cursor, converted to U.
+    template <class T, class U>
+    void raw(std::size_t n, Endian endian, U* out, const char* what) {
+        ByteCursor bc({bytes_.data(), n_}, file_, endian);
+        bc.seek(pos_);
+        bc.read_array<T>(n, out, what);
+        pos_ = bc.offset();
+        bytes_mode_ = true;  // lines mean nothing past binary data
+    }
+    void release() const { bytes_.drop_before(pos_); }
+
+    /// Skips one dictionary entry after its keyword: a {...} block or values up to ';'.
+    void skip_entry(const std::string& keyword) {
+        int depth = 0;
+        for (;;) {
+            const std::string_view t = word("the end of entry '" + keyword + "'");
+            if (t == "{" || t == "(" || t == "[") ++depth;
+            else if (t == "}" || t == ")" || t == "]") {
+                if (--depth < 0) fail("unbalanced '" + std::string(t) + "' in entry '" + keyword + "'");
+                if (depth == 0 && t == "}") return;
+            } else if (t == ";" && depth == 0) return;
+        }
+    }
+
+    [[noreturn]] void fail(const std::string& what) const {
+        if (bytes_mode_) throw Error::at_byte(what, file_, pos_);
+        throw Error::at_line(what, file_, line_);
+    }
+    [[noreturn]] void fail_at_byte(const std::string& what, std::size_t at) const {
+        throw Error::at_byte(what, file_, at);
+    }
+    [[noreturn]] void fail_end(const std::string& what) const {
+        if (bytes_mode_) throw Error::at_byte("file ends early: expected " + what, file_, pos_);
+        throw Error::at_line("file ends early: expected " + what, file_, line_);
+    }
+
+private:
+    std::string snippet() const {
+        std::size_t e = pos_;
+        while (e < n_ && e - pos_ < 30 && p_[e] != '\n') ++e;
+        return std::string(p_ + pos_, e - pos_);
+    }
+
+    const FoamBytes& bytes_;
+    const char* p_;
+    std::size_t n_;
+    std::string file_;
+    std::size_t pos_ = 0;
+    std::uint64_t line_ = 1;
+    bool bytes_mode_ = false;
+};
+
+FoamHeader read_header(FoamCursor& c) {
+    FoamHeader h;
+    c.skip();
+    h.line = c.line();
+    if (c.word("the FoamFile header") != "FoamFile") c.fail("expected the FoamFile header");
+    c.expect('{', "after FoamFile");
+    while (c.peek() != '}') {
+        const std::string key(c.word("a FoamFile entry or '}'"));
+        if (key.size() == 1 && is_punct(key[0])) c.fail(std::string("unexpected '").append(key).append("' in the FoamFile header"));
+        std::string value;
+        for (std::string_view t = c.word("';' after " + key); t != ";"; t = c.word("';' after " + key))
+            value.append(value.empty() ? "" : " ").append(t);
+        if (key == "format") {
+            if (value == "binary") h.binary = true;
+            else if (value != "ascii") c.fail("format '" + value + "' is neither ascii nor binary");
+        } else if (key == "class") {
+            h.cls = value;
+        } else if (key == "object") {
+            h.object = value;
+        } else if (key == "note") {
+            h.note = value;
+        } else if (key == "arch") {
+            std::size_t at = 0;
+            while (at <= value.size()) {
+                const std::size_t e = std::min(value.find(';', at), value.size());
+                const std::string part = value.substr(at, e - at);
+                if (part == "LSB") h.endian = Endian::little;
+                else if (part == "MSB") h.endian = Endian::big;
+                else if (part.rfind("label=", 0) == 0 || part.rfind("scalar=", 0) == 0) {
+                    const bool label = part[0] == 'l';
+                    const std::string bits = part.substr(label ? 6 : 7);
+                    if (bits != "32" && bits != "64") c.fail("arch " + part + ": only 32 and 64 bits are read");
+                    (label ? h.label_bytes : h.scalar_bytes) = bits == "32" ? 4 : 8;
+                }
+                at = e + 1;
+            }
+        }
+    }
+    c.expect('}', "to close FoamFile");
+    return h;
+}
+
+/// The count and the opening of a list: "N (" (returns false) or "N {" (returns true: one
+/// value for all N follows, then '}').
+std::pair<std::size_t, bool> list_head(FoamCursor& c, const char* what) {
+    const auto n = c.number<std::int64_t>(what);
+    if (n < 0) c.fail(std::string(what) + " is negative");
+    const char open = c.peek();
+    if (open != '(' && open != '{') c.expect('(', std::string("after ") + what);
+    c.expect(open, "");
+    return {static_cast<std::size_t>(n), open == '{'};
+}
+
+/// Closes a list of `n` items: anything but ')' where it should be is a count that does not
+/// match the list.
+void list_end(FoamCursor& c, std::size_t n, const char* items, bool uniform) {
+    c.skip();
+    const char close = uniform ? '}' : ')';
+    if (c.peek() != close) {
+        if (c.at_end()) c.fail_end(std::string("')' after ") + std::to_string(n) + " " + items);
+        c.fail(std::string("the list says ") + std::to_string(n) + " " + items + " but holds more (expected '" + close +
+               "')");
+    }
+    c.expect(close, "");
+}
+
+/// An ASCII item where the list should close early: the count promised more.
+[[noreturn]] void fail_short(FoamCursor& c, std::size_t n, std::size_t i, const char* items) {
+    c.fail(std::string("the list says ") + std::to_string(n) + " " + items + " but holds " + std::to_string(i));
+}
+
+/// A list of labels (owner, neighbour, a zone's cells, a compact face list's parts). Values
+/// below `min` or at or above `limit` are errors at their line or byte; -1 (when min is -1)
+/// is stored as invalid_index. `at` receives the line (ASCII) or byte (binary) of value i on
+/// request.
+std::vector<Index> read_labels(FoamCursor& c, const FoamHeader& h, const char* what, std::int64_t min,
+                               std::int64_t limit, const char* limit_what) {
+    const auto [n, uniform] = list_head(c, what);
+    std::vector<Index> out(uniform ? n : 0);
+    auto check = [&](std::int64_t v, auto&& fail) {
+        if (v < min || v >= limit)
+            fail(std::string(what) + " value " + std::to_string(v) + " is out of range (" + limit_what + " " +
+                 std::to_string(limit) + ")");
+        return v < 0 ? invalid_index : static_cast<Index>(v);
+    };
+    if (uniform) {
+        const Index v = check(c.number<std::int64_t>("a label"), [&](const std::string& m) { c.fail(m); });
+        std::fill(out.begin(), out.end(), v);
+        list_end(c, n, "labels", true);
+        return out;
+    }
+    if (h.binary) {
+        const std::size_t start = c.offset();
+        std::vector<std::int64_t> v(n);
+        if (h.label_bytes == 4) c.raw<std::int32_t>(n, h.endian, v.data(), what);
+        else c.raw<std::int64_t>(n, h.endian, v.data(), what);
+        out.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            out[i] = check(v[i], [&](const std::string& m) { c.fail_at_byte(m, start + i * std::size_t(h.label_bytes)); });
+        const std::size_t end = c.offset();
+        if (c.peek() != ')') c.fail_at_byte(std::string("expected ')' after the ") + std::to_string(n) + " binary labels of the list", end);
+        c.expect(')', "");
+        return out;
+    }
+    out.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (c.peek() == ')') fail_short(c, n, i, "labels");
+        out.push_back(check(c.number<std::int64_t>("a label"), [&](const std::string& m) { c.fail(m); }));
+        if ((i & 0xfffff) == 0xfffff) c.release();
+    }
+    list_end(c, n, "labels", false);
+    return out;
+}
+
+/// Scalars (one per item) or vectors (three), ASCII "(x y z)" items or binary.
+template <int K>
+std::vector<std::conditional_t<K == 1, double, glm::dvec3>> read_values(FoamCursor& c, const FoamHeader& h,
+                                                                        const char* what) {
+    using V = std::conditional_t<K == 1, double, glm::dvec3>;
+    const auto [n, uniform] = list_head(c, what);
+    auto item = [&]() {
+        V v{};
+        if constexpr (K == 1) v = c.number<double>("a scalar");
+        else {
+            c.expect('(', "to open a vector");
+            for (int k = 0; k < 3; ++k) v[k] = c.number<double>("a vector component");
+            c.expect(')', "to close a vector");
+        }
+        return v;
+    };
+    std::vector<V> out;
+    if (uniform) {
+        out.assign(n, item());
+        list_end(c, n, "values", true);
+        return out;
+    }
+    out.resize(n);
+    if (h.binary) {
+        double* d = reinterpret_cast<double*>(out.data());
+        static_assert(sizeof(glm::dvec3) == 3 * sizeof(double));
+        if (h.scalar_bytes == 8) c.raw<double>(n * K, h.endian, d, what);
+        else c.raw<float>(n * K, h.endian, d, what);
+        const std::size_t end = c.offset();
+        if (c.peek() != ')') c.fail_at_byte(std::string("expected ')' after the ") + std::to_string(n) + " binary values of the list", end);
+        c.expect(')', "");
+        return out;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (c.peek() == ')') fail_short(c, n, i, K == 1 ? "values" : "vectors");
+        out[i] = item();
+        if ((i & 0xfffff) == 0xfffff) c.release();
+    }
+    list_end(c, n, K == 1 ? "values" : "vectors", false);
+    return out;
+}
+
+/// The faces file: every face's vertices (offsets into labels).
+struct FaceList {
+    std::vector<Index> offsets;  ///< n_faces + 1
+    std::vector<Index> labels;
+    std::size_t size() const { return offsets.size() - 1; }
+    std::span<const Index> operator[](std::size_t f) const {
+        return {labels.data() + offsets[f], offsets[f + 1] - offsets[f]};
+    }
+};
+
+/// Reads the faces file: `faceList` ("n(a b c ...)" per face) or `faceCompactList` (the
+/// offsets, then all labels). `stop_at` (a face index) makes it return early with the line
+/// or byte where that face starts in `*where` (for errors found after reading).
+FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::size_t stop_at = SIZE_MAX,
+                    std::uint64_t* where = nullptr) {
+    FaceList fl;
+    if (h.cls == "faceCompactList") {
+        fl.offsets = read_labels(c, h, "faceCompactList offsets", 0, std::numeric_limits<Index>::max(), "at most");
+        if (fl.offsets.empty()) c.fail("a faceCompactList has at least one offset (0)");
+        if (fl.offsets[0] != 0) c.fail("a faceCompactList's first offset is 0, not " + std::to_string(fl.offsets[0]));
+        for (std::size_t f = 0; f + 1 < fl.offsets.size(); ++f)
+            if (fl.offsets[f + 1] < fl.offsets[f] + 3)
+                c.fail("face " + std::to_string(f) + " has " +
+                       std::to_string(std::int64_t(fl.offsets[f + 1]) - std::int64_t(fl.offsets[f])) +
+                       " vertices (offsets " + std::to_string(fl.offsets[f]) + ", " + std::to_string(fl.offsets[f + 1]) +
+                       "); a face has at least 3");
+        if (stop_at != SIZE_MAX) {
+            // Where the labels of face stop_at start: the byte is computed, the line counted.
+            list_head(c, "faceCompactList labels");
+            if (h.binary) {
+                *where = c.offset() + std::size_t(fl.offsets[stop_at]) * std::size_t(h.label_bytes);
+                return fl;
+            }
+            for (std::size_t i = 0; i < fl.offsets[stop_at]; ++i) c.number<std::int64_t>("a label");
+            c.skip();
+            *where = c.line();
+            return fl;
+        }
+        fl.labels = read_labels(c, h, "faceCompactList labels", 0, n_points, "points");
+        if (fl.labels.size() != fl.offsets.back())
+            c.fail("a faceCompactList's last offset is " + std::to_string(fl.offsets.back()) + " but it lists " +
+                   std::to_string(fl.labels.size()) + " labels");
+        return fl;
+    }
+    if (h.cls != "faceList") c.fail("class '" + h.cls + "' is neither faceList nor faceCompactList");
+    if (h.binary) c.fail("a binary faces file is a faceCompactList (class faceList cannot be binary)");
+    const auto [n, uniform] = list_head(c, "the face count");
+    if (uniform) c.fail("a face list of one repeated face cannot be a mesh");
+    fl.offsets.reserve(n + 1);
+    fl.offsets.push_back(0);
+    fl.labels.reserve(4 * n);
+    for (std::size_t f = 0; f < n; ++f) {
+        if (c.peek() == ')') fail_short(c, n, f, "faces");
+        if (f == stop_at) {
+            c.skip();
+            *where = c.line();
+            return fl;
+        }
+        const auto k = c.number<std::int64_t>("a face's vertex count");
+        if (k < 3) c.fail("face " + std::to_string(f) + " has " + std::to_string(k) + " vertices; a face has at least 3");
+        c.expect('(', "to open face " + std::to_string(f));
+        for (std::int64_t i = 0; i < k; ++i) {
+            if (c.peek() == ')')
+                c.fail("face " + std::to_string(f) + " says " + std::to_string(k) + " vertices but lists " + std::to_string(i));
+            const auto v = c.number<std::int64_t>("a face vertex");
+            if (v < 0 || v >= std::int64_t(n_points))
+                c.fail("face " + std::to_string(f) + " uses point " + std::to_string(v) + " of only " +
+                       std::to_string(n_points));
+            fl.labels.push_back(static_cast<Index>(v));
+        }
+        if (c.peek() != ')') c.fail("face " + std::to_string(f) + " lists more than its " + std::to_string(k) + " vertices");
+        c.expect(')', "");
+        fl.offsets.push_back(static_cast<Index>(fl.labels.size()));
+        if ((f & 0xfffff) == 0xfffff) c.release();
+    }
+    list_end(c, n, "faces", false);
+    return fl;
+}
+
+/// "nCells:1000" in the owner file's note, or -1.
+std::int64_t note_value(const std::string& note, const std::string& key) {
+    const std::size_t at = note.find(key + ":");
+    if (at == std::string::npos) return -1;
+    std::int64_t v = -1;
+    const char* b = note.data() + at + key.size() + 1;
+    std::from_chars(b, note.data() + note.size(), v);
+    return v;
+}
+
+struct PolyMesh {
+    std::vector<glm::dvec3> points;
+    FaceList faces;
+    std::vector<Index> owner, neighbour;
+    Index n_cells = 0;
+    std::string faces_file;
+    std::uint64_t owner_header_line = 1;
+    std::string owner_file;
+};
+
+/// Opens a file of the case and reads its header; the cursor then stands at the body.
+struct FoamInput {
+    explicit FoamInput(const std::string& path) : bytes(path), cursor(bytes), header(read_header(cursor)) {}
+    FoamBytes bytes;
+    FoamCursor cursor;
+    FoamHeader header;
+};
+
+std::uint64_t face_position(const std::string& path, std::size_t face, Index n_points) {
+    FoamInput in(path);
+    std::uint64_t where = 0;
+    read_faces(in.cursor, in.header, n_points, face, &where);
+    return where;
+}
+
+PolyMesh read_poly_mesh(const std::string& dir) {
+    PolyMesh m;
+    {
+        FoamInput in(dir + "/points");
+        m.points = read_values<3>(in.cursor, in.header, "the point count");
+        if (m.points.size() >= invalid_index) in.cursor.fail("too many points");
+    }
+    const Index n_points = static_cast<Index>(m.points.size());
+    {
+        FoamInput in(dir + "/faces");
+        m.faces_file = in.bytes.file();
+        m.faces = read_faces(in.cursor, in.header, n_points);
+    }
+    const std::size_t n_faces = m.faces.size();
+    std::int64_t n_cells = -1;
+    {
+        FoamInput in(dir + "/owner");
+        m.owner_file = in.bytes.file();
+        m.owner_header_line = in.header.line;
+        n_cells = note_value(in.header.note, "nCells");
+        const std::int64_t limit = n_cells >= 0 ? n_cells : std::int64_t(invalid_index);
+        m.owner = read_labels(in.cursor, in.header, "owner", 0, limit, n_cells >= 0 ? "nCells" : "at most");
+        if (m.owner.size() != n_faces)
+            throw Error::at_line("owner has " + std::to_string(m.owner.size()) + " entries for the " +
+                                     std::to_string(n_faces) + " faces of " + m.faces_file,
+                                 m.owner_file, m.owner_header_line);
+    }
+    {
+        FoamInput in(dir + "/neighbour");
+        const std::int64_t limit = n_cells >= 0 ? n_cells : std::int64_t(invalid_index);
+        // Older files pad neighbour with -1 to the face count.
+        m.neighbour = read_labels(in.cursor, in.header, "neighbour", -1, limit, n_cells >= 0 ? "nCells" : "at most");
+        if (m.neighbour.size() > n_faces)
+            throw Error::at_line("neighbour has " + std::to_string(m.neighbour.size()) + " entries for only " +
+                                     std::to_string(n_faces) + " faces",
+                                 in.bytes.file(), in.header.line);
+        while (!m.neighbour.empty() && m.neighbour.back() == invalid_index) m.neighbour.pop_back();
+        for (std::size_t f = 0; f < m.neighbour.size(); ++f) {
+            if (m.neighbour[f] == invalid_index || m.neighbour[f] == m.owner[f]) {
+                // Rare: find the entry's place to name it.
+                FoamInput again(dir + "/neighbour");
+                const auto [n, uniform] = list_head(again.cursor, "neighbour");
+                (void)n, (void)uniform;
+                std::uint64_t where = 0;
+                if (again.header.binary) where = again.cursor.offset() + f * std::size_t(again.header.label_bytes);
+                else {
+                    for (std::size_t i = 0; i < f; ++i) again.cursor.number<std::int64_t>("a label");
+                    again.cursor.skip();
+                    where = again.cursor.line();
+                }
+                const std::string what = "neighbour of internal face " + std::to_string(f) + " is " +
+                                         (m.neighbour[f] == invalid_index ? std::string("-1")
+                                                                          : "its owner, cell " + std::to_string(m.owner[f]));
+                if (again.header.binary) throw Error::at_byte(what, in.bytes.file(), where);
+                throw Error::at_line(what, in.bytes.file(), where);
+            }
+        }
+    }
+    if (n_cells < 0) {
+        Index max = 0;
+        bool any = false;
+        for (Index o : m.owner) max = std::max(max, o), any = true;
+        for (Index o : m.neighbour) max = std::max(max, o);
+        n_cells = any ? std::int64_t(max) + 1 : 0;
+    }
+    m.n_cells = static_cast<Index>(n_cells);
+    return m;
+}
+
+/// Cells from the faces: the closed-cell check, shape recognition, VTK vertex order.
+class CellBuilder {
+public:
+    CellBuilder(const PolyMesh& m, const std::string& poly_dir) : m_(m), dir_(poly_dir) {}
+
+    CellArrays build() {
+        const std::size_t n_faces = m_.faces.size();
+        // Cell -> its faces, each as 2f (owner side, as listed) or 2f+1 (neighbour side, reversed).
+        std::vector<Index> start(std::size_t(m_.n_cells) + 1, 0);
+        for (std::size_t f = 0; f < n_faces; ++f) ++start[m_.owner[f] + 1];
+        for (std::size_t f = 0; f < m_.neighbour.size(); ++f) ++start[m_.neighbour[f] + 1];
+        for (std::size_t c = 0; c < m_.n_cells; ++c) start[c + 1] += start[c];
+        std::vector<Index> sides(start.back());
+        {
+            std::vector<Index> fill(start.begin(), start.end() - 1);
+            for (std::size_t f = 0; f < n_faces; ++f) sides[fill[m_.owner[f]]++] = static_cast<Index>(2 * f);
+            for (std::size_t f = 0; f < m_.neighbour.size(); ++f)
+                sides[fill[m_.neighbour[f]]++] = static_cast<Index>(2 * f + 1);
+        }
+        CellArrays cells;
+        cells.type.reserve(m_.n_cells);
+        std::vector<Index> values;
+        values.reserve(std::size_t(m_.n_cells) * 8);
+        std::vector<Index> offsets;
+        offsets.reserve(std::size_t(m_.n_cells) + 1);
+        offsets.push_back(0);
+        for (Index c = 0; c < m_.n_cells; ++c) {
+            const std::span<const Index> cs(sides.data() + start[c], start[c + 1] - start[c]);
+            if (cs.empty())
+                throw Error::at_line("cell " + std::to_string(c) + " of the nCells " + std::to_string(m_.n_cells) +
+                                         " in the header's note has no faces: no owner or neighbour entry names it",
+                                     m_.owner_file, m_.owner_header_line);
+            const CellType t = classify(c, cs);
+            cells.type.push_back(t);
+            values.insert(values.end(), row_.begin(), row_.end());
+            offsets.push_back(static_cast<Index>(values.size()));
+            if (t == CellType::polyhedron) {
+                for (Index s : cs) {
+                    oriented(s, face_);
+                    cells.polyhedron_faces.push_back(face_);
+                }
+                cells.polyhedron_face_count.push_back(static_cast<Index>(cs.size()));
+            }
+        }
+        cells.vertices = RaggedArray::from_offsets(std::move(offsets), std::move(values));
+        return cells;
+    }
+    std::size_t polyhedra() const { return polyhedra_; }
+
+private:
+    /// The face of side s, outward from the cell.
+    void oriented(Index s, std::vector<Index>& out) const {
+        const auto fv = m_.faces[s >> 1];
+        out.assign(fv.begin(), fv.end());
+        if (s & 1) std::reverse(out.begin() + 1, out.end());
+    }
+    Index partner(Index v, std::span<const Index> base) const {
+        Index found = invalid_index;
+        auto it = std::lower_bound(edges_.begin(), edges_.end(), std::pair<Index, Index>{v, 0});
+        for (; it != edges_.end() && it->first == v; ++it) {
+            if (std::find(base.begin(), base.end(), it->second) != base.end()) continue;
+            if (found != invalid_index && found != it->second) return invalid_index;  // two: not the shape
+            found = it->second;
+        }
+        return found;
+    }
+
+    /// Fills row_ with the cell's vertices (VTK order, or the polyhedron's distinct vertices).
+    CellType classify(Index c, std::span<const Index> cs) {
+        edges_.clear();
+        int tris = 0, quads = 0;
+        for (Index s : cs) {
+            oriented(s, face_);
+            const std::size_t k = face_.size();
+            tris += k == 3;
+            quads += k == 4;
+            for (std::size_t i = 0; i < k; ++i) edges_.push_back({face_[i], face_[(i + 1) % k]});
+        }
+        std::sort(edges_.begin(), edges_.end());
+        for (std::size_t i = 0; i < edges_.size(); ++i) {
+            const auto [a, b] = edges_[i];
+            const bool twice = i + 1 < edges_.size() && edges_[i + 1] == edges_[i];
+            if (twice || !std::binary_search(edges_.begin(), edges_.end(), std::pair<Index, Index>{b, a}))
+                not_closed(c, cs, a, b, twice);
+        }
+        const std::size_t nf = cs.size();
+        // Distinct vertices: the first of each run of edges sharing a start (each vertex starts
+        // at least one edge of a closed cell).
+        std::size_t nv = 0;
+        for (std::size_t i = 0; i < edges_.size(); ++i) nv += i == 0 || edges_[i].first != edges_[i - 1].first;
+        auto base_face = [&](std::size_t size) {
+            for (Index s : cs)
+                if (m_.faces[s >> 1].size() == size) return oriented(s, face_), true;
+            return false;
+        };
+        row_.clear();
+        if (nf == 4 && tris == 4 && nv == 4) {
+            base_face(3);
+            const Index a = face_[0], b = face_[1], cc = face_[2];
+            const Index apex = partner(a, face_);
+            if (apex != invalid_index) {
+                row_ = {a, cc, b, apex};
+                return CellType::tetrahedron;
+            }
+        } else if (nf == 5 && tris == 4 && quads == 1 && nv == 5) {
+            base_face(4);
+            const Index apex = partner(face_[0], face_);
+            if (apex != invalid_index) {
+                row_ = {face_[0], face_[3], face_[2], face_[1], apex};
+                return CellType::pyramid;
+            }
+        } else if (nf == 5 && tris == 2 && quads == 3 && nv == 6) {
+            base_face(3);
+            row_ = {face_[0], face_[1], face_[2]};
+            if (fill_partners(3)) return CellType::wedge;
+        } else if (nf == 6 && quads == 6 && nv == 8) {
+            base_face(4);
+            row_ = {face_[0], face_[3], face_[2], face_[1]};
+            if (fill_partners(4)) return CellType::hexahedron;
+        }
+        // A polyhedron: its distinct vertices in the order its faces meet them.
+        row_.clear();
+        for (Index s : cs) {
+            oriented(s, face_);
+            for (Index v : face_)
+                if (std::find(row_.begin(), row_.end(), v) == row_.end()) row_.push_back(v);
+        }
+        ++polyhedra_;
+        return CellType::polyhedron;
+    }
+    /// Appends the vertex across the side edge from each of the first n of row_.
+    bool fill_partners(std::size_t n) {
+        const std::vector<Index> base(row_.begin(), row_.end());
+        for (std::size_t i = 0; i < n; ++i) {
+            const Index p = partner(base[i], base);
+            if (p == invalid_index || std::find(row_.begin(), row_.end(), p) != row_.end()) return false;
+            row_.push_back(p);
+        }
+        return true;
+    }
+
+    [[noreturn]] void not_closed(Index c, std::span<const Index> cs, Index a, Index b, bool twice) const {
+        std::size_t face = 0;
+        for (Index s : cs) {
+            std::vector<Index> fv;
+            oriented(s, fv);
+            for (std::size_t i = 0; i < fv.size(); ++i)
+                if (fv[i] == a && fv[(i + 1) % fv.size()] == b) face = s >> 1;
+        }
+        const std::string what = "the faces of cell " + std::to_string(c) + " do not close it: its edge " +
+                                 std::to_string(a) + "-" + std::to_string(b) + " (in face " + std::to_string(face) + ") is " +
+                                 (twice ? "met twice the same way" : "met by no other of its faces the other way");
+        const std::uint64_t where = face_position(dir_ + "/faces", face, static_cast<Index>(m_.points.size()));
+        FoamInput in(dir_ + "/faces");
+        if (in.header.binary) throw Error::at_byte(what, m_.faces_file, where);
+        throw Error::at_line(what, m_.faces_file, where);
+    }
+
+    const PolyMesh& m_;
+    std::string dir_;
+    std::vector<std::pair<Index, Index>> edges_;
+    std::vector<Index> face_;
+    std::vector<Index> row_;
+    std::size_t polyhedra_ = 0;
+};
+
+/// Reads one field file's internalField, or returns std::monostate for a class not read.
+using FieldValues = std::variant<std::monostate, std::vector<double>, std::vector<glm::dvec3>>;
+
+FieldValues read_field(FoamInput& in, Index n_cells) {
+    FoamCursor& c = in.cursor;
+    const FoamHeader& h = in.header;
+    const bool vec = h.cls == "volVectorField";
+    while (!c.at_end()) {
+        const std::string key(c.word("an entry"));
+        if (key != "internalField") {
+            c.skip_entry(key);
+            continue;
+        }
+        const std::string kind(c.word("uniform or nonuniform"));
+        FieldValues out;
+        if (kind == "uniform") {
+            if (vec) {
+                glm::dvec3 v;
+                c.expect('(', "to open the uniform vector");
+                for (int k = 0; k < 3; ++k) v[k] = c.number<double>("a vector component");
+                c.expect(')', "to close the uniform vector");
+                out = std::vector<glm::dvec3>(n_cells, v);
+            } else {
+                out = std::vector<double>(n_cells, c.number<double>("the uniform value"));
+            }
+        } else if (kind == "nonuniform") {
+            const std::string list(c.word("List<scalar> or List<vector>"));
+            const char* want = vec ? "List<vector>" : "List<scalar>";
+            if (list != want) c.fail("a " + h.cls + "'s values are a " + want + ", not '" + list + "'");
+            c.skip();
+            const std::uint64_t line = c.line();
+            const std::size_t at = c.offset();
+            std::size_t n = 0;
+            if (vec) {
+                auto v = read_values<3>(c, h, "the value count");
+                n = v.size();
+                out = std::move(v);
+            } else {
+                auto v = read_values<1>(c, h, "the value count");
+                n = v.size();
+                out = std::move(v);
+            }
+            if (n != n_cells) {
+                const std::string what = "internalField has " + std::to_string(n) + " values for " +
+                                         std::to_string(n_cells) + " cells";
+                if (h.binary) throw Error::at_byte(what, c.file(), at);
+                throw Error::at_line(what, c.file(), line);
+            }
+        } else {
+            c.fail("internalField is 'uniform' or 'nonuniform', not '" + kind + "'");
+        }
+        c.expect(';', "after internalField");
+        return out;
+    }
+    c.fail_end("internalField");
+}
+
+bool parse_time(const std::string& s, double& v) {
+    const char* e = s.data() + s.size();
+    const auto r = std::from_chars(s.data(), e, v, std::chars_format::general);
+    return r.ec == std::errc() && r.ptr == e && std::isfinite(v);
+}
+
+void note(const std::string& file, const std::string& what) {
+    std::fprintf(stderr, "polyvol: %s: %s\n", file.c_str(), what.c_str());
+}
+
+}  // namespace
+
+std::optional<std::string> openfoam_case_directory(const std::string& path) {
+    std::error_code ec;
+    const fs::path p(path);
+    auto is_case = [&](const fs::path& d) { return fs::is_directory(d / "constant" / "polyMesh", ec); };
+    if (fs::is_directory(p, ec)) {
+        if (is_case(p)) return p.string();
+        return std::nullopt;
+    }
+    const std::string ext = p.extension().string();
+    if (ext == ".foam" || ext == ".OpenFOAM" || ext == ".openfoam") {
+        const fs::path d = p.has_parent_path() ? p.parent_path() : fs::path(".");
+        return d.string();
+    }
+    if (p.filename() == "controlDict" && p.parent_path().filename() == "system") {
+        const fs::path d = p.parent_path().has_parent_path() ? p.parent_path().parent_path() : fs::path(".");
+        return d.string();
+    }
+    return std::nullopt;
+}
+
+std::vector<std::string> openfoam_times(const std::string& case_dir) {
+    std::vector<std::pair<double, std::string>> times;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(case_dir, ec)) {
+        if (!e.is_directory(ec)) continue;
+        const std::string name = e.path().filename().string();
+        double v = 0;
+        if (parse_time(name, v)) times.push_back({v, name});
+    }
+    std::sort(times.begin(), times.end());
+    std::vector<std::string> out;
+    for (auto& [v, n] : times) out.push_back(std::move(n));
+    return out;
+}
+
+MeshData read_openfoam_data(const std::string& path, const std::string& time) {
+    const auto case_dir = openfoam_case_directory(path);
+    if (!case_dir) throw Error("not an OpenFOAM case (a directory with constant/polyMesh, its system/controlDict, or a .foam file in it)", path);
+    const std::string poly = *case_dir + "/constant/polyMesh";
+    if (!fs::is_directory(poly)) throw Error("the case has no constant/polyMesh directory", *case_dir);
+
+    // The time first: a wrong --time fails before the mesh is read.
+    const std::vector<std::string> times = openfoam_times(*case_dir);
+    std::string time_dir;
+    double time_value = 0;
+    if (time.empty() || time == "latest") {
+        if (!times.empty()) time_dir = times.back();
+    } else {
+        double want = 0;
+        const bool numeric = parse_time(time, want);
+        for (const std::string& t : times) {
+            double v = 0;
+            if (t == time || (numeric && parse_time(t, v) && v == want)) time_dir = t;
+        }
+        if (time_dir.empty()) {
+            std::string list;
+            for (const std::string& t : times) list.append(list.empty() ? "" : ", ").append(t);
+            throw Error("--time " + time + ": no such time directory; the case has " +
+                            (times.empty() ? std::string("none") : list),
+                        *case_dir);
+        }
+    }
+    if (!time_dir.empty()) parse_time(time_dir, time_value);
+
+    PolyMesh pm = read_poly_mesh(poly);
+    CellBuilder builder(pm, poly);
+    CellArrays cells = builder.build();
+    const Index n_cells = pm.n_cells;
+    std::vector<glm::dvec3> points = std::move(pm.points);
+    pm = PolyMesh{};  // the faces' memory goes before the fields take theirs
+
+    fs::path name_path = fs::path(*case_dir);
+    if (name_path.filename().empty() || name_path.filename() == ".") name_path = fs::absolute(name_path).lexically_normal();
+    std::string name = name_path.filename().string();
+    if (name.empty()) name = name_path.parent_path().filename().string();
+    MeshData m = detail::make_mesh_data(name.empty() ? "openfoam" : name, std::move(points), std::move(cells));
+
+    // Cell zones.
+    if (fs::exists(poly + "/cellZones") || fs::exists(poly + "/cellZones.gz")) {
+        FoamInput in(poly + "/cellZones");
+        FoamCursor& c = in.cursor;
+        const auto [n, uniform] = list_head(c, "the zone count");
+        if (uniform) c.fail("expected '(' to open the zone list");
+        std::vector<std::int32_t> zone(n_cells, -1);
+        std::size_t overlapping = 0;
+        for (std::size_t z = 0; z < n; ++z) {
+            if (c.peek() == ')') fail_short(c, n, z, "zones");
+            const std::string zname(c.word("a zone name"));
+            c.expect('{', "to open zone " + zname);
+            bool labels = false;
+            while (c.peek() != '}') {
+                const std::string key(c.word("an entry of zone " + zname));
+                if (key != "cellLabels") {
+                    c.skip_entry(key);
+                    continue;
+                }
+                const std::string list(c.word("List<label>"));
+                if (list != "List<label>") c.fail("cellLabels is a List<label>, not '" + list + "'");
+                for (Index cell : read_labels(c, in.header, "cellLabels", 0, n_cells, "cells")) {
+                    if (zone[cell] >= 0) ++overlapping;
+                    else zone[cell] = static_cast<std::int32_t>(z);
+                }
+                c.expect(';', "after cellLabels");
+                labels = true;
+            }
+            c.expect('}', "");
+            if (!labels) c.fail("zone " + zname + " has no cellLabels");
+            m.attributes["cellZone:" + zname] = double(z);
+        }
+        list_end(c, n, "zones", false);
+        if (overlapping) note(in.bytes.file(), std::to_string(overlapping) + " cells in several zones keep the first");
+        m.cell_properties.add<std::int32_t>("cellZone", std::move(zone));
+    }
+
+    // Boundary patches: counted and noted, not read (their faces are the grid's exterior).
+    if (fs::exists(poly + "/boundary") || fs::exists(poly + "/boundary.gz")) {
+        FoamInput in(poly + "/boundary");
+        const auto [n, uniform] = list_head(in.cursor, "the patch count");
+        (void)uniform;
+        m.attributes["openfoam:boundary_patches"] = double(n);
+        if (n)
+            note(in.bytes.file(), std::to_string(n) +
+                                      " boundary patches not read (nor the fields' boundary values): the grid's "
+                                      "boundary faces are its exterior");
+    }
+
+    if (time_dir.empty()) {
+        note(*case_dir, "no time directory: the mesh only, no fields");
+        return m;
+    }
+    m.attributes["time"] = time_value;
+    const fs::path tdir = fs::path(*case_dir) / time_dir;
+    if (fs::exists(tdir / "polyMesh")) note(tdir.string(), "this time's polyMesh is not read; constant/polyMesh is");
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(tdir))
+        if (e.is_regular_file()) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    std::size_t not_read = 0;
+    std::string not_read_names;
+    for (const fs::path& f : files) {
+        std::string file = f.string();
+        if (f.extension() == ".gz") {
+            if (fs::exists(f.parent_path() / f.stem())) continue;  // both: the plain file is read
+            file = (f.parent_path() / f.stem()).string();
+        }
+        std::unique_ptr<FoamInput> in;
+        try {
+            in = std::make_unique<FoamInput>(file);
+        } catch (const Error&) {
+            ++not_read;  // no FoamFile header: not an OpenFOAM field
+            not_read_names.append(not_read_names.empty() ? "" : ", ").append(f.filename().string());
+            continue;
+        }
+        if (in->header.cls != "volScalarField" && in->header.cls != "volVectorField") {
+            ++not_read;
+            not_read_names.append(not_read_names.empty() ? "" : ", ").append(f.filename().string() + " (" + in->header.cls + ")");
+            continue;
+        }
+        // Named by the file, as OpenFOAM names its fields (a p.orig beside p has object p too).
+        const std::string field = fs::path(file).filename().string();
+        FieldValues v = read_field(*in, n_cells);
+        if (auto* s = std::get_if<std::vector<double>>(&v)) m.cell_properties.add<double>(field, std::move(*s));
+        else if (auto* w = std::get_if<std::vector<glm::dvec3>>(&v)) m.cell_properties.add<glm::dvec3>(field, std::move(*w));
+    }
+    m.attributes["openfoam:fields_not_read"] = double(not_read);
+    if (not_read) note(tdir.string(), std::to_string(not_read) + " files not read (only volScalarField and volVectorField are): " + not_read_names);
+    return m;
+}
+
+}  // namespace polyvol
