@@ -19,3 +19,7 @@ target_compile_definitions(bench_pipeline PRIVATE POLYVOL_DATA_DIR="${PROJECT_SO
 # The web viewer end to end (camera message to frame received), not a Google Benchmark.
 add_executable(bench_viewer bench_viewer.cpp)
 target_link_libraries(bench_viewer PRIVATE polyvol::viewer nlohmann_json::nlohmann_json polyvol_warnings)
+
+# The OpenFOAM reader alone, one read per process (bench/openfoam_compare.py times it).
+add_executable(bench_openfoam_read bench_openfoam_read.cpp)
+target_link_libraries(bench_openfoam_read PRIVATE polyvol::convert polyvol_warnings)

@@ -9,9 +9,10 @@ check CASE...   For each case: `polyvol convert CASE out.vtu`, the .vtu read bac
 speed [--n N] [--runs R]
                 Writes an N^3-cell hex block case with bench/make_foam_case.py (ASCII and
                 binary; fields p and U at time 0.5), then times, side by side in one run,
-                R times each in turn: `polyvol info --json`, `polyvol convert` to .vtu and
-                bench/vtk_openfoam_read.py, under /usr/bin/time (wall seconds, max RSS).
-                Prints the medians.
+                R times each in turn: the reader alone (bench/bench_openfoam_read: what
+                `convert` reads), `polyvol info --json` (also builds the faces),
+                `polyvol convert` to .vtu (also writes) and bench/vtk_openfoam_read.py, under
+                /usr/bin/time (wall and CPU seconds, max RSS). Prints the medians.
 
   /usr/bin/python3 bench/openfoam_compare.py check tests/data/foam_*
   /usr/bin/python3 bench/openfoam_compare.py speed --n 100 --runs 3
@@ -25,7 +26,9 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-POLYVOL = os.environ.get("POLYVOL", os.path.join(HERE, "..", "build", "cli", "polyvol"))
+BUILD = os.environ.get("POLYVOL_BUILD", os.path.join(HERE, "..", "build"))
+POLYVOL = os.path.join(BUILD, "cli", "polyvol")
+READ = os.path.join(BUILD, "bench", "bench_openfoam_read")
 
 
 def vtk_read(case):
@@ -77,10 +80,10 @@ def check(cases):
 
 def timed(cmd):
     with tempfile.NamedTemporaryFile("r") as t:
-        subprocess.run(["/usr/bin/time", "-f", "%e %M", "-o", t.name] + cmd, check=True,
+        subprocess.run(["/usr/bin/time", "-f", "%e %U %S %M", "-o", t.name] + cmd, check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        wall, rss = t.read().split()[-2:]
-    return float(wall), int(rss) / 1024.0
+        wall, user, system, rss = t.read().split()[-4:]
+    return float(wall), int(rss) / 1024.0, float(user) + float(system)
 
 
 def speed(n, runs):
@@ -97,7 +100,8 @@ def speed(n, runs):
     for kind in ("ascii", "binary"):
         case = os.path.join(work, kind)
         marker = os.path.join(case, kind + ".foam")
-        tools = [("polyvol info --json", [POLYVOL, "info", "--json", case]),
+        tools = [("polyvol reader alone", [READ, case]),
+                 ("polyvol info --json", [POLYVOL, "info", "--json", case]),
                  ("polyvol convert -> .vtu", [POLYVOL, "convert", case, vtu]),
                  ("VTK vtkOpenFOAMReader", [sys.executable, os.path.join(HERE, "vtk_openfoam_read.py"), marker])]
         results = {name: [] for name, _ in tools}
@@ -107,11 +111,13 @@ def speed(n, runs):
         for name, _ in tools:
             w = statistics.median(r[0] for r in results[name])
             m = statistics.median(r[1] for r in results[name])
-            rows.append((kind, name, w, m, [r[0] for r in results[name]]))
+            cpu = statistics.median(r[2] for r in results[name])
+            rows.append((kind, name, w, cpu, m, [r[0] for r in results[name]]))
     print("%d^3 = %d cells, median of %d runs" % (n, n ** 3, runs))
-    print("%-7s %-26s %9s %12s  %s" % ("case", "reader", "wall s", "max RSS MB", "all runs (s)"))
-    for kind, name, w, m, all_runs in rows:
-        print("%-7s %-26s %9.2f %12.0f  %s" % (kind, name, w, m, " ".join("%.2f" % x for x in all_runs)))
+    print("| case | reader | wall s | CPU s | max RSS MB | wall s of each run |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for kind, name, w, cpu, m, all_runs in rows:
+        print("| %s | %s | %.2f | %.2f | %.0f | %s |" % (kind, name, w, cpu, m, " ".join("%.2f" % x for x in all_runs)))
 
 
 def main():

@@ -2,6 +2,7 @@
 #include "polyvol/convert/openfoam.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,9 @@
 #include <variant>
 
 #include <libdeflate.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "byte_buffer.hpp"
 
@@ -60,8 +64,8 @@ public:
     std::size_t size() const { return size_; }
     /// The file named in messages (name.gz when gunzipped).
     const std::string& file() const { return file_; }
-    void drop_before(std::size_t offset) const {
-        if (map_) map_->drop_before(offset);
+    void drop(std::size_t from, std::size_t to) const {
+        if (map_) map_->drop(from, to);
     }
 
 private:
@@ -150,7 +154,15 @@ public:
         T v{};
         std::from_chars_result r;
         if constexpr (std::is_floating_point_v<T>) r = std::from_chars(b, e, v, std::chars_format::general);
-        else r = std::from_chars(b, e, v);
+        else if (const char* q = b + (*b == '-'); q < e && unsigned(*q - '0') < 10 && e - q > 18) {
+            // Labels are most of a mesh's text: a plain digit loop (up to 18 digits, no overflow)
+            // beats the general from_chars.
+            std::int64_t x = 0;
+            const char* d = q;
+            while (d - q < 18 && unsigned(*d - '0') < 10) x = 10 * x + (*d++ - '0');
+            if (unsigned(*d - '0') < 10) r = std::from_chars(b, e, v);  // longer: let it say overflow
+            else v = static_cast<T>(*b == '-' ? -x : x), r = {d, std::errc()};
+        } else r = std::from_chars(b, e, v);
         if (r.ec != std::errc() || (r.ptr < e && !is_space(*r.ptr) && !is_punct(*r.ptr)))
             fail(std::string("expected ") + what + ", found '" + snippet() + "'");
         pos_ = static_cast<std::size_t>(r.ptr - p_);
@@ -161,11 +173,22 @@ public:
     void raw(std::size_t n, Endian endian, U* out, const char* what) {
         ByteCursor bc({bytes_.data(), n_}, file_, endian);
         bc.seek(pos_);
-        bc.read_array<T>(n, out, what);
-        pos_ = bc.offset();
         bytes_mode_ = true;  // lines mean nothing past binary data
+        if (n > bc.remaining() / sizeof(T)) bc.read_array<T>(n, out, what);  // the error, at the list's start
+        constexpr std::size_t chunk = std::size_t(1) << 20;
+        for (std::size_t at = 0; at < n; at += chunk) {
+            bc.read_array<T>(std::min(chunk, n - at), out + at, what);
+            pos_ = bc.offset();
+            release();
+        }
     }
-    void release() const { bytes_.drop_before(pos_); }
+    /// Lets the pages parsed so far go from memory (every few MB: a mapped file's pages count
+    /// in the process's resident size).
+    void release() {
+        if (pos_ - released_ < (std::size_t(4) << 20)) return;
+        bytes_.drop(released_, pos_);
+        released_ = pos_;
+    }
 
     /// Skips one dictionary entry after its keyword: a {...} block or values up to ';'.
     void skip_entry(const std::string& keyword) {
@@ -206,6 +229,7 @@ private:
     std::size_t pos_ = 0;
     std::uint64_t line_ = 1;
     bool bytes_mode_ = false;
+    std::size_t released_ = 0;
 };
 
 FoamHeader read_header(FoamCursor& c) {
@@ -301,12 +325,19 @@ std::vector<Index> read_labels(FoamCursor& c, const FoamHeader& h, const char* w
     }
     if (h.binary) {
         const std::size_t start = c.offset();
-        std::vector<std::int64_t> v(n);
-        if (h.label_bytes == 4) c.raw<std::int32_t>(n, h.endian, v.data(), what);
-        else c.raw<std::int64_t>(n, h.endian, v.data(), what);
         out.resize(n);
-        for (std::size_t i = 0; i < n; ++i)
-            out[i] = check(v[i], [&](const std::string& m) { c.fail_at_byte(m, start + i * std::size_t(h.label_bytes)); });
+        // A chunk at a time through a small buffer: no second copy of the list at the labels' width.
+        constexpr std::size_t chunk = 4096;
+        std::int64_t v[chunk];
+        for (std::size_t at = 0; at < n; at += chunk) {
+            const std::size_t k = std::min(chunk, n - at);
+            if (h.label_bytes == 4) c.raw<std::int32_t>(k, h.endian, v, what);
+            else c.raw<std::int64_t>(k, h.endian, v, what);
+            for (std::size_t i = 0; i < k; ++i)
+                out[at + i] = check(v[i], [&](const std::string& m) {
+                    c.fail_at_byte(m, start + (at + i) * std::size_t(h.label_bytes));
+                });
+        }
         const std::size_t end = c.offset();
         if (c.peek() != ')') c.fail_at_byte(std::string("expected ')' after the ") + std::to_string(n) + " binary labels of the list", end);
         c.expect(')', "");
@@ -316,7 +347,7 @@ std::vector<Index> read_labels(FoamCursor& c, const FoamHeader& h, const char* w
     for (std::size_t i = 0; i < n; ++i) {
         if (c.peek() == ')') fail_short(c, n, i, "labels");
         out.push_back(check(c.number<std::int64_t>("a label"), [&](const std::string& m) { c.fail(m); }));
-        if ((i & 0xfffff) == 0xfffff) c.release();
+        if ((i & 0xffff) == 0xffff) c.release();
     }
     list_end(c, n, "labels", false);
     return out;
@@ -358,7 +389,7 @@ std::vector<std::conditional_t<K == 1, double, glm::dvec3>> read_values(FoamCurs
     for (std::size_t i = 0; i < n; ++i) {
         if (c.peek() == ')') fail_short(c, n, i, K == 1 ? "values" : "vectors");
         out[i] = item();
-        if ((i & 0xfffff) == 0xfffff) c.release();
+        if ((i & 0xffff) == 0xffff) c.release();
     }
     list_end(c, n, K == 1 ? "values" : "vectors", false);
     return out;
@@ -366,11 +397,22 @@ std::vector<std::conditional_t<K == 1, double, glm::dvec3>> read_values(FoamCurs
 
 /// The faces file: every face's vertices (offsets into labels).
 struct FaceList {
-    std::vector<Index> offsets;  ///< n_faces + 1
+    std::vector<Index> offsets;  ///< n_faces + 1; empty when every face has `stride` vertices
     std::vector<Index> labels;
-    std::size_t size() const { return offsets.size() - 1; }
+    std::size_t stride = 0;
+    std::size_t size() const { return offsets.empty() ? (stride ? labels.size() / stride : 0) : offsets.size() - 1; }
     std::span<const Index> operator[](std::size_t f) const {
+        if (offsets.empty()) return {labels.data() + f * stride, stride};
         return {labels.data() + offsets[f], offsets[f + 1] - offsets[f]};
+    }
+    /// Drops the offsets when all faces have one size (all quads: 4 bytes a face less).
+    void compact() {
+        if (offsets.size() < 2) return;
+        const Index k = offsets[1] - offsets[0];
+        for (std::size_t f = 1; f + 1 < offsets.size(); ++f)
+            if (offsets[f + 1] - offsets[f] != k) return;
+        stride = k;
+        std::vector<Index>().swap(offsets);  // (`offsets = {}` would keep the capacity)
     }
 };
 
@@ -406,6 +448,7 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
         if (fl.labels.size() != fl.offsets.back())
             c.fail("a faceCompactList's last offset is " + std::to_string(fl.offsets.back()) + " but it lists " +
                    std::to_string(fl.labels.size()) + " labels");
+        fl.compact();
         return fl;
     }
     if (h.cls != "faceList") c.fail("class '" + h.cls + "' is neither faceList nor faceCompactList");
@@ -437,9 +480,10 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
         if (c.peek() != ')') c.fail("face " + std::to_string(f) + " lists more than its " + std::to_string(k) + " vertices");
         c.expect(')', "");
         fl.offsets.push_back(static_cast<Index>(fl.labels.size()));
-        if ((f & 0xfffff) == 0xfffff) c.release();
+        if ((f & 0xffff) == 0xffff) c.release();
     }
     list_end(c, n, "faces", false);
+    fl.compact();
     return fl;
 }
 
@@ -547,69 +591,84 @@ PolyMesh read_poly_mesh(const std::string& dir) {
     return m;
 }
 
+/// Returns the pages of freed blocks to the system: glibc keeps blocks of a few MB in its heap
+/// once it has freed a large one, and the owner and neighbour lists would then stay resident
+/// while the cells are built (24 MB of a million-cell case's peak).
+void give_back_freed_memory() {
+#ifdef __GLIBC__
+    malloc_trim(0);
+#endif
+}
+
 /// Cells from the faces: the closed-cell check, shape recognition, VTK vertex order.
 class CellBuilder {
 public:
-    CellBuilder(const PolyMesh& m, const std::string& poly_dir) : m_(m), dir_(poly_dir) {}
+    CellBuilder(PolyMesh& m, const std::string& poly_dir) : m_(m), dir_(poly_dir) {}
 
+    /// The cells; lets go of the owner and neighbour lists once the cells' faces are known.
     CellArrays build() {
         const std::size_t n_faces = m_.faces.size();
+        const std::size_t n_cells = m_.n_cells;
         // Cell -> its faces, each as 2f (owner side, as listed) or 2f+1 (neighbour side, reversed).
-        std::vector<Index> start(std::size_t(m_.n_cells) + 1, 0);
-        for (std::size_t f = 0; f < n_faces; ++f) ++start[m_.owner[f] + 1];
-        for (std::size_t f = 0; f < m_.neighbour.size(); ++f) ++start[m_.neighbour[f] + 1];
-        for (std::size_t c = 0; c < m_.n_cells; ++c) start[c + 1] += start[c];
-        std::vector<Index> sides(start.back());
-        {
-            std::vector<Index> fill(start.begin(), start.end() - 1);
-            for (std::size_t f = 0; f < n_faces; ++f) sides[fill[m_.owner[f]]++] = static_cast<Index>(2 * f);
-            for (std::size_t f = 0; f < m_.neighbour.size(); ++f)
-                sides[fill[m_.neighbour[f]]++] = static_cast<Index>(2 * f + 1);
-        }
+        start_.assign(n_cells + 1, 0);
+        for (std::size_t f = 0; f < n_faces; ++f) ++start_[m_.owner[f] + 1];
+        for (std::size_t f = 0; f < m_.neighbour.size(); ++f) ++start_[m_.neighbour[f] + 1];
+        for (std::size_t c = 0; c < n_cells; ++c) start_[c + 1] += start_[c];
+        sides_.resize(start_.back());
+        for (std::size_t f = 0; f < n_faces; ++f) sides_[start_[m_.owner[f]]++] = static_cast<Index>(2 * f);
+        for (std::size_t f = 0; f < m_.neighbour.size(); ++f)
+            sides_[start_[m_.neighbour[f]]++] = static_cast<Index>(2 * f + 1);
+        // start_[c] now ends cell c: shift back by one cell.
+        for (std::size_t c = n_cells; c > 0; --c) start_[c] = start_[c - 1];
+        start_[0] = 0;
+        std::vector<Index>().swap(m_.owner);  // the sides hold what is left to know
+        std::vector<Index>().swap(m_.neighbour);
+        give_back_freed_memory();
+
         CellArrays cells;
-        cells.type.reserve(m_.n_cells);
-        std::vector<Index> values;
-        values.reserve(std::size_t(m_.n_cells) * 8);
-        std::vector<Index> offsets;
-        offsets.reserve(std::size_t(m_.n_cells) + 1);
-        offsets.push_back(0);
-        for (Index c = 0; c < m_.n_cells; ++c) {
-            const std::span<const Index> cs(sides.data() + start[c], start[c + 1] - start[c]);
+        cells.type.reserve(n_cells);
+        cells.vertices.values().reserve(n_cells * 8);
+        for (std::size_t c = 0; c < n_cells; ++c) {
+            const std::span<const Index> cs(sides_.data() + start_[c], start_[c + 1] - start_[c]);
             if (cs.empty())
                 throw Error::at_line("cell " + std::to_string(c) + " of the nCells " + std::to_string(m_.n_cells) +
                                          " in the header's note has no faces: no owner or neighbour entry names it",
                                      m_.owner_file, m_.owner_header_line);
-            const CellType t = classify(c, cs);
+            const CellType t = classify(static_cast<Index>(c), cs);
             cells.type.push_back(t);
-            values.insert(values.end(), row_.begin(), row_.end());
-            offsets.push_back(static_cast<Index>(values.size()));
+            cells.vertices.push_back(row_);
             if (t == CellType::polyhedron) {
-                for (Index s : cs) {
-                    oriented(s, face_);
+                for (Index side : cs) {
+                    oriented(side, face_);
                     cells.polyhedron_faces.push_back(face_);
                 }
                 cells.polyhedron_face_count.push_back(static_cast<Index>(cs.size()));
             }
         }
-        cells.vertices = RaggedArray::from_offsets(std::move(offsets), std::move(values));
+        std::vector<Index>().swap(start_);
+        std::vector<Index>().swap(sides_);
         return cells;
     }
-    std::size_t polyhedra() const { return polyhedra_; }
 
 private:
+    static std::uint64_t key(Index a, Index b) { return std::uint64_t(a) << 32 | b; }
+    static Index from(std::uint64_t e) { return static_cast<Index>(e >> 32); }
+    static Index to(std::uint64_t e) { return static_cast<Index>(e); }
+
     /// The face of side s, outward from the cell.
     void oriented(Index s, std::vector<Index>& out) const {
         const auto fv = m_.faces[s >> 1];
         out.assign(fv.begin(), fv.end());
         if (s & 1) std::reverse(out.begin() + 1, out.end());
     }
+    /// The one vertex joined to v by an edge and not in `base`; invalid_index when none or several.
     Index partner(Index v, std::span<const Index> base) const {
         Index found = invalid_index;
-        auto it = std::lower_bound(edges_.begin(), edges_.end(), std::pair<Index, Index>{v, 0});
-        for (; it != edges_.end() && it->first == v; ++it) {
-            if (std::find(base.begin(), base.end(), it->second) != base.end()) continue;
-            if (found != invalid_index && found != it->second) return invalid_index;  // two: not the shape
-            found = it->second;
+        for (auto it = std::lower_bound(edges_.begin(), edges_.end(), key(v, 0)); it != edges_.end() && from(*it) == v;
+             ++it) {
+            if (std::find(base.begin(), base.end(), to(*it)) != base.end()) continue;
+            if (found != invalid_index && found != to(*it)) return invalid_index;
+            found = to(*it);
         }
         return found;
     }
@@ -618,37 +677,37 @@ private:
     CellType classify(Index c, std::span<const Index> cs) {
         edges_.clear();
         int tris = 0, quads = 0;
-        for (Index s : cs) {
-            oriented(s, face_);
-            const std::size_t k = face_.size();
+        for (Index side : cs) {
+            const auto fv = m_.faces[side >> 1];
+            const std::size_t k = fv.size();
             tris += k == 3;
             quads += k == 4;
-            for (std::size_t i = 0; i < k; ++i) edges_.push_back({face_[i], face_[(i + 1) % k]});
+            // Directed edges of the outward face: (i, i+1) as listed, (i+1, i) reversed.
+            for (std::size_t i = 0; i < k; ++i) {
+                const Index a = fv[i], b = fv[(i + 1) % k];
+                edges_.push_back(side & 1 ? key(b, a) : key(a, b));
+            }
         }
         std::sort(edges_.begin(), edges_.end());
+        std::size_t nv = 0;  // distinct vertices: each starts at least one edge of a closed cell
         for (std::size_t i = 0; i < edges_.size(); ++i) {
-            const auto [a, b] = edges_[i];
-            const bool twice = i + 1 < edges_.size() && edges_[i + 1] == edges_[i];
-            if (twice || !std::binary_search(edges_.begin(), edges_.end(), std::pair<Index, Index>{b, a}))
-                not_closed(c, cs, a, b, twice);
+            const std::uint64_t e = edges_[i];
+            const bool twice = i + 1 < edges_.size() && edges_[i + 1] == e;
+            if (twice || !std::binary_search(edges_.begin(), edges_.end(), key(to(e), from(e))))
+                not_closed(c, cs, from(e), to(e), twice);
+            nv += i == 0 || from(e) != from(edges_[i - 1]);
         }
         const std::size_t nf = cs.size();
-        // Distinct vertices: the first of each run of edges sharing a start (each vertex starts
-        // at least one edge of a closed cell).
-        std::size_t nv = 0;
-        for (std::size_t i = 0; i < edges_.size(); ++i) nv += i == 0 || edges_[i].first != edges_[i - 1].first;
         auto base_face = [&](std::size_t size) {
-            for (Index s : cs)
-                if (m_.faces[s >> 1].size() == size) return oriented(s, face_), true;
-            return false;
+            for (Index side : cs)
+                if (m_.faces[side >> 1].size() == size) return oriented(side, face_);
         };
         row_.clear();
         if (nf == 4 && tris == 4 && nv == 4) {
             base_face(3);
-            const Index a = face_[0], b = face_[1], cc = face_[2];
-            const Index apex = partner(a, face_);
+            const Index apex = partner(face_[0], face_);
             if (apex != invalid_index) {
-                row_ = {a, cc, b, apex};
+                row_ = {face_[0], face_[2], face_[1], apex};
                 return CellType::tetrahedron;
             }
         } else if (nf == 5 && tris == 4 && quads == 1 && nv == 5) {
@@ -667,21 +726,21 @@ private:
             row_ = {face_[0], face_[3], face_[2], face_[1]};
             if (fill_partners(4)) return CellType::hexahedron;
         }
-        // A polyhedron: its distinct vertices in the order its faces meet them.
+        // A polyhedron: its distinct vertices in the order its outward faces meet them.
         row_.clear();
-        for (Index s : cs) {
-            oriented(s, face_);
+        for (Index side : cs) {
+            oriented(side, face_);
             for (Index v : face_)
                 if (std::find(row_.begin(), row_.end(), v) == row_.end()) row_.push_back(v);
         }
-        ++polyhedra_;
         return CellType::polyhedron;
     }
-    /// Appends the vertex across the side edge from each of the first n of row_.
+    /// Appends the vertex across the side edge from each of the first n of row_ (the base).
     bool fill_partners(std::size_t n) {
-        const std::vector<Index> base(row_.begin(), row_.end());
+        std::array<Index, 4> base{};
+        std::copy(row_.begin(), row_.begin() + std::ptrdiff_t(n), base.begin());
         for (std::size_t i = 0; i < n; ++i) {
-            const Index p = partner(base[i], base);
+            const Index p = partner(base[i], std::span<const Index>(base.data(), n));
             if (p == invalid_index || std::find(row_.begin(), row_.end(), p) != row_.end()) return false;
             row_.push_back(p);
         }
@@ -705,12 +764,12 @@ private:
         throw Error::at_line(what, m_.faces_file, where);
     }
 
-    const PolyMesh& m_;
+    PolyMesh& m_;
     std::string dir_;
-    std::vector<std::pair<Index, Index>> edges_;
+    std::vector<Index> start_, sides_;
+    std::vector<std::uint64_t> edges_;
     std::vector<Index> face_;
     std::vector<Index> row_;
-    std::size_t polyhedra_ = 0;
 };
 
 /// Reads one field file's internalField, or returns std::monostate for a class not read.
