@@ -122,10 +122,10 @@ public:
         skip();
         return pos_ < n_ ? p_[pos_] : '\0';
     }
-    void expect(char c, const std::string& what) {
+    void expect(char c, std::string_view what) {  // a view: no string built per token
         skip();
-        if (pos_ >= n_) fail_end(what);
-        if (p_[pos_] != c) fail("expected '" + std::string(1, c) + "' " + what + ", found '" + snippet() + "'");
+        if (pos_ >= n_) fail_end(std::string(what));
+        if (p_[pos_] != c) fail("expected '" + std::string(1, c) + "' " + std::string(what) + ", found '" + snippet() + "'");
         ++pos_;
     }
     /// A word, a quoted string (without its quotes) or one punctuation character.
@@ -467,7 +467,8 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
         }
         const auto k = c.number<std::int64_t>("a face's vertex count");
         if (k < 3) c.fail("face " + std::to_string(f) + " has " + std::to_string(k) + " vertices; a face has at least 3");
-        c.expect('(', "to open face " + std::to_string(f));
+        if (c.peek() != '(') c.expect('(', "to open face " + std::to_string(f));
+        c.expect('(', "");
         for (std::int64_t i = 0; i < k; ++i) {
             if (c.peek() == ')')
                 c.fail("face " + std::to_string(f) + " says " + std::to_string(k) + " vertices but lists " + std::to_string(i));
