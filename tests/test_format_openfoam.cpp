@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -350,6 +351,26 @@ TEST(OpenFoam, BinaryOpenCellNamesTheFaceByte) {
     std::ofstream(faces, std::ios::binary) << s;
     expect_error_at([&] { read_openfoam_data(dir); }, faces, Error::Where::byte, labels + 6 * 4,
                     "the faces of cell 0 do not close it: its edge 0-6 (in face 2) is met by no other of its faces the other way");
+}
+
+TEST(OpenFoam, GzippedFilesReadAsThePlainOnes) {
+    // gzip (the tool, not polyvol) compresses the faces and the field, as OpenFOAM's
+    // writeCompression does: faces.gz and 0/T.gz stand where faces and 0/T were.
+    const std::string dir = copy_case("foam_mix", "mix_gz");
+    ASSERT_EQ(std::system(("gzip -9 " + dir + "/constant/polyMesh/faces " + dir + "/0/T").c_str()), 0);
+    ASSERT_FALSE(fs::exists(dir + "/constant/polyMesh/faces"));
+    const MeshData a = read_openfoam_data(data("foam_mix"));
+    const MeshData b = read_openfoam_data(dir);
+    ASSERT_EQ(b.cells.size(), 3u);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_EQ(vertices_of(a, c), vertices_of(b, c));
+    EXPECT_EQ(*b.cell_properties.find<double>("T"), (std::vector<double>{1.5, 2.5, 3.5}));
+    // An error in a gzipped file names the .gz file and the line in its text.
+    const std::string bad = copy_case("foam_mix", "mix_gz_bad");
+    replace_in(bad + "/constant/polyMesh/faces", "3(2 4 5)", "3(2 4 9)");
+    const std::uint64_t line = line_of(bad + "/constant/polyMesh/faces", "3(2 4 9)");
+    ASSERT_EQ(std::system(("gzip " + bad + "/constant/polyMesh/faces").c_str()), 0);
+    expect_error_at([&] { read_openfoam_data(bad); }, bad + "/constant/polyMesh/faces.gz", Error::Where::line, line,
+                    "face 6 uses point 9 of only 8");
 }
 
 TEST(OpenFoam, NotACase) {
