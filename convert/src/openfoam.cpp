@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -662,43 +663,62 @@ private:
         out.assign(fv.begin(), fv.end());
         if (s & 1) std::reverse(out.begin() + 1, out.end());
     }
-    /// The one vertex joined to v by an edge and not in `base`; invalid_index when none or several.
-    Index partner(Index v, std::span<const Index> base) const {
-        Index found = invalid_index;
-        for (auto it = std::lower_bound(edges_.begin(), edges_.end(), key(v, 0)); it != edges_.end() && from(*it) == v;
-             ++it) {
-            if (std::find(base.begin(), base.end(), to(*it)) != base.end()) continue;
-            if (found != invalid_index && found != to(*it)) return invalid_index;
-            found = to(*it);
-        }
-        return found;
+    /// The cell's local number of vertex v (of at most 8), added when new; -1 past 8.
+    int local(Index v) {
+        for (int i = 0; i < n_local_; ++i)
+            if (local_[std::size_t(i)] == v) return i;
+        if (n_local_ == 8) return -1;
+        local_[std::size_t(n_local_)] = v;
+        return n_local_++;
+    }
+    /// The one vertex joined to v by an edge and not in `base` (edges_small_ holds the
+    /// cell's edges); invalid_index when none or several.
+    Index partner(Index v, std::span<const Index> base) {
+        const int lv = local(v);
+        std::uint64_t row = (edges_small_ >> (8 * lv)) & 0xff;
+        for (Index b : base) row &= ~(std::uint64_t(1) << local(b));
+        if (std::popcount(row) != 1) return invalid_index;
+        return local_[std::size_t(std::countr_zero(row))];
     }
 
     /// Fills row_ with the cell's vertices (VTK order, or the polyhedron's distinct vertices).
     CellType classify(Index c, std::span<const Index> cs) {
-        edges_.clear();
+        // Cells of at most 8 vertices (every fixed shape): the directed edges as bits of an
+        // 8 x 8 matrix over local vertex numbers; closed when no edge comes twice and the
+        // matrix is its own transpose. Larger cells, and cells that fail, take the sorted
+        // edge list (which names the open edge).
         int tris = 0, quads = 0;
+        n_local_ = 0;
+        std::uint64_t mask = 0;
+        bool small = true;
         for (Index side : cs) {
             const auto fv = m_.faces[side >> 1];
             const std::size_t k = fv.size();
             tris += k == 3;
             quads += k == 4;
-            // Directed edges of the outward face: (i, i+1) as listed, (i+1, i) reversed.
-            for (std::size_t i = 0; i < k; ++i) {
-                const Index a = fv[i], b = fv[(i + 1) % k];
-                edges_.push_back(side & 1 ? key(b, a) : key(a, b));
+            for (std::size_t i = 0; small && i < k; ++i) {
+                Index a = fv[i], b = fv[(i + 1) % k];
+                if (side & 1) std::swap(a, b);  // the neighbour sees the face reversed
+                const int la = local(a), lb = local(b);
+                if (la < 0 || lb < 0) small = false;
+                else {
+                    const std::uint64_t bit = std::uint64_t(1) << (8 * la + lb);
+                    if (mask & bit) small = false;
+                    mask |= bit;
+                }
             }
         }
-        std::sort(edges_.begin(), edges_.end());
-        std::size_t nv = 0;  // distinct vertices: each starts at least one edge of a closed cell
-        for (std::size_t i = 0; i < edges_.size(); ++i) {
-            const std::uint64_t e = edges_[i];
-            const bool twice = i + 1 < edges_.size() && edges_[i + 1] == e;
-            if (twice || !std::binary_search(edges_.begin(), edges_.end(), key(to(e), from(e))))
-                not_closed(c, cs, from(e), to(e), twice);
-            nv += i == 0 || from(e) != from(edges_[i - 1]);
+        std::uint64_t transposed = 0;
+        for (std::uint64_t m = mask; m; m &= m - 1) {
+            const int b = std::countr_zero(m);
+            transposed |= std::uint64_t(1) << (8 * (b & 7) + (b >> 3));
         }
-        const std::size_t nf = cs.size();
+        if (!small || transposed != mask) {
+            check_closed(c, cs);  // throws unless the cell is closed (then it has over 8 vertices)
+            return polyhedron(cs);
+        }
+        edges_small_ = mask;
+        const std::size_t nf = cs.size(), nv = std::size_t(n_local_);
         auto base_face = [&](std::size_t size) {
             for (Index side : cs)
                 if (m_.faces[side >> 1].size() == size) return oriented(side, face_);
@@ -727,7 +747,10 @@ private:
             row_ = {face_[0], face_[3], face_[2], face_[1]};
             if (fill_partners(4)) return CellType::hexahedron;
         }
-        // A polyhedron: its distinct vertices in the order its outward faces meet them.
+        return polyhedron(cs);
+    }
+    /// A polyhedron: row_ gets its distinct vertices in the order its outward faces meet them.
+    CellType polyhedron(std::span<const Index> cs) {
         row_.clear();
         for (Index side : cs) {
             oriented(side, face_);
@@ -735,6 +758,25 @@ private:
                 if (std::find(row_.begin(), row_.end(), v) == row_.end()) row_.push_back(v);
         }
         return CellType::polyhedron;
+    }
+    /// The closed-cell check on the sorted directed edges; throws naming the open edge.
+    void check_closed(Index c, std::span<const Index> cs) {
+        edges_.clear();
+        for (Index side : cs) {
+            const auto fv = m_.faces[side >> 1];
+            const std::size_t k = fv.size();
+            for (std::size_t i = 0; i < k; ++i) {
+                const Index a = fv[i], b = fv[(i + 1) % k];
+                edges_.push_back(side & 1 ? key(b, a) : key(a, b));
+            }
+        }
+        std::sort(edges_.begin(), edges_.end());
+        for (std::size_t i = 0; i < edges_.size(); ++i) {
+            const std::uint64_t e = edges_[i];
+            const bool twice = i + 1 < edges_.size() && edges_[i + 1] == e;
+            if (twice || !std::binary_search(edges_.begin(), edges_.end(), key(to(e), from(e))))
+                not_closed(c, cs, from(e), to(e), twice);
+        }
     }
     /// Appends the vertex across the side edge from each of the first n of row_ (the base).
     bool fill_partners(std::size_t n) {
@@ -769,6 +811,9 @@ private:
     std::string dir_;
     std::vector<Index> start_, sides_;
     std::vector<std::uint64_t> edges_;
+    std::array<Index, 8> local_{};
+    int n_local_ = 0;
+    std::uint64_t edges_small_ = 0;
     std::vector<Index> face_;
     std::vector<Index> row_;
 };
