@@ -315,6 +315,13 @@ TEST(OpenFoam, OwnerAndNeighbourOutOfRange) {
                         "face 6 uses point 8 of only 8");
     }
     {
+        const std::string dir = copy_case("foam_mix", "mix_face_repeats");
+        const std::string faces = dir + "/constant/polyMesh/faces";
+        replace_in(faces, "4(1 6 7 2)", "4(1 6 1 2)");
+        expect_error_at([&] { read_openfoam_data(dir); }, faces, Error::Where::line, line_of(faces, "4(1 6 1 2)"),
+                        "face 10 lists point 1 twice");
+    }
+    {
         // The owner file has one entry fewer than there are faces.
         const std::string dir = copy_case("foam_mix", "mix_owner_count");
         const std::string owner = dir + "/constant/polyMesh/owner";
@@ -371,6 +378,18 @@ TEST(OpenFoam, GzippedFilesReadAsThePlainOnes) {
     ASSERT_EQ(std::system(("gzip " + bad + "/constant/polyMesh/faces").c_str()), 0);
     expect_error_at([&] { read_openfoam_data(bad); }, bad + "/constant/polyMesh/faces.gz", Error::Where::line, line,
                     "face 6 uses point 9 of only 8");
+}
+
+TEST(OpenFoam, BinaryFaceWithARepeatedPointNamesItsByte) {
+    // Face 2 (0 6 9 3) becomes 0 6 9 6: its labels start at label 6 of the list.
+    const std::string dir = binary_split_case("split_binary_repeat");
+    const std::string faces = dir + "/constant/polyMesh/faces";
+    std::string s = slurp(faces);
+    const std::size_t labels = s.find(")\n46(") + 5;
+    std::copy_n(s.begin() + std::ptrdiff_t(labels + 7 * 4), 4, s.begin() + std::ptrdiff_t(labels + 9 * 4));
+    std::ofstream(faces, std::ios::binary) << s;
+    expect_error_at([&] { read_openfoam_data(dir); }, faces, Error::Where::byte, labels + 6 * 4,
+                    "face 2 lists point 6 twice");
 }
 
 TEST(OpenFoam, NotACase) {

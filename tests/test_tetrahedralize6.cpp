@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
 #include <set>
@@ -13,6 +14,7 @@
 #include "mesh_fixtures.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/tetrahedralize.hpp"
+#include "polyvol/mesh/cell_volume.hpp"
 
 using namespace polyvol;
 
@@ -258,9 +260,28 @@ TEST(SmallestVertexRule, MixedHexWedgePyramidMesh) {
                                          mixed.topology.cell_vertices(CellHandle(c)), tets);
 }
 
-TEST(SmallestVertexRule, FiveOnUnstructuredAndPolyhedraAreErrors) {
+TEST(SmallestVertexRule, FiveOnUnstructuredIsAnError) {
     const Grid mixed = fixtures::hex_wedge_pyramid();
     EXPECT_THROW(split_to_tetrahedra(mixed, HexSplit::five), Error);
+    // Without a vertex inside it, a polyhedron cannot be split.
+    EXPECT_THROW(tetrahedra_by_smallest_vertex(fixtures::two_pentagonal_prisms().topology.cells()), Error);
+}
+
+TEST(SmallestVertexRule, PolyhedraSplitAroundAVertexAddedInside) {
+    // Each pentagonal prism: 2 pentagons (3 triangles each) and 5 quads (2 each), coned to
+    // its vertex centroid (0, 0, layer + 0.5): 16 tetrahedra, the prism's volume, conforming.
     const Grid prisms = fixtures::two_pentagonal_prisms();
-    EXPECT_THROW(split_to_tetrahedra(prisms, HexSplit::six), Error);
+    const Grid t = split_to_tetrahedra(prisms, HexSplit::six);
+    ASSERT_EQ(t.positions.size(), 17u);
+    EXPECT_NEAR(t.positions[15].x, 0.0, 1e-15);
+    EXPECT_NEAR(t.positions[15].y, 0.0, 1e-15);
+    EXPECT_EQ(t.positions[15].z, 0.5);
+    EXPECT_EQ(t.positions[16].z, 1.5);
+    EXPECT_EQ(t.topology.n_cells(), 32);
+    const double pentagon = 2.5 * std::sin(2.0 * 3.141592653589793 / 5);
+    const CellVolumeCheck v = check_cell_volumes(t);
+    EXPECT_EQ(v.positive, 32u);
+    EXPECT_NEAR(v.total, 2 * pentagon, 1e-12);
+    // The shared pentagon is cut the same way from both sides: only the outside is boundary.
+    EXPECT_EQ(t.topology.n_boundary_faces(), 2 * 3 + 2 * 5 * 2);
 }

@@ -151,7 +151,7 @@ public:
         if (pos_ >= n_) fail_end(what);
         const char* b = p_ + pos_;
         const char* e = p_ + n_;
-        if (*b == '+') ++b;
+        if (*b == '+' && b + 1 < e) ++b;
         T v{};
         std::from_chars_result r;
         if constexpr (std::is_floating_point_v<T>) r = std::from_chars(b, e, v, std::chars_format::general);
@@ -309,8 +309,9 @@ void list_end(FoamCursor& c, std::size_t n, const char* items, bool uniform) {
 /// is stored as invalid_index. `at` receives the line (ASCII) or byte (binary) of value i on
 /// request.
 std::vector<Index> read_labels(FoamCursor& c, const FoamHeader& h, const char* what, std::int64_t min,
-                               std::int64_t limit, const char* limit_what) {
+                               std::int64_t limit, const char* limit_what, std::size_t* data_at = nullptr) {
     const auto [n, uniform] = list_head(c, what);
+    if (data_at) *data_at = c.offset();  // where a binary list's values start
     std::vector<Index> out(uniform ? n : 0);
     auto check = [&](std::int64_t v, auto&& fail) {
         if (v < min || v >= limit)
@@ -417,6 +418,14 @@ struct FaceList {
     }
 };
 
+/// The first vertex a face lists twice, or invalid_index (a face uses each vertex once).
+Index repeated_vertex(std::span<const Index> f) {
+    for (std::size_t i = 1; i < f.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (f[i] == f[j]) return f[i];
+    return invalid_index;
+}
+
 /// Reads the faces file: `faceList` ("n(a b c ...)" per face) or `faceCompactList` (the
 /// offsets, then all labels). `stop_at` (a face index) makes it return early with the line
 /// or byte where that face starts in `*where` (for errors found after reading).
@@ -445,10 +454,17 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
             *where = c.line();
             return fl;
         }
-        fl.labels = read_labels(c, h, "faceCompactList labels", 0, n_points, "points");
+        std::size_t labels_at = 0;
+        fl.labels = read_labels(c, h, "faceCompactList labels", 0, n_points, "points", &labels_at);
         if (fl.labels.size() != fl.offsets.back())
             c.fail("a faceCompactList's last offset is " + std::to_string(fl.offsets.back()) + " but it lists " +
                    std::to_string(fl.labels.size()) + " labels");
+        for (std::size_t f = 0; f + 1 < fl.offsets.size(); ++f)
+            if (const Index v = repeated_vertex(fl[f]); v != invalid_index) {
+                const std::string what = "face " + std::to_string(f) + " lists point " + std::to_string(v) + " twice";
+                if (!h.binary) c.fail(what);  // (the line of the list's end: ASCII compact lists are rare)
+                c.fail_at_byte(what, labels_at + std::size_t(fl.offsets[f]) * std::size_t(h.label_bytes));
+            }
         fl.compact();
         return fl;
     }
@@ -481,6 +497,9 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
         }
         if (c.peek() != ')') c.fail("face " + std::to_string(f) + " lists more than its " + std::to_string(k) + " vertices");
         c.expect(')', "");
+        const std::span<const Index> face(fl.labels.data() + fl.offsets.back(), std::size_t(k));
+        if (const Index v = repeated_vertex(face); v != invalid_index)
+            c.fail("face " + std::to_string(f) + " lists point " + std::to_string(v) + " twice");
         fl.offsets.push_back(static_cast<Index>(fl.labels.size()));
         if ((f & 0xffff) == 0xffff) c.release();
     }
