@@ -38,7 +38,7 @@ nlohmann::json summary(const MeshView& g, const RepeatedVertexCheck& repeated, c
     nlohmann::json cells = nlohmann::json::object();
     for (int c = 0; c < n_cell_types; ++c)
         if (counts[c]) cells[std::string(cell_type_name(static_cast<CellType>(c)))] = counts[c];
-    return {{"name", g.name},
+    nlohmann::json j = {{"name", g.name},
             {"vertices", g.positions.size()},
             {"cells", cells},
             {"cells_with_repeated_vertices", repeated.count},
@@ -46,6 +46,8 @@ nlohmann::json summary(const MeshView& g, const RepeatedVertexCheck& repeated, c
              {{"positive", volumes.positive}, {"flat", volumes.flat}, {"inverted", volumes.inverted}, {"total", volumes.total}}},
             {"vertex_fields", g.vertex_properties.names()},
             {"cell_fields", g.cell_properties.names()}};
+    if (!g.read_counts.empty()) j["read_counts"] = g.read_counts;
+    return j;
 }
 
 /// The encodings a format writes: VTK XML all three; text formats (TetGen, tetrahedral OFF,
@@ -105,6 +107,7 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
     o.input.inputs = inputs;
     std::optional<FileFormat> format = o.format.empty() ? format_from_extension(out) : format_from_name(o.format);
     if (!format) throw Error("cannot tell the output format from the extension; give --format", out);
+    if (o.format.empty() && *format == FileFormat::off) format = FileFormat::surface;  // an existing tetrahedral .off overwritten: OFF is written as a surface
     const std::string encoding = check_write_options(o, cmd, *format, out);
 
     WriteOptions w;
@@ -135,6 +138,14 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         write_scene(scene, out, *format, w);
     } else {
         meshes = load_meshes(o.input.inputs, o.input.load_options());
+        if (meshes.empty())
+            throw Error("the inputs hold no volume grid to write, only surfaces; write a surface (.obj .ply .stl .off)", out);
+        // A volume format holds no surface: the 2D cells a file listed beside its volume are
+        // said to be left out (VTK XML's .vtm has no surface block polyvol writes).
+        for (const MeshData& m : meshes)
+            if (const auto t = m.read_counts.find("surface_triangles"); t != m.read_counts.end())
+                std::fprintf(stderr, "polyvol: %s: the surface of %zu triangles read beside grid '%s' is not written (a %s file holds volume grids)\n",
+                             out.c_str(), t->second, m.name.c_str(), std::string(format_name(*format)).c_str());
         views = std::vector<MeshView>(meshes.begin(), meshes.end());
         volumes_future = std::async(std::launch::async, check_volumes);
         write_meshes(views, out, *format, w);

@@ -16,6 +16,7 @@ target_sources(polyvol_convert PRIVATE
   src/polydata.cpp
   src/vtk_xml_codec.cpp
   src/fields.cpp
+  src/set_aside.cpp
   src/vtk_legacy.cpp)
 find_package(TBB REQUIRED)
 # libdeflate compresses and inflates VTK XML's zlib blocks (several times zlib's speed; the

@@ -47,6 +47,10 @@ polyvol_add_test(test_format_off test_format_off.cpp LIBS ${convert})
 polyvol_add_test(test_format_medit test_format_medit.cpp LIBS ${convert})
 polyvol_add_test(test_format_roundtrip test_format_roundtrip.cpp LIBS ${convert})
 polyvol_add_test(test_format_mesh_data test_format_mesh_data.cpp LIBS ${convert})
+# Files from the wild (boundary cells beside the volume, linear cells listing quadratic
+# points): hand-written fixtures in tests/data.
+polyvol_add_test(test_format_set_aside test_format_set_aside.cpp LIBS ${convert})
+target_compile_definitions(test_format_set_aside PRIVATE POLYVOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(TARGET polyvol-tetgen)
   polyvol_add_test(test_tetgen test_tetgen.cpp LIBS ${convert})
   target_compile_definitions(test_tetgen PRIVATE POLYVOL_TETGEN_HELPER="$<TARGET_FILE:polyvol-tetgen>")
@@ -124,6 +128,13 @@ polyvol_add_test(test_tetrahedralize_cli test_tetrahedralize_cli.cpp CLI)
 if(TARGET polyvol-tetgen)
   add_dependencies(test_tetrahedralize_cli polyvol-tetgen)
   target_compile_definitions(test_tetrahedralize_cli PRIVATE POLYVOL_HAVE_TETGEN=1)
+endif()
+
+polyvol_add_test(test_wild_files_cli test_wild_files_cli.cpp CLI)
+target_compile_definitions(test_wild_files_cli PRIVATE POLYVOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(TARGET polyvol-tetgen)
+  add_dependencies(test_wild_files_cli polyvol-tetgen)
+  target_compile_definitions(test_wild_files_cli PRIVATE POLYVOL_HAVE_TETGEN=1)
 endif()
 
 # Robustness: every command's clear failures (one table), and the inputs fuzzing found.

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <glm/geometric.hpp>
 
@@ -187,6 +188,72 @@ TEST(BoundarySurface, TetrahedronAndMixedCells) {
     const Surface s = boundary_surface(tet);
     EXPECT_EQ(s.triangles.size(), 4u);
     EXPECT_NEAR(enclosed_volume(s), 1.0 / 6.0, 1e-16);
+}
+
+/// A unit hexahedron at x = x0, with its own eight points.
+Grid unit_hex(const std::string& name, double x0) {
+    CellArrays cells;
+    cells.add(CellType::hexahedron, {0, 1, 2, 3, 4, 5, 6, 7});
+    return Grid(name,
+                {{x0, 0, 0}, {x0 + 1, 0, 0}, {x0 + 1, 1, 0}, {x0, 1, 0}, {x0, 0, 1}, {x0 + 1, 0, 1}, {x0 + 1, 1, 1}, {x0, 1, 1}},
+                std::move(cells));
+}
+
+TEST(BoundarySurface, BlocksWithRepeatedInterfacePointsMergeIntoOneClosedSurface) {
+    const std::vector<Grid> blocks{unit_hex("left", 0), unit_hex("right", 1)};
+    BoundaryMerge merge;
+    const Surface s = boundary_surface(blocks, &merge);
+    EXPECT_EQ(merge.points, 4u);  // the interface's four points, once in each block
+    EXPECT_EQ(merge.faces, 2u);   // the interface quad from each side
+    EXPECT_EQ(merge.collapsed, 0u);
+    EXPECT_EQ(s.positions.size(), 12u);
+    EXPECT_EQ(s.triangles.size(), 20u);
+    EXPECT_DOUBLE_EQ(s.area(), 10.0);
+    EXPECT_DOUBLE_EQ(enclosed_volume(s), 2.0);
+    // Closed and manifold: every edge in exactly two triangles, once each way.
+    std::map<std::pair<Index, Index>, int> edges;
+    for (const auto& t : s.triangles)
+        for (int k = 0; k < 3; ++k) ++edges[{t[k], t[(k + 1) % 3]}];
+    for (const auto& [e, n] : edges) {
+        EXPECT_EQ(n, 1);
+        EXPECT_EQ(edges.count({e.second, e.first}), 1u);
+    }
+    // One grid alone is unchanged by merging: nothing coincides.
+    BoundaryMerge none;
+    EXPECT_EQ(boundary_surface(std::span<const Grid>(&blocks[0], 1), &none).triangles.size(), 12u);
+    EXPECT_EQ(none.points, 0u);
+}
+
+TEST(BoundarySurface, CollapsedEdgeLosesItsFlatFaces) {
+    // A hexahedron whose top edge 6-7 collapsed onto 5-4 (a wedge written as a hexahedron,
+    // as grids with a singular line are): the face 4-5-6-7 has no area left.
+    CellArrays cells;
+    cells.add(CellType::hexahedron, {0, 1, 2, 3, 4, 5, 6, 7});
+    const Grid g("wedge-as-hex", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 1}, {0, 0, 1}},
+                 std::move(cells));
+    BoundaryMerge merge;
+    const Surface s = boundary_surface(std::span<const Grid>(&g, 1), &merge);
+    EXPECT_EQ(merge.points, 2u);
+    EXPECT_EQ(merge.collapsed, 1u);  // the top quad; the side quads 1-2-6-5 and 0-4-7-3 became triangles
+    EXPECT_EQ(s.positions.size(), 6u);
+    EXPECT_EQ(s.triangles.size(), 8u);
+    EXPECT_DOUBLE_EQ(enclosed_volume(s), 0.5);
+}
+
+TEST_F(Files, NonManifoldSurfaceIsReadAndCounted) {
+    // Three triangles on the edge 0-1, and a face with a repeated corner.
+    const std::string off = write("fan.off", "OFF\n5 4 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n"
+                                             "3 0 1 2\n3 1 0 3\n3 0 1 4\n3 2 2 4\n");
+    ::testing::internal::CaptureStderr();
+    const Surface s = read_surface(off);
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(s.triangles.size(), 3u);
+    EXPECT_EQ(s.positions.size(), 8u);  // the third face with its own copies of its three corners
+    EXPECT_EQ(s.read_counts, (ReadCounts{{"complex_edges", 1}, {"complex_vertices", 0}, {"faces_dropped", 1},
+                                          {"faces_kept_apart", 1}}));
+    EXPECT_EQ(err, "polyvol: " + off +
+                       ": not a manifold surface: 1 face at a complex edge kept apart, with copies of their corners; 1 face "
+                       "with a repeated or invalid corner dropped\n");
 }
 
 // ---- point sets ----

@@ -81,25 +81,6 @@ constexpr std::optional<FileCellType> from_gmsh_code(long code) {
         default: return std::nullopt;
     }
 }
-/// Nodes of Gmsh's points, lines and surface elements, which a volume reader skips;
-/// 0 for a code that is no such element.
-constexpr int gmsh_lower_dim_nodes(long code) {
-    switch (code) {
-        case 15: return 1;                      // point
-        case 1: return 2;                       // line
-        case 8: return 3;                       // line3
-        case 26: return 4;                      // line4
-        case 2: return 3;                       // triangle
-        case 3: return 4;                       // quadrangle
-        case 9: return 6;                       // triangle6
-        case 10: return 9;                      // quadrangle9
-        case 16: return 8;                      // quadrangle8
-        case 20: return 9;                      // triangle9
-        case 21: return 10;                     // triangle10
-        default: return 0;
-    }
-}
-
 /// vtk_from_X[t][k]: the position in format X's corner list of VTK-order vertex k.
 /// (Identity where the formats agree; only the wedge differs.)
 inline constexpr std::array<std::array<int, 8>, 4> vtk_from_gmsh{{

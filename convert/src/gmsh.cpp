@@ -9,6 +9,7 @@
 #include "byte_buffer.hpp"
 #include "cell_codes.hpp"
 #include "fields.hpp"
+#include "set_aside.hpp"
 #include "text_cursor.hpp"
 
 namespace polyvol {
@@ -52,10 +53,11 @@ private:
 };
 
 /// Nodes of a Gmsh element type: volume types from the shared table, lower-dimensional ones
-/// (skipped) from theirs; 0 when unknown.
+/// (set aside) from theirs; 0 when unknown.
 int element_nodes(long type) {
     if (const auto ft = detail::from_gmsh_code(type)) return ft->n_nodes;
-    return detail::gmsh_lower_dim_nodes(type);
+    if (const auto lt = detail::lower_from_gmsh_code(type)) return lt->n_nodes;
+    return 0;
 }
 
 class GmshReader {
@@ -97,6 +99,18 @@ private:
                      std::int32_t geometrical, FailNode&& fail_node);
     /// m elements of one type and entity; element e has tag tag(e) and nodes nodes(e), and
     /// fail_node(e, k, message) raises the error of its k-th node.
+    /// A point, line or surface element (its type's node count listed at `nodes`).
+    template <class FailNode>
+    void set_aside(const detail::LowerCellType& lt, std::uint64_t tag, const std::uint64_t* nodes, FailNode&& fail_node) {
+        aside_row_.resize(static_cast<std::size_t>(lt.n_nodes));
+        for (std::size_t k = 0; k < aside_row_.size(); ++k) {
+            aside_row_[k] = nodes_.find(nodes[k]);
+            if (aside_row_[k] == invalid_index)
+                fail_node(k, "element " + std::to_string(tag) + " uses node " + std::to_string(nodes[k]) +
+                                 ", which no $Nodes entry has");
+        }
+        detail::set_aside(aside_, lt, aside_row_);
+    }
     template <class Tag, class Nodes, class FailNode>
     void add_elements(const detail::FileCellType& ft, std::size_t m, Tag&& tag, Nodes&& nodes, std::int32_t physical,
                       std::int32_t geometrical, FailNode&& fail_node);
@@ -128,7 +142,9 @@ private:
     bool elements_mapped_ = false;
     DefaultInitVector<Index> rows_;  ///< add_elements' cells in VTK order
     std::map<int, std::int32_t> volume_physical_;  // 4.1: volume entity -> its first physical tag
-    std::size_t quadratic_ = 0, skipped_ = 0;
+    std::size_t quadratic_ = 0;
+    SetAsideCells aside_;  ///< points, lines and surface elements
+    std::vector<Index> aside_row_;
     std::vector<FileField> fields_;
 };
 
@@ -306,7 +322,7 @@ void GmshReader::add_element(long type, std::uint64_t tag, const std::uint64_t* 
                              std::int32_t geometrical, FailNode&& fail_node) {
     const auto ft = detail::from_gmsh_code(type);
     if (!ft) {
-        ++skipped_;
+        set_aside(*detail::lower_from_gmsh_code(type), tag, nodes, [&](std::size_t k, const std::string& m) { fail_node(k, m); });
         return;
     }
     add_elements(
@@ -448,8 +464,13 @@ void GmshReader::read_elements() {
                 if (size_bytes_ == 8) c.read_array<std::uint64_t>(m * per, block.data(), "an element block");
                 else c.read_array<std::uint32_t>(m * per, block.data(), "an element block");
                 // The whole chunk at once: one type and entity.
-                if (!ft) skipped_ += m;
-                else
+                if (!ft) {
+                    const auto lt = *detail::lower_from_gmsh_code(type);
+                    for (std::size_t e = 0; e < m; ++e)
+                        set_aside(lt, block[e * per], block.data() + e * per + 1, [&](std::size_t k, const std::string& msg) {
+                            c.fail(msg, at + (e * per + 1 + k) * std::size_t(size_bytes_));
+                        });
+                } else
                     add_elements(
                         *ft, m, [&](std::size_t e) { return block[e * per]; },
                         [&](std::size_t e) { return block.data() + e * per + 1; }, physical, entity,
@@ -506,7 +527,8 @@ void GmshReader::read_data(bool on_cells) {
             const Index at = map.find(tag);
             if (at == invalid_index) {
                 if (!on_cells) tc_.fail_at_token("$NodeData names node " + std::to_string(tag) + ", which no $Nodes entry has");
-                continue;  // an element that is no volume cell
+                aside_.cell_fields = true;  // an element that is no volume cell
+                continue;
             }
             std::copy(v.begin(), v.end(), f.values.begin() + long(at) * nc);
         }
@@ -519,6 +541,7 @@ void GmshReader::read_data(bool on_cells) {
             const Index at = map.find(tag);
             if (at == invalid_index) {
                 if (!on_cells) c.fail("$NodeData names node " + std::to_string(tag) + ", which no $Nodes entry has", pos);
+                aside_.cell_fields = true;
                 continue;
             }
             std::copy(v.begin(), v.end(), f.values.begin() + long(at) * nc);
@@ -549,13 +572,12 @@ MeshData GmshReader::read() {
     }
     if (!have_nodes_ || !have_elements_) tc_.fail("no $Nodes or $Elements section");
     detail::note_quadratic_cells(file_, quadratic_);
-    if (skipped_)
-        std::fprintf(stderr, "polyvol: %s: %zu points, lines and surface elements skipped\n", file_.c_str(), skipped_);
     const bool any_physical = std::any_of(physical_.begin(), physical_.end(), [](std::int32_t p) { return p != 0; });
     MeshData m = detail::make_mesh_data(detail::file_stem(file_), std::move(positions_), std::move(cells_));
     detail::add_property_from_file(file_, m.cell_properties, "gmsh:geometrical", std::move(geometrical_));
     if (any_physical) detail::add_property_from_file(file_, m.cell_properties, "gmsh:physical", std::move(physical_));
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_);
+    m.set_aside = std::move(aside_);
     return m;
 }
 

@@ -16,6 +16,8 @@
 #include "polyvol/convert/vtk_legacy.hpp"
 #include "polyvol/convert/vtk_xml.hpp"
 
+#include "set_aside.hpp"
+
 namespace polyvol {
 
 namespace {
@@ -105,8 +107,9 @@ std::optional<FileFormat> format_from_extension(const std::string& path) {
     if (ext == ".msh") return FileFormat::gmsh;
     if (ext == ".node" || ext == ".ele" || ext == ".face") return FileFormat::tetgen;
     if (ext == ".obj" || ext == ".ply" || ext == ".stl") return FileFormat::surface;
-    // .off is both a surface and a tetrahedral format: the counts line tells them apart.
-    if (ext == ".off") return std::filesystem::exists(path) && is_surface_off(path) ? FileFormat::surface : FileFormat::off;
+    // .off is both a surface and a tetrahedral format: the counts line tells them apart. A
+    // file not there yet is one to write, and so a surface (tetrahedral OFF is read only).
+    if (ext == ".off") return !std::filesystem::exists(path) || is_surface_off(path) ? FileFormat::surface : FileFormat::off;
     if (ext == ".mesh" || ext == ".meshb") return FileFormat::medit;
     return std::nullopt;
 }
@@ -181,6 +184,18 @@ struct SpecSink {
     std::function<void(Surface)> surface;
 };
 
+/// A mesh to the sink, with what its reader set aside: the 2D cells as a surface of the
+/// scene (a file of 2D cells only is a surface, not a grid), the counts in read_counts.
+void sink_mesh(const SpecSink& sink, MeshData m, const std::string& file) {
+    std::optional<Surface> surface = detail::set_aside_surface(m, file);
+    if (surface && m.cells.size() == 0) {
+        surface->read_counts = std::move(m.read_counts);
+        return sink.surface(std::move(*surface));
+    }
+    if (surface) sink.surface(std::move(*surface));
+    sink.mesh(std::move(m), file);
+}
+
 /// The one dispatch from a spec to its reader, for load_scene and load_meshes.
 void load_spec(const std::string& spec, const LoadOptions& options, const SpecSink& sink) {
     {
@@ -200,26 +215,26 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
                     else throw Error("a PLOT3D grid takes one Q file; a second one is given", parts[i]);
                 }
                 for (MeshData& m : read_plot3d_meshes(main_file, q, functions, options.plot3d))
-                    sink.mesh(std::move(m), main_file);
+                    sink_mesh(sink, std::move(m), main_file);
                 break;
             }
             case FileFormat::vtk_legacy:
                 only_one_file(parts, "VTK");
                 if (is_vtk_polydata(main_file)) sink.surface(read_vtk_polydata(main_file));  // an opaque surface
-                else sink.mesh(read_vtk_legacy_data(main_file), main_file);
+                else sink_mesh(sink, read_vtk_legacy_data(main_file), main_file);
                 break;
             case FileFormat::vtu:
             case FileFormat::vts:
                 only_one_file(parts, "VTK XML");
-                sink.mesh(read_vtk_xml_data(main_file), main_file);
+                sink_mesh(sink, read_vtk_xml_data(main_file), main_file);
                 break;
             case FileFormat::vtm:
                 only_one_file(parts, "VTK multi-block");
-                for (MeshData& m : read_vtm_data(main_file)) sink.mesh(std::move(m), main_file);
+                for (MeshData& m : read_vtm_data(main_file)) sink_mesh(sink, std::move(m), main_file);
                 break;
             case FileFormat::gmsh:
                 only_one_file(parts, "Gmsh");
-                sink.mesh(read_gmsh_data(main_file), main_file);
+                sink_mesh(sink, read_gmsh_data(main_file), main_file);
                 break;
             case FileFormat::tetgen:
                 // "a.node+a.ele" names the pair explicitly; either one alone finds the other.
@@ -230,11 +245,11 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
                 break;
             case FileFormat::off:
                 only_one_file(parts, "OFF");
-                sink.mesh(read_off_tetrahedra_data(main_file), main_file);
+                sink_mesh(sink, read_off_tetrahedra_data(main_file), main_file);
                 break;
             case FileFormat::medit:
                 if (parts.size() > 2) throw Error("a Medit mesh takes one solution file", main_file);
-                sink.mesh(read_medit_data(main_file, parts.size() == 2 ? parts[1] : std::string()), main_file);
+                sink_mesh(sink, read_medit_data(main_file, parts.size() == 2 ? parts[1] : std::string()), main_file);
                 break;
             case FileFormat::surface: {
                 only_one_file(parts, "surface");
@@ -366,19 +381,36 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
     throw Error("writing " + std::string(format_name(format)) + " files is not supported here", path);
 }
 
+namespace {
+
+/// The grids' outer boundary as a surface file, with a note of the coincident points merged.
+void write_boundary_surface(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
+    BoundaryMerge merge;
+    const Surface s = boundary_surface(grids, &merge);
+    write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
+    if (merge.points)
+        std::fprintf(stderr,
+                     "polyvol: %s: %zu coincident boundary points merged; %zu faces between them (inner walls) and %zu "
+                     "collapsed ones left out\n",
+                     path.c_str(), merge.points, merge.faces, merge.collapsed);
+}
+
+}  // namespace
+
 void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options) {
     if (format == FileFormat::plot3d) return write_plot3d_grids(std::span<const Grid>(&grid, 1), path, options);
-    if (format == FileFormat::surface) {
-        const Surface s = boundary_surface(grid);
-        return write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
-    }
+    if (format == FileFormat::surface) return write_boundary_surface(std::span<const Grid>(&grid, 1), path, options);
     const MeshView view(grid);
     write_meshes(std::span<const MeshView>(&view, 1), path, format, options);
 }
 
 void write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options) {
     if (format == FileFormat::plot3d) return write_plot3d_grids(scene.grids(), path, options);
-    if (format == FileFormat::surface && scene.size() == 1) return write_grid(scene.grids()[0], path, format, options);
+    if (format == FileFormat::surface && scene.size() >= 1) return write_boundary_surface(scene.grids(), path, options);
+    if (format == FileFormat::surface && scene.size() == 0 && scene.surfaces().size() == 1) {
+        const Surface& s = scene.surfaces()[0];  // a surface file, or a file of 2D cells only
+        return write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
+    }
     const std::vector<MeshView> views(scene.grids().begin(), scene.grids().end());
     write_meshes(views, path, format, options);
 }

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -205,6 +206,48 @@ void check_off_faces(const std::string& path) {
     }
 }
 
+/// OpenMesh's import messages, one line per face it could not take as it is, summarised in
+/// one note on stderr and counted. A face at a complex (non-manifold) vertex or edge is kept
+/// with its own copies of its corners (OpenMesh's ImporterT); a face with a repeated or
+/// invalid corner is dropped.
+ReadCounts note_openmesh_read(const std::string& path, const std::string& messages) {
+    std::size_t complex_vertex = 0, complex_edge = 0, relink = 0, dropped = 0, other = 0;
+    std::string first_other;
+    std::istringstream lines(messages);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        if (line.find("complex vertex") != std::string::npos) ++complex_vertex;
+        else if (line.find("complex edge") != std::string::npos) ++complex_edge;
+        else if (line.find("patch re-linking failed") != std::string::npos) ++relink;
+        else if (line.find("Face has equal vertices") != std::string::npos ||
+                 line.find("Face contains invalid vertex index") != std::string::npos)
+            ++dropped;
+        else if (other++ == 0) first_other = line;
+    }
+    ReadCounts counts;
+    const std::size_t apart = complex_vertex + complex_edge + relink;
+    if (apart + dropped == 0) return counts;
+    std::string note = "not a manifold surface:";
+    if (apart) {
+        const std::size_t at_vertex = complex_vertex + relink;
+        if (at_vertex) note += " " + std::to_string(at_vertex) + (at_vertex == 1 ? " face" : " faces") + " at a complex vertex";
+        if (at_vertex && complex_edge) note += " and";
+        if (complex_edge) note += " " + std::to_string(complex_edge) + (complex_edge == 1 ? " face" : " faces") + " at a complex edge";
+        note += " kept apart, with copies of their corners";
+        counts["faces_kept_apart"] = apart;
+        counts["complex_vertices"] = complex_vertex + relink;
+        counts["complex_edges"] = complex_edge;
+    }
+    if (dropped) {
+        note += std::string(apart ? ";" : "") + " " + std::to_string(dropped) + (dropped == 1 ? " face" : " faces") +
+                " with a repeated or invalid corner dropped";
+        counts["faces_dropped"] = dropped;
+    }
+    if (other) note += " (and " + std::to_string(other) + " other OpenMesh messages, the first: " + first_other + ")";
+    std::fprintf(stderr, "polyvol: %s: %s\n", path.c_str(), note.c_str());
+    return counts;
+}
+
 }  // namespace
 
 bool has_surface_extension(const std::string& path) {
@@ -255,10 +298,9 @@ Surface read_surface(const std::string& path) {
     }
     if (!ok)
         throw Error("OpenMesh could not read the surface" + colon_then(messages), path);
-    if (messages.find("complex") != std::string::npos)
-        throw Error("the surface is not a manifold; OpenMesh dropped faces: " + messages, path);
 
     Surface s;
+    s.read_counts = note_openmesh_read(path, messages);
     s.positions.reserve(mesh.n_vertices());
     for (const auto v : mesh.vertices()) {
         const auto& p = mesh.point(v);
@@ -324,27 +366,104 @@ void write_surface(const std::string& path, std::span<const glm::dvec3> position
     }
 }
 
-Surface boundary_surface(const Grid& grid) {
-    const Topology& t = grid.topology;
-    std::vector<Index> new_index(t.n_vertices(), invalid_index);
-    std::vector<std::array<Index, 3>> triangles;
-    for (Index f = 0; f < t.n_faces(); ++f) {
-        if (!t.is_boundary(FaceHandle(f))) continue;
-        // Half-face 2f, the stored order, is outward from the one cell on a boundary face.
-        const auto vs = t.face_vertices(FaceHandle(f));
-        for (Index v : vs) new_index[v] = 0;
-        detail::triangulate_from_smallest(vs, [&](Index a, Index b, Index c) { triangles.push_back({a, b, c}); });
+Surface boundary_surface(const Grid& grid) { return boundary_surface(std::span<const Grid>(&grid, 1)); }
+
+Surface boundary_surface(std::span<const Grid> grids, BoundaryMerge* merge) {
+    // Every grid's boundary faces over one numbering (grid g's vertices after those of 0..g-1).
+    std::vector<Index> first(grids.size() + 1, 0);
+    for (std::size_t g = 0; g < grids.size(); ++g) first[g + 1] = first[g] + grids[g].topology.n_vertices();
+    std::vector<Index> face_offsets{0}, face_vertices;
+    std::vector<char> on_boundary(first.back(), 0);
+    for (std::size_t g = 0; g < grids.size(); ++g) {
+        const Topology& t = grids[g].topology;
+        for (Index f = 0; f < t.n_faces(); ++f) {
+            if (!t.is_boundary(FaceHandle(f))) continue;
+            // Half-face 2f, the stored order, is outward from the one cell on a boundary face.
+            for (Index v : t.face_vertices(FaceHandle(f))) {
+                face_vertices.push_back(first[g] + v);
+                on_boundary[first[g] + v] = 1;
+            }
+            face_offsets.push_back(static_cast<Index>(face_vertices.size()));
+        }
     }
+    auto position = [&](Index v) -> const glm::dvec3& {
+        const std::size_t g = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), v) - first.begin()) - 1;
+        return grids[g].positions[v - first[g]];
+    };
+    // Coincident boundary points (blocks of a multi-block, partitions that repeat their
+    // interface nodes) become one, the first of them; a face then listed twice (once from
+    // each side of such an interface) lies inside the union and goes.
+    std::vector<Index> rep(first.back());
+    std::vector<std::pair<glm::dvec3, Index>> order;  // the boundary points, by position
+    for (std::size_t g = 0; g < grids.size(); ++g)
+        for (Index v = first[g]; v < first[g + 1]; ++v) {
+            rep[v] = v;
+            if (on_boundary[v]) order.push_back({grids[g].positions[v - first[g]], v});
+        }
+    std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
+        const glm::dvec3 &p = a.first, &q = b.first;
+        return p.x != q.x ? p.x < q.x : p.y != q.y ? p.y < q.y : p.z != q.z ? p.z < q.z : a.second < b.second;
+    });
+    std::size_t merged = 0;
+    for (std::size_t i = 1; i < order.size(); ++i)
+        if (order[i].first == order[i - 1].first) rep[order[i].second] = rep[order[i - 1].second], ++merged;
+    order = {};
+    std::size_t n_faces = face_offsets.size() - 1;
+    std::size_t interior = 0, collapsed = 0;
+    if (merged) {
+        // A face whose corners merged along an edge (a collapsed axis) loses the repeats, and
+        // goes when fewer than three corners are left.
+        std::vector<Index> offsets{0}, vertices;
+        for (std::size_t f = 0; f < n_faces; ++f) {
+            const std::size_t start = vertices.size();
+            for (Index k = face_offsets[f]; k < face_offsets[f + 1]; ++k) {
+                const Index v = rep[face_vertices[k]];
+                if (vertices.size() == start || vertices.back() != v) vertices.push_back(v);
+            }
+            while (vertices.size() - start > 1 && vertices.back() == vertices[start]) vertices.pop_back();
+            if (vertices.size() - start < 3) {
+                vertices.resize(start), ++collapsed;
+                continue;
+            }
+            offsets.push_back(static_cast<Index>(vertices.size()));
+        }
+        face_offsets = std::move(offsets), face_vertices = std::move(vertices);
+        n_faces = face_offsets.size() - 1;
+    }
+    std::vector<char> keep(n_faces, 1);
+    if (merged) {
+        std::vector<std::vector<Index>> keys(n_faces);
+        for (std::size_t f = 0; f < n_faces; ++f) {
+            keys[f].assign(face_vertices.begin() + face_offsets[f], face_vertices.begin() + face_offsets[f + 1]);
+            std::sort(keys[f].begin(), keys[f].end());
+        }
+        std::vector<std::size_t> by_key(n_faces);
+        std::iota(by_key.begin(), by_key.end(), std::size_t(0));
+        std::sort(by_key.begin(), by_key.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+        for (std::size_t i = 0; i < n_faces;) {
+            std::size_t j = i + 1;
+            while (j < n_faces && keys[by_key[j]] == keys[by_key[i]]) ++j;
+            if (j - i == 2) keep[by_key[i]] = keep[by_key[i + 1]] = 0, interior += 2;
+            i = j;
+        }
+    }
+    if (merge) *merge = {merged, interior, collapsed};
+    std::vector<Index> new_index(first.back(), invalid_index);
     Surface s;
+    for (std::size_t f = 0; f < n_faces; ++f) {
+        if (!keep[f]) continue;
+        const std::span<const Index> vs(face_vertices.data() + face_offsets[f], face_offsets[f + 1] - face_offsets[f]);
+        for (Index v : vs) new_index[v] = 0;
+        detail::triangulate_from_smallest(vs, [&](Index a, Index b, Index c) { s.triangles.push_back({a, b, c}); });
+    }
     Index next = 0;
-    for (Index v = 0; v < t.n_vertices(); ++v)
+    for (Index v = 0; v < first.back(); ++v)
         if (new_index[v] != invalid_index) {
             new_index[v] = next++;
-            s.positions.push_back(grid.positions[v]);
+            s.positions.push_back(position(v));
         }
-    for (auto& tri : triangles)
+    for (auto& tri : s.triangles)
         for (Index& v : tri) v = new_index[v];
-    s.triangles = std::move(triangles);
     return s;
 }
 

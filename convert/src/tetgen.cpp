@@ -259,7 +259,7 @@ wire::Message make_delaunay_request(std::span<const glm::dvec3> points, std::spa
             const auto& p = points[a];
             throw Error("points " + std::to_string(a) + " and " + std::to_string(b) + " are equal (" +
                         std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) +
-                        "); remove repeated points before tetrahedralizing");
+                        "); remove repeated points before tetrahedralizing (polyvol tetrahedralize --merge-points keeps the first of each)");
         }
 
     wire::Message m;

@@ -11,6 +11,7 @@
 #include "byte_buffer.hpp"
 #include "cell_codes.hpp"
 #include "fields.hpp"
+#include "set_aside.hpp"
 #include "text_cursor.hpp"
 
 namespace polyvol {
@@ -616,6 +617,8 @@ MeshData LegacyReader::read() {
     const ArrayPos& ids_pos = legacy_list ? cell_list_pos_ : cell_conn_pos_;
     std::vector<Index> row;
     std::vector<std::vector<Index>> poly_faces;
+    SetAsideCells aside;
+    detail::KeptCells kept;
     // Legacy lists are int32 in the file and kept so (half the memory); 5.1 connectivity
     // may be int64.
     auto build = [&](const auto& ids) {
@@ -634,17 +637,29 @@ MeshData LegacyReader::read() {
                 count = static_cast<std::size_t>(cell_offsets_[c + 1] - cell_offsets_[c]);
             }
             const auto ft = detail::from_vtk_code(cell_types_[c]);
-            if (!ft)
-                fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " has VTK cell type " +
-                                                   std::to_string(cell_types_[c]) +
-                                                   ", which is no volume cell polyvol reads (10, 12, 13, 14, 42; "
-                                                   "quadratic 24-27, 29, 32)");
             auto check_id = [&](std::size_t at) {
                 if (ids[at] < 0 || std::uint64_t(ids[at]) >= n_points)
                     fail_value(ids_pos, at, "cell " + std::to_string(c) + " uses point " + std::to_string(ids[at]) +
                                                 " of only " + std::to_string(n_points));
                 return static_cast<Index>(ids[at]);
             };
+            if (!ft) {
+                const auto lt = detail::lower_from_vtk_code(cell_types_[c]);
+                if (!lt)
+                    fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " has VTK cell type " +
+                                                       std::to_string(cell_types_[c]) +
+                                                       ", which is no cell polyvol reads (volume 10, 12, 13, 14, 42; "
+                                                       "quadratic 24-27, 29, 32; below volume 1-9, 21-23, 28, 34, 35)");
+                if (const std::string e = detail::lower_count_error(*lt, count); !e.empty())
+                    fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " of VTK type " +
+                                                       std::to_string(cell_types_[c]) + " " + e);
+                row.resize(count);
+                for (std::size_t k = 0; k < count; ++k) row[k] = check_id(begin + k);
+                detail::set_aside(aside, *lt, row);
+                kept.aside(c);
+                continue;
+            }
+            kept.volume(c);
             if (ft->type == CellType::polyhedron) {
                 // The cell's entries are VTK's face stream: n_faces, then per face its point
                 // count and ids. Version 4.2 puts it in the CELLS list after the entry count;
@@ -685,10 +700,13 @@ MeshData LegacyReader::read() {
                 cells.add_polyhedron(poly_faces);
                 continue;
             }
-            if (count != std::size_t(ft->n_nodes))
-                fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " of VTK type " + std::to_string(cell_types_[c]) +
-                                                   " has " + std::to_string(count) + " points, not " +
-                                                   std::to_string(ft->n_nodes));
+            if (count != std::size_t(ft->n_nodes)) {
+                if (ft->quadratic || !detail::linear_lists_higher_order(ft->type, count))
+                    fail_value(cell_types_pos_, c, "cell " + std::to_string(c) + " of VTK type " +
+                                                       std::to_string(cell_types_[c]) + " has " + std::to_string(count) +
+                                                       " points, not " + std::to_string(ft->n_nodes));
+                ++aside.by_corners[{ft->type, static_cast<int>(count)}];
+            }
             quadratic += ft->quadratic;
             const int nv = descriptor(ft->type).n_vertices;
             row.resize(static_cast<std::size_t>(nv));
@@ -702,7 +720,9 @@ MeshData LegacyReader::read() {
     }
     detail::note_quadratic_cells(file_, quadratic);
     cell_list_ = {}, cell_conn_ = {}, cell_offsets_ = {};  // before the fields take their memory
+    kept.keep_volume_cell_values(fields_, aside);
     MeshData m = detail::make_mesh_data(name, std::move(positions_), std::move(cells));
+    m.set_aside = std::move(aside);
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_);
     for (const auto& [n, v] : attributes_) m.attributes[n] = v;
     return m;

@@ -15,6 +15,7 @@
 #include "cell_codes.hpp"
 #include "fields.hpp"
 #include "polyvol/convert/vtk_legacy.hpp"
+#include "set_aside.hpp"
 #include "text_cursor.hpp"
 #include "vtk_xml_codec.hpp"
 
@@ -566,6 +567,9 @@ MeshData read_unstructured(const XmlReader& r) {
     std::size_t quadratic = 0;
     std::vector<Index> row;
     std::vector<std::vector<Index>> poly_faces;
+    SetAsideCells aside;
+    detail::KeptCells kept;
+    std::size_t file_cells = 0;  // the cells of earlier pieces
     for (const XmlNode* piece : doc.children(*grid, "Piece")) {
         const std::uint64_t np = parse_count(*piece, "NumberOfPoints", r.file());
         const std::uint64_t nc = parse_count(*piece, "NumberOfCells", r.file());
@@ -612,9 +616,6 @@ MeshData read_unstructured(const XmlReader& r) {
                 std::int64_t face_start = 0;
                 for (std::size_t c = 0; c < nc; ++c) {
                     const auto ft = detail::from_vtk_code(types[c]);
-                    if (!ft)
-                        r.fail(*types_n, "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types[c]) +
-                                             ", which is no volume cell polyvol reads (10, 12, 13, 14, 42; quadratic 24-27, 29, 32)");
                     auto id = [&](std::int64_t v, const XmlNode& where) {
                         if (v < 0 || std::uint64_t(v) >= np)
                             r.fail(where, "cell " + std::to_string(c) + " uses point " + std::to_string(v) + " of only " +
@@ -623,6 +624,21 @@ MeshData read_unstructured(const XmlReader& r) {
                     };
                     const std::size_t b = static_cast<std::size_t>(offsets[c]);
                     const std::size_t count = static_cast<std::size_t>(offsets[c + 1] - offsets[c]);
+                    if (!ft) {
+                        const auto lt = detail::lower_from_vtk_code(types[c]);
+                        if (!lt)
+                            r.fail(*types_n, "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types[c]) +
+                                                 ", which is no cell polyvol reads (volume 10, 12, 13, 14, 42; quadratic "
+                                                 "24-27, 29, 32; below volume 1-9, 21-23, 28, 34, 35)");
+                        if (const std::string e = detail::lower_count_error(*lt, count); !e.empty())
+                            r.fail(*conn_n, "cell " + std::to_string(c) + " of VTK type " + std::to_string(types[c]) + " " + e);
+                        row.resize(count);
+                        for (std::size_t k = 0; k < count; ++k) row[k] = id(conn[b + k], *conn_n);
+                        detail::set_aside(aside, *lt, row);
+                        kept.aside(file_cells + c);
+                        continue;
+                    }
+                    kept.volume(file_cells + c);
                     if (ft->type == CellType::polyhedron) {
                         if (faceoffsets.empty() || faceoffsets[c] < 0) r.fail(*cn, "polyhedron " + std::to_string(c) + " without faces");
                         // faceoffsets[c] is the end of this cell's face list; it starts where the
@@ -645,9 +661,12 @@ MeshData read_unstructured(const XmlReader& r) {
                         cells.add_polyhedron(poly_faces);
                         continue;
                     }
-                    if (count != std::size_t(ft->n_nodes))
-                        r.fail(*conn_n, "cell " + std::to_string(c) + " of VTK type " + std::to_string(types[c]) + " has " +
-                                            std::to_string(count) + " points, not " + std::to_string(ft->n_nodes));
+                    if (count != std::size_t(ft->n_nodes)) {
+                        if (ft->quadratic || !detail::linear_lists_higher_order(ft->type, count))
+                            r.fail(*conn_n, "cell " + std::to_string(c) + " of VTK type " + std::to_string(types[c]) +
+                                                " has " + std::to_string(count) + " points, not " + std::to_string(ft->n_nodes));
+                        ++aside.by_corners[{ft->type, static_cast<int>(count)}];
+                    }
                     quadratic += ft->quadratic;
                     const int nv = descriptor(ft->type).n_vertices;
                     row.resize(static_cast<std::size_t>(nv));
@@ -660,11 +679,14 @@ MeshData read_unstructured(const XmlReader& r) {
         read_data(r, *piece, "PointData", static_cast<std::size_t>(np), false, fields);
         read_data(r, *piece, "CellData", static_cast<std::size_t>(nc), true, fields);
         piece_fields.push_back(std::move(fields));
+        file_cells += static_cast<std::size_t>(nc);
     }
     if (piece_fields.empty()) r.fail(*grid, "<UnstructuredGrid> has no <Piece>");
     detail::note_quadratic_cells(r.file(), quadratic);
     auto fields = join_fields(piece_fields, r.file());
+    kept.keep_volume_cell_values(fields, aside);
     MeshData m = detail::make_mesh_data(detail::file_stem(r.file()), std::move(positions), std::move(cells));
+    m.set_aside = std::move(aside);
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields, r.file());
     read_field_data(r, *grid, m.attributes);
     return m;

@@ -71,6 +71,7 @@ json describe(const Grid& g) {
               {"bytes", g.bytes()}};
     if (g.kind == GridKind::curvilinear) j["dims"] = g.dims;
     if (!g.attributes.empty()) j["attributes"] = g.attributes;
+    if (!g.read_counts.empty()) j["read_counts"] = g.read_counts;
     return j;
 }
 
@@ -78,11 +79,13 @@ json describe(const Surface& s) {
     Bounds b;
     if (!s.positions.empty()) b.min = b.max = s.positions[0];
     for (const auto& p : s.positions) b.min = glm::min(b.min, p), b.max = glm::max(b.max, p);
-    return {{"name", s.name},
-            {"points", s.positions.size()},
-            {"triangles", s.triangles.size()},
-            {"area", s.area()},
-            {"bounds", {{"min", {b.min.x, b.min.y, b.min.z}}, {"max", {b.max.x, b.max.y, b.max.z}}}}};
+    json j = {{"name", s.name},
+              {"points", s.positions.size()},
+              {"triangles", s.triangles.size()},
+              {"area", s.area()},
+              {"bounds", {{"min", {b.min.x, b.min.y, b.min.z}}, {"max", {b.max.x, b.max.y, b.max.z}}}}};
+    if (!s.read_counts.empty()) j["read_counts"] = s.read_counts;
+    return j;
 }
 
 }  // namespace

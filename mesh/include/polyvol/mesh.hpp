@@ -15,6 +15,7 @@
 #include "polyvol/mesh/handles.hpp"
 #include "polyvol/mesh/properties.hpp"
 #include "polyvol/mesh/ragged_array.hpp"
+#include "polyvol/mesh/read_counts.hpp"
 #include "polyvol/mesh/scene.hpp"
 #include "polyvol/mesh/surface.hpp"
 #include "polyvol/mesh/topology.hpp"

@@ -12,7 +12,8 @@ namespace polyvol {
 /// Reads the volume elements (tetrahedra, hexahedra, prisms, pyramids; second and third
 /// order ones by their corners, noted on stderr) in polyvol's (VTK's) vertex order: Gmsh's
 /// prisms are renumbered, see convert/src/cell_codes.hpp. Points, lines and surface elements
-/// are skipped (counted on stderr). Every node becomes a vertex, in file order.
+/// go to MeshData::set_aside (the surface elements by their corners; their $ElementData
+/// values are not kept). Every node becomes a vertex, in file order.
 /// Cell fields: "gmsh:geometrical" (the elementary entity tag) and "gmsh:physical" (the
 /// physical group; in 4.1 the first physical tag of the element's entity; left out when no
 /// element has one), both int32. $NodeData and $ElementData views become vertex and cell

@@ -14,6 +14,28 @@
 
 namespace polyvol {
 
+/// The cells a volume file lists beside its volume cells, which no grid holds: Gmsh and
+/// meshio write a mesh's boundary triangles, quads, edges and points into the same .msh,
+/// .vtk or .vtu. Readers fill it; load_scene makes the 2D cells an opaque surface of the
+/// scene and counts the rest in read_counts (both with a note on stderr).
+struct SetAsideCells {
+    /// The 2D cells (triangles, quads, pixels, polygons, triangle strips) as triangles over
+    /// the mesh's positions, in each cell's own orientation (higher-order ones by corners).
+    std::vector<std::array<Index, 3>> triangles;
+    std::size_t faces = 0;   ///< 2D cells
+    std::size_t lines = 0;   ///< 1D cells (lines, polylines, higher-order edges): dropped
+    std::size_t points = 0;  ///< 0D cells (vertices, poly-vertices, Gmsh points): dropped
+    /// Linear volume cells that list more points than their corners (the mid-edge nodes of
+    /// a 20-point VTK_HEXAHEDRON): (cell type, points listed) -> cells. They are read by
+    /// their corners; the points only they use stay in the mesh, unused by any cell (so
+    /// vertex fields keep their indices).
+    std::map<std::pair<CellType, int>, std::size_t> by_corners;
+    /// Whether the file had cell fields: their values on set-aside cells are not kept.
+    bool cell_fields = false;
+
+    bool empty() const { return faces == 0 && lines == 0 && points == 0 && by_corners.empty(); }
+};
+
 struct MeshData {
     std::string name;
     GridKind kind = GridKind::unstructured;
@@ -24,6 +46,8 @@ struct MeshData {
     PropertySet vertex_properties{"vertex", "vertices"};
     PropertySet cell_properties{"cell", "cells"};
     std::map<std::string, double, std::less<>> attributes;
+    SetAsideCells set_aside;  ///< what the reader kept apart; emptied by load_scene/load_meshes
+    ReadCounts read_counts;   ///< what reading set aside or changed (see read_counts.hpp)
 };
 
 /// The Grid of a MeshData: builds its faces; topology errors are raised naming `file`.
@@ -42,10 +66,12 @@ MeshData to_mesh_data(Grid grid);
 struct MeshView {
     MeshView(const Grid& g)
         : name(g.name), kind(g.kind), dims(g.dims), positions(g.positions), cells(g.topology.cells()),
-          vertex_properties(g.vertex_properties), cell_properties(g.cell_properties), attributes(g.attributes) {}
+          vertex_properties(g.vertex_properties), cell_properties(g.cell_properties), attributes(g.attributes),
+          read_counts(g.read_counts) {}
     MeshView(const MeshData& m)
         : name(m.name), kind(m.kind), dims(m.dims), positions(m.positions), cells(m.cells),
-          vertex_properties(m.vertex_properties), cell_properties(m.cell_properties), attributes(m.attributes) {}
+          vertex_properties(m.vertex_properties), cell_properties(m.cell_properties), attributes(m.attributes),
+          read_counts(m.read_counts) {}
 
     const std::string& name;
     GridKind kind;
@@ -55,6 +81,7 @@ struct MeshView {
     const PropertySet& vertex_properties;
     const PropertySet& cell_properties;
     const std::map<std::string, double, std::less<>>& attributes;
+    const ReadCounts& read_counts;
 
     std::size_t n_cells() const { return cells.size(); }
     /// A curvilinear block that still has all its (ni-1)(nj-1)(nk-1) cells.

@@ -30,7 +30,7 @@ enum class FileFormat {
     tetgen,      ///< .node + .ele (+ .face)
     off,         ///< .off tetrahedra (read only)
     medit,       ///< .mesh .meshb (+ .sol .solb)
-    surface,     ///< .obj .ply .stl, and .off with three counts: an opaque surface of the scene
+    surface,     ///< .obj .ply .stl, and .off with three counts (or not there yet, to write): an opaque surface of the scene
                  ///< (read), a grid's boundary surface (write); through OpenMesh
 };
 
@@ -77,7 +77,9 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
 void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options = {});
 
 /// Writes a scene: every grid into one .vtm, or a one-grid scene into any volume format;
-/// several grids in a one-grid format are an error that suggests .vtm.
+/// several grids in a one-grid format are an error that suggests .vtm. A surface format
+/// takes the grids' outer boundary (boundary_surface: coincident points merged), or the
+/// scene's one surface when it has no grid.
 void write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options = {});
 
 }  // namespace polyvol

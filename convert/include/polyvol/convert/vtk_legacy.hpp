@@ -11,12 +11,15 @@
 namespace polyvol {
 
 /// Reads an UNSTRUCTURED_GRID (tetra 10, hexahedron 12, wedge 13, pyramid 14, polyhedron 42;
-/// quadratic 24-27, 29, 32 by their corners, with a note on stderr) or a STRUCTURED_GRID (a
+/// quadratic 24-27, 29, 32 by their corners, with a note on stderr; linear ones that list
+/// their higher-order points too, by their corners) or a STRUCTURED_GRID (a
 /// curvilinear block; an int point field "iblank" blanks points as PLOT3D's IBLANK does).
 /// POINT_DATA and CELL_DATA SCALARS, VECTORS, NORMALS and FIELD arrays become vertex and cell
 /// properties; a one-value FIELD array outside them (e.g. TIME) a grid attribute. The grid is
 /// named after the file's stem. Throws polyvol::Error with the file and its line (ASCII) or
 /// byte offset (BINARY).
+/// Cells below volume (1-9, 21-23, 28, 34, 35) go to MeshData::set_aside, which
+/// load_scene and load_meshes make a surface and notes of; read_vtk_legacy leaves them out.
 Grid read_vtk_legacy(const std::string& path);
 /// The same, without faces (see mesh_data.hpp).
 MeshData read_vtk_legacy_data(const std::string& path);

@@ -14,7 +14,8 @@ namespace polyvol {
 /// Reads a .vtu or .vts file (by its VTKFile type). Data may be ascii, inline base64 or
 /// appended (raw or base64), uncompressed or zlib-compressed, with UInt32 or UInt64 headers,
 /// either byte order; connectivity of any integer type. Several <Piece>s are joined into
-/// one grid (fields kept when every piece has them). Cell types as for VTK legacy files.
+/// one grid (fields kept when every piece has them). Cell types, and cells below volume,
+/// as for VTK legacy files.
 /// Errors name the file and the line of the element at fault, or the byte offset of bad
 /// appended data.
 Grid read_vtk_xml(const std::string& path);

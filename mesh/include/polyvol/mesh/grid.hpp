@@ -14,6 +14,7 @@
 #include <glm/vec3.hpp>
 
 #include "polyvol/mesh/properties.hpp"
+#include "polyvol/mesh/read_counts.hpp"
 #include "polyvol/mesh/topology.hpp"
 
 namespace polyvol {
@@ -56,6 +57,8 @@ public:
     /// Scalars that describe the whole grid, e.g. PLOT3D's free-stream "mach", "alpha",
     /// "reynolds", "time".
     std::map<std::string, double, std::less<>> attributes;
+    /// What its file held beside the grid or listed differently (see read_counts.hpp).
+    ReadCounts read_counts;
 
     Index n_vertices() const { return topology.n_vertices(); }
     Bounds bounds() const;
