@@ -135,7 +135,10 @@ TEST(CliSurfaces, BoundaryExportedAndReadBackAsAnOpaqueSurface) {
     const std::string obj = (dir / "fin.obj").string();
     const auto c = run_cli("convert " + bluntfin_spec() + " " + obj);
     ASSERT_EQ(c.code, 0) << c.err;
-    EXPECT_TRUE(c.err.empty()) << c.err;
+    // The blunt fin repeats 39 points along its collapsed line: merged, and the faces along
+    // it that have no area left go.
+    EXPECT_EQ(c.err, "polyvol: " + obj +
+                         ": 39 coincident boundary points merged; 38 faces left out as collapsed (under 3 corners)\n");
     const auto r = run_cli("info --json " + bluntfin_spec() + " " + obj);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
@@ -143,15 +146,14 @@ TEST(CliSurfaces, BoundaryExportedAndReadBackAsAnOpaqueSurface) {
     ASSERT_EQ(j["surfaces"].size(), 1u);
     const auto& s = j["surfaces"][0];
     EXPECT_EQ(s["name"], "fin");
-    EXPECT_EQ(s["triangles"], 2 * 6758);  // every boundary quad as two triangles
-    EXPECT_EQ(s["points"], 6760);         // the boundary's vertices
+    EXPECT_EQ(s["triangles"], 2 * 6758 - 78);  // every boundary quad as two triangles, but the collapsed
+    EXPECT_EQ(s["points"], 6760 - 39);         // the boundary's vertices, coincident ones merged
     // the boundary surface spans the grid (to float precision: OpenMesh reads float32)
     for (int axis = 0; axis < 3; ++axis) {
         EXPECT_NEAR(s["bounds"]["min"][axis].get<double>(), j["grids"][0]["bounds"]["min"][axis].get<double>(), 1e-5);
         EXPECT_NEAR(s["bounds"]["max"][axis].get<double>(), j["grids"][0]["bounds"]["max"][axis].get<double>(), 1e-5);
     }
-    // STL has no shared vertices: reading merges the 39 points the blunt fin repeats, and
-    // the 78 boundary triangles that collapse are dropped; the area stays.
+    // STL has no shared vertices: reading merges repeated corners, to the same surface.
     const std::string stl = (dir / "fin.stl").string();
     ASSERT_EQ(run_cli("convert " + bluntfin_spec() + " " + stl).code, 0);
     const auto t = nlohmann::json::parse(run_cli("info --json " + stl).out)["surfaces"][0];

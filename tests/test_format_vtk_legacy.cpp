@@ -315,16 +315,16 @@ TEST(VtkLegacy, BinaryOneCellTypeAndItsErrors) {
     expect_error_at([&] { read_vtk_legacy(p1); }, p1, Error::Where::byte, id_at, "cell 1 uses point 7 of only 5");
     const std::string p2 = write_file("two_tets_e2.vtk", file(-1, 10, id_at, type_at));
     expect_error_at([&] { read_vtk_legacy(p2); }, p2, Error::Where::byte, id_at, "cell 1 uses point -1 of only 5");
-    const std::string p3 = write_file("two_tets_e3.vtk", file(3, 9, id_at, type_at));
-    expect_error_at([&] { read_vtk_legacy(p3); }, p3, Error::Where::byte, type_at, "cell 1 has VTK cell type 9");
+    const std::string p3 = write_file("two_tets_e3.vtk", file(3, 11, id_at, type_at));  // a voxel
+    expect_error_at([&] { read_vtk_legacy(p3); }, p3, Error::Where::byte, type_at, "cell 1 has VTK cell type 11");
 }
 
 TEST(VtkLegacy, Errors) {
     const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n"
                              "0 0 0 1 0 0 0 1 0 0 0 1\n";
-    {  // line 10: a triangle is no volume cell
-        const std::string p = write_file("e1.vtk", head + "CELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\n");
-        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 10, "VTK cell type 5");
+    {  // line 10: a quad of three points (cells below volume are set aside, but checked)
+        const std::string p = write_file("e1.vtk", head + "CELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n9\n");
+        expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::line, 10, "cell 0 of VTK type 9 has 3 points, not 4");
     }
     {  // line 9: point 4 of only 4
         const std::string p = write_file("e2.vtk", head + "CELLS 1 5\n4 0 1 2\n4\nCELL_TYPES 1\n10\n");

@@ -306,9 +306,9 @@ TEST(VtkXml, Errors) {
     }
     {  // unknown cell type and an index out of range, on the arrays' lines
         std::string xml = ascii_vtu;
-        xml.replace(xml.find("10 12 13 14"), 11, "10 12 13 5 ");
+        xml.replace(xml.find("10 12 13 14"), 11, "10 12 13 11");  // a voxel
         const std::string p = write_file("e4.vtu", xml);
-        expect_error_at([&] { read_vtk_xml(p); }, p, Error::Where::line, 32, "VTK cell type 5");
+        expect_error_at([&] { read_vtk_xml(p); }, p, Error::Where::line, 32, "VTK cell type 11");
         xml = ascii_vtu;
         xml.replace(xml.find("18 19 20 21 22"), 14, "18 19 20 21 23");
         const std::string p2 = write_file("e5.vtu", xml);

@@ -183,8 +183,7 @@ TEST(WildFilesCli, MultiBlockBoundaryIsClosedAndMeshesAgain) {
     const auto r = run_cli("convert " + fixture("two_blocks.vtm") + " " + surface.string());
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.err, "polyvol: " + surface.string() +
-                         ": 4 coincident boundary points merged; 2 faces between them (inner walls) and 0 collapsed ones "
-                         "left out\n");
+                         ": 4 coincident boundary points merged; 2 faces between them left out (inner walls)\n");
     const auto s = json_of(run_cli("info " + surface.string() + " --json"));
     EXPECT_EQ(s["surfaces"][0]["points"], 12);
     EXPECT_EQ(s["surfaces"][0]["triangles"], 20);
@@ -204,7 +203,7 @@ TEST(WildFilesCli, PartitionedVtuBoundaryMeshesAgain) {
     const auto surface = temp("tets.stl"), mesh = temp("tets.vtu");
     const auto r = run_cli("convert " + fixture("tets_boundary.vtu") + " " + surface.string());
     EXPECT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.err.find(": 3 coincident boundary points merged; 2 faces between them (inner walls)"), std::string::npos)
+    EXPECT_NE(r.err.find(": 3 coincident boundary points merged; 2 faces between them left out (inner walls)\n"), std::string::npos)
         << r.err;
     const auto s = json_of(run_cli("info " + surface.string() + " --json"));
     EXPECT_EQ(s["surfaces"][0]["points"], 5);

@@ -388,11 +388,11 @@ void write_boundary_surface(std::span<const Grid> grids, const std::string& path
     BoundaryMerge merge;
     const Surface s = boundary_surface(grids, &merge);
     write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
-    if (merge.points)
-        std::fprintf(stderr,
-                     "polyvol: %s: %zu coincident boundary points merged; %zu faces between them (inner walls) and %zu "
-                     "collapsed ones left out\n",
-                     path.c_str(), merge.points, merge.faces, merge.collapsed);
+    if (!merge.points) return;
+    std::string note = std::to_string(merge.points) + " coincident boundary points merged";
+    if (merge.faces) note += "; " + std::to_string(merge.faces) + " faces between them left out (inner walls)";
+    if (merge.collapsed) note += "; " + std::to_string(merge.collapsed) + " faces left out as collapsed (under 3 corners)";
+    std::fprintf(stderr, "polyvol: %s: %s\n", path.c_str(), note.c_str());
 }
 
 }  // namespace
