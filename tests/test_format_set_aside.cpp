@@ -232,6 +232,42 @@ TEST(SetAside, GmshSurfaceElementWithUnknownNodeNamesTheLine) {
                           "element 9 uses node 55, which no $Nodes entry has");
 }
 
+TEST(SetAside, Gmsh41BinaryBlocksOfPointsLinesAndTriangles) {
+    // The tets_boundary41.msh mesh in binary blocks (built byte by byte): points, lines,
+    // triangles, tetrahedra; `tri_node` is the triangle block's last node.
+    const auto file = [](std::uint64_t tri_node, std::size_t& node_at) {
+        test::Bytes b;
+        b.text("$MeshFormat\n4.1 1 8\n").put<std::int32_t>(1).text("\n$EndMeshFormat\n$Nodes\n");
+        b.put_all<std::uint64_t>({1, 5, 1, 5}).put_all<std::int32_t>({3, 1, 0}).put<std::uint64_t>(5);
+        b.put_all<std::uint64_t>({1, 2, 3, 4, 5});
+        b.put_all<double>({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1});
+        b.text("\n$EndNodes\n$Elements\n").put_all<std::uint64_t>({4, 13, 1, 13});
+        b.put_all<std::int32_t>({0, 1, 15}).put<std::uint64_t>(2).put_all<std::uint64_t>({1, 1, 2, 5});
+        b.put_all<std::int32_t>({1, 1, 1}).put<std::uint64_t>(3).put_all<std::uint64_t>({3, 1, 2, 4, 2, 3, 5, 1, 4});
+        b.put_all<std::int32_t>({2, 1, 2}).put<std::uint64_t>(6);
+        b.put_all<std::uint64_t>({6, 1, 3, 2, 7, 1, 2, 4, 8, 1, 4, 3, 9, 3, 4, 5, 10, 2, 5, 4, 11, 2, 3});
+        node_at = b.b.size();
+        b.put<std::uint64_t>(tri_node);
+        b.put_all<std::int32_t>({3, 1, 4}).put<std::uint64_t>(2).put_all<std::uint64_t>({12, 1, 2, 3, 4, 13, 2, 3, 4, 5});
+        b.text("\n$EndElements\n");
+        return b.b;
+    };
+    std::size_t at = 0;
+    const std::string path = test::write_file("b41_boundary.msh", file(5, at));
+    std::string err;
+    const Scene scene = load_noting(path, err);
+    ASSERT_EQ(scene.size(), 1u);
+    expect_two_tets(scene.grids()[0]);
+    EXPECT_EQ(scene.grids()[0].read_counts, (ReadCounts{{"lines_dropped", 3}, {"points_dropped", 2},
+                                                         {"surface_cells", 6}, {"surface_triangles", 6}}));
+    ASSERT_EQ(scene.surfaces().size(), 1u);
+    EXPECT_EQ(geometric(scene.surfaces()[0]), tets_boundary());
+    EXPECT_EQ(err, "polyvol: " + path + ": 6 triangles kept as a surface, 3 lines and 2 points dropped\n");
+    const std::string bad = test::write_file("b41_boundary_bad.msh", file(9, at));
+    test::expect_error_at([&] { load_scene(std::vector<std::string>{bad}); }, bad, Error::Where::byte, at,
+                          "element 11 uses node 9, which no $Nodes entry has");
+}
+
 // ---- linear cells that list their quadratic points
 
 void expect_hex20_wedge15(const std::string& path) {

@@ -18,7 +18,8 @@ std::string overlap_rule_name(OverlapRule rule);
 /// polyvol info --json: {"grids": [...], "surfaces": [...]}: per grid its kind, counts, cells
 /// by type, fields with ranges (vector fields: of the magnitude), bounds, cell volumes and
 /// bytes (with the vertex-neighbour lists, which this builds); per surface its counts, area
-/// and bounds.
+/// and bounds; for either, "read_counts" when reading set something aside or changed it
+/// (mesh/read_counts.hpp).
 nlohmann::json info_report(Scene& scene);
 
 /// A level: its strategy, the fraction of faces removed, boundaries, timings and per grid
