@@ -177,6 +177,9 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
                                     {"seconds", seconds}}
                          .dump(2)
                   << "\n";
+    } else if (views.empty() && scene.surfaces().size() == 1) {  // a surface file, or a file of 2D cells only
+        std::printf("wrote %s (surface): 1 surface, %zu points, %zu triangles\n", out.c_str(),
+                    scene.surfaces()[0].positions.size(), scene.surfaces()[0].triangles.size());
     } else {
         std::size_t cells = 0, vertices = 0;
         for (const MeshView& g : views) cells += g.n_cells(), vertices += g.positions.size();

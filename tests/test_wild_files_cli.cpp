@@ -97,7 +97,9 @@ TEST(WildFilesCli, FileOfSurfaceCellsOnlyIsASurface) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find(vtu.string() + ": the inputs hold no volume grid to write, only surfaces"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(vtu));
-    EXPECT_EQ(run_cli("convert " + in.string() + " " + obj.string()).code, 0);
+    const auto w = run_cli("convert " + in.string() + " " + obj.string());
+    EXPECT_EQ(w.code, 0) << w.err;
+    EXPECT_EQ(w.out, "wrote " + obj.string() + " (surface): 1 surface, 4 points, 4 triangles\n");
     const auto s = json_of(run_cli("info " + obj.string() + " --json"));
     EXPECT_EQ(s["surfaces"][0]["triangles"], 4);
     EXPECT_DOUBLE_EQ(s["surfaces"][0]["area"].get<double>(), 1.5 + std::sqrt(3.0) / 2.0);
