@@ -64,6 +64,8 @@ std::vector<std::string> encodings_of(FileFormat format, const std::string& ext)
         case FileFormat::surface:
             if (ext == ".stl" || ext == ".ply") return {"ascii", "binary"};
             return {"ascii"};
+        case FileFormat::cgns:
+        case FileFormat::exodus: return {"binary"};
         case FileFormat::vtk_legacy:
         case FileFormat::gmsh:
         case FileFormat::plot3d: return {"ascii", "binary"};

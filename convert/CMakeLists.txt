@@ -50,3 +50,16 @@ if(POLYVOL_WITH_TETGEN)
   add_subdirectory(tetgen_helper)
   target_compile_definitions(polyvol_convert PRIVATE POLYVOL_TETGEN_BUILD_PATH="$<TARGET_FILE:polyvol-tetgen>")
 endif()
+# CGNS through the CGNS library (HDF5 inside it) and Exodus II through libexodusii (netCDF
+# inside it). Debian: libcgns-dev, libexodusii-dev; neither installs a CMake package.
+find_path(CGNS_INCLUDE_DIR cgnslib.h)
+find_library(CGNS_LIBRARY cgns)
+find_path(EXODUSII_INCLUDE_DIR exodusII.h)
+find_library(EXODUSII_LIBRARY exoIIv2c)
+if(NOT CGNS_INCLUDE_DIR OR NOT CGNS_LIBRARY OR NOT EXODUSII_INCLUDE_DIR OR NOT EXODUSII_LIBRARY)
+  message(FATAL_ERROR "CGNS or Exodus II not found (cgnslib.h, libcgns.so, exodusII.h, libexoIIv2c.so): "
+                      "install libcgns-dev and libexodusii-dev")
+endif()
+target_sources(polyvol_convert PRIVATE src/cgns.cpp src/exodus.cpp)
+target_include_directories(polyvol_convert SYSTEM PRIVATE ${CGNS_INCLUDE_DIR} ${EXODUSII_INCLUDE_DIR})
+target_link_libraries(polyvol_convert PRIVATE ${CGNS_LIBRARY} ${EXODUSII_LIBRARY})

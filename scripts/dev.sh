@@ -19,6 +19,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib python3-vtk9
   libboost1.81-dev libturbojpeg0-dev chromium chromium-driver python3-selenium python3-pil
+  libcgns-dev cgns-convert libexodusii-dev netcdf-bin
 )
 
 missing=()

@@ -44,6 +44,7 @@ std::vector<Format> formats() {
         {"msh41-ascii", ".msh", FileFormat::gmsh, opt(Encoding::ascii, true, 8, 41), false, true},
         {"msh41-binary", ".msh", FileFormat::gmsh, opt(Encoding::binary, true, 8, 41), false, true},
         {"medit-ascii", ".mesh", FileFormat::medit, opt(Encoding::ascii)},
+        {"cgns", ".cgns", FileFormat::cgns, opt(Encoding::binary)},
         {"tetgen", ".node", FileFormat::tetgen, opt(Encoding::ascii), true},
     };
 }
@@ -77,8 +78,8 @@ TEST(FormatRoundTrip, EveryPairEveryCellType) {
                 ++conversions;
             }
     }
-    // 4 non-tetrahedral meshes x 11 x 11 pairs + the tetrahedron x 12 x 12.
-    EXPECT_EQ(conversions, 4 * 121 + 144);
+    // 4 non-tetrahedral meshes x 12 x 12 pairs + the tetrahedron x 13 x 13.
+    EXPECT_EQ(conversions, 4 * 144 + 169);
 }
 
 }  // namespace

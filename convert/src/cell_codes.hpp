@@ -118,6 +118,11 @@ inline constexpr std::array<std::array<int, 8>, 4> vtk_from_medit{{
     {0, 1, 2, 3, 4, 0, 0, 0},
 }};
 
+/// CGNS (SIDS) and Exodus II: the finite-element reference elements Gmsh also uses (the
+/// wedge's face N1 N3 N2 faces out, so N1 N2 N3 runs counter-clockwise seen from N4 N5 N6).
+inline constexpr const std::array<std::array<int, 8>, 4>& vtk_from_cgns = vtk_from_gmsh;
+inline constexpr const std::array<std::array<int, 8>, 4>& vtk_from_exodus = vtk_from_gmsh;
+
 /// Copies corners from a format's element list into VTK order (out has n corners).
 template <class In, class Out>
 void to_vtk_order(const std::array<std::array<int, 8>, 4>& table, CellType t, const In* in, Out* out) {

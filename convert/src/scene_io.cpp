@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <functional>
 
+#include "polyvol/convert/cgns.hpp"
+#include "polyvol/convert/exodus.hpp"
 #include "polyvol/convert/gmsh.hpp"
 #include "polyvol/convert/medit.hpp"
 #include "polyvol/convert/off.hpp"
@@ -49,7 +51,7 @@ struct FormatInfo {
     FileFormat format;
     std::string_view name;
 };
-constexpr std::array<FormatInfo, 10> formats{{{FileFormat::plot3d, "plot3d"},
+constexpr std::array<FormatInfo, 12> formats{{{FileFormat::plot3d, "plot3d"},
                                              {FileFormat::vtk_legacy, "vtk"},
                                              {FileFormat::vtu, "vtu"},
                                              {FileFormat::vts, "vts"},
@@ -58,9 +60,11 @@ constexpr std::array<FormatInfo, 10> formats{{{FileFormat::plot3d, "plot3d"},
                                              {FileFormat::tetgen, "tetgen"},
                                              {FileFormat::off, "off"},
                                              {FileFormat::medit, "medit"},
-                                             {FileFormat::surface, "surface"}}};
-constexpr std::array<std::string_view, 10> names{"plot3d", "vtk",    "vtu", "vts",   "vtm",
-                                                 "gmsh",   "tetgen", "off", "medit", "surface"};
+                                             {FileFormat::surface, "surface"},
+                                             {FileFormat::cgns, "cgns"},
+                                             {FileFormat::exodus, "exodus"}}};
+constexpr std::array<std::string_view, 12> names{"plot3d", "vtk",    "vtu", "vts",   "vtm",  "gmsh",
+                                                 "tetgen", "off",    "medit", "surface", "cgns", "exodus"};
 
 /// The first bytes of a file (up to n).
 std::string head(const std::string& path, std::size_t n) {
@@ -108,6 +112,8 @@ std::optional<FileFormat> format_from_extension(const std::string& path) {
     // .off is both a surface and a tetrahedral format: the counts line tells them apart.
     if (ext == ".off") return std::filesystem::exists(path) && is_surface_off(path) ? FileFormat::surface : FileFormat::off;
     if (ext == ".mesh" || ext == ".meshb") return FileFormat::medit;
+    if (ext == ".cgns") return FileFormat::cgns;
+    if (ext == ".exo" || ext == ".e" || ext == ".ex2") return FileFormat::exodus;
     return std::nullopt;
 }
 
@@ -166,6 +172,19 @@ void check_magic(const std::string& path, FileFormat format) {
             std::string h = head(path, 64);
             h.erase(0, h.find_first_not_of(" \t\r\n"));
             expect(h.rfind("$MeshFormat", 0) == 0, "'$MeshFormat' expected");
+            return;
+        }
+        case FileFormat::cgns: {  // HDF5, or the older ADF
+            const std::string h = head(path, 32);
+            expect(h.rfind("\x89HDF\r\n\x1a\n", 0) == 0 || h.rfind("@(#)ADF Database", 0) == 0,
+                   "the HDF5 signature or an ADF header expected");
+            return;
+        }
+        case FileFormat::exodus: {  // netCDF classic, 64-bit offset or CDF-5; or netCDF-4 (HDF5)
+            const std::string h = head(path, 8);
+            expect((h.size() >= 4 && h.compare(0, 3, "CDF") == 0 && (h[3] == 1 || h[3] == 2 || h[3] == 5)) ||
+                       h.rfind("\x89HDF\r\n\x1a\n", 0) == 0,
+                   "a netCDF ('CDF') or HDF5 signature expected");
             return;
         }
     }
@@ -236,6 +255,14 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
                 if (parts.size() > 2) throw Error("a Medit mesh takes one solution file", main_file);
                 sink.mesh(read_medit_data(main_file, parts.size() == 2 ? parts[1] : std::string()), main_file);
                 break;
+            case FileFormat::cgns:
+                only_one_file(parts, "CGNS");
+                for (MeshData& m : read_cgns_meshes(main_file)) sink.mesh(std::move(m), main_file);
+                break;
+            case FileFormat::exodus:
+                only_one_file(parts, "Exodus II");
+                for (MeshData& m : read_exodus_meshes(main_file, options.time)) sink.mesh(std::move(m), main_file);
+                break;
             case FileFormat::surface: {
                 only_one_file(parts, "surface");
                 Surface s = read_surface(main_file);
@@ -263,6 +290,7 @@ void check_time_option(std::span<const std::string> specs, const LoadOptions& op
 
 bool takes_time(FileFormat format) {
     switch (format) {
+        case FileFormat::exodus: return true;
         default: return false;
     }
 }
@@ -344,6 +372,7 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
 void write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
                   const WriteOptions& options) {
     if (format == FileFormat::vtm) return write_vtm(meshes, path, options);
+    if (format == FileFormat::cgns) return write_cgns(meshes, path, options);  // zones of one base
     if (meshes.size() != 1)
         throw Error("the scene has " + std::to_string(meshes.size()) + " grids; a " + std::string(format_name(format)) +
                         " file holds one (write .vtm for several)",
@@ -361,6 +390,8 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
         case FileFormat::vtm:
         case FileFormat::plot3d:
         case FileFormat::surface:
+        case FileFormat::cgns:
+        case FileFormat::exodus:
         case FileFormat::off: break;
     }
     throw Error("writing " + std::string(format_name(format)) + " files is not supported here", path);

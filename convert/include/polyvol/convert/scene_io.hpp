@@ -32,6 +32,8 @@ enum class FileFormat {
     medit,       ///< .mesh .meshb (+ .sol .solb)
     surface,     ///< .obj .ply .stl, and .off with three counts: an opaque surface of the scene
                  ///< (read), a grid's boundary surface (write); through OpenMesh
+    cgns,        ///< .cgns (HDF5 or ADF): every base and zone, structured and unstructured
+    exodus,      ///< .exo .e .ex2 Exodus II (read only; one time step, LoadOptions::time)
 };
 
 /// Lower-case name used by --from, --format and in messages: "plot3d", "vtk", "vtu", ...

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+#
+# CGNS to VTK: polyvol convert against the CGNS tools' cgns_to_vtk, side by side in one run.
+#
+#   bench/cgns_compare.sh [BUILD_DIR] [RUNS]      (defaults: build, 3)
+#
+# Input: a 60^3-point curvilinear block (bench/make_block_vtk.py) split 5 tetrahedra a
+# hexahedron by `polyvol tetrahedralize` (1,026,895 tetrahedra, 216,000 vertices, one
+# float64 point field "density"), written as CGNS (HDF5, one TETRA_4 section, a Vertex
+# FlowSolution) by polyvol. Then, interleaved (polyvol, cgns_to_vtk, polyvol, ...):
+#   polyvol convert mesh.cgns out.vtu          (VTU, binary appended raw)
+#   cgns_to_vtk mesh.cgns outdir               (its VTK legacy binary file per zone)
+# Wall time and peak RSS of each process from `/usr/bin/time -f "%e %M"`; prints a Markdown
+# table of medians, the ratios, and checks that both outputs hold the same mesh.
+#
+# Needs: cgns-convert (cgns_to_vtk), GNU time (/usr/bin/time), numpy for make_block_vtk.py.
+# Work files go to $WORK (default /tmp/cgns-bench), about 300 MB.
+set -euo pipefail
+
+BUILD=${1:-build}
+RUNS=${2:-3}
+HERE=$(cd "$(dirname "$0")" && pwd)
+POLYVOL=$(cd "$BUILD" && pwd)/cli/polyvol
+PY=/usr/bin/python3
+WORK=${WORK:-/tmp/cgns-bench}
+N=${N:-60}
+
+[[ -x $POLYVOL ]] || { echo "no $POLYVOL" >&2; exit 1; }
+[[ -x /usr/bin/time ]] || { echo "needs GNU time: apt-get install time" >&2; exit 1; }
+command -v cgns_to_vtk >/dev/null || { echo "needs cgns_to_vtk (Debian cgns-convert)" >&2; exit 1; }
+mkdir -p "$WORK"
+cd "$WORK"
+
+echo "polyvol: $POLYVOL"
+echo "cgns_to_vtk: $(dpkg-query -W -f='cgns-convert ${Version}' cgns-convert 2>/dev/null || echo '?')"
+echo "machine: $(nproc) cores; $(uptime)"
+
+$PY "$HERE/make_block_vtk.py" block.vtk "$N"
+"$POLYVOL" tetrahedralize --split 5 block.vtk tets.vtu >/dev/null
+"$POLYVOL" convert tets.vtu mesh.cgns >/dev/null
+sync
+
+measure() {  # measure OUTFILE CMD...: append "seconds peak_kB" of one run to OUTFILE
+  local out=$1; shift
+  /usr/bin/time -f "%e %M" -o "$WORK/time.tmp" "$@" >/dev/null 2>"$WORK/err.tmp" || {
+    echo "failed: $*" >&2; cat "$WORK/err.tmp" >&2; exit 1; }
+  tail -n 1 "$WORK/time.tmp" >>"$out"
+}
+median() {  # median of column $2 of file $1
+  sort -g -k"$2","$2" "$1" | awk -v c="$2" '{v[NR]=$c} END {
+    if (NR % 2) print v[(NR+1)/2]; else print (v[NR/2]+v[NR/2+1])/2 }'
+}
+
+rm -f p.txt c.txt
+mkdir -p vtkdir
+for ((r = 0; r < RUNS; r++)); do
+  rm -f out.vtu
+  measure p.txt "$POLYVOL" convert mesh.cgns out.vtu
+  rm -rf vtkdir/*
+  measure c.txt cgns_to_vtk mesh.cgns vtkdir
+done
+echo "   polyvol: $(tr '\n' ';' <p.txt)  cgns_to_vtk: $(tr '\n' ';' <c.txt)" >&2
+pt=$(median p.txt 1); pm=$(median p.txt 2)
+ct=$(median c.txt 1); cm=$(median c.txt 2)
+
+# The same mesh out of both: tetrahedra and vertices through polyvol info.
+vtk=$(ls vtkdir/*.vtk | head -n 1)
+pc=$("$POLYVOL" info --json out.vtu | $PY -c 'import json,sys; g=json.load(sys.stdin)["grids"][0]; print(g["cells"].get("tet",0), g["vertices"])')
+cc=$("$POLYVOL" info --json "$vtk" | $PY -c 'import json,sys; g=json.load(sys.stdin)["grids"][0]; print(g["cells"].get("tet",0), g["vertices"])')
+check=ok
+[[ $pc == "$cc" ]] || check="MISMATCH polyvol $pc, cgns_to_vtk $cc"
+
+echo
+echo "CGNS -> VTK, median of $RUNS runs ($(nproc) cores; load after: $(uptime | sed 's/.*load average: //'))"
+echo
+echo "| input | polyvol convert -> .vtu | cgns_to_vtk -> .vtk | cgns_to_vtk / polyvol time (goal >= 3) | polyvol peak RSS | cgns_to_vtk peak RSS | polyvol / cgns_to_vtk memory (goal <= 0.5) | same mesh (tets vertices) |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
+awk -v pt="$pt" -v pm="$pm" -v ct="$ct" -v cm="$cm" -v ck="$check" -v pc="$pc" 'BEGIN {
+  printf "| 1,026,895 tets, 1 field | %.2f s | %.2f s | %.2fx | %.0f MB | %.0f MB | %.2f | %s (%s) |\n", pt, ct, ct / pt, pm / 1024, cm / 1024, pm / cm, ck, pc }'

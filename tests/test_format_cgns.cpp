@@ -1,0 +1,354 @@
+// SPDX-License-Identifier: MIT
+// CGNS: files made by the CGNS tools (plot3d_to_cgns on the blunt fin, tetgen_to_cgns on a
+// hand-written TetGen cube), files written here through the CGNS library itself (MIXED,
+// NGON_n/NFACE_n, bad counts and indices), polyvol's own output read back and passed through
+// cgnscheck, and truncated files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include <cgnslib.h>
+
+#include "polyvol/convert/cgns.hpp"
+#include "polyvol/convert/plot3d.hpp"
+#include "polyvol/convert/scene_io.hpp"
+#include "polyvol/convert/tetgen_files.hpp"
+#include "test_format_util.hpp"
+
+namespace {
+
+using namespace polyvol;
+
+bool have_tool(const std::string& name) { return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0; }
+
+/// Runs a command; its exit code, and its output in `out`.
+int run(const std::string& cmd, std::string* out = nullptr) {
+    const std::string log = test::temp_path("cgns_tool.log");
+    const int status = std::system((cmd + " >" + log + " 2>&1").c_str());
+    if (out) {
+        std::ifstream f(log);
+        *out = std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string tests_data(const std::string& name) { return std::string(POLYVOL_TESTS_DATA_DIR) + "/" + name; }
+
+std::pair<double, double> range(const std::vector<double>& v) {
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    return {*lo, *hi};
+}
+
+Scene load(const std::string& path) {
+    const std::string spec[1] = {path};
+    return load_scene(spec);
+}
+
+/// cgnscheck's verdict on a file: exit code 0 and no ERROR line.
+void expect_cgnscheck_passes(const std::string& path) {
+    if (!have_tool("cgnscheck")) GTEST_SKIP() << "cgnscheck (Debian cgns-convert) not installed";
+    std::string out;
+    EXPECT_EQ(run("cgnscheck " + path, &out), 0) << out;
+    EXPECT_EQ(out.find("ERROR"), std::string::npos) << out;
+}
+
+TEST(FormatCgns, BluntFinThroughPlot3dToCgnsMatchesThePlot3dOriginal) {
+    if (!have_tool("plot3d_to_cgns")) GTEST_SKIP() << "plot3d_to_cgns (Debian cgns-convert) not installed";
+    const std::string xyz = std::string(POLYVOL_DATA_DIR) + "/bluntfinxyz.bin";
+    const std::string q = std::string(POLYVOL_DATA_DIR) + "/bluntfinq.bin";
+    const std::string cgns = test::temp_path("bluntfin.cgns");
+    std::filesystem::remove(cgns);
+    // Single block, whole format, big-endian IEEE, 32-bit reals: the bundled files' layout.
+    ASSERT_EQ(run("plot3d_to_cgns -s -Mieee " + xyz + " " + q + " " + cgns), 0);
+    const Scene p3d = load(xyz + "+" + q);
+    const Scene s = load(cgns);
+    ASSERT_EQ(p3d.size(), 1u);
+    ASSERT_EQ(s.size(), 1u);
+    const Grid& a = p3d.grids()[0];
+    const Grid& b = s.grids()[0];
+    EXPECT_EQ(b.name, "Zone1");
+    EXPECT_EQ(b.kind, GridKind::curvilinear);
+    EXPECT_EQ(b.dims, (std::array<Index, 3>{40, 32, 32}));
+    EXPECT_EQ(b.n_vertices(), 40960u);
+    EXPECT_EQ(b.topology.n_cells(), 39 * 31 * 31);
+    EXPECT_EQ(b.topology.n_cells(), a.topology.n_cells());
+    EXPECT_EQ(b.topology.n_faces(), a.topology.n_faces());
+    EXPECT_EQ(b.positions, a.positions);
+    const auto da = range(a.vertex_properties.get<double>("density"));
+    const auto db = range(b.vertex_properties.get<double>("density"));
+    EXPECT_EQ(da, db);
+    EXPECT_EQ(a.vertex_properties.get<double>("density"), b.vertex_properties.get<double>("density"));
+    EXPECT_EQ(a.vertex_properties.get<double>("energy"), b.vertex_properties.get<double>("energy"));
+    EXPECT_EQ(a.vertex_properties.get<glm::dvec3>("momentum"), b.vertex_properties.get<glm::dvec3>("momentum"));
+    // The PLOT3D reader's figures for the blunt fin's density (float32 values, exactly).
+    EXPECT_FLOAT_EQ(static_cast<float>(db.first), static_cast<float>(da.first));
+    EXPECT_GT(db.second, db.first);
+    expect_cgnscheck_passes(cgns);
+}
+
+TEST(FormatCgns, TetgenToCgnsReadsWithTheTetgenFilesCounts) {
+    if (!have_tool("tetgen_to_cgns")) GTEST_SKIP() << "tetgen_to_cgns (Debian cgns-convert) not installed";
+    const std::string dir = test::temp_path("tetgen_cube");
+    std::filesystem::create_directories(dir);
+    for (const char* ext : {".node", ".ele", ".face"})
+        std::filesystem::copy_file(tests_data(std::string("cube") + ext), dir + "/cube" + ext,
+                                   std::filesystem::copy_options::overwrite_existing);
+    const std::string cgns = dir + "/cube.cgns";
+    std::filesystem::remove(cgns);
+    ASSERT_EQ(run("cd " + dir + " && tetgen_to_cgns cube cube.cgns"), 0);
+    const Grid tet = read_tetgen(dir + "/cube.node");
+    const std::string spec[1] = {cgns};
+    const std::vector<MeshData> m = load_meshes(spec);
+    ASSERT_EQ(m.size(), 1u);
+    EXPECT_EQ(m[0].positions.size(), 8u);
+    EXPECT_EQ(m[0].cells.size(), 6u);
+    EXPECT_EQ(m[0].positions, tet.positions);
+    for (std::size_t c = 0; c < 6; ++c) {
+        EXPECT_EQ(m[0].cells.type[c], CellType::tetrahedron);
+        const auto a = tet.topology.cell_vertices(CellHandle(static_cast<Index>(c)));
+        const auto b = m[0].cells.vertices[c];
+        EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << "cell " << c;
+    }
+    // The 12 boundary triangles (six "Tri Group" sections) are counted, not read as cells.
+    EXPECT_EQ(m[0].attributes.at("cgns:skipped_boundary_elements"), 12.0);
+    const Grid g = to_grid(m[0], cgns);
+    test::expect_positive_volumes(g);
+    EXPECT_EQ(g.topology.n_boundary_faces(), 12);
+}
+
+/// Writes a file through the CGNS library directly (not polyvol's writer).
+struct RawCgns {
+    int fn = -1, B = 0, Z = 0;
+    RawCgns(const std::string& path, cgsize_t n_vertices, cgsize_t n_cells, const std::vector<double>& x,
+            const std::vector<double>& y, const std::vector<double>& z) {
+        EXPECT_EQ(cg_open(path.c_str(), CG_MODE_WRITE, &fn), CG_OK) << cg_get_error();
+        EXPECT_EQ(cg_base_write(fn, "Base", 3, 3, &B), CG_OK);
+        const cgsize_t size[3] = {n_vertices, n_cells, 0};
+        EXPECT_EQ(cg_zone_write(fn, B, "Block", size, CGNS_ENUMV(Unstructured), &Z), CG_OK);
+        int C = 0;
+        EXPECT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateX", x.data(), &C), CG_OK);
+        EXPECT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateY", y.data(), &C), CG_OK);
+        EXPECT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateZ", z.data(), &C), CG_OK);
+    }
+    ~RawCgns() { cg_close(fn); }
+};
+
+// A unit cube's corners and a point above it: the cube as one hexahedron, the pyramid on it.
+const std::vector<double> cx{0, 1, 1, 0, 0, 1, 1, 0, 0.5}, cy{0, 0, 1, 1, 0, 0, 1, 1, 0.5}, cz{0, 0, 0, 0, 1, 1, 1, 1, 2};
+
+TEST(FormatCgns, MixedSectionWithBoundaryFacesAndCellCentredFields) {
+    const std::string path = test::temp_path("raw_mixed.cgns");
+    {
+        RawCgns f(path, 9, 2, cx, cy, cz);
+        // hexahedron, the pyramid on its top face, and the top's outer half as a TRI_3.
+        const std::vector<cgsize_t> conn{CGNS_ENUMV(HEXA_8), 1, 2, 3, 4, 5, 6, 7, 8, CGNS_ENUMV(PYRA_5), 5, 6, 7, 8, 9,
+                                         CGNS_ENUMV(TRI_3),  1, 2, 3};
+        const std::vector<cgsize_t> offsets{0, 9, 15, 19};
+        int S = 0;
+        ASSERT_EQ(cg_poly_section_write(f.fn, f.B, f.Z, "Mixed", CGNS_ENUMV(MIXED), 1, 3, 0, conn.data(), offsets.data(), &S),
+                  CG_OK);
+        int sol = 0, F = 0;
+        ASSERT_EQ(cg_sol_write(f.fn, f.B, f.Z, "Cells", CGNS_ENUMV(CellCenter), &sol), CG_OK);
+        const double p[2] = {0.25, -7.5};
+        ASSERT_EQ(cg_field_write(f.fn, f.B, f.Z, sol, CGNS_ENUMV(RealDouble), "Pressure", p, &F), CG_OK);
+        ASSERT_EQ(cg_sol_write(f.fn, f.B, f.Z, "Nodes", CGNS_ENUMV(Vertex), &sol), CG_OK);
+        const double t[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+        ASSERT_EQ(cg_field_write(f.fn, f.B, f.Z, sol, CGNS_ENUMV(RealDouble), "Temperature", t, &F), CG_OK);
+    }
+    const Scene s = load(path);
+    ASSERT_EQ(s.size(), 1u);
+    const Grid& g = s.grids()[0];
+    EXPECT_EQ(g.name, "Block");
+    ASSERT_EQ(g.topology.n_cells(), 2);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(0)), CellType::hexahedron);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(1)), CellType::pyramid);
+    test::expect_positive_volumes(g);
+    EXPECT_EQ(g.cell_properties.get<double>("pressure"), (std::vector<double>{0.25, -7.5}));
+    EXPECT_EQ(g.vertex_properties.get<double>("Temperature"), (std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9}));
+    EXPECT_EQ(g.attributes.at("cgns:skipped_boundary_elements"), 1.0);
+}
+
+TEST(FormatCgns, NgonNfacePolyhedraFromTheLibrary) {
+    const std::string path = test::temp_path("raw_poly.cgns");
+    // Two unit cubes side by side (x 0..1 and 1..2) as polyhedra sharing the face x = 1.
+    const std::vector<double> x{0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2}, y{0, 0, 0, 1, 1, 1, 0, 0, 0, 1, 1, 1},
+        z{0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1};
+    {
+        RawCgns f(path, 12, 2, x, y, z);
+        // 11 faces (1-based vertices), each with its normal along +x, +y or +z.
+        const std::vector<std::vector<cgsize_t>> faces{
+            {1, 4, 10, 7},  {2, 5, 11, 8},  {3, 6, 12, 9},                  // x = 0, 1, 2
+            {1, 7, 8, 2},   {2, 8, 9, 3},   {4, 10, 11, 5}, {5, 11, 12, 6},  // y = 0 (two), y = 1 (two)
+            {1, 2, 5, 4},   {2, 3, 6, 5},   {7, 8, 11, 10}, {8, 9, 12, 11},  // z = 0 (two), z = 1 (two)
+        };
+        std::vector<cgsize_t> conn, off{0};
+        for (const auto& fv : faces) conn.insert(conn.end(), fv.begin(), fv.end()), off.push_back(static_cast<cgsize_t>(conn.size()));
+        int S = 0;
+        ASSERT_EQ(cg_poly_section_write(f.fn, f.B, f.Z, "Faces", CGNS_ENUMV(NGON_n), 1, 11, 0, conn.data(), off.data(), &S), CG_OK);
+        // Face normals: +x +y +z each; a face whose normal points into the cell is negated.
+        const std::vector<cgsize_t> cells{-1, 2, -4, 6, -8, 10, -2, 3, -5, 7, -9, 11};
+        const std::vector<cgsize_t> coff{0, 6, 12};
+        ASSERT_EQ(cg_poly_section_write(f.fn, f.B, f.Z, "Cells", CGNS_ENUMV(NFACE_n), 12, 13, 0, cells.data(), coff.data(), &S), CG_OK);
+    }
+    const Scene s = load(path);  // builds the faces: a shared face used twice the same way would fail
+    const Grid& g = s.grids()[0];
+    ASSERT_EQ(g.topology.n_cells(), 2);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(0)), CellType::polyhedron);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(1)), CellType::polyhedron);
+    EXPECT_EQ(g.topology.n_faces(), 11);
+    EXPECT_EQ(g.topology.n_boundary_faces(), 10);
+    std::vector<Index> v1(g.topology.cell_vertices(CellHandle(1)).begin(), g.topology.cell_vertices(CellHandle(1)).end());
+    std::sort(v1.begin(), v1.end());
+    EXPECT_EQ(v1, (std::vector<Index>{1, 2, 4, 5, 7, 8, 10, 11}));
+}
+
+TEST(FormatCgns, BadCountsAndIndicesNameTheZoneAndSection) {
+    const std::string range_path = test::temp_path("raw_bad_index.cgns");
+    {
+        RawCgns f(range_path, 9, 1, cx, cy, cz);
+        const std::vector<cgsize_t> conn{1, 2, 3, 99};
+        int S = 0;
+        ASSERT_EQ(cg_section_write(f.fn, f.B, f.Z, "Tets", CGNS_ENUMV(TETRA_4), 1, 1, 0, conn.data(), &S), CG_OK);
+    }
+    test::expect_error_at([&] { load(range_path); }, range_path, Error::Where::none, 0,
+                          "zone 'Block' section 'Tets': element 1: vertex 99 is out of range 1..9");
+    const std::string count_path = test::temp_path("raw_bad_count.cgns");
+    {
+        RawCgns f(count_path, 9, 5, cx, cy, cz);  // declares 5 cells, holds 1
+        const std::vector<cgsize_t> conn{1, 2, 3, 5};
+        int S = 0;
+        ASSERT_EQ(cg_section_write(f.fn, f.B, f.Z, "Tets", CGNS_ENUMV(TETRA_4), 1, 1, 0, conn.data(), &S), CG_OK);
+    }
+    test::expect_error_at([&] { load(count_path); }, count_path, Error::Where::none, 0,
+                          "zone 'Block': the zone declares 5 cells, its sections hold 1 volume elements");
+}
+
+/// Two curvilinear blocks, the second with IBLANK zeros, with vertex and cell fields.
+Scene blocks_scene() {
+    Scene scene;
+    for (int b = 0; b < 2; ++b) {
+        const std::array<Index, 3> dims{4, 3, 3};
+        std::vector<glm::dvec3> p;
+        for (Index k = 0; k < 3; ++k)
+            for (Index j = 0; j < 3; ++j)
+                for (Index i = 0; i < 4; ++i) p.push_back({i + 0.1 * j + 10.0 * b, j * 1.0 / 3.0, k * 0.7});
+        std::vector<std::int32_t> iblank;
+        if (b == 1) {
+            iblank.assign(p.size(), 1);
+            iblank[0] = 0;  // blanks the block's first cell
+            iblank[3] = 2;  // overset: another grid's point, kept
+        }
+        Grid g = make_curvilinear_grid(b == 0 ? "left" : "right", dims, p, iblank);
+        std::vector<double> density(p.size());
+        for (std::size_t i = 0; i < p.size(); ++i) density[i] = 1.0 / (1.0 + double(i)) + b;
+        g.vertex_properties.add("density", density);
+        std::vector<double> cellv(g.topology.n_cells());
+        for (std::size_t c = 0; c < cellv.size(); ++c) cellv[c] = 0.5 + double(c) / 3.0;
+        g.cell_properties.add("vorticity", cellv);
+        scene.add(std::move(g));
+    }
+    return scene;
+}
+
+TEST(FormatCgns, StructuredMultiZoneWithIblankRoundTripsAndPassesCgnscheck) {
+    const Scene scene = blocks_scene();
+    ASSERT_EQ(scene.grids()[1].topology.n_cells(), 11);  // 12 less the blanked one
+    const std::string path = test::temp_path("blocks.cgns");
+    write_scene(scene, path, FileFormat::cgns);
+    const Scene back = load(path);
+    ASSERT_EQ(back.size(), 2u);
+    for (std::size_t b = 0; b < 2; ++b) {
+        const Grid& a = scene.grids()[b];
+        const Grid& r = back.grids()[b];
+        EXPECT_EQ(r.name, a.name);
+        EXPECT_EQ(r.kind, GridKind::curvilinear);
+        EXPECT_EQ(r.dims, a.dims);
+        test::expect_same_grid(a, r);
+    }
+    EXPECT_EQ(back.grids()[1].vertex_properties.get<std::int32_t>("iblank")[3], 2);
+    expect_cgnscheck_passes(path);
+}
+
+TEST(FormatCgns, UnstructuredMixedTypesRoundTripAndPassCgnscheck) {
+    const Grid g = test::every_cell_type_grid();
+    const std::string path = test::temp_path("mixed.cgns");
+    write_grid(g, path, FileFormat::cgns);
+    const Scene back = load(path);
+    ASSERT_EQ(back.size(), 1u);
+    test::expect_same_grid(g, back.grids()[0]);
+    test::expect_positive_volumes(back.grids()[0]);
+    expect_cgnscheck_passes(path);
+    for (CellType t : {CellType::tetrahedron, CellType::hexahedron, CellType::wedge, CellType::pyramid}) {
+        const Grid one = test::every_cell_type_grid(true, t);
+        const std::string p1 = test::temp_path(std::string("one_") + std::string(cell_type_name(t)) + ".cgns");
+        write_grid(one, p1, FileFormat::cgns);
+        test::expect_same_grid(one, load(p1).grids()[0]);
+        expect_cgnscheck_passes(p1);
+    }
+}
+
+TEST(FormatCgns, PolyhedraRoundTripAsNgonNfaceAndPassCgnscheck) {
+    // A hexahedral polyhedron, a tetrahedron on it, and a second polyhedron sharing a face.
+    CellArrays cells;
+    cells.add_polyhedron({{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
+    cells.add(CellType::tetrahedron, {4, 5, 7, 8});
+    cells.add_polyhedron({{1, 2, 10, 9}, {5, 11, 12, 6}, {1, 9, 11, 5}, {9, 10, 12, 11}, {10, 2, 6, 12}, {2, 1, 5, 6}});
+    const std::vector<glm::dvec3> pts{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1},
+                                      {0, 1, 1}, {0, 0, 2}, {2, 0, 0}, {2, 1, 0}, {2, 0, 1}, {2, 1, 1}};
+    Grid poly("poly", pts, cells);
+    poly.cell_properties.add<double>("q", {1.5, 2.5, 3.5});
+    const std::string path = test::temp_path("poly.cgns");
+    write_grid(poly, path, FileFormat::cgns);
+    const Grid back = load(path).grids()[0];
+    ASSERT_EQ(back.topology.n_cells(), 3);
+    // The file holds the tetrahedron (its section) first, then the polyhedra.
+    EXPECT_EQ(back.topology.cell_type(CellHandle(0)), CellType::tetrahedron);
+    EXPECT_EQ(back.topology.cell_type(CellHandle(1)), CellType::polyhedron);
+    EXPECT_EQ(back.topology.cell_type(CellHandle(2)), CellType::polyhedron);
+    EXPECT_EQ(back.cell_properties.get<double>("q"), (std::vector<double>{2.5, 1.5, 3.5}));
+    EXPECT_EQ(back.topology.n_faces(), poly.topology.n_faces());
+    EXPECT_EQ(back.topology.n_boundary_faces(), poly.topology.n_boundary_faces());
+    // The first polyhedron's faces come back as written, vertex for vertex.
+    for (Index k = 0; k < 6; ++k) {
+        const auto a = poly.topology.cells().polyhedron_faces[k];
+        const auto b = back.topology.cells().polyhedron_faces[k];
+        EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << "face " << k;
+    }
+    expect_cgnscheck_passes(path);
+}
+
+TEST(FormatCgns, TruncatedFilesFailNamingTheFile) {
+    const Grid g = test::every_cell_type_grid();
+    const std::string path = test::temp_path("whole.cgns");
+    write_grid(g, path, FileFormat::cgns);
+    const auto bytes = read_file_bytes(path);
+    for (std::size_t n : {std::size_t(0), std::size_t(8), std::size_t(100), bytes.size() / 3, bytes.size() / 2, bytes.size() - 100}) {
+        const std::vector<std::uint8_t> b(bytes.begin(), bytes.begin() + static_cast<long>(n));
+        const std::string cut = test::write_file("cut.cgns", b);
+        try {
+            load(cut);
+            ADD_FAILURE() << "a file cut at byte " << n << " read";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.file(), cut) << n << ": " << e.what();
+        }
+    }
+}
+
+TEST(FormatCgns, FormatNameExtensionAndMagic) {
+    EXPECT_EQ(format_from_extension("a/b.CGNS"), FileFormat::cgns);
+    EXPECT_EQ(format_from_name("cgns"), FileFormat::cgns);
+    EXPECT_EQ(format_name(FileFormat::cgns), "cgns");
+    EXPECT_FALSE(takes_time(FileFormat::cgns));
+    const std::string bad = test::write_file("not.cgns", std::string("$MeshFormat\n"));
+    test::expect_error_at([&] { check_magic(bad, FileFormat::cgns); }, bad, Error::Where::byte, 0,
+                          "HDF5 signature or an ADF header expected");
+    const std::string ok = test::temp_path("magic.cgns");
+    write_grid(test::every_cell_type_grid(), ok, FileFormat::cgns);
+    EXPECT_NO_THROW(check_magic(ok, FileFormat::cgns));
+}
+
+}  // namespace

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// Exodus II: tests/data/exodus_four_blocks.cdl (netCDF's text form, hand-written) compiled
+// by ncgen at test time, read at each time step; bad files (an out-of-range node, a cut
+// file, a time no step has) fail naming the file and the block, and the CLI exits 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "polyvol/convert/exodus.hpp"
+#include "polyvol/convert/scene_io.hpp"
+#include "test_format_util.hpp"
+
+namespace {
+
+using namespace polyvol;
+using polyvol::testing::run_cli;
+
+bool have_ncgen() { return std::system("command -v ncgen >/dev/null 2>&1") == 0; }
+
+std::string cdl_text() {
+    std::ifstream f(std::string(POLYVOL_TESTS_DATA_DIR) + "/exodus_four_blocks.cdl");
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+/// The CDL (after replacing `from` by `to`) compiled to an Exodus file by ncgen.
+std::string compile(const std::string& name, const std::string& from = "", const std::string& to = "") {
+    std::string cdl = cdl_text();
+    if (!from.empty()) {
+        const std::size_t at = cdl.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        cdl.replace(at, from.size(), to);
+    }
+    const std::string src = test::write_file(name + ".cdl", cdl);
+    const std::string out = test::temp_path(name + ".exo");
+    std::filesystem::remove(out);
+    EXPECT_EQ(std::system(("ncgen -o " + out + " " + src).c_str()), 0);
+    return out;
+}
+
+#define REQUIRE_NCGEN() \
+    if (!have_ncgen()) GTEST_SKIP() << "ncgen (Debian netcdf-bin) not installed"
+
+TEST(FormatExodus, FourLinearBlocksAtTheLatestStep) {
+    REQUIRE_NCGEN();
+    const std::string path = compile("four");
+    const std::string spec[1] = {path};
+    const Scene s = load_scene(spec);  // LoadOptions::time empty: the latest step
+    ASSERT_EQ(s.size(), 1u);
+    const Grid& g = s.grids()[0];
+    EXPECT_EQ(g.name, "four");
+    EXPECT_EQ(g.n_vertices(), 23u);
+    ASSERT_EQ(g.topology.n_cells(), 4);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(0)), CellType::hexahedron);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(1)), CellType::tetrahedron);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(2)), CellType::wedge);
+    EXPECT_EQ(g.topology.cell_type(CellHandle(3)), CellType::pyramid);
+    test::expect_positive_volumes(g);
+    EXPECT_NEAR(test::cell_volume(g, 0), 1.0, 1e-15);
+    EXPECT_NEAR(test::cell_volume(g, 1), 1.0 / 6.0, 1e-15);
+    EXPECT_NEAR(test::cell_volume(g, 2), 0.5, 1e-15);
+    EXPECT_NEAR(test::cell_volume(g, 3), 1.0 / 3.0, 1e-15);
+    EXPECT_EQ(g.cell_properties.get<std::int32_t>("exodus:block"), (std::vector<std::int32_t>{10, 20, 30, 40}));
+    const auto& pres = g.cell_properties.get<double>("pres");
+    EXPECT_EQ(pres[0], 11.0);
+    EXPECT_EQ(pres[1], 12.0);
+    EXPECT_EQ(pres[2], 13.0);
+    EXPECT_TRUE(std::isnan(pres[3]));  // the pyramid's block has no "pres" (truth table)
+    const auto& temp = g.vertex_properties.get<double>("temp");
+    for (std::size_t i = 0; i < 23; ++i) EXPECT_EQ(temp[i], 10.0 * double(i + 1));
+    EXPECT_EQ(g.attributes.at("time"), 0.5);
+    EXPECT_EQ(g.attributes.at("exodus:skipped_elements"), 1.0);  // the QUAD4 shell
+    EXPECT_TRUE(takes_time(FileFormat::exodus));
+}
+
+TEST(FormatExodus, TimeValuePicksItsStepAndAMissingOneListsTheTimes) {
+    REQUIRE_NCGEN();
+    const std::string path = compile("four_t");
+    const std::vector<MeshData> m0 = read_exodus_meshes(path, "0");
+    ASSERT_EQ(m0.size(), 1u);
+    EXPECT_EQ(m0[0].attributes.at("time"), 0.0);
+    const auto& temp = m0[0].vertex_properties.get<double>("temp");
+    for (std::size_t i = 0; i < 23; ++i) EXPECT_EQ(temp[i], double(i + 1));
+    EXPECT_EQ(m0[0].cell_properties.get<double>("pres")[2], 3.0);
+    EXPECT_EQ(read_exodus_meshes(path, "latest")[0].attributes.at("time"), 0.5);
+    test::expect_error_at([&] { read_exodus_meshes(path, "0.25"); }, path, Error::Where::none, 0,
+                          "--time 0.25: no time step has that time; the file has 2 steps at 0, 0.5");
+    const std::string spec = path;
+    const auto r = run_cli("convert " + spec + " " + test::temp_path("never.vtu") + " --time 0.25");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("0, 0.5"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(test::temp_path("never.vtu")));
+}
+
+TEST(FormatExodus, OutOfRangeNodeNamesTheBlock) {
+    REQUIRE_NCGEN();
+    const std::string path = compile("four_bad", "connect2 = 9, 10, 11, 12 ;", "connect2 = 9, 10, 11, 99 ;");
+    test::expect_error_at([&] { read_exodus_meshes(path); }, path, Error::Where::none, 0,
+                          "element block 20: element 1: node 99 is out of range 1..23");
+    const std::string out = test::temp_path("four_bad.vtu");
+    std::filesystem::remove(out);
+    const auto r = run_cli("convert " + path + " " + out);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("element block 20"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(FormatExodus, TruncatedFileFailsNamingIt) {
+    REQUIRE_NCGEN();
+    const std::string path = compile("four_cut");
+    const auto bytes = read_file_bytes(path);
+    for (std::size_t n : {std::size_t(0), std::size_t(3), std::size_t(200), bytes.size() / 2, bytes.size() - 40}) {
+        const std::string cut =
+            test::write_file("four_cut_" + std::to_string(n) + ".exo", std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + long(n)));
+        try {
+            read_exodus_meshes(cut);
+            ADD_FAILURE() << "a file cut at byte " << n << " read";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.file(), cut) << e.what();
+        }
+    }
+}
+
+TEST(FormatExodus, CliInfoAndConvertToVtu) {
+    REQUIRE_NCGEN();
+    const std::string path = compile("four_cli");
+    const auto info = run_cli("info " + path + " --json --time 0");
+    ASSERT_EQ(info.code, 0) << info.err;
+    EXPECT_NE(info.err.find("1 2D and 1D elements"), std::string::npos) << info.err;
+    const auto j = nlohmann::json::parse(info.out);
+    const std::string out = test::temp_path("four_cli.vtu");
+    const auto conv = run_cli("convert " + path + " " + out + " --json");
+    ASSERT_EQ(conv.code, 0) << conv.err;
+    const auto c = nlohmann::json::parse(conv.out);
+    EXPECT_EQ(c["grids"][0]["vertices"], 23);
+    EXPECT_EQ(c["grids"][0]["cells"], nlohmann::json({{"hex", 1}, {"tet", 1}, {"wedge", 1}, {"pyramid", 1}}));
+    EXPECT_EQ(c["grids"][0]["cell_volumes"]["inverted"], 0);
+    const std::string spec[1] = {out};
+    const Scene back = load_scene(spec);
+    EXPECT_EQ(back.grids()[0].vertex_properties.get<double>("temp")[22], 230.0);
+    EXPECT_FALSE(j.empty());
+}
+
+}  // namespace
