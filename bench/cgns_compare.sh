@@ -11,6 +11,7 @@
 # FlowSolution) by polyvol. Then, interleaved (polyvol, cgns_to_vtk, polyvol, ...):
 #   polyvol convert mesh.cgns out.vtu          (VTU, binary appended raw)
 #   cgns_to_vtk mesh.cgns outdir               (its VTK legacy binary file per zone)
+#   polyvol convert mesh.cgns out.vtk          (VTK legacy binary: cgns_to_vtk's output format)
 # Wall time and peak RSS of each process from `/usr/bin/time -f "%e %M"`; prints a Markdown
 # table of medians, the ratios, and checks that both outputs hold the same mesh.
 #
@@ -52,29 +53,34 @@ median() {  # median of column $2 of file $1
     if (NR % 2) print v[(NR+1)/2]; else print (v[NR/2]+v[NR/2+1])/2 }'
 }
 
-rm -f p.txt c.txt
+rm -f p.txt l.txt c.txt
 mkdir -p vtkdir
 for ((r = 0; r < RUNS; r++)); do
-  rm -f out.vtu
+  rm -f out.vtu out.vtk
   measure p.txt "$POLYVOL" convert mesh.cgns out.vtu
   rm -rf vtkdir/*
   measure c.txt cgns_to_vtk mesh.cgns vtkdir
+  measure l.txt "$POLYVOL" convert mesh.cgns out.vtk
 done
-echo "   polyvol: $(tr '\n' ';' <p.txt)  cgns_to_vtk: $(tr '\n' ';' <c.txt)" >&2
-pt=$(median p.txt 1); pm=$(median p.txt 2)
+echo "   polyvol .vtu: $(tr '\n' ';' <p.txt)  polyvol .vtk: $(tr '\n' ';' <l.txt)  cgns_to_vtk: $(tr '\n' ';' <c.txt)" >&2
 ct=$(median c.txt 1); cm=$(median c.txt 2)
 
-# The same mesh out of both: tetrahedra and vertices through polyvol info.
+# The same mesh out of all three: tetrahedra and vertices through polyvol info.
 vtk=$(ls vtkdir/*.vtk | head -n 1)
-pc=$("$POLYVOL" info --json out.vtu | $PY -c 'import json,sys; g=json.load(sys.stdin)["grids"][0]; print(g["cells"].get("tet",0), g["vertices"])')
-cc=$("$POLYVOL" info --json "$vtk" | $PY -c 'import json,sys; g=json.load(sys.stdin)["grids"][0]; print(g["cells"].get("tet",0), g["vertices"])')
-check=ok
-[[ $pc == "$cc" ]] || check="MISMATCH polyvol $pc, cgns_to_vtk $cc"
+counts() { "$POLYVOL" info --json "$1" | $PY -c 'import json,sys; g=json.load(sys.stdin)["grids"][0]; print(g["cells"].get("tet",0), g["vertices"])'; }
+cc=$(counts "$vtk")
 
 echo
 echo "CGNS -> VTK, median of $RUNS runs ($(nproc) cores; load after: $(uptime | sed 's/.*load average: //'))"
 echo
-echo "| input | polyvol convert -> .vtu | cgns_to_vtk -> .vtk | cgns_to_vtk / polyvol time (goal >= 3) | polyvol peak RSS | cgns_to_vtk peak RSS | polyvol / cgns_to_vtk memory (goal <= 0.5) | same mesh (tets vertices) |"
+echo "| polyvol output | polyvol time | cgns_to_vtk time (VTK legacy binary) | cgns_to_vtk / polyvol time (goal >= 3) | polyvol peak RSS | cgns_to_vtk peak RSS | polyvol / cgns_to_vtk memory (goal <= 0.5) | same mesh (tets vertices) |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
-awk -v pt="$pt" -v pm="$pm" -v ct="$ct" -v cm="$cm" -v ck="$check" -v pc="$pc" 'BEGIN {
-  printf "| 1,026,895 tets, 1 field | %.2f s | %.2f s | %.2fx | %.0f MB | %.0f MB | %.2f | %s (%s) |\n", pt, ct, ct / pt, pm / 1024, cm / 1024, pm / cm, ck, pc }'
+for row in "VTU (appended raw)|p.txt|out.vtu" "VTK legacy binary|l.txt|out.vtk"; do
+  IFS='|' read -r name file out <<<"$row"
+  pt=$(median "$file" 1); pm=$(median "$file" 2)
+  pc=$(counts "$out")
+  check=ok
+  [[ $pc == "$cc" ]] || check="MISMATCH polyvol $pc, cgns_to_vtk $cc"
+  awk -v n="$name" -v pt="$pt" -v pm="$pm" -v ct="$ct" -v cm="$cm" -v ck="$check" -v pc="$pc" 'BEGIN {
+    printf "| %s | %.2f s | %.2f s | %.2fx | %.0f MB | %.0f MB | %.2f | %s (%s) |\n", n, pt, ct, ct / pt, pm / 1024, cm / 1024, pm / cm, ck, pc }'
+done

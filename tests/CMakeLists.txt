@@ -48,7 +48,7 @@ polyvol_add_test(test_format_medit test_format_medit.cpp LIBS ${convert})
 polyvol_add_test(test_format_roundtrip test_format_roundtrip.cpp LIBS ${convert})
 polyvol_add_test(test_format_mesh_data test_format_mesh_data.cpp LIBS ${convert})
 # CGNS and Exodus II: fixtures from the formats' own tools (cgns-convert, ncgen) and libraries.
-polyvol_add_test(test_format_cgns test_format_cgns.cpp LIBS ${convert} ${CGNS_LIBRARY})
+polyvol_add_test(test_format_cgns test_format_cgns.cpp LIBS ${convert} ${CGNS_LIBRARY} CLI)
 polyvol_add_test(test_format_exodus test_format_exodus.cpp LIBS ${convert} CLI)
 foreach(t test_format_cgns test_format_exodus)
   target_include_directories(${t} SYSTEM PRIVATE ${CGNS_INCLUDE_DIR})

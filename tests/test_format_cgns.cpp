@@ -12,7 +12,9 @@
 #include <limits>
 
 #include <cgnslib.h>
+#include <nlohmann/json.hpp>
 
+#include "cli_runner.hpp"
 #include "polyvol/convert/cgns.hpp"
 #include "polyvol/convert/plot3d.hpp"
 #include "polyvol/convert/scene_io.hpp"
@@ -349,6 +351,76 @@ TEST(FormatCgns, FormatNameExtensionAndMagic) {
     const std::string ok = test::temp_path("magic.cgns");
     write_grid(test::every_cell_type_grid(), ok, FileFormat::cgns);
     EXPECT_NO_THROW(check_magic(ok, FileFormat::cgns));
+}
+
+}  // namespace
+
+namespace {
+
+using polyvol::testing::run_cli;
+
+TEST(FormatCgnsCli, ConvertCgnsToVtuToGmshToCgnsKeepsEveryCellAndValue) {
+    const Grid g = test::every_cell_type_grid();
+    const std::string a = test::temp_path("cli_mixed.cgns"), b = test::temp_path("cli_mixed.vtu"),
+                      c = test::temp_path("cli_mixed.msh"), d = test::temp_path("cli_mixed_back.cgns");
+    write_grid(g, a, FileFormat::cgns);
+    ASSERT_EQ(run_cli("convert " + a + " " + b).code, 0);
+    ASSERT_EQ(run_cli("convert " + b + " " + c).code, 0);
+    const auto r = run_cli("convert " + c + " " + d + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["format"], "cgns");
+    EXPECT_EQ(j["grids"][0]["vertices"], 23);
+    EXPECT_EQ(j["grids"][0]["cells"], nlohmann::json({{"tet", 1}, {"hex", 1}, {"wedge", 1}, {"pyramid", 1}}));
+    EXPECT_EQ(j["grids"][0]["cell_volumes"]["inverted"], 0);
+    const Grid back = load(d).grids()[0];
+    test::expect_same_grid(g, back, 0.0, true);  // Gmsh views hold the int32 "zone" as doubles
+    expect_cgnscheck_passes(d);
+}
+
+TEST(FormatCgnsCli, InfoAndRenderReadABlockScene) {
+    const std::string path = test::temp_path("cli_blocks.cgns");
+    write_scene(blocks_scene(), path, FileFormat::cgns);
+    const auto info = run_cli("info " + path + " --json");
+    ASSERT_EQ(info.code, 0) << info.err;
+    const auto j = nlohmann::json::parse(info.out);
+    ASSERT_EQ(j["grids"].size(), 2u);
+    EXPECT_EQ(j["grids"][0]["name"], "left");
+    EXPECT_EQ(j["grids"][1]["name"], "right");
+    EXPECT_EQ(j["grids"][1]["cells"]["hex"], 11);
+    const std::string png = test::temp_path("cli_blocks.png");
+    std::filesystem::remove(png);
+    const auto render = run_cli("render " + path + " --field density --xray 0,2 --size 32x32 --out " + png);
+    EXPECT_EQ(render.code, 0) << render.err;
+    EXPECT_TRUE(std::filesystem::exists(png));
+}
+
+TEST(FormatCgnsCli, BadFilesExitTwoNamingTheFileWithNoOutput) {
+    const std::string whole = test::temp_path("cli_whole.cgns");
+    write_grid(test::every_cell_type_grid(), whole, FileFormat::cgns);
+    const auto bytes = read_file_bytes(whole);
+    const std::string cut =
+        test::write_file("cli_cut.cgns", std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + long(bytes.size() / 2)));
+    const std::string out = test::temp_path("cli_cut.vtu");
+    std::filesystem::remove(out);
+    auto r = run_cli("convert " + cut + " " + out);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(cut), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    // A mesh with an out-of-range vertex (written by the library): the zone and section named.
+    const std::string bad = test::temp_path("raw_bad_index.cgns");
+    if (std::filesystem::exists(bad)) {
+        r = run_cli("convert " + bad + " " + out);
+        EXPECT_EQ(r.code, 2);
+        EXPECT_NE(r.err.find("zone 'Block' section 'Tets'"), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(out));
+    }
+    // Writing: a failure (here: ASCII asked for) leaves nothing behind.
+    const std::string none = test::temp_path("cli_none.cgns");
+    std::filesystem::remove(none);
+    r = run_cli("convert " + whole + " " + none + " --encoding ascii");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_FALSE(std::filesystem::exists(none));
 }
 
 }  // namespace

@@ -134,6 +134,14 @@ TEST(FormatExodus, CliInfoAndConvertToVtu) {
     ASSERT_EQ(info.code, 0) << info.err;
     EXPECT_NE(info.err.find("1 2D and 1D elements"), std::string::npos) << info.err;
     const auto j = nlohmann::json::parse(info.out);
+    const auto& gi = j["grids"][0];
+    EXPECT_EQ(gi["attributes"]["time"], 0.0);
+    EXPECT_EQ(gi["attributes"]["exodus:skipped_elements"], 1.0);
+    EXPECT_EQ(gi["fields"]["temp"]["max"], 23.0);
+    EXPECT_EQ(gi["fields"]["pres"]["max"], 3.0);
+    EXPECT_EQ(gi["fields"]["pres"]["nonfinite"], 1);
+    EXPECT_EQ(gi["cell_volumes"]["inverted"], 0);
+    EXPECT_EQ(gi["cell_volumes"]["positive"], 4);
     const std::string out = test::temp_path("four_cli.vtu");
     const auto conv = run_cli("convert " + path + " " + out + " --json");
     ASSERT_EQ(conv.code, 0) << conv.err;
@@ -144,7 +152,6 @@ TEST(FormatExodus, CliInfoAndConvertToVtu) {
     const std::string spec[1] = {out};
     const Scene back = load_scene(spec);
     EXPECT_EQ(back.grids()[0].vertex_properties.get<double>("temp")[22], 230.0);
-    EXPECT_FALSE(j.empty());
 }
 
 }  // namespace

@@ -160,6 +160,7 @@ struct Section {
     cgsize_t start = 0, end = 0;
     std::vector<cgsize_t> conn;
     std::vector<cgsize_t> offsets;  ///< MIXED, NGON_n, NFACE_n
+    int index = 0;                  ///< the section's number, for one type of cell (read later)
 };
 
 class ZoneReader {
@@ -363,8 +364,7 @@ private:
                     skipped_ += n;
                     continue;
                 }
-                s.conn.resize(static_cast<std::size_t>(data_size));
-                f_.check(cg_elements_read(f_.fn(), B_, Z_, S, s.conn.data(), nullptr), sw);
+                s.index = S;  // read in chunks straight into the cells (below)
             } else {
                 s.conn.resize(static_cast<std::size_t>(data_size));
                 s.offsets.resize(n + 1);
@@ -392,16 +392,29 @@ private:
             if (s.kind.kind == ElementKind::volume) {
                 const detail::FileCellType ft = s.kind.cell;
                 const int nc = descriptor(ft.type).n_vertices;
+                // Chunks of the section through a small buffer into the final array: a
+                // million tetrahedra never hold their connectivity twice.
                 std::vector<Index> values(n * static_cast<std::size_t>(nc));
+                const std::size_t chunk = std::min<std::size_t>(n, 65536);
+                std::vector<cgsize_t> buf(chunk * static_cast<std::size_t>(ft.n_nodes));
                 std::array<Index, 8> file_corners{};
-                for (std::size_t e = 0; e < n; ++e) {
-                    const cgsize_t* p = s.conn.data() + e * static_cast<std::size_t>(ft.n_nodes);
-                    for (int k = 0; k < nc; ++k) file_corners[k] = vertex(s, e, p[k]);
-                    detail::to_vtk_order(detail::vtk_from_cgns, ft.type, file_corners.data(), values.data() + e * nc);
+                for (std::size_t e0 = 0; e0 < n; e0 += chunk) {
+                    const std::size_t m = std::min(chunk, n - e0);
+                    const cgsize_t first = s.start + static_cast<cgsize_t>(e0);
+                    f_.check(cg_elements_partial_read(f_.fn(), B_, Z_, s.index, first, first + static_cast<cgsize_t>(m) - 1,
+                                                      buf.data(), nullptr),
+                             where_ + " section '" + s.name + "'");
+                    for (std::size_t e = 0; e < m; ++e) {
+                        const cgsize_t* p = buf.data() + e * static_cast<std::size_t>(ft.n_nodes);
+                        for (int k = 0; k < nc; ++k) file_corners[k] = vertex(s, e0 + e, p[k]);
+                        detail::to_vtk_order(detail::vtk_from_cgns, ft.type, file_corners.data(),
+                                             values.data() + (e0 + e) * static_cast<std::size_t>(nc));
+                    }
                 }
                 if (ft.quadratic) quadratic_ += n;
                 cells.type.insert(cells.type.end(), n, ft.type);
-                cells.vertices.append_rows(static_cast<std::size_t>(nc), values);
+                if (cells.vertices.empty()) cells.vertices = RaggedArray::uniform(static_cast<std::size_t>(nc), std::move(values));
+                else cells.vertices.append_rows(static_cast<std::size_t>(nc), values);
             } else if (s.kind.kind == ElementKind::mixed) {
                 for (std::size_t e = 0; e < n; ++e) {
                     const cgsize_t* p = s.conn.data() + s.offsets[e];
@@ -599,7 +612,8 @@ private:
         if (n_std) {
             std::vector<cgsize_t> conn;
             std::vector<cgsize_t> offsets;
-            if (n_types > 1) offsets.push_back(0);
+            conn.reserve(cells.vertices.values().size() + (n_types > 1 ? n_std : 0));
+            if (n_types > 1) offsets.reserve(n_std + 1), offsets.push_back(0);
             std::array<cgsize_t, 8> file_corners{};
             for (std::size_t c = 0; c < n; ++c) {
                 const CellType t = cells.type[c];
