@@ -351,6 +351,14 @@ TEST(FormatCgns, FormatNameExtensionAndMagic) {
     const std::string ok = test::temp_path("magic.cgns");
     write_grid(test::every_cell_type_grid(), ok, FileFormat::cgns);
     EXPECT_NO_THROW(check_magic(ok, FileFormat::cgns));
+    // The older ADF form, converted by the CGNS tools' hdf2adf, reads the same.
+    if (!have_tool("hdf2adf")) GTEST_SKIP() << "hdf2adf (Debian cgns-convert) not installed";
+    const std::string adf = test::temp_path("magic_adf.cgns");
+    std::filesystem::remove(adf);
+    ASSERT_EQ(run("hdf2adf " + ok + " " + adf), 0);
+    EXPECT_EQ(read_file_bytes(adf)[4], 'A');
+    EXPECT_NO_THROW(check_magic(adf, FileFormat::cgns));
+    test::expect_same_grid(test::every_cell_type_grid(), load(adf).grids()[0]);
 }
 
 }  // namespace

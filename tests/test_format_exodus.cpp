@@ -109,6 +109,10 @@ TEST(FormatExodus, OutOfRangeNodeNamesTheBlock) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("element block 20"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out));
+    // Wrong counts: a block that says HEX8 with 6 nodes an element.
+    const std::string counts = compile("four_counts", "connect3:elem_type = \"WEDGE\"", "connect3:elem_type = \"HEX8\"");
+    test::expect_error_at([&] { read_exodus_meshes(counts); }, counts, Error::Where::none, 0,
+                          "element block 30: element type 'HEX8' with 6 nodes is not read by polyvol");
 }
 
 TEST(FormatExodus, TruncatedFileFailsNamingIt) {

@@ -525,6 +525,11 @@ std::vector<MeshData> read_cgns_meshes(const std::string& path) {
             f.check(cg_nsubregs(f.fn(), B, Z, &nsub), zw);
             if (nsub)
                 std::fprintf(stderr, "polyvol: %s: %s: %d ZoneSubRegion nodes not read\n", path.c_str(), zw.c_str(), nsub);
+            int nholes = 0;
+            f.check(cg_nholes(f.fn(), B, Z, &nholes), zw);
+            if (nholes)
+                std::fprintf(stderr, "polyvol: %s: %s: %d OversetHoles not read (blanking comes from an Iblank field only)\n",
+                             path.c_str(), zw.c_str(), nholes);
             const std::string name = nbases > 1 ? std::string(base_name) + "/" + zone_name : std::string(zone_name);
             ZoneReader z(f, B, Z, zw);
             out.push_back(z.read(name, type == CGNS_ENUMV(Structured), size));

@@ -176,7 +176,8 @@ void check_magic(const std::string& path, FileFormat format) {
         }
         case FileFormat::cgns: {  // HDF5, or the older ADF
             const std::string h = head(path, 32);
-            expect(h.rfind("\x89HDF\r\n\x1a\n", 0) == 0 || h.rfind("@(#)ADF Database", 0) == 0,
+            // ADF: "@(#)" (each byte with its high bit set), then "ADF Database Version".
+            expect(h.rfind("\x89HDF\r\n\x1a\n", 0) == 0 || (h.size() >= 16 && h.compare(4, 12, "ADF Database") == 0),
                    "the HDF5 signature or an ADF header expected");
             return;
         }
