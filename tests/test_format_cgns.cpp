@@ -229,6 +229,39 @@ TEST(FormatCgns, BadCountsAndIndicesNameTheZoneAndSection) {
                           "zone 'Block': the zone declares 5 cells, its sections hold 1 volume elements");
 }
 
+TEST(FormatCgns, OversetIblankFromAZoneSubRegion) {
+    const std::string path = test::temp_path("raw_subregion.cgns");
+    {
+        int fn = -1, B = 0, Z = 0, C = 0, S = 0;
+        ASSERT_EQ(cg_open(path.c_str(), CG_MODE_WRITE, &fn), CG_OK);
+        ASSERT_EQ(cg_base_write(fn, "Base", 3, 3, &B), CG_OK);
+        const cgsize_t size[9] = {4, 3, 3, 3, 2, 2, 0, 0, 0};
+        ASSERT_EQ(cg_zone_write(fn, B, "Block", size, CGNS_ENUMV(Structured), &Z), CG_OK);
+        std::vector<double> x, y, z;
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 3; ++j)
+                for (int i = 0; i < 4; ++i) x.push_back(i), y.push_back(j), z.push_back(k);
+        ASSERT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateX", x.data(), &C), CG_OK);
+        ASSERT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateY", y.data(), &C), CG_OK);
+        ASSERT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateZ", z.data(), &C), CG_OK);
+        // Points (1,1,1) blanked, (4,3,3) a fringe point (-1, kept).
+        const cgsize_t pts[6] = {1, 1, 1, 4, 3, 3};
+        ASSERT_EQ(cg_subreg_ptset_write(fn, B, Z, "Overset", 3, CGNS_ENUMV(Vertex), CGNS_ENUMV(PointList), 2, pts, &S), CG_OK);
+        ASSERT_EQ(cg_goto(fn, B, "Zone_t", Z, "ZoneSubRegion_t", S, "end"), CG_OK);
+        const int ib[2] = {0, -1};
+        const cgsize_t n = 2;
+        ASSERT_EQ(cg_array_write("Iblank", CGNS_ENUMV(Integer), 1, &n, ib), CG_OK);
+        cg_close(fn);
+    }
+    const Grid g = load(path).grids()[0];
+    EXPECT_EQ(g.kind, GridKind::curvilinear);
+    EXPECT_EQ(g.topology.n_cells(), 11);  // 12 less the one around point (1,1,1)
+    const auto& ib = g.vertex_properties.get<std::int32_t>("iblank");
+    EXPECT_EQ(ib[0], 0);
+    EXPECT_EQ(ib[35], -1);
+    EXPECT_EQ(std::count(ib.begin(), ib.end(), 1), 34);
+}
+
 /// Two curvilinear blocks, the second with IBLANK zeros, with vertex and cell fields.
 Scene blocks_scene() {
     Scene scene;

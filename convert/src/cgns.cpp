@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -175,6 +176,7 @@ public:
             const std::array<Index, 3> dims{static_cast<Index>(size[0]), static_cast<Index>(size[1]),
                                             static_cast<Index>(size[2])};
             std::vector<std::int32_t> iblank = take_iblank(fields);
+            subregion_iblank(size, iblank);
             const std::vector<std::size_t> kept = detail::unblanked_cells(dims, iblank);
             try {
                 m = make_curvilinear_mesh(std::move(name), dims, std::move(positions), std::move(iblank));
@@ -188,6 +190,7 @@ public:
             if (cells.size() != n_cells_declared)
                 f_.fail(where_, "the zone declares " + std::to_string(n_cells_declared) + " cells, its sections hold " +
                                     std::to_string(cells.size()) + " volume elements");
+            note_subregions(0);
             m = detail::make_mesh_data(std::move(name), std::move(positions), std::move(cells));
             detail::attach_fields(m.vertex_properties, m.cell_properties, fields, f_.file());
             if (skipped_) m.attributes["cgns:skipped_boundary_elements"] = static_cast<double>(skipped_);
@@ -319,6 +322,79 @@ private:
             out.push_back(std::move(sol[i]));
         }
         sol = std::move(out);
+    }
+
+    void note_subregions(int read) const {
+        int nsub = 0;
+        f_.check(cg_nsubregs(f_.fn(), B_, Z_, &nsub), where_);
+        if (nsub > read)
+            std::fprintf(stderr, "polyvol: %s: %s: %d ZoneSubRegion nodes not read\n", f_.file().c_str(), where_.c_str(),
+                         nsub - read);
+    }
+
+    /// Overset blanking held in a structured zone's ZoneSubRegions: an "Iblank" array over
+    /// vertices given by a PointRange or PointList overrides `iblank` there (all 1 before).
+    void subregion_iblank(const cgsize_t* size, std::vector<std::int32_t>& iblank) {
+        int nsub = 0, read = 0;
+        f_.check(cg_nsubregs(f_.fn(), B_, Z_, &nsub), where_);
+        const std::size_t ni = static_cast<std::size_t>(size[0]), nj = static_cast<std::size_t>(size[1]),
+                          nk = static_cast<std::size_t>(size[2]);
+        for (int S = 1; S <= nsub; ++S) {
+            char name[33] = {};
+            int dimension = 0, bc_len = 0, gc_len = 0;
+            CGNS_ENUMT(GridLocation_t) loc;
+            CGNS_ENUMT(PointSetType_t) ptset;
+            cgsize_t npnts = 0;
+            f_.check(cg_subreg_info(f_.fn(), B_, Z_, S, name, &dimension, &loc, &ptset, &npnts, &bc_len, &gc_len),
+                     where_ + " ZoneSubRegion " + std::to_string(S));
+            const std::string rw = where_ + " ZoneSubRegion '" + name + "'";
+            if (loc != CGNS_ENUMV(Vertex) || bc_len || gc_len ||
+                (ptset != CGNS_ENUMV(PointRange) && ptset != CGNS_ENUMV(PointList)))
+                continue;
+            std::vector<cgsize_t> pts(static_cast<std::size_t>(npnts) * 3);
+            f_.check(cg_subreg_ptset_read(f_.fn(), B_, Z_, S, pts.data()), rw + " points");
+            std::vector<std::size_t> at;  // vertex index of each region value, in file order
+            auto index = [&](cgsize_t i, cgsize_t j, cgsize_t k) {
+                if (i < 1 || j < 1 || k < 1 || std::size_t(i) > ni || std::size_t(j) > nj || std::size_t(k) > nk)
+                    f_.fail(rw, "point (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) +
+                                    ") is outside the zone");
+                return std::size_t(i - 1) + ni * (std::size_t(j - 1) + nj * std::size_t(k - 1));
+            };
+            if (ptset == CGNS_ENUMV(PointRange)) {
+                if (npnts != 2) f_.fail(rw, "a PointRange of " + std::to_string(npnts) + " points");
+                for (cgsize_t k = pts[2]; k <= pts[5]; ++k)
+                    for (cgsize_t j = pts[1]; j <= pts[4]; ++j)
+                        for (cgsize_t i = pts[0]; i <= pts[3]; ++i) at.push_back(index(i, j, k));
+            } else {
+                for (std::size_t p = 0; p < static_cast<std::size_t>(npnts); ++p)
+                    at.push_back(index(pts[3 * p], pts[3 * p + 1], pts[3 * p + 2]));
+            }
+            f_.check(cg_goto(f_.fn(), B_, "Zone_t", Z_, "ZoneSubRegion_t", S, "end"), rw);
+            int narrays = 0;
+            f_.check(cg_narrays(&narrays), rw);
+            for (int A = 1; A <= narrays; ++A) {
+                char aname[33] = {};
+                CGNS_ENUMT(DataType_t) type;
+                int rank = 0;
+                cgsize_t dims[12] = {};
+                f_.check(cg_array_info(A, aname, &type, &rank, dims), rw + " array " + std::to_string(A));
+                std::string lower = aname;
+                std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+                if (lower != "iblank") continue;
+                std::size_t n = 1;
+                for (int d = 0; d < rank && d < 12; ++d) n *= static_cast<std::size_t>(dims[d]);
+                if (n != at.size())
+                    f_.fail(rw, "array '" + std::string(aname) + "' has " + std::to_string(n) + " values for " +
+                                    std::to_string(at.size()) + " points");
+                std::vector<int> v(n);
+                f_.check(cg_array_read_as(A, CGNS_ENUMV(Integer), v.data()), rw + " array '" + aname + "'");
+                if (iblank.empty()) iblank.assign(ni * nj * nk, 1);
+                for (std::size_t q = 0; q < n; ++q) iblank[at[q]] = v[q];
+                ++read;
+                break;
+            }
+        }
+        note_subregions(read);
     }
 
     /// The vertex field "iblank" of a structured zone, taken out of the fields.
@@ -521,10 +597,6 @@ std::vector<MeshData> read_cgns_meshes(const std::string& path) {
             CGNS_ENUMT(ZoneType_t) type;
             f.check(cg_zone_type(f.fn(), B, Z, &type), zw);
             if (type != CGNS_ENUMV(Structured) && type != CGNS_ENUMV(Unstructured)) f.fail(zw, "zone type is neither Structured nor Unstructured");
-            int nsub = 0;
-            f.check(cg_nsubregs(f.fn(), B, Z, &nsub), zw);
-            if (nsub)
-                std::fprintf(stderr, "polyvol: %s: %s: %d ZoneSubRegion nodes not read\n", path.c_str(), zw.c_str(), nsub);
             int nholes = 0;
             f.check(cg_nholes(f.fn(), B, Z, &nholes), zw);
             if (nholes)

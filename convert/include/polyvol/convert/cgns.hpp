@@ -13,7 +13,9 @@ namespace polyvol {
 /// Reads every 3D zone of every base, one mesh each, named by the zone (by "base/zone" when
 /// the file has several bases).
 /// - Structured zones become curvilinear blocks; a vertex FlowSolution field "Iblank" is
-///   their "iblank" vertex property (0 blanks the cells around a point, as PLOT3D's IBLANK).
+///   their "iblank" vertex property (0 blanks the cells around a point, as PLOT3D's IBLANK);
+///   so is an "Iblank" array of a Vertex ZoneSubRegion (PointRange or PointList), which
+///   overrides it at its points. Other subregions and OversetHoles are noted, not read.
 /// - Unstructured zones: element sections of TETRA_4, PYRA_5, PENTA_6, HEXA_8 (higher-order
 ///   ones by their corners, noted), MIXED and NGON_n + NFACE_n (polyhedra), in element
 ///   number order; 2D and 1D elements (boundary faces, edges) are skipped, noted on stderr
