@@ -29,7 +29,8 @@ std::string cdl_text() {
 }
 
 /// The CDL (after replacing `from` by `to`) compiled to an Exodus file by ncgen.
-std::string compile(const std::string& name, const std::string& from = "", const std::string& to = "") {
+std::string compile(const std::string& name, const std::string& from = "", const std::string& to = "",
+                    const std::string& kind = "classic") {
     std::string cdl = cdl_text();
     if (!from.empty()) {
         const std::size_t at = cdl.find(from);
@@ -39,7 +40,7 @@ std::string compile(const std::string& name, const std::string& from = "", const
     const std::string src = test::write_file(name + ".cdl", cdl);
     const std::string out = test::temp_path(name + ".exo");
     std::filesystem::remove(out);
-    EXPECT_EQ(std::system(("ncgen -o " + out + " " + src).c_str()), 0);
+    EXPECT_EQ(std::system(("ncgen -k " + kind + " -o " + out + " " + src).c_str()), 0);
     return out;
 }
 
@@ -128,6 +129,23 @@ TEST(FormatExodus, TruncatedFileFailsNamingIt) {
         } catch (const Error& e) {
             EXPECT_EQ(e.file(), cut) << e.what();
         }
+    }
+}
+
+TEST(FormatExodus, EveryNetcdfKindReadsTheSameAndACutOneFails) {
+    REQUIRE_NCGEN();
+    for (const char* kind : {"classic", "64-bit-offset", "cdf5", "nc4"}) {
+        SCOPED_TRACE(kind);
+        const std::string path = compile(std::string("four_") + kind, "", "", kind);
+        EXPECT_NO_THROW(check_magic(path, FileFormat::exodus));
+        const std::vector<MeshData> m = read_exodus_meshes(path);
+        ASSERT_EQ(m.size(), 1u);
+        EXPECT_EQ(m[0].cells.size(), 4u);
+        EXPECT_EQ(m[0].vertex_properties.get<double>("temp")[22], 230.0);
+        const auto bytes = read_file_bytes(path);
+        const std::string cut = test::write_file(std::string("four_cut_") + kind + ".exo",
+                                                 std::vector<std::uint8_t>(bytes.begin(), bytes.end() - 40));
+        EXPECT_THROW(read_exodus_meshes(cut), Error);
     }
 }
 
