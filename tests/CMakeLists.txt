@@ -53,6 +53,14 @@ polyvol_add_test(test_format_mesh_data test_format_mesh_data.cpp LIBS ${convert}
 # points): hand-written fixtures in tests/data.
 polyvol_add_test(test_format_set_aside test_format_set_aside.cpp LIBS ${convert})
 target_compile_definitions(test_format_set_aside PRIVATE POLYVOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# CGNS and Exodus II: fixtures from the formats' own tools (cgns-convert, ncgen) and libraries.
+polyvol_add_test(test_format_cgns test_format_cgns.cpp LIBS ${convert} ${CGNS_LIBRARY} CLI)
+polyvol_add_test(test_format_exodus test_format_exodus.cpp LIBS ${convert} CLI)
+foreach(t test_format_cgns test_format_exodus)
+  target_include_directories(${t} SYSTEM PRIVATE ${CGNS_INCLUDE_DIR})
+  target_compile_definitions(${t} PRIVATE POLYVOL_TESTS_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endforeach()
 if(TARGET polyvol-tetgen)
   polyvol_add_test(test_tetgen test_tetgen.cpp LIBS ${convert})
   target_compile_definitions(test_tetgen PRIVATE POLYVOL_TETGEN_HELPER="$<TARGET_FILE:polyvol-tetgen>")

@@ -33,6 +33,8 @@ enum class FileFormat {
     surface,     ///< .obj .ply .stl, and .off with three counts (or not there yet, to write): an opaque surface of the scene
                  ///< (read), a grid's boundary surface (write); through OpenMesh
     openfoam,    ///< a case directory, its system/controlDict or a .foam file (read only)
+    cgns,        ///< .cgns (HDF5 or ADF): every base and zone, structured and unstructured
+    exodus,      ///< .exo .e .ex2 Exodus II (read only; one time step, LoadOptions::time)
 };
 
 /// Lower-case name used by --from, --format and in messages: "plot3d", "vtk", "vtu", ...
