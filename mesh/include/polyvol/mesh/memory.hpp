@@ -45,6 +45,14 @@ inline std::uint64_t resident_bytes() {
     return got == 2 && page > 0 ? static_cast<std::uint64_t>(resident) * static_cast<std::uint64_t>(page) : 0;
 }
 
+/// What the process held when the guard first looked (set_memory_limit or the first check):
+/// the program, its libraries and, under AddressSanitizer, its shadow memory. The guard
+/// counts what is held beyond it.
+inline std::uint64_t resident_at_start() {
+    static const std::uint64_t start = resident_bytes();
+    return start;
+}
+
 /// 80% of physical memory, or no limit when that is unknown.
 inline std::uint64_t default_memory_limit() {
     const std::uint64_t phys = physical_memory_bytes();
@@ -61,6 +69,7 @@ inline std::atomic<std::uint64_t>& memory_limit_storage() {
 /// The budget in bytes (UINT64_MAX: none).
 inline std::uint64_t memory_limit() { return detail::memory_limit_storage().load(std::memory_order_relaxed); }
 inline void set_memory_limit(std::uint64_t bytes) {
+    (void)resident_at_start();
     detail::memory_limit_storage().store(bytes, std::memory_order_relaxed);
 }
 
@@ -84,14 +93,15 @@ inline std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
 }
 
 /// Throws polyvol::Error (naming `file` when given) when `bytes` more than what the process
-/// holds resident now exceeds the budget; `what` says what would not fit, e.g. "the grid
+/// holds resident now beyond resident_at_start() exceeds the budget; `what` says what would not fit, e.g. "the grid
 /// bluntfinxyz (40 x 32 x 32 points)". What is held counts: a second structure built beside
 /// a first must fit beside it. Temporaries the estimates leave out are not bounded (see
 /// BENCHMARKS.md, "--max-memory against measured peaks").
 inline void check_memory(std::uint64_t bytes, const std::string& what, const std::string& file = "") {
     const std::uint64_t limit = memory_limit();
     if (limit == UINT64_MAX) return;
-    const std::uint64_t held = resident_bytes();
+    const std::uint64_t start = resident_at_start(), now = resident_bytes();
+    const std::uint64_t held = now > start ? now - start : 0;
     if (saturating_add(bytes, held) <= limit) return;
     throw Error(what + " would need " + format_bytes(bytes) +
                     (held ? " beside the " + format_bytes(held) + " held" : std::string()) +
