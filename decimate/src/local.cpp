@@ -100,8 +100,6 @@ NeighbourhoodFits fit_neighbourhoods(const Topology& t, std::span<const glm::dve
 
 Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, std::span<const double> values,
                     const LocalOptions& o) {
-    if (!(o.tolerance >= 0.0) || !std::isfinite(o.tolerance))
-        throw Error("local decimation: the tolerance must be a finite number >= 0, got " + std::to_string(o.tolerance));
     return decimate_local(t, positions, values, fit_neighbourhoods(t, positions, values), o);
 }
 
@@ -143,7 +141,15 @@ Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, st
 Mask decimate_linear_relaxed(const Topology& t, std::span<const glm::dvec3> positions, std::span<const double> values,
                              std::span<const double> boundaries, const DecimateOptions& bucket_options,
                              const LocalOptions& options) {
-    return remove_either(t, decimate(t, values, boundaries, bucket_options), decimate_local(t, positions, values, options));
+    return decimate_linear_relaxed(t, positions, values, boundaries, bucket_options,
+                                   fit_neighbourhoods(t, positions, values), options);
+}
+
+Mask decimate_linear_relaxed(const Topology& t, std::span<const glm::dvec3> positions, std::span<const double> values,
+                             std::span<const double> boundaries, const DecimateOptions& bucket_options,
+                             const NeighbourhoodFits& fits, const LocalOptions& options) {
+    return remove_either(t, decimate(t, values, boundaries, bucket_options),
+                         decimate_local(t, positions, values, fits, options));
 }
 
 Mask remove_either(const Topology& t, Mask a, const Mask& b) {

@@ -176,10 +176,12 @@ std::vector<Mask> PreparedDecimation::local(double tolerance, std::span<const De
 
 std::vector<Mask> PreparedDecimation::linear_relaxed(std::span<const double> boundaries, double tolerance,
                                                      std::span<const DecimateOptions> options) {
-    std::vector<Mask> fitted = local(tolerance, options);
-    std::vector<Mask> masks = rule(boundaries, options);
-    for (std::size_t g = 0; g < masks.size(); ++g)
-        masks[g] = remove_either(grids_[g].grid->topology, std::move(masks[g]), fitted[g]);
+    const auto& f = fits();
+    std::vector<Mask> masks;
+    for (std::size_t g = 0; g < grids_.size(); ++g)
+        masks.push_back(decimate_linear_relaxed(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values,
+                                                boundaries, options[g], f[g],
+                                                local_options(options[g], histogram_, tolerance)));
     return masks;
 }
 
@@ -196,13 +198,13 @@ Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> t
         const Strategy s = parse_strategy(r.strategy);
         if (r.target) {
             // A target search evaluates many boundary sets: with linear, threshold the fits once.
-            std::vector<Mask> fits;
-            if (r.linear) fits = local(*r.linear, options);
+            std::vector<Mask> fitted;
+            if (r.linear) fitted = local(*r.linear, options);
             auto decimation_of = [&](std::span<const double> b) {
-                if (fits.empty()) return decimation(rule_of(b));
+                if (fitted.empty()) return decimation(rule_of(b));
                 std::vector<Mask> masks = rule(b, options);
                 for (std::size_t g = 0; g < masks.size(); ++g)
-                    masks[g] = remove_either(grids_[g].grid->topology, std::move(masks[g]), fits[g]);
+                    masks[g] = remove_either(grids_[g].grid->topology, std::move(masks[g]), fitted[g]);
                 return decimation(masks);
             };
             const auto t0 = std::chrono::steady_clock::now();

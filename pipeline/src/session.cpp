@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // A session: one scene and field, its prepared decimation, its renderer and its metric,
 // each built on first use and kept.
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "polyvol/pipeline.hpp"

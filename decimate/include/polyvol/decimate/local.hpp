@@ -63,6 +63,11 @@ Mask decimate_local(const Topology& topology, std::span<const glm::dvec3> positi
 Mask decimate_linear_relaxed(const Topology& topology, std::span<const glm::dvec3> positions,
                              std::span<const double> values, std::span<const double> boundaries,
                              const DecimateOptions& bucket_options, const LocalOptions& options);
+/// The same over fits made before (a session fits once per field).
+Mask decimate_linear_relaxed(const Topology& topology, std::span<const glm::dvec3> positions,
+                             std::span<const double> values, std::span<const double> boundaries,
+                             const DecimateOptions& bucket_options, const NeighbourhoodFits& fits,
+                             const LocalOptions& options);
 
 /// Two masks of one grid united by their removals: a vertex stays only when both keep it;
 /// faces follow the face rule. The plane fits do not depend on the boundaries, so a search
