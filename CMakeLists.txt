@@ -43,6 +43,10 @@ if(POLYVOL_BUILD_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Found once here so that every module (mesh/ builds faces in parallel, decimate/, render/,
+# convert/) and every program linking their static libraries sees the same TBB targets.
+find_package(TBB REQUIRED)
+
 add_subdirectory(mesh)
 add_subdirectory(convert)
 add_subdirectory(render)

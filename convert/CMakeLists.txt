@@ -18,7 +18,6 @@ target_sources(polyvol_convert PRIVATE
   src/fields.cpp
   src/set_aside.cpp
   src/vtk_legacy.cpp)
-find_package(TBB REQUIRED)
 # libdeflate compresses and inflates VTK XML's zlib blocks (several times zlib's speed; the
 # same zlib streams). Debian: libdeflate-dev.
 find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h)

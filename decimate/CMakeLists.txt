@@ -1,11 +1,5 @@
 # SPDX-License-Identifier: MIT
 # Histograms, bucket strategies and decimation masks (paper sections 3.1 and 3.2).
-find_package(TBB REQUIRED)
-# Static library: its users link TBB too, from other directories.
-get_target_property(polyvol_tbb_global TBB::tbb IMPORTED_GLOBAL)
-if(NOT polyvol_tbb_global)
-  set_target_properties(TBB::tbb PROPERTIES IMPORTED_GLOBAL TRUE)
-endif()
 add_library(polyvol_decimate
   src/histogram.cpp
   src/buckets.cpp

@@ -1,5 +1,4 @@
 # SPDX-License-Identifier: MIT
-find_package(TBB REQUIRED)
 
 add_library(polyvol_render
   src/image_io.cpp

@@ -28,6 +28,7 @@ set(convert polyvol::mesh polyvol::convert)
 
 # The mesh kernel.
 polyvol_add_test(test_mesh_topology test_mesh_topology.cpp LIBS ${mesh})
+polyvol_add_test(test_mesh_topology_parallel test_mesh_topology_parallel.cpp LIBS ${mesh} TBB::tbb)
 polyvol_add_test(test_mesh_properties test_mesh_properties.cpp LIBS ${mesh})
 polyvol_add_test(test_curvilinear test_curvilinear.cpp LIBS ${mesh})
 polyvol_add_test(test_stress_mesh test_stress_mesh.cpp LIBS ${mesh})

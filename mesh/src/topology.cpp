@@ -4,7 +4,12 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "polyvol/mesh/error.hpp"
 #include "polyvol/mesh/huge_pages.hpp"
@@ -17,26 +22,36 @@ namespace {
 
 std::string list_vertices(std::span<const Index> v) {
     std::string s = "(";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? " " : "") + std::to_string(v[i]);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i) s += ' ';
+        s += std::to_string(v[i]);
+    }
     return s + ")";
 }
 
-/// Walks the local faces of every cell in order, giving each one's vertex list.
+/// Where a run of cells starts: its first cell, its first cell-face slot, and (for
+/// polyhedra) how many polyhedra and polyhedron face rows come before it.
+struct WalkStart {
+    std::size_t cell = 0, slot = 0, poly = 0, poly_row = 0;
+};
+
+/// Walks the local faces of cells in order, giving each one's vertex list.
 /// The running number of a cell face is its slot in the cell-half-face array.
 class CellFaceWalker {
 public:
     explicit CellFaceWalker(const CellArrays& cells) : cells_(cells) {}
 
-    /// Calls fn(cell, local_face, vertices) for every face of every cell.
+    /// Calls fn(slot, cell, local_face, vertices) for every face of the cells
+    /// [start.cell, cell_end).
     template <class Fn>
-    void for_each(Fn&& fn) const {
-        std::size_t poly = 0, poly_row = 0;
+    void for_range(WalkStart start, std::size_t cell_end, Fn&& fn) const {
+        std::size_t poly = start.poly, poly_row = start.poly_row, slot = start.slot;
         Index buf[4];
-        for (std::size_t c = 0; c < cells_.size(); ++c) {
+        for (std::size_t c = start.cell; c < cell_end; ++c) {
             const CellType t = cells_.type[c];
             if (t == CellType::polyhedron) {
                 const Index nf = cells_.polyhedron_face_count[poly++];
-                for (Index lf = 0; lf < nf; ++lf) fn(c, lf, cells_.polyhedron_faces[poly_row++]);
+                for (Index lf = 0; lf < nf; ++lf) fn(slot++, c, lf, cells_.polyhedron_faces[poly_row++]);
                 continue;
             }
             const CellDescriptor& d = descriptor(t);
@@ -44,9 +59,13 @@ public:
             for (int lf = 0; lf < d.n_faces; ++lf) {
                 const int n = d.face_size[lf];
                 for (int k = 0; k < n; ++k) buf[k] = cv[d.faces[lf][k]];
-                fn(c, static_cast<Index>(lf), std::span<const Index>(buf, n));
+                fn(slot++, c, static_cast<Index>(lf), std::span<const Index>(buf, n));
             }
         }
+    }
+    template <class Fn>
+    void for_each(Fn&& fn) const {
+        for_range(WalkStart{}, cells_.size(), std::forward<Fn>(fn));
     }
 
 private:
@@ -54,8 +73,10 @@ private:
 };
 
 /// A cell face keyed for matching: its smallest vertex picks the bucket, the next three
-/// smallest (invalid_index for a triangle's third) are compared within it.
+/// smallest (invalid_index for a triangle's third) are compared within it (operator< and
+/// same_key compare records of one bucket).
 struct FaceRecord {
+    Index min;
     Index rest[3];
     Index slot;  // running number of the cell face
 };
@@ -72,7 +93,7 @@ bool same_key(const FaceRecord& a, const FaceRecord& b) {
 
 Index min_vertex(std::span<const Index> v) { return *std::min_element(v.begin(), v.end()); }
 
-void sorted_rest(std::span<const Index> v, Index out[3]) {
+void sorted_key(std::span<const Index> v, Index& min, Index out[3]) {
     // A sorting network: branch-free min/max instead of a general sort of 3 or 4 values.
     auto order = [](Index& a, Index& b) {
         const Index lo = std::min(a, b), hi = std::max(a, b);
@@ -84,6 +105,7 @@ void sorted_rest(std::span<const Index> v, Index out[3]) {
     order(s[0], s[2]);
     order(s[1], s[3]);
     order(s[1], s[2]);
+    min = s[0];
     out[0] = s[1];
     out[1] = s[2];
     out[2] = v.size() == 4 ? s[3] : invalid_index;
@@ -182,68 +204,104 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
     t.n_vertices_ = n_vertices;
     const CellFaceWalker walker(cells);
 
+    // The cells are walked in chunks, in parallel; a few per thread balance the load
+    // without making the chunk x part count table large.
+    const std::size_t n_cells = cells.size();
+    const std::size_t n_chunks = std::clamp<std::size_t>(
+        n_cells / 16384, 1, 8 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
+    const std::size_t cells_per_chunk = std::max<std::size_t>(1, (n_cells + n_chunks - 1) / n_chunks);
+    std::vector<WalkStart> chunk_start(n_chunks + 1);
+
     // Cell-half-face slots: one per local face, rows aligned with the cells.
     std::vector<Index> slot_offsets;  // filled only when cells differ in face count
     std::size_t n_slots = 0;
     {
         bool uniform = true;
         std::size_t first = 0;
-        std::vector<Index> offsets(cells.size() + 1, 0);
-        std::size_t poly = 0;
-        for (std::size_t c = 0; c < cells.size(); ++c) {
+        std::vector<Index> offsets(n_cells + 1, 0);
+        std::size_t poly = 0, poly_row = 0;
+        for (std::size_t c = 0; c < n_cells; ++c) {
+            if (c % cells_per_chunk == 0) chunk_start[c / cells_per_chunk] = {c, n_slots, poly, poly_row};
             const CellType ty = cells.type[c];
-            const std::size_t nf = ty == CellType::polyhedron ? cells.polyhedron_face_count[poly++]
-                                                              : descriptor(ty).n_faces;
+            std::size_t nf = descriptor(ty).n_faces;
+            if (ty == CellType::polyhedron) nf = cells.polyhedron_face_count[poly++], poly_row += nf;
             if (c == 0) first = nf;
             uniform = uniform && nf == first;
             n_slots += nf;
             offsets[c + 1] = static_cast<Index>(n_slots);
         }
+        for (std::size_t k = (n_cells + cells_per_chunk - 1) / cells_per_chunk; k <= n_chunks; ++k)
+            chunk_start[k] = {n_cells, n_slots, poly, poly_row};
         if (!uniform) slot_offsets = std::move(offsets);
         if (n_slots >= invalid_index / 2)
             throw Error("mesh too large: " + std::to_string(n_slots) + " cell faces");
         // Per cell face: its bucket record, its half-face slot, about half a face (four
-        // vertex indices, two half-face cells, an offset); per vertex a bucket start and a flag.
+        // vertex indices, two half-face cells, an offset); per vertex a flag.
         const std::uint64_t estimate = saturating_add(saturating_mul(n_slots, sizeof(FaceRecord) + 4 * sizeof(Index)),
-                                                      saturating_mul(n_vertices, sizeof(Index) + 1));
-        check_memory(estimate, "the faces of " + std::to_string(cells.size()) + " cells over " +
+                                                      saturating_mul(n_vertices, 1));
+        check_memory(estimate, "the faces of " + std::to_string(n_cells) + " cells over " +
                                    std::to_string(n_vertices) + " vertices");
     }
 
-    // Bucket the cell faces of up to four vertices by smallest vertex (a counting sort);
-    // larger polygons, which only polyhedra have, are matched by their full vertex set.
-    std::vector<Index> bucket_begin(std::size_t(n_vertices) + 1, 0);
-    std::vector<Index> large_slots;
-    std::size_t slot = 0;
-    walker.for_each([&](std::size_t, Index, std::span<const Index> fv) {
-        if (fv.size() <= 4) ++bucket_begin[min_vertex(fv) + 1];
-        else large_slots.push_back(static_cast<Index>(slot));
-        ++slot;
+    // Cell faces of up to four vertices are matched by their smallest vertex: a counting
+    // sort into parts of 1024 consecutive vertices (each chunk counts and writes its own
+    // records, so no two threads touch one counter), then within each part, in parallel,
+    // by vertex. Larger polygons, which only polyhedra have, are matched by their full
+    // vertex set. The result is the serial order: by smallest vertex, the other three, slot.
+    constexpr int part_shift = 10;
+    const std::size_t n_parts = (std::size_t(n_vertices) >> part_shift) + 1;
+    std::vector<Index> chunk_part(n_chunks * n_parts, 0);  // counts, then write positions
+    std::vector<std::vector<Index>> chunk_large(n_chunks);
+    tbb::parallel_for(std::size_t(0), n_chunks, [&](std::size_t k) {
+        Index* count = chunk_part.data() + k * n_parts;
+        walker.for_range(chunk_start[k], chunk_start[k + 1].cell,
+                         [&](std::size_t slot, std::size_t, Index, std::span<const Index> fv) {
+                             if (fv.size() <= 4) ++count[min_vertex(fv) >> part_shift];
+                             else chunk_large[k].push_back(static_cast<Index>(slot));
+                         });
     });
-    for (std::size_t v = 0; v < n_vertices; ++v) bucket_begin[v + 1] += bucket_begin[v];
-    // Left uninitialised: every record is written by the fill pass below.
-    std::unique_ptr<FaceRecord[]> records(new FaceRecord[bucket_begin[n_vertices]]);
-    advise_huge_pages(records.get(), bucket_begin[n_vertices] * sizeof(FaceRecord));
+    std::vector<Index> part_begin(n_parts + 1, 0);
     {
-        std::vector<Index> fill(bucket_begin.begin(), bucket_begin.end() - 1);
-        slot = 0;
-        walker.for_each([&](std::size_t, Index, std::span<const Index> fv) {
-            if (fv.size() <= 4) {
-                FaceRecord& r = records[fill[min_vertex(fv)]++];
-                sorted_rest(fv, r.rest);
-                r.slot = static_cast<Index>(slot);
+        Index running = 0;
+        for (std::size_t p = 0; p < n_parts; ++p) {
+            part_begin[p] = running;
+            for (std::size_t k = 0; k < n_chunks; ++k) {
+                const Index n = chunk_part[k * n_parts + p];
+                chunk_part[k * n_parts + p] = running;
+                running += n;
             }
-            ++slot;
-        });
+        }
+        part_begin[n_parts] = running;
     }
+    const std::size_t n_small = part_begin[n_parts];
+    // Left uninitialised: every record is written by the fill pass below.
+    std::unique_ptr<FaceRecord[]> records(new FaceRecord[n_small]);
+    advise_huge_pages(records.get(), n_small * sizeof(FaceRecord));
+    tbb::parallel_for(std::size_t(0), n_chunks, [&](std::size_t k) {
+        Index* fill = chunk_part.data() + k * n_parts;
+        walker.for_range(chunk_start[k], chunk_start[k + 1].cell,
+                         [&](std::size_t slot, std::size_t, Index, std::span<const Index> fv) {
+                             if (fv.size() > 4) return;
+                             Index min;
+                             Index rest[3];
+                             sorted_key(fv, min, rest);
+                             FaceRecord& r = records[fill[min >> part_shift]++];
+                             r.min = min, r.rest[0] = rest[0], r.rest[1] = rest[1], r.rest[2] = rest[2];
+                             r.slot = static_cast<Index>(slot);
+                         });
+    });
+    std::vector<Index>().swap(chunk_part);
+    std::vector<Index> large_slots;
+    for (const auto& l : chunk_large) large_slots.insert(large_slots.end(), l.begin(), l.end());
+    std::vector<std::vector<Index>>().swap(chunk_large);
 
     // Slot -> (cell, local face): arithmetic when every cell has the same face count,
     // through a slot -> cell array otherwise.
-    const std::size_t slots_per_cell = slot_offsets.empty() && cells.size() ? n_slots / cells.size() : 0;
+    const std::size_t slots_per_cell = slot_offsets.empty() && n_cells ? n_slots / n_cells : 0;
     std::vector<Index> slot_cell;
     if (!slot_offsets.empty()) {
         slot_cell.resize(n_slots);
-        for (std::size_t c = 0; c < cells.size(); ++c)
+        for (std::size_t c = 0; c < n_cells; ++c)
             std::fill(slot_cell.begin() + slot_offsets[c], slot_cell.begin() + slot_offsets[c + 1], Index(c));
     }
     auto cell_of_slot = [&](Index s) -> Index {
@@ -253,11 +311,9 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
     std::vector<Index> poly_row_of_slot;
     if (!cells.polyhedron_faces.empty()) {
         poly_row_of_slot.assign(n_slots, invalid_index);
-        slot = 0;
         Index row = 0;
-        walker.for_each([&](std::size_t c, Index, std::span<const Index>) {
+        walker.for_each([&](std::size_t slot, std::size_t c, Index, std::span<const Index>) {
             if (cells.type[c] == CellType::polyhedron) poly_row_of_slot[slot] = row++;
-            ++slot;
         });
     }
     auto slot_vertices = [&](Index s, Index* scratch) -> std::span<const Index> {
@@ -278,37 +334,80 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
                      " cells (" + who + "); a face has at most two");
     };
 
-    // Sort each bucket and count faces first, so the face arrays are allocated once, exactly.
-    std::size_t n_faces = 0, n_face_values = 0;
-    std::size_t face_size0 = 0;
-    bool faces_uniform = true;
-    auto count_face = [&](std::size_t size) {
-        if (n_faces == 0) face_size0 = size;
-        faces_uniform = faces_uniform && size == face_size0;
-        ++n_faces;
-        n_face_values += size;
+    // Per part: sort by vertex, then each vertex's bucket (as the serial build did), and
+    // count the faces, so the face arrays are allocated once, exactly. A part keeps its
+    // first error; the lowest part's is thrown, which is the one a serial walk meets first.
+    struct PartCount {
+        Index faces = 0, values = 0, triangles = 0, quads = 0;
+        std::optional<Error> error;
     };
-    for (std::size_t v = 0; v < n_vertices; ++v) {
-        FaceRecord* b = records.get() + bucket_begin[v];
-        FaceRecord* e = records.get() + bucket_begin[v + 1];
-        if (e - b <= 16) {  // buckets are small: insertion sort beats std::sort here
-            for (FaceRecord* i = b + 1; i < e; ++i)
-                for (FaceRecord* j = i; j > b && *j < *(j - 1); --j) std::swap(*j, *(j - 1));
-        } else {
-            std::sort(b, e);
+    std::vector<PartCount> part_count(n_parts);
+    tbb::enumerable_thread_specific<std::vector<FaceRecord>> sort_scratch;
+    tbb::parallel_for(std::size_t(0), n_parts, [&](std::size_t p) {
+        FaceRecord* const b = records.get() + part_begin[p];
+        const std::size_t n = part_begin[p + 1] - part_begin[p];
+        if (n == 0) return;
+        const Index first_vertex = static_cast<Index>(p << part_shift);
+        Index bucket[(1 << part_shift) + 1] = {};
+        for (std::size_t i = 0; i < n; ++i) ++bucket[b[i].min - first_vertex + 1];
+        for (int v = 0; v < (1 << part_shift); ++v) bucket[v + 1] += bucket[v];
+        std::vector<FaceRecord>& sorted = sort_scratch.local();
+        sorted.resize(n);
+        {
+            Index fill[1 << part_shift];
+            std::copy(bucket, bucket + (1 << part_shift), fill);
+            for (std::size_t i = 0; i < n; ++i) sorted[fill[b[i].min - first_vertex]++] = b[i];
         }
-        for (FaceRecord* r = b; r < e;) {
+        for (int v = 0; v < (1 << part_shift); ++v) {
+            FaceRecord* vb = sorted.data() + bucket[v];
+            FaceRecord* ve = sorted.data() + bucket[v + 1];
+            if (ve - vb <= 16) {  // buckets are small: insertion sort beats std::sort here
+                for (FaceRecord* i = vb + 1; i < ve; ++i)
+                    for (FaceRecord* j = i; j > vb && *j < *(j - 1); --j) std::swap(*j, *(j - 1));
+            } else {
+                std::sort(vb, ve);
+            }
+        }
+        std::copy(sorted.begin(), sorted.end(), b);
+        PartCount& pc = part_count[p];
+        for (FaceRecord *r = b, *e = b + n; r < e;) {
             FaceRecord* run = r + 1;
-            while (run < e && same_key(*run, *r)) ++run;
+            while (run < e && run->min == r->min && same_key(*run, *r)) ++run;
             if (run - r > 2) {
                 std::vector<Index> slots;
                 for (FaceRecord* q = r; q < run; ++q) slots.push_back(q->slot);
-                throw shared_by_three(slots);
+                pc.error = shared_by_three(slots);
+                return;
             }
-            count_face(r->rest[2] == invalid_index ? 3 : 4);
+            ++pc.faces;
+            if (r->rest[2] == invalid_index) ++pc.triangles, pc.values += 3;
+            else ++pc.quads, pc.values += 4;
             r = run;
         }
+    });
+    for (const PartCount& pc : part_count)
+        if (pc.error) throw *pc.error;
+
+    // Face numbers and value positions of each part; one face size throughout keeps the
+    // face array uniform.
+    std::size_t n_faces = 0, n_face_values = 0;
+    std::size_t face_size0 = 0;
+    bool faces_uniform = true;
+    auto see_size = [&](std::size_t size) {
+        if (face_size0 == 0) face_size0 = size;
+        faces_uniform = faces_uniform && size == face_size0;
+    };
+    std::vector<Index> part_face(n_parts + 1), part_value(n_parts + 1);
+    for (std::size_t p = 0; p < n_parts; ++p) {
+        part_face[p] = static_cast<Index>(n_faces);
+        part_value[p] = static_cast<Index>(n_face_values);
+        if (part_count[p].triangles) see_size(3);
+        if (part_count[p].quads) see_size(4);
+        n_faces += part_count[p].faces;
+        n_face_values += part_count[p].values;
     }
+    part_face[n_parts] = static_cast<Index>(n_faces);
+    part_value[n_parts] = static_cast<Index>(n_face_values);
     std::map<std::vector<Index>, std::vector<Index>> large_by_set;
     for (Index s : large_slots) {
         auto fv = cells.polyhedron_faces[poly_row_of_slot[s]];
@@ -318,20 +417,27 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
     }
     for (const auto& [key, slots] : large_by_set) {
         if (slots.size() > 2) throw shared_by_three(slots);
-        count_face(key.size());
+        see_size(key.size());
+        ++n_faces;
+        n_face_values += key.size();
     }
+    if (n_face_values >= invalid_index)
+        throw Error("mesh too large: " + std::to_string(n_face_values) + " face vertex indices");
 
-    std::vector<Index> slot_halfface;  // every slot is written by emit_face
+    std::vector<Index> slot_halfface;  // every slot is written below
     reserve_huge(slot_halfface, n_slots);
     slot_halfface.resize(n_slots);
     std::vector<Index> face_values;
     std::vector<Index> face_offsets;
     reserve_huge(face_values, n_face_values);
-    if (!faces_uniform) face_offsets.reserve(n_faces + 1), face_offsets.push_back(0);
+    face_values.resize(n_face_values);
+    if (!faces_uniform) face_offsets.resize(n_faces + 1), face_offsets[0] = 0;
     reserve_huge(t.halfface_cell_, 2 * n_faces);
+    t.halfface_cell_.resize(2 * n_faces);
 
-    auto emit_face = [&](Index s0, Index s1) {
-        const Index f = static_cast<Index>(t.halfface_cell_.size() / 2);
+    // Writes face f (at value position at) from slot s0, with s1 on its other side or
+    // none; returns the error of two cells that do not use it in opposite orientations.
+    auto emit_face = [&](Index f, Index at, Index s0, Index s1) -> std::optional<Error> {
         Index buf0[4], buf1[4];
         const auto fv = slot_vertices(s0, buf0);
         if (s1 != invalid_index) {
@@ -341,42 +447,55 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
                 const std::string what =
                     o == 1 ? " use it with the same orientation: one of them is inverted or listed twice"
                            : " list its vertices in different cyclic orders";
-                throw Error("face " + list_vertices(fv) + ": cells " + std::to_string(cell_of_slot(s0)) +
-                            " and " + std::to_string(cell_of_slot(s1)) + what);
+                return Error("face " + list_vertices(fv) + ": cells " + std::to_string(cell_of_slot(s0)) +
+                             " and " + std::to_string(cell_of_slot(s1)) + what);
             }
         }
-        for (Index v : fv) face_values.push_back(v);
-        if (!faces_uniform) face_offsets.push_back(static_cast<Index>(face_values.size()));
+        std::copy(fv.begin(), fv.end(), face_values.begin() + at);
+        if (!faces_uniform) face_offsets[f + 1] = at + static_cast<Index>(fv.size());
         slot_halfface[s0] = 2 * f;
-        t.halfface_cell_.push_back(cell_of_slot(s0));
+        t.halfface_cell_[2 * f] = cell_of_slot(s0);
         if (s1 != invalid_index) {
             slot_halfface[s1] = 2 * f + 1;
-            t.halfface_cell_.push_back(cell_of_slot(s1));
+            t.halfface_cell_[2 * f + 1] = cell_of_slot(s1);
         } else {
-            t.halfface_cell_.push_back(invalid_index);
-            ++t.n_boundary_faces_;
+            t.halfface_cell_[2 * f + 1] = invalid_index;
         }
+        return std::nullopt;
     };
-    for (std::size_t v = 0; v < n_vertices; ++v) {
-        const FaceRecord* b = records.get() + bucket_begin[v];
-        const FaceRecord* e = records.get() + bucket_begin[v + 1];
-        for (const FaceRecord* r = b; r < e;) {
-            const bool pair = r + 1 < e && same_key(r[1], *r);
-            emit_face(r->slot, pair ? r[1].slot : invalid_index);
+    tbb::parallel_for(std::size_t(0), n_parts, [&](std::size_t p) {
+        const FaceRecord* r = records.get() + part_begin[p];
+        const FaceRecord* const e = records.get() + part_begin[p + 1];
+        Index f = part_face[p], at = part_value[p];
+        while (r < e) {
+            const bool pair = r + 1 < e && r[1].min == r->min && same_key(r[1], *r);
+            if (auto error = emit_face(f, at, r->slot, pair ? r[1].slot : invalid_index)) {
+                part_count[p].error = std::move(error);
+                return;
+            }
+            at += r->rest[2] == invalid_index ? 3 : 4;
+            ++f;
             r += pair ? 2 : 1;
         }
+    });
+    for (const PartCount& pc : part_count)
+        if (pc.error) throw *pc.error;
+    {
+        Index f = part_face[n_parts], at = part_value[n_parts];
+        for (const auto& [key, slots] : large_by_set) {
+            if (auto error = emit_face(f, at, slots[0], slots.size() == 2 ? slots[1] : invalid_index)) throw *error;
+            ++f;
+            at += static_cast<Index>(key.size());
+        }
     }
-    for (const auto& [key, slots] : large_by_set)
-        emit_face(slots[0], slots.size() == 2 ? slots[1] : invalid_index);
     records.reset();  // free the scratch before the outputs are moved in
-    std::vector<Index>().swap(bucket_begin);
+    for (std::size_t f = 0; f < n_faces; ++f) t.n_boundary_faces_ += t.halfface_cell_[2 * f + 1] == invalid_index;
 
     t.face_vertices_ = faces_uniform ? RaggedArray::uniform(face_size0, std::move(face_values))
                                      : RaggedArray::from_offsets(std::move(face_offsets),
                                                                  std::move(face_values));
     t.cell_halffaces_ = slot_offsets.empty()
-                            ? RaggedArray::uniform(cells.size() ? n_slots / cells.size() : 0,
-                                                   std::move(slot_halfface))
+                            ? RaggedArray::uniform(n_cells ? n_slots / n_cells : 0, std::move(slot_halfface))
                             : RaggedArray::from_offsets(std::move(slot_offsets), std::move(slot_halfface));
 
     t.vertex_exterior_.assign(n_vertices, 0);
