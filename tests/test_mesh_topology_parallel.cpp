@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -203,6 +204,40 @@ TEST(TopologyParallel, EqualsASerialMatcherInEveryThreadCount) {
             ASSERT_EQ(std::vector<Index>(h.begin(), h.end()), e.cell_halffaces[c]) << "cell " << c;
         }
     }
+}
+
+TEST(TopologyParallel, VertexNeighboursAreThoseOfASetPerVertex) {
+    const TestMesh m = mixed_block(22);
+    std::vector<std::set<Index>> expected(m.points.size());
+    for (std::size_t c = 0; c < m.cells.size(); ++c) {
+        const auto cv = m.cells.vertices[c];
+        for (Index a : cv)
+            for (Index b : cv)
+                if (a != b) expected[a].insert(b);
+    }
+    for (int threads : {1, 2, 4}) {
+        SCOPED_TRACE("threads " + std::to_string(threads));
+        Topology t = build_in_threads(threads, m);
+        tbb::task_arena arena(threads);
+        arena.execute([&] { t.build_vertex_neighbours(); });
+        ASSERT_TRUE(t.has_vertex_neighbours());
+        for (Index v = 0; v < m.points.size(); ++v) {
+            const auto n = t.vertex_neighbours(VertexHandle(v));
+            ASSERT_EQ(std::vector<Index>(n.begin(), n.end()), std::vector<Index>(expected[v].begin(), expected[v].end()))
+                << "vertex " << v;
+        }
+    }
+    // A vertex of no cell has no neighbours; no vertices, no lists.
+    TestMesh lone;
+    lone.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {9, 9, 9}};
+    lone.cells.add(CellType::tetrahedron, {0, 1, 2, 3});
+    Topology t = Topology::from_cells(5, lone.cells);
+    t.build_vertex_neighbours();
+    EXPECT_EQ(t.vertex_neighbours(VertexHandle(4)).size(), 0u);
+    EXPECT_EQ(t.vertex_neighbours(VertexHandle(0)).size(), 3u);
+    Topology none = Topology::from_cells(0, CellArrays{});
+    none.build_vertex_neighbours();
+    EXPECT_TRUE(none.has_vertex_neighbours());
 }
 
 TEST(TopologyParallel, TheFirstErrorInVertexOrderIsNamed) {

@@ -509,37 +509,107 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
 void Topology::build_vertex_neighbours() {
     if (has_vertex_neighbours()) return;
     const std::size_t nv = n_vertices_;
-    // vertex -> cells, as CSR by counting sort
-    std::vector<Index> vc_begin(nv + 1, 0);
-    const auto& cv_values = cells_.vertices.values();
-    for (Index v : cv_values) ++vc_begin[v + 1];
-    for (std::size_t v = 0; v < nv; ++v) vc_begin[v + 1] += vc_begin[v];
-    std::vector<Index> vc;
-    reserve_huge(vc, vc_begin[nv]);
-    vc.resize(vc_begin[nv]);
+    const std::size_t n_cells = cells_.size();
+    // In parallel, as from_cells does: chunks of cells list each cell once in every part
+    // of 1024 vertices it touches (in cell order); each part then finds its vertices' cells
+    // (vertex -> cells, CSR) and gathers their neighbours, with a stamp per vertex
+    // instead of sorting every gathered list. The result is the serial one.
+    constexpr int part_shift = 10;
+    constexpr Index part_size = Index(1) << part_shift;
+    const std::size_t n_parts = (nv >> part_shift) + 1;
+    const std::size_t n_chunks = std::clamp<std::size_t>(
+        n_cells / 16384, 1, 8 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
+    const std::size_t cells_per_chunk = std::max<std::size_t>(1, (n_cells + n_chunks - 1) / n_chunks);
+    auto for_cell_parts = [&](std::size_t k, auto&& fn) {  // fn(cell, part), each pair once
+        const std::size_t end = std::min(n_cells, (k + 1) * cells_per_chunk);
+        for (std::size_t c = k * cells_per_chunk; c < end; ++c) {
+            const auto cv = cells_.vertices[c];
+            for (std::size_t i = 0; i < cv.size(); ++i) {
+                const Index p = cv[i] >> part_shift;
+                bool first = true;
+                for (std::size_t j = 0; j < i && first; ++j) first = (cv[j] >> part_shift) != p;
+                if (first) fn(static_cast<Index>(c), p);
+            }
+        }
+    };
+    std::vector<Index> chunk_part(n_chunks * n_parts, 0);  // counts, then write positions
+    tbb::parallel_for(std::size_t(0), n_chunks, [&](std::size_t k) {
+        Index* count = chunk_part.data() + k * n_parts;
+        for_cell_parts(k, [&](Index, Index p) { ++count[p]; });
+    });
+    std::vector<Index> part_begin(n_parts + 1, 0);
     {
-        std::vector<Index> fill(vc_begin.begin(), vc_begin.end() - 1);
-        for (Index c = 0; c < n_cells(); ++c)
-            for (Index v : cells_.vertices[c]) vc[fill[v]++] = c;
+        Index running = 0;
+        for (std::size_t p = 0; p < n_parts; ++p) {
+            part_begin[p] = running;
+            for (std::size_t k = 0; k < n_chunks; ++k) {
+                const Index n = chunk_part[k * n_parts + p];
+                chunk_part[k * n_parts + p] = running;
+                running += n;
+            }
+        }
+        part_begin[n_parts] = running;
     }
-    // Gather with a stamp per vertex instead of sorting every gathered list.
-    std::vector<Index> stamp(nv, invalid_index);
+    std::vector<Index> part_cells;  // every entry is written below
+    reserve_huge(part_cells, part_begin[n_parts]);
+    part_cells.resize(part_begin[n_parts]);
+    tbb::parallel_for(std::size_t(0), n_chunks, [&](std::size_t k) {
+        Index* fill = chunk_part.data() + k * n_parts;
+        for_cell_parts(k, [&](Index c, Index p) { part_cells[fill[p]++] = c; });
+    });
+    std::vector<Index>().swap(chunk_part);
+
+    // Per part: its vertices' cells (ascending), then each vertex's neighbours, into a
+    // list of the part's own; the lists are joined once their sizes are known.
+    std::vector<std::vector<Index>> part_neighbours(n_parts);
     neighbour_offsets_.assign(nv + 1, 0);
+    tbb::enumerable_thread_specific<std::vector<Index>> stamps([nv] { return std::vector<Index>(nv, invalid_index); });
+    tbb::parallel_for(std::size_t(0), n_parts, [&](std::size_t p) {
+        const Index first_vertex = static_cast<Index>(p << part_shift);
+        const Index n_here = static_cast<Index>(std::min<std::size_t>(part_size, nv - std::min<std::size_t>(nv, first_vertex)));
+        if (n_here == 0) return;
+        const std::span<const Index> cells_here(part_cells.data() + part_begin[p], part_begin[p + 1] - part_begin[p]);
+        std::vector<Index> begin(n_here + 1, 0);
+        for (Index c : cells_here)
+            for (Index v : cells_.vertices[c])
+                if (v - first_vertex < n_here) ++begin[v - first_vertex + 1];
+        for (Index v = 0; v < n_here; ++v) begin[v + 1] += begin[v];
+        std::vector<Index> vc(begin[n_here]);
+        {
+            std::vector<Index> fill(begin.begin(), begin.end() - 1);
+            for (Index c : cells_here)
+                for (Index v : cells_.vertices[c])
+                    if (v - first_vertex < n_here) vc[fill[v - first_vertex]++] = c;
+        }
+        std::vector<Index>& stamp = stamps.local();
+        std::vector<Index>& out = part_neighbours[p];
+        out.reserve(vc.size() * 3 / 2);
+        for (Index local = 0; local < n_here; ++local) {
+            const Index v = first_vertex + local;
+            const std::size_t list_begin = out.size();
+            stamp[v] = v;
+            for (Index k = begin[local]; k < begin[local + 1]; ++k)
+                for (Index u : cells_.vertices[vc[k]])
+                    if (stamp[u] != v) {
+                        stamp[u] = v;
+                        out.push_back(u);
+                    }
+            std::sort(out.begin() + list_begin, out.end());
+            neighbour_offsets_[v + 1] = static_cast<Index>(out.size() - list_begin);
+        }
+    });
+    std::vector<Index>().swap(part_cells);
+    for (std::size_t v = 0; v < nv; ++v) neighbour_offsets_[v + 1] += neighbour_offsets_[v];
     neighbour_indices_.clear();
-    reserve_huge(neighbour_indices_, vc.size() * 3 / 2);
-    for (std::size_t v = 0; v < nv; ++v) {
-        const std::size_t begin = neighbour_indices_.size();
-        stamp[v] = static_cast<Index>(v);
-        for (Index k = vc_begin[v]; k < vc_begin[v + 1]; ++k)
-            for (Index u : cells_.vertices[vc[k]])
-                if (stamp[u] != v) {
-                    stamp[u] = static_cast<Index>(v);
-                    neighbour_indices_.push_back(u);
-                }
-        std::sort(neighbour_indices_.begin() + begin, neighbour_indices_.end());
-        neighbour_offsets_[v + 1] = static_cast<Index>(neighbour_indices_.size());
-    }
     neighbour_indices_.shrink_to_fit();
+    reserve_huge(neighbour_indices_, neighbour_offsets_[nv]);
+    neighbour_indices_.resize(neighbour_offsets_[nv]);
+    tbb::parallel_for(std::size_t(0), n_parts, [&](std::size_t p) {
+        const std::size_t first_vertex = std::min<std::size_t>(nv, p << part_shift);
+        std::copy(part_neighbours[p].begin(), part_neighbours[p].end(),
+                  neighbour_indices_.begin() + neighbour_offsets_[first_vertex]);
+        std::vector<Index>().swap(part_neighbours[p]);
+    });
 }
 
 void Topology::drop_vertex_neighbours() {
