@@ -32,10 +32,10 @@ std::string list_vertices(std::span<const Index> v) {
 /// Where a run of cells starts: its first cell, its first cell-face slot, and (for
 /// polyhedra) how many polyhedra and polyhedron face rows come before it.
 struct WalkStart {
-    std::size_t cell = 0, slot = 0, poly = 0, poly_row = 0;
+    std::size_t cell, slot, poly, poly_row;
 };
 
-/// Walks the local faces of cells in order, giving each one's vertex list.
+/// Walks the local faces of a run of cells in order, giving each one's vertex list.
 /// The running number of a cell face is its slot in the cell-half-face array.
 class CellFaceWalker {
 public:
@@ -62,10 +62,6 @@ public:
                 fn(slot++, c, static_cast<Index>(lf), std::span<const Index>(buf, n));
             }
         }
-    }
-    template <class Fn>
-    void for_each(Fn&& fn) const {
-        for_range(WalkStart{}, cells_.size(), std::forward<Fn>(fn));
     }
 
 private:
@@ -274,9 +270,12 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         part_begin[n_parts] = running;
     }
     const std::size_t n_small = part_begin[n_parts];
-    // Left uninitialised: every record is written by the fill pass below.
-    std::unique_ptr<FaceRecord[]> records(new FaceRecord[n_small]);
-    advise_huge_pages(records.get(), n_small * sizeof(FaceRecord));
+    // Left uninitialised: every record is written by the fill pass below. One more at the
+    // end, with no vertex, ends the last part's runs: a run never crosses a part's end,
+    // since the next part's records have other smallest vertices.
+    std::unique_ptr<FaceRecord[]> records(new FaceRecord[n_small + 1]);
+    advise_huge_pages(records.get(), (n_small + 1) * sizeof(FaceRecord));
+    records[n_small].min = invalid_index;
     tbb::parallel_for(std::size_t(0), n_chunks, [&](std::size_t k) {
         Index* fill = chunk_part.data() + k * n_parts;
         walker.for_range(chunk_start[k], chunk_start[k + 1].cell,
@@ -312,9 +311,12 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
     if (!cells.polyhedron_faces.empty()) {
         poly_row_of_slot.assign(n_slots, invalid_index);
         Index row = 0;
-        walker.for_each([&](std::size_t slot, std::size_t c, Index, std::span<const Index>) {
-            if (cells.type[c] == CellType::polyhedron) poly_row_of_slot[slot] = row++;
-        });
+        for (std::size_t c = 0; c < n_cells; ++c) {
+            if (cells.type[c] != CellType::polyhedron) continue;
+            const std::size_t first = slots_per_cell ? c * slots_per_cell : slot_offsets[c];
+            const std::size_t last = slots_per_cell ? first + slots_per_cell : slot_offsets[c + 1];
+            for (std::size_t slot = first; slot < last; ++slot) poly_row_of_slot[slot] = row++;
+        }
     }
     auto slot_vertices = [&](Index s, Index* scratch) -> std::span<const Index> {
         const Index c = cell_of_slot(s);
@@ -352,7 +354,8 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         for (std::size_t i = 0; i < n; ++i) ++bucket[b[i].min - first_vertex + 1];
         for (int v = 0; v < (1 << part_shift); ++v) bucket[v + 1] += bucket[v];
         std::vector<FaceRecord>& sorted = sort_scratch.local();
-        sorted.resize(n);
+        sorted.resize(n + 1);
+        sorted[n].min = invalid_index;  // ends the part's last run
         {
             Index fill[1 << part_shift];
             std::copy(bucket, bucket + (1 << part_shift), fill);
@@ -368,11 +371,12 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
                 std::sort(vb, ve);
             }
         }
-        std::copy(sorted.begin(), sorted.end(), b);
+        // Counted in the thread's own copy: the records past this part's end belong to
+        // another part's task now.
         PartCount& pc = part_count[p];
-        for (FaceRecord *r = b, *e = b + n; r < e;) {
+        for (FaceRecord *r = sorted.data(), *e = r + n; r < e;) {
             FaceRecord* run = r + 1;
-            while (run < e && run->min == r->min && same_key(*run, *r)) ++run;
+            while (run->min == r->min && same_key(*run, *r)) ++run;
             if (run - r > 2) {
                 std::vector<Index> slots;
                 for (FaceRecord* q = r; q < run; ++q) slots.push_back(q->slot);
@@ -384,6 +388,7 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
             else ++pc.quads, pc.values += 4;
             r = run;
         }
+        std::copy(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n), b);
     });
     for (const PartCount& pc : part_count)
         if (pc.error) throw *pc.error;
@@ -397,7 +402,7 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         if (face_size0 == 0) face_size0 = size;
         faces_uniform = faces_uniform && size == face_size0;
     };
-    std::vector<Index> part_face(n_parts + 1), part_value(n_parts + 1);
+    std::vector<Index> part_face(n_parts), part_value(n_parts);
     for (std::size_t p = 0; p < n_parts; ++p) {
         part_face[p] = static_cast<Index>(n_faces);
         part_value[p] = static_cast<Index>(n_face_values);
@@ -406,8 +411,7 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         n_faces += part_count[p].faces;
         n_face_values += part_count[p].values;
     }
-    part_face[n_parts] = static_cast<Index>(n_faces);
-    part_value[n_parts] = static_cast<Index>(n_face_values);
+    const Index small_faces = static_cast<Index>(n_faces), small_values = static_cast<Index>(n_face_values);
     std::map<std::vector<Index>, std::vector<Index>> large_by_set;
     for (Index s : large_slots) {
         auto fv = cells.polyhedron_faces[poly_row_of_slot[s]];
@@ -468,7 +472,7 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
         const FaceRecord* const e = records.get() + part_begin[p + 1];
         Index f = part_face[p], at = part_value[p];
         while (r < e) {
-            const bool pair = r + 1 < e && r[1].min == r->min && same_key(r[1], *r);
+            const bool pair = r[1].min == r->min && same_key(r[1], *r);
             if (auto error = emit_face(f, at, r->slot, pair ? r[1].slot : invalid_index)) {
                 part_count[p].error = std::move(error);
                 return;
@@ -481,7 +485,7 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
     for (const PartCount& pc : part_count)
         if (pc.error) throw *pc.error;
     {
-        Index f = part_face[n_parts], at = part_value[n_parts];
+        Index f = small_faces, at = small_values;
         for (const auto& [key, slots] : large_by_set) {
             if (auto error = emit_face(f, at, slots[0], slots.size() == 2 ? slots[1] : invalid_index)) throw *error;
             ++f;
@@ -550,9 +554,9 @@ void Topology::build_vertex_neighbours() {
         }
         part_begin[n_parts] = running;
     }
-    std::vector<Index> part_cells;  // every entry is written below
-    reserve_huge(part_cells, part_begin[n_parts]);
-    part_cells.resize(part_begin[n_parts]);
+    // Left uninitialised: every entry is written by the fill pass below.
+    std::unique_ptr<Index[]> part_cells(new Index[part_begin[n_parts]]);
+    advise_huge_pages(part_cells.get(), part_begin[n_parts] * sizeof(Index));
     tbb::parallel_for(std::size_t(0), n_chunks, [&](std::size_t k) {
         Index* fill = chunk_part.data() + k * n_parts;
         for_cell_parts(k, [&](Index c, Index p) { part_cells[fill[p]++] = c; });
@@ -568,7 +572,7 @@ void Topology::build_vertex_neighbours() {
         const Index first_vertex = static_cast<Index>(p << part_shift);
         const Index n_here = static_cast<Index>(std::min<std::size_t>(part_size, nv - std::min<std::size_t>(nv, first_vertex)));
         if (n_here == 0) return;
-        const std::span<const Index> cells_here(part_cells.data() + part_begin[p], part_begin[p + 1] - part_begin[p]);
+        const std::span<const Index> cells_here(part_cells.get() + part_begin[p], part_begin[p + 1] - part_begin[p]);
         std::vector<Index> begin(n_here + 1, 0);
         for (Index c : cells_here)
             for (Index v : cells_.vertices[c])
@@ -598,11 +602,9 @@ void Topology::build_vertex_neighbours() {
             neighbour_offsets_[v + 1] = static_cast<Index>(out.size() - list_begin);
         }
     });
-    std::vector<Index>().swap(part_cells);
+    part_cells.reset();
     for (std::size_t v = 0; v < nv; ++v) neighbour_offsets_[v + 1] += neighbour_offsets_[v];
-    neighbour_indices_.clear();
-    neighbour_indices_.shrink_to_fit();
-    reserve_huge(neighbour_indices_, neighbour_offsets_[nv]);
+    reserve_huge(neighbour_indices_, neighbour_offsets_[nv]);  // empty until now: built once
     neighbour_indices_.resize(neighbour_offsets_[nv]);
     tbb::parallel_for(std::size_t(0), n_parts, [&](std::size_t p) {
         const std::size_t first_vertex = std::min<std::size_t>(nv, p << part_shift);

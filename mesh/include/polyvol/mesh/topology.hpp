@@ -83,6 +83,8 @@ public:
 
     const CellArrays& cells() const { return cells_; }
     const RaggedArray& face_vertex_array() const { return face_vertices_; }
+    /// Rows of cell half-faces; without offsets (is_uniform) when every cell has one face count.
+    const RaggedArray& cell_halfface_array() const { return cell_halffaces_; }
     const std::vector<Index>& halfface_cells() const { return halfface_cell_; }
 
     /// Cells of each type, indexed by CellType.
