@@ -679,6 +679,9 @@ def main() -> int:
             return 1
     # Build only the executables the regex names (and the CLI, which CLI tests run); all of
     # it when the regex names none (it matches test names only) or with --build-all.
+    # A copy configured by an earlier run regenerates its build files first (a CMakeLists.txt
+    # that changed since may add test executables), so the targets below are today's.
+    run(["ninja", "-C", build, "build.ninja"], nice=args.nice)
     initial = [] if args.build_all else executable_targets(build, tests_regex)
     if any("cli" in Path(t).name for t in initial):
         initial.append("cli/polyvol")
