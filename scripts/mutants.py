@@ -87,7 +87,7 @@ from pathlib import Path
 DEFAULT_TESTS = {
     "decimate": r"test_decimate|test_stress_decimate|test_mutants_decimate|test_render_reference|"
                 r"test_metric|test_error_cli|test_pipeline|test_cli_json_golden|decimate_tetrahedral",
-    "render": r"test_render|test_stress_render|test_metric|test_error_cli|render_overlapping",
+    "render": r"test_render|test_stress_render|test_mutants_render|test_metric|test_error_cli|render_overlapping",
     "mesh": r"test_mesh|test_curvilinear|test_stress_mesh|test_mutants_mesh",
     "convert": r"test_plot3d|test_tetra|test_surface|test_format|test_tetgen|test_fuzz|load_bluntfin",
 }

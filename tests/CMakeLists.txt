@@ -170,6 +170,7 @@ target_compile_definitions(test_fuzz_regressions PRIVATE POLYVOL_FUZZ_CRASHES="$
 # Issue 20: what mutation testing of decimate/ found untested (scripts/mutants.py).
 polyvol_add_test(test_mutants_decimate test_mutants_decimate.cpp LIBS ${decimate})
 polyvol_add_test(test_mutants_mesh test_mutants_mesh.cpp LIBS ${mesh})
+polyvol_add_test(test_mutants_render test_mutants_render.cpp render_reference.cpp LIBS ${render})
 # Issue 20: the mistakes planted by hand that the suite missed (PNG decoded by libpng here).
 polyvol_add_test(test_mutants_planted test_mutants_planted.cpp render_reference.cpp LIBS polyvol::pipeline PNG::PNG CLI)
 # The README's headline figures, recomputed by the command.

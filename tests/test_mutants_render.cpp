@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: MIT
+// Issue 20: tests for what mutation testing of render/ (scripts/mutants.py --module render)
+// found the render tests did not notice. Expected values are worked out by hand in the
+// comments or counted independently of the code under test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "polyvol/render.hpp"
+#include "render_reference.hpp"
+
+using namespace polyvol;
+
+namespace {
+
+/// One tetrahedron, field "density" = x + 1 at its four corners (1, 2, 1, 1).
+Scene one_tetrahedron() {
+    CellArrays cells;
+    cells.add(CellType::tetrahedron, {0, 1, 2, 3});
+    Grid g("tet", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, cells);
+    g.vertex_properties.add("density", std::vector<double>{1, 2, 1, 1});
+    Scene s;
+    s.add(std::move(g));
+    return s;
+}
+
+Camera front_camera(int size) {
+    Camera c;
+    c.eye = {0.3, 0.3, 4};
+    c.centre = {0.3, 0.3, 0.3};
+    c.ortho_height = 1.4;
+    c.width = c.height = size;
+    return c;
+}
+
+std::string error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+// --- renderer.cpp, composite.cpp, segment_integration.cpp: the frame's counts ---------------
+
+TEST(MutantsRender, EveryCoveredPixelOfOneTetrahedronIntegratesOneSegment) {
+    // A convex cell seen from outside: each pixel centre inside its silhouette gets one
+    // fragment from a front face and one from a back face, and one span between them. So
+    // segments = fragments / 2, and with an opacity above zero everywhere none of them is
+    // transparent.
+    const Scene scene = one_tetrahedron();
+    Renderer r(scene, {});
+    const TransferFunction tf("density", {{1.0, {1, 0, 0}}, {2.0, {0, 0, 1}}}, {{1.0, 2.0}, {2.0, 3.0}});
+    RenderOptions o;
+    o.skip_empty = false;
+    Image img;
+    const FrameStats st = r.render(front_camera(48), tf, o, img);
+    ASSERT_GT(st.fragments, 100u);
+    EXPECT_EQ(st.fragments % 2, 0u);
+    EXPECT_EQ(st.segments, st.fragments / 2);
+    EXPECT_EQ(st.segments_transparent, 0u);
+    std::size_t lit = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) lit += img.pixel(x, y)[3] > 0.0f;
+    EXPECT_EQ(lit, st.segments);
+}
+
+TEST(MutantsRender, AZeroOpacitySegmentCountsAsTransparent) {
+    // Opacity 0 over the whole range: every span has zero extinction at both ends, so each
+    // is counted transparent (integrating it would add nothing) and the image stays clear.
+    const Scene scene = one_tetrahedron();
+    Renderer r(scene, {});
+    const TransferFunction tf("density", {{1.0, {1, 0, 0}}, {2.0, {0, 0, 1}}}, {{1.0, 0.0}, {2.0, 0.0}});
+    RenderOptions o;
+    o.skip_empty = false;  // otherwise the faces between empty cells are not even drawn
+    Image img;
+    const FrameStats st = r.render(front_camera(32), tf, o, img);
+    ASSERT_GT(st.segments, 0u);
+    EXPECT_EQ(st.segments_transparent, st.segments);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) EXPECT_EQ(img.pixel(x, y)[3], 0.0f);
+}
+
+TEST(MutantsRender, TerminationOpacityOneNeverStopsARay) {
+    // Extinction 1e6 over a unit-deep slab: transmittance underflows to exactly 0 within the
+    // slab. termination_opacity 1 means "never stop early" (a transmittance bound of -1),
+    // so no ray counts as terminated; 0.5 stops every covered ray.
+    Scene scene;
+    scene.add(test::make_block({3, 3, 3}, {0, 0, 0}, {1, 1, 1}, 0.0, [](const glm::dvec3&) { return 1.0; }));
+    const TransferFunction tf("density", {{0.0, {1, 1, 1}}, {2.0, {1, 1, 1}}}, {{0.0, 1e6}, {2.0, 1e6}});
+    Camera cam;
+    cam.eye = {0.5, 0.5, 3};
+    cam.centre = {0.5, 0.5, 0.5};
+    cam.ortho_height = 0.8;  // the slab covers every pixel
+    cam.width = cam.height = 16;
+    Renderer r(scene, {});
+    RenderOptions never;
+    never.termination_opacity = 1.0;
+    Image a, b;
+    const FrameStats s1 = r.render(cam, tf, never, a);
+    EXPECT_EQ(s1.rays_terminated, 0u);
+    EXPECT_EQ(a.pixel(8, 8)[3], 1.0f);
+    RenderOptions half;
+    half.termination_opacity = 0.5;
+    const FrameStats s2 = r.render(cam, tf, half, b);
+    EXPECT_EQ(s2.rays_terminated, 256u);
+}
+
+TEST(MutantsRender, ASegmentWithoutExtinctionIsNotIntegrated) {
+    // Opacity 0 up to 0.5, then rising to 1 at 1: a segment from 0.1 to 0.4 lies in one
+    // interval with zero extinction at both ends, so no piece is integrated (0) and the
+    // accumulator is untouched; 0.6 to 0.9 is one piece.
+    const TransferFunction tf("d", {{0.0, {1, 1, 1}}, {1.0, {1, 1, 1}}}, {{0.0, 0.0}, {0.5, 0.0}, {1.0, 1.0}});
+    RayAccumulator acc;
+    EXPECT_EQ(integrate_segment(tf, 0.1, 0.4, 1.0, acc), 0);
+    EXPECT_EQ(acc.transmittance, 1.0);
+    EXPECT_EQ(acc.color, glm::dvec3(0.0));
+    EXPECT_EQ(integrate_segment(tf, 0.6, 0.9, 1.0, acc), 1);
+    EXPECT_LT(acc.transmittance, 1.0);
+}
+
+// --- camera.cpp, xray_error.cpp, transfer_function.cpp: what they refuse -----------------
+
+TEST(MutantsRender, ImageSidesOfOneTo16384Pixels) {
+    Camera c = front_camera(16);
+    c.width = 16384;
+    c.height = 16384;
+    EXPECT_NO_THROW(camera_frame(c));
+    for (auto [w, h] : {std::pair{16385, 16}, std::pair{16, 16385}, std::pair{0, 16}, std::pair{16, 0}}) {
+        c.width = w;
+        c.height = h;
+        EXPECT_NE(error_of([&] { camera_frame(c); }).find("image size must be 1 to 16384 pixels a side"),
+                  std::string::npos)
+            << w << " x " << h;
+    }
+}
+
+TEST(MutantsRender, TheMetricTakesOneTo16Views) {
+    const Scene scene = one_tetrahedron();
+    Renderer r(scene, {});
+    const Bounds b = scene.grid_bounds();
+    auto options = [](int views) {
+        XrayErrorOptions o;
+        o.ramps = {XrayRamp{1.0, 2.0}};
+        o.ramp_names = {"density"};
+        o.size = 8;
+        o.views = views;
+        return o;
+    };
+    EXPECT_NE(error_of([&] { XrayErrorMetric(r, b, options(0)); }).find("--views must be 1 to 16, got 0"), std::string::npos);
+    EXPECT_NE(error_of([&] { XrayErrorMetric(r, b, options(17)); }).find("--views must be 1 to 16, got 17"),
+              std::string::npos);
+    EXPECT_EQ(XrayErrorMetric(r, b, options(1)).directions().size(), 1u);
+    EXPECT_EQ(XrayErrorMetric(r, b, options(16)).directions().size(), 16u);
+}
+
+TEST(MutantsRender, EveryOpacityPointIsChecked) {
+    // The first point too: a negative or infinite extinction, or a NaN value, at point 0.
+    using P = std::vector<OpacityPoint>;
+    const std::vector<ColorPoint> colour = {{0.0, {1, 0, 0}}, {1.0, {0, 0, 1}}};
+    const std::string neg = error_of([&] { TransferFunction("d", colour, P{{0.0, -1.0}, {1.0, 1.0}}); });
+    EXPECT_NE(neg.find("opacity point 0: extinction must be finite and >= 0"), std::string::npos) << neg;
+    const std::string nan = error_of([&] { TransferFunction("d", colour, P{{std::nan(""), 1.0}, {1.0, 1.0}}); });
+    EXPECT_NE(nan.find("opacity point 0: value not finite"), std::string::npos) << nan;
+    const std::string later = error_of([&] { TransferFunction("d", colour, P{{0.0, 1.0}, {1.0, -2.0}}); });
+    EXPECT_NE(later.find("opacity point 1: extinction must be finite and >= 0"), std::string::npos) << later;
+}
+
+}  // namespace
