@@ -121,6 +121,57 @@ TEST(MutantsRender, ASegmentWithoutExtinctionIsNotIntegrated) {
     EXPECT_LT(acc.transmittance, 1.0);
 }
 
+TEST(MutantsRender, ASegmentOfNoLengthAddsNothingWhateverItsScalars) {
+    const XrayRamp ramp{0.0, 1.0};
+    EXPECT_EQ(xray_segment(ramp, 0.2, 0.8, 0.0), 0.0);
+    EXPECT_EQ(xray_segment(ramp, std::nan(""), std::nan(""), 0.0), 0.0);
+    EXPECT_EQ(xray_segment(ramp, 0.2, 0.8, -1.0), 0.0);
+    EXPECT_DOUBLE_EQ(xray_segment(ramp, 0.5, 0.5, 2.0), 1.0);  // ramp 0.5 over length 2
+}
+
+// --- projection.cpp: sub-pixel geometry --------------------------------------------------
+
+/// Renders a flat tetrahedron whose projection (along -z) spans x in [x0, x1] and y in
+/// [y0, y1] on a 10 x 10 image of [-0.5, 0.5]^2: pixel centres at -0.45, -0.35, ..., 0.45.
+FrameStats render_sliver(double x0, double x1, double y0, double y1) {
+    CellArrays cells;
+    cells.add(CellType::tetrahedron, {0, 1, 2, 3});
+    const double xm = 0.5 * (x0 + x1), ym = 0.5 * (y0 + y1);
+    Grid g("sliver", {{x0, y0, 0}, {x1, y0, 0}, {xm, y1, 0}, {xm, ym, -0.1}}, cells);
+    g.vertex_properties.add("density", std::vector<double>{1, 1, 1, 1});
+    Scene scene;
+    scene.add(std::move(g));
+    Renderer r(scene, {});
+    Camera c;
+    c.eye = {0, 0, 3};
+    c.centre = {0, 0, 0};
+    c.ortho_height = 1.0;
+    c.width = c.height = 10;
+    const TransferFunction tf("density", {{0.0, {1, 1, 1}}, {2.0, {1, 1, 1}}}, {{0.0, 1.0}, {2.0, 1.0}});
+    RenderOptions o;
+    o.skip_empty = false;
+    Image img;
+    return r.render(c, tf, o, img);
+}
+
+TEST(MutantsRender, FacesBetweenPixelCentresAreCulledAsSubPixel) {
+    // Wide but between two rows of centres (y in [-0.03, 0.03], centres at -0.05 and 0.05),
+    // tall but between two columns, and both: no face holds a pixel centre, so every one is
+    // culled before rasterisation and nothing is drawn.
+    for (auto [x0, x1, y0, y1] : {std::array{-0.3, 0.3, -0.03, 0.03}, std::array{-0.03, 0.03, -0.3, 0.3},
+                                  std::array{-0.03, 0.03, -0.03, 0.03}}) {
+        const FrameStats st = render_sliver(x0, x1, y0, y1);
+        SCOPED_TRACE(std::to_string(x0) + " " + std::to_string(y0));
+        EXPECT_EQ(st.fragments, 0u);
+        EXPECT_EQ(st.triangles_drawn, 0u);
+        EXPECT_EQ(st.culled_no_pixel, 4u);
+    }
+    // Shifted by half a pixel the wide one covers the row of centres at y = 0.05: drawn.
+    const FrameStats on = render_sliver(-0.3, 0.3, 0.02, 0.08);
+    EXPECT_GT(on.fragments, 0u);
+    EXPECT_GT(on.triangles_drawn, 0u);
+}
+
 // --- camera.cpp, xray_error.cpp, transfer_function.cpp: what they refuse -----------------
 
 TEST(MutantsRender, ImageSidesOfOneTo16384Pixels) {
