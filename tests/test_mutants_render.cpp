@@ -83,6 +83,27 @@ TEST(MutantsRender, AZeroOpacitySegmentCountsAsTransparent) {
         for (int x = 0; x < 32; ++x) EXPECT_EQ(img.pixel(x, y)[3], 0.0f);
 }
 
+TEST(MutantsRender, OverlappingGridsCountTheirTransparentSpansToo) {
+    // Two grids holding the same tetrahedron: the spans inside both go through the
+    // compositor of overlapping media. With zero opacity each is transparent; with opacity
+    // above zero none is.
+    Scene scene = one_tetrahedron();
+    scene.add(one_tetrahedron().grids()[0]);
+    ASSERT_EQ(scene.size(), 2u);
+    Renderer r(scene, {});
+    RenderOptions o;
+    o.skip_empty = false;
+    Image img;
+    const TransferFunction clear("density", {{1.0, {1, 0, 0}}, {2.0, {0, 0, 1}}}, {{1.0, 0.0}, {2.0, 0.0}});
+    const FrameStats a = r.render(front_camera(32), clear, o, img);
+    ASSERT_GT(a.segments, 0u);
+    EXPECT_EQ(a.segments_transparent, a.segments);
+    const TransferFunction dense("density", {{1.0, {1, 0, 0}}, {2.0, {0, 0, 1}}}, {{1.0, 2.0}, {2.0, 3.0}});
+    const FrameStats b = r.render(front_camera(32), dense, o, img);
+    EXPECT_EQ(b.segments, a.segments);
+    EXPECT_EQ(b.segments_transparent, 0u);
+}
+
 TEST(MutantsRender, TerminationOpacityOneNeverStopsARay) {
     // Extinction 1e6 over a unit-deep slab: transmittance underflows to exactly 0 within the
     // slab. termination_opacity 1 means "never stop early" (a transmittance bound of -1),
