@@ -40,7 +40,7 @@ target_sources(polyvol_convert PRIVATE src/openfoam.cpp)
 # (tetgen_helper/, AGPL-3.0 when built); polyvol_convert never links TetGen. Surfaces via OpenMesh.
 option(POLYVOL_WITH_TETGEN "Build the TetGen helper (AGPL-3.0)" ON)
 find_package(OpenMesh REQUIRED)
-target_sources(polyvol_convert PRIVATE src/tetgen.cpp src/surface_io.cpp src/csv_points.cpp)
+target_sources(polyvol_convert PRIVATE src/tetgen.cpp src/surface_io.cpp src/surface_body.cpp src/csv_points.cpp)
 # OpenMesh's VectorT is left uninitialised on purpose by its default constructor; GCC 12 at
 # -O1 (the sanitizer build) then warns inside OpenMesh's own PropertyT::push_back.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

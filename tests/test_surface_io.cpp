@@ -3,8 +3,10 @@
 // OFF, OBJ, STL, PLY), a grid's boundary surface, and point sets (CSV, TetGen .node).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include <glm/geometric.hpp>
@@ -334,3 +336,78 @@ TEST(GridPoints, DoubleAndVectorFields) {
     EXPECT_EQ(s.values[2], (std::vector<double>{2, 5, 8, 0}));
     EXPECT_EQ(s.positions.size(), 4u);
 }
+
+// ---- cut files: errors at their line or byte (issue 19) ----
+
+TEST_F(Files, CutSurfaceFilesAreErrorsWhereTheyEnd) {
+    const Surface cube = read_surface(write("cube.off", cube_off));
+    const auto cut = [&](const std::string& name, bool binary, std::size_t drop) {
+        write_surface(path(name), cube.positions, cube.triangles, binary);
+        std::ifstream in(path(name), std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        bytes.resize(bytes.size() - drop);
+        return std::pair{write("cut_" + name, bytes), bytes};
+    };
+    const auto error = [](const std::string& file) -> Error {
+        try {
+            read_surface(file);
+        } catch (const Error& e) {
+            return e;
+        }
+        return Error("(no error)");
+    };
+    // Binary STL: 84 header bytes and 50 a triangle; 10 bytes short is triangle 11 of 12 cut.
+    {
+        const auto [file, bytes] = cut("b.stl", true, 10);
+        const Error e = error(file);
+        EXPECT_EQ(e.file(), file);
+        EXPECT_EQ(e.where(), Error::Where::byte);
+        EXPECT_EQ(e.position(), 84u + 50u * 11u);
+        EXPECT_NE(e.message().find("file ends inside triangle 11 of the 12 its header counts"), std::string::npos) << e.what();
+    }
+    // ASCII STL cut inside a facet: the line of the last thing read, which facet it is.
+    {
+        write_surface(path("a.stl"), cube.positions, cube.triangles, false);
+        std::ifstream in(path("a.stl"), std::ios::binary);
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::size_t at = 0;
+        for (int k = 0; k < 4; ++k) at = text.find("endloop", at + 1);  // the 4th facet's (facet 3)
+        text.resize(at);
+        const std::string file = write("cut_a.stl", text);
+        const Error e = error(file);
+        EXPECT_EQ(e.where(), Error::Where::line);
+        const auto last = text.find_last_not_of(" \t\r\n");  // the last vertex line of facet 3
+        const auto line = 1 + static_cast<std::uint64_t>(std::count(text.begin(), text.begin() + std::ptrdiff_t(last), '\n'));
+        EXPECT_EQ(e.position(), line) << e.what();
+        EXPECT_NE(e.message().find("file ends inside facet 3, before its 'endloop'"), std::string::npos) << e.what();
+        // Without its 'endsolid' only: every facet read, then the end is missing.
+        const std::string whole = [&] {
+            std::ifstream f(path("a.stl"), std::ios::binary);
+            return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        }();
+        const Error e2 = error(write("noend.stl", whole.substr(0, whole.find("endsolid"))));
+        EXPECT_NE(e2.message().find("file ends after 12 facets, before 'endsolid'"), std::string::npos) << e2.what();
+    }
+    // PLY: binary cut at its last face (4 bytes short: the face's list is cut), ASCII
+    // without its last line.
+    {
+        const auto [file, bytes] = cut("b.ply", true, 4);
+        const Error e = error(file);
+        EXPECT_EQ(e.where(), Error::Where::byte);
+        EXPECT_NE(e.message().find("file ends inside face 11 of 12"), std::string::npos) << e.what();
+        // The face starts where the file's last 1 + 3 * 4 bytes (uchar count, int ids) did.
+        EXPECT_EQ(e.position(), bytes.size() + 4 - 13) << e.what();
+    }
+    {
+        write_surface(path("a.ply"), cube.positions, cube.triangles, false);
+        std::ifstream in(path("a.ply"), std::ios::binary);
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        while (!text.empty() && text.back() == '\n') text.pop_back();
+        text.resize(text.rfind('\n') + 1);  // the last face's line gone
+        const Error e = error(write("cut_a.ply", text));
+        EXPECT_EQ(e.where(), Error::Where::line);
+        EXPECT_EQ(e.position(), static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n'))) << e.what();
+        EXPECT_NE(e.message().find("file ends inside face 11 of 12"), std::string::npos) << e.what();
+    }
+}
+

@@ -23,6 +23,7 @@
 #include "polyvol/convert/file_io.hpp"
 
 #include "byte_buffer.hpp"
+#include "surface_body.hpp"
 
 namespace polyvol {
 
@@ -282,7 +283,8 @@ Surface read_surface(const std::string& path) {
     if (!has_surface_extension(path))
         throw Error("not a surface file (.off .obj .ply .stl expected)", path);
     if (!std::filesystem::exists(path)) throw Error("cannot open the file: it does not exist", path);
-    if (lower_extension(path) == ".ply") check_ply_header(path);
+    if (lower_extension(path) == ".ply") check_ply_header(path), detail::check_ply_body(path);
+    if (lower_extension(path) == ".stl") detail::check_stl(path);
     if (lower_extension(path) == ".off") {
         check_off_counts(path);
         check_off_faces(path);
