@@ -26,6 +26,10 @@ void print_text(const nlohmann::json& grids) {
                     b["min"][2].get<double>(), b["max"][2].get<double>());
         for (const auto& [name, f] : g["fields"].items()) {
             if (f["min"].is_null()) std::printf("  %-20s (no finite value)", name.c_str());
+            else if (f["type"] == "tuple")
+                std::printf("  %-20s [%d] %.6g .. %.6g  %d components (range of every one), not a field to render or decimate by",
+                            name.c_str(), f["components"].get<int>(), f["min"].get<double>(), f["max"].get<double>(),
+                            f["components"].get<int>());
             else
                 std::printf("  %-20s %s %.6g .. %.6g", name.c_str(),
                             f["type"] == "vector" ? "|v|" : f["type"] == "integer" ? "int" : "   ",
@@ -37,6 +41,10 @@ void print_text(const nlohmann::json& grids) {
                             f["nonfinite"].get<std::size_t>());
             std::printf("\n");
         }
+        if (g.contains("dataset_arrays"))
+            for (const auto& a : g["dataset_arrays"])
+                std::printf("  %-20s %s, %zu x %d, about the whole grid\n", a["name"].get<std::string>().c_str(),
+                            a["type"].get<std::string>().c_str(), a["tuples"].get<std::size_t>(), a["components"].get<int>());
         const auto& v = g["cell_volumes"];
         if (v["flat"].get<std::size_t>() > 0 || v["inverted"].get<std::size_t>() > 0)
             std::printf("  cells of zero volume %zu, inverted %zu (see polyvol/mesh/cell_volume.hpp)\n",

@@ -54,6 +54,9 @@ polyvol_add_test(test_format_mesh_data test_format_mesh_data.cpp LIBS ${convert}
 # points): hand-written fixtures in tests/data.
 polyvol_add_test(test_format_set_aside test_format_set_aside.cpp LIBS ${convert})
 target_compile_definitions(test_format_set_aside PRIVATE POLYVOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# Arrays of every shape and FieldData through VTK files VTK 9.1 wrote (tests/data/make_vtk_fidelity.py).
+polyvol_add_test(test_format_vtk_fidelity test_format_vtk_fidelity.cpp LIBS ${convert})
+target_compile_definitions(test_format_vtk_fidelity PRIVATE POLYVOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # CGNS and Exodus II: fixtures from the formats' own tools (cgns-convert, ncgen) and libraries.
 polyvol_add_test(test_format_cgns test_format_cgns.cpp LIBS ${convert} ${CGNS_LIBRARY} CLI)

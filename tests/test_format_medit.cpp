@@ -196,7 +196,7 @@ TEST(Medit, Errors) {
     expect_error_at([&] { read_medit(r); }, r, Error::Where::byte, 20, "points past the file");
 }
 
-TEST(Medit, RoundTripAsciiKeepsNamesBinaryKeepsValues) {
+TEST(Medit, RoundTripAsciiAndBinaryKeepNamesAndValues) {
     const Grid g = test::every_cell_type_grid();
     WriteOptions o;
     write_medit(g, test::temp_path("rt.mesh"), o);
@@ -205,10 +205,11 @@ TEST(Medit, RoundTripAsciiKeepsNamesBinaryKeepsValues) {
     const Grid b = read_medit(test::temp_path("rt.meshb"));
     ASSERT_EQ(b.topology.n_cells(), 4u);
     test::expect_positive_volumes(b);
-    // Binary solutions carry no names: the fields come in the order written.
-    EXPECT_EQ(b.vertex_properties.get<double>("sol_0"), g.vertex_properties.get<double>("temperature"));
-    EXPECT_EQ(b.vertex_properties.get<glm::dvec3>("sol_1"), g.vertex_properties.get<glm::dvec3>("velocity"));
-    EXPECT_EQ(b.cell_properties.get<double>("cell_sol_0"), g.cell_properties.get<double>("pressure"));
+    // A .solb names its fields with libMeshb's ReferenceStrings (issue 19: they were sol_0 ...).
+    EXPECT_EQ(b.vertex_properties.names(), (std::vector<std::string>{"medit:ref", "temperature", "velocity"}));
+    EXPECT_EQ(b.vertex_properties.get<double>("temperature"), g.vertex_properties.get<double>("temperature"));
+    EXPECT_EQ(b.vertex_properties.get<glm::dvec3>("velocity"), g.vertex_properties.get<glm::dvec3>("velocity"));
+    EXPECT_EQ(b.cell_properties.get<double>("pressure"), g.cell_properties.get<double>("pressure"));
 }
 
 }  // namespace

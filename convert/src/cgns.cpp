@@ -636,7 +636,8 @@ public:
         if (!structured && g.kind == GridKind::curvilinear && iblank && ni >= 2 && nj >= 2 && nk >= 2 &&
             g.positions.size() == std::size_t(ni) * nj * nk)
             structured = detail::unblanked_cells(g.dims, *iblank).size() == g.n_cells();
-        std::vector<detail::OutField> fields = detail::out_fields(g, selected, path_);
+        constexpr int scalars_and_vectors[] = {1, 3};  // a vector as its SIDS X, Y, Z fields
+        std::vector<detail::OutField> fields = detail::out_fields(g, selected, path_, scalars_and_vectors);
         int Z = 0;
         if (structured) {
             const auto n = [](Index d) { return static_cast<cgsize_t>(d); };

@@ -16,6 +16,9 @@ namespace polyvol {
 
 namespace {
 
+/// The component counts of a Gmsh view (a scalar, a vector, a tensor): others go as components.
+constexpr int gmsh_components[] = {1, 3, 9};
+
 using detail::FileField;
 using detail::TextCursor;
 
@@ -589,7 +592,7 @@ public:
         : g_(g), path_(path), binary_(o.encoding != Encoding::ascii), v41_(o.gmsh_version == 41) {
         if (o.gmsh_version != 41 && o.gmsh_version != 22)
             throw Error("Gmsh version must be 41 or 22, not " + std::to_string(o.gmsh_version), path);
-        for (auto& f : detail::out_fields(g, o.fields, path))
+        for (auto& f : detail::out_fields(g, o.fields, path, gmsh_components))
             if (f.name != "gmsh:physical" && f.name != "gmsh:geometrical") fields_.push_back(f);
         const std::size_t nc = g.n_cells();
         const auto* ph = g.cell_properties.find<std::int32_t>("gmsh:physical");

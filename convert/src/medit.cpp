@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <optional>
 
 #include "byte_buffer.hpp"
@@ -40,6 +42,12 @@ constexpr Keyword keywords[] = {
     {"SolAtTetrahedra", 66, -1}, {"SolAtPrisms", 67, -1},      {"SolAtHexahedra", 68, -1},
 };
 constexpr int kw_dimension = 3, kw_vertices = 4, kw_end = 54, kw_sol_vertices = 62;
+/// libMeshb's ReferenceStrings (format "iic"): a keyword, an index and a string, which
+/// libMeshb's own solution example reads as the name of field `index` (from 1) of keyword
+/// SolAt...: how a .solb names its fields. Its string takes FilStrSiz (64) words: 256 bytes,
+/// zero-padded.
+constexpr int kw_reference_strings = 199;
+constexpr std::size_t reference_string_bytes = 256;
 
 const Keyword* keyword_by_name(std::string_view n) {
     for (const Keyword& k : keywords)
@@ -65,6 +73,9 @@ const VolumeKind* volume_kind(int code) {
 }
 
 int sol_type_size(int t) { return t == 1 ? 1 : t == 2 ? 3 : t == 3 ? 6 : t == 4 ? 9 : 0; }
+/// The solution type of n components in 3D: scalar, vector, symmetric or full tensor.
+int sol_type_of(int n) { return n == 1 ? 1 : n == 3 ? 2 : n == 6 ? 3 : n == 9 ? 4 : 0; }
+constexpr int medit_components[] = {1, 3, 6, 9};
 
 /// ASCII or binary numbers behind one interface.
 class Source {
@@ -139,6 +150,13 @@ public:
         if (!binary_) return tc_.number<double>(what);
         return version_ == 1 ? double(bc_.read<float>(what)) : bc_.read<double>(what);
     }
+    /// A binary ReferenceStrings string: its fixed 256 bytes, up to the first zero.
+    std::string fixed_string(const char* what) {
+        std::string out(reference_string_bytes, '\0');
+        bc_.read_array<char>(reference_string_bytes, out.data(), what);
+        out.resize(std::min(out.find('\0'), out.size()));
+        return out;
+    }
     [[noreturn]] void fail(const std::string& what) {
         if (binary_) bc_.fail(what);
         tc_.fail_at_token(what);
@@ -190,10 +208,21 @@ void read_solutions(const std::string& path, std::size_t n_vertices, std::size_t
     };
     const auto vertex_names = comment_names("# polyvol fields:");
     const auto cell_names = comment_names("# polyvol cell fields:");
+    std::map<std::pair<int, std::size_t>, std::string> reference_names;  // (SolAt keyword, field from 1) -> name
     std::size_t vertex_sols = 0;
     for (int code = s.keyword(); code != kw_end; code = s.keyword()) {
         if (code == kw_dimension) {
             if (s.small_integer("a dimension") != 3) s.fail("a volume solution has dimension 3");
+            continue;
+        }
+        if (code == kw_reference_strings && s.binary()) {
+            const std::size_t n = s.count("a string count");
+            for (std::size_t i = 0; i < n; ++i) {
+                const auto kwd = static_cast<int>(s.integer("a keyword"));
+                const auto index = s.integer("an index");
+                std::string name = s.fixed_string("a reference string");
+                if (index >= 1) reference_names[{kwd, static_cast<std::size_t>(index)}] = std::move(name);
+            }
             continue;
         }
         const bool at_vertices = code == kw_sol_vertices;
@@ -226,7 +255,9 @@ void read_solutions(const std::string& path, std::size_t n_vertices, std::size_t
             // Every cell kind's section lists the same fields: the j-th of each is one field.
             const auto& names = at_vertices ? vertex_names : cell_names;
             const std::size_t slot = at_vertices ? vertex_sols++ : j;
-            if (slot < names.size()) {
+            if (const auto it = reference_names.find({code, j + 1}); it != reference_names.end() && !it->second.empty()) {
+                f.name = it->second;
+            } else if (slot < names.size()) {
                 f.name = names[slot].first;
                 f.integer = names[slot].second == 'i';
             } else {
@@ -424,7 +455,7 @@ void write_medit(const MeshView& g, const std::string& path, const WriteOptions&
     const CellArrays& cells = g.cells;
     for (CellType t : cells.type)
         if (t == CellType::polyhedron) throw Error("Medit files have no polyhedra; grid '" + g.name + "' has some", path);
-    const auto fields = detail::out_fields(g, options.fields, path);
+    const auto fields = detail::out_fields(g, options.fields, path, medit_components);
     const auto* vref = g.vertex_properties.find<std::int32_t>("medit:ref");
     const auto* cref = g.cell_properties.find<std::int32_t>("medit:ref");
 
@@ -477,15 +508,41 @@ void write_medit(const MeshView& g, const std::string& path, const WriteOptions&
             for (const auto* f : vf) {
                 std::string n = f->name;
                 std::replace(n.begin(), n.end(), ' ', '\x1f');
-                names += " " + n + (f->vectors ? "(v)" : f->integers ? "(i)" : "(d)");
+                names += " " + n + (f->vectors ? "(v)" : f->integers || f->integer_tuples ? "(i)" : "(d)");
             }
             std::string cell_names = "# polyvol cell fields:";
             for (const auto* f : cf) {
                 std::string n = f->name;
                 std::replace(n.begin(), n.end(), ' ', '\x1f');
-                cell_names += " " + n + (f->vectors ? "(v)" : f->integers ? "(i)" : "(d)");
+                cell_names += " " + n + (f->vectors ? "(v)" : f->integers || f->integer_tuples ? "(i)" : "(d)");
             }
             s->buffer().text(names + "\n" + cell_names + "\n");
+        } else {
+            // The names, as ReferenceStrings lines (SolAt keyword, field from 1, name).
+            std::vector<std::pair<int, const std::vector<const detail::OutField*>*>> sections;
+            if (!vf.empty()) sections.emplace_back(kw_sol_vertices, &vf);
+            if (!cf.empty())
+                for (CellType t : order) sections.emplace_back(code_of(t).sol_code, &cf);
+            std::size_t lines = 0;
+            std::string long_names;
+            for (const auto& [code, fs] : sections) lines += fs->size();
+            s->begin(kw_reference_strings);
+            s->count(lines);
+            for (const auto& [code, fs] : sections)
+                for (std::size_t j = 0; j < fs->size(); ++j) {
+                    s->integer(code);
+                    s->integer(static_cast<std::int64_t>(j + 1));
+                    std::string name = (*fs)[j]->name;
+                    if (name.size() >= reference_string_bytes) {
+                        if (long_names.find(name) == std::string::npos) long_names += (long_names.empty() ? "" : ", ") + name;
+                        name.resize(reference_string_bytes - 1);
+                    }
+                    name.resize(reference_string_bytes, '\0');
+                    s->buffer().raw(name.data(), name.size());
+                }
+            if (!long_names.empty())
+                std::fprintf(stderr, "polyvol: %s: field names cut to %zu bytes (a .solb name's room): %s\n",
+                             sol_path.c_str(), reference_string_bytes - 1, long_names.c_str());
         }
         auto section = [&](int code, const std::vector<const detail::OutField*>& fs, const std::vector<Index>* ids, std::size_t n) {
             s->begin(code, keyword_name(code));
@@ -493,8 +550,8 @@ void write_medit(const MeshView& g, const std::string& path, const WriteOptions&
             if (binary) s->buffer().value(static_cast<std::int32_t>(fs.size()));
             else s->buffer().number(fs.size()), s->buffer().byte(' ');
             for (const auto* f : fs) {
-                if (binary) s->buffer().value<std::int32_t>(f->n_components == 3 ? 2 : 1);
-                else s->buffer().number(f->n_components == 3 ? 2 : 1), s->buffer().byte(' ');
+                if (binary) s->buffer().value<std::int32_t>(sol_type_of(f->n_components));
+                else s->buffer().number(sol_type_of(f->n_components)), s->buffer().byte(' ');
             }
             s->end_line();
             for (std::size_t i = 0; i < n; ++i) {

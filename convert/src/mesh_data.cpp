@@ -16,6 +16,7 @@ Grid to_grid(MeshData m, const std::string& file) {
     g.vertex_properties = std::move(m.vertex_properties);
     g.cell_properties = std::move(m.cell_properties);
     g.attributes = std::move(m.attributes);
+    g.dataset_arrays = std::move(m.dataset_arrays);
     g.read_counts = std::move(m.read_counts);
     return g;
 }
@@ -40,6 +41,7 @@ MeshData to_mesh_data(Grid g) {
     m.vertex_properties = std::move(g.vertex_properties);
     m.cell_properties = std::move(g.cell_properties);
     m.attributes = std::move(g.attributes);
+    m.dataset_arrays = std::move(g.dataset_arrays);
     m.read_counts = std::move(g.read_counts);
     return m;
 }

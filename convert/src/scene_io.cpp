@@ -400,6 +400,10 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
                 left.push_back(f + " (integer)");
                 continue;
             }
+            if (const auto* t = std::get_if<TupleArray>(&array)) {
+                left.push_back(f + " (" + std::to_string(t->n_components) + " components)");
+                continue;
+            }
             const bool everywhere = std::all_of(grids.begin(), grids.end(), [&](const Grid& g) { return kind(g, f) == kind(grids[0], f); });
             if (everywhere) function_fields.push_back(f);
             else left.push_back(f + " (not on every grid)");
@@ -424,6 +428,8 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
         std::fprintf(stderr, "polyvol: %s: not written (PLOT3D holds real vertex fields of every grid): %s\n",
                      path.c_str(), list.c_str());
     }
+    const std::vector<MeshView> views(grids.begin(), grids.end());
+    detail::note_dataset_arrays_dropped(views, path, "PLOT3D");
     const std::filesystem::path base(path);
     const std::string q_path = write_q ? std::filesystem::path(base).replace_extension(".q").string() : "";
     write_plot3d(path, q_path, grids, layout);
@@ -436,7 +442,10 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
 void write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
                   const WriteOptions& options) {
     if (format == FileFormat::vtm) return write_vtm(meshes, path, options);
-    if (format == FileFormat::cgns) return write_cgns(meshes, path, options);  // zones of one base
+    if (format == FileFormat::cgns) {  // zones of one base
+        detail::note_dataset_arrays_dropped(meshes, path, format_name(format));
+        return write_cgns(meshes, path, options);
+    }
     if (meshes.size() != 1)
         throw Error("the scene has " + std::to_string(meshes.size()) + " grids; a " + std::string(format_name(format)) +
                         " file holds one (write .vtm for several)",
@@ -444,6 +453,8 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
     if (format == FileFormat::plot3d || format == FileFormat::surface)
         throw Error("writing " + std::string(format_name(format)) + " files needs the grids' faces (write_scene)", path);
     const MeshView& g = meshes[0];
+    if (format != FileFormat::vtk_legacy && format != FileFormat::vtu && format != FileFormat::vts)
+        detail::note_dataset_arrays_dropped(meshes, path, format_name(format));
     switch (format) {
         case FileFormat::vtk_legacy: return write_vtk_legacy(g, path, options);
         case FileFormat::vtu: return write_vtu(g, path, options);
@@ -466,6 +477,8 @@ namespace {
 
 /// The grids' outer boundary as a surface file, with a note of the coincident points merged.
 void write_boundary_surface(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
+    const std::vector<MeshView> views(grids.begin(), grids.end());
+    detail::note_dataset_arrays_dropped(views, path, "surface");
     BoundaryMerge merge;
     const Surface s = boundary_surface(grids, &merge);
     write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);

@@ -204,7 +204,8 @@ void write_tetgen(const MeshView& g, const std::string& path, const WriteOptions
     const std::string ele_path = with_extension(path, ".ele");
     for (CellType t : g.cells.type)
         if (t != CellType::tetrahedron) throw Error("TetGen files hold tetrahedra only; grid '" + g.name + "' has other cells", path);
-    const auto fields = detail::out_fields(g, options.fields, path);
+    constexpr int scalars_and_vectors[] = {1, 3};  // the columns' (d), (i) and (v)
+    const auto fields = detail::out_fields(g, options.fields, path, scalars_and_vectors);
     auto comment = [&](bool on_cells, std::size_t& width) {
         std::string c(names_comment);
         width = 0;

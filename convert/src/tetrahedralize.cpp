@@ -59,8 +59,7 @@ Grid split_to_tetrahedra(const Grid& g) {
     cells.vertices = RaggedArray::uniform(4, std::move(tets));
     Grid out(g.name, g.positions, std::move(cells));
     out.attributes = g.attributes;
-    for (const auto& [name, array] : g.vertex_properties.all())
-        std::visit([&, &n = name](const auto& v) { out.vertex_properties.add(n, v); }, array);
+    for (const auto& [name, array] : g.vertex_properties.all()) out.vertex_properties.add_array(name, array);
     return out;
 }
 
@@ -182,14 +181,21 @@ CellArrays tetra_cells(std::vector<Index> tets) {
 Grid tetrahedral_grid(const Grid& g, CellArrays cells, const std::vector<Index>& parent) {
     Grid out(g.name, g.positions, std::move(cells));
     out.attributes = g.attributes;
-    for (const auto& [name, array] : g.vertex_properties.all())
-        std::visit([&, &n = name](const auto& v) { out.vertex_properties.add(n, v); }, array);
+    for (const auto& [name, array] : g.vertex_properties.all()) out.vertex_properties.add_array(name, array);
     for (const auto& [name, array] : g.cell_properties.all())
         std::visit(
-            [&, &n = name](const auto& v) {
-                std::remove_cvref_t<decltype(v)> per_tet(parent.size());
-                for (std::size_t t = 0; t < parent.size(); ++t) per_tet[t] = v[parent[t]];
-                out.cell_properties.add(n, std::move(per_tet));
+            [&, &n = name]<class A>(const A& v) {
+                if constexpr (std::is_same_v<A, TupleArray>) {
+                    const std::size_t nc = std::size_t(v.n_components);
+                    TupleArray per_tet{v.n_components, std::vector<double>(parent.size() * nc), v.integer};
+                    for (std::size_t t = 0; t < parent.size(); ++t)
+                        std::copy_n(v.values.begin() + std::ptrdiff_t(parent[t] * nc), nc, per_tet.values.begin() + std::ptrdiff_t(t * nc));
+                    out.cell_properties.add_tuples(n, std::move(per_tet));
+                } else {
+                    A per_tet(parent.size());
+                    for (std::size_t t = 0; t < parent.size(); ++t) per_tet[t] = v[parent[t]];
+                    out.cell_properties.add(n, std::move(per_tet));
+                }
             },
             array);
     return out;
@@ -291,8 +297,22 @@ Grid split_to_tetrahedra(const Grid& g, HexSplit split) {
     with_centres.vertex_properties.set_n_entities(with_centres.positions.size());
     for (const auto& [name, array] : g.vertex_properties.all())
         std::visit(
-            [&, &n = name](const auto& v) {
-                using T = typename std::remove_cvref_t<decltype(v)>::value_type;
+            [&, &n = name]<class A>(const A& v) {
+                if constexpr (std::is_same_v<A, TupleArray>) {
+                    // Each centre gets the mean of its polyhedron's tuples (an integer array
+                    // its first vertex's, as for int32 labels).
+                    TupleArray out = v;
+                    const std::size_t nc = std::size_t(v.n_components);
+                    for (const auto& pv : polys)
+                        for (std::size_t k = 0; k < nc; ++k) {
+                            double sum = 0.0;
+                            for (Index i : pv) sum += v.values[i * nc + k];
+                            out.values.push_back(v.integer ? v.values[pv[0] * nc + k] : sum / double(pv.size()));
+                        }
+                    with_centres.vertex_properties.add_tuples(n, std::move(out));
+                    return;
+                } else {
+                using T = typename A::value_type;
                 std::vector<T> out(v.begin(), v.end());
                 for (const auto& pv : polys) {
                     if constexpr (std::is_same_v<T, std::int32_t>) out.push_back(v[pv[0]]);
@@ -303,6 +323,7 @@ Grid split_to_tetrahedra(const Grid& g, HexSplit split) {
                     }
                 }
                 with_centres.vertex_properties.add(n, std::move(out));
+                }
             },
             array);
     with_centres.attributes = g.attributes;

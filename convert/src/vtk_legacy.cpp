@@ -27,11 +27,12 @@ enum class VType { bit, u8, i8, u16, i16, u32, i32, u64, i64, f32, f64, string }
 std::optional<VType> parse_type(std::string_view t) {
     struct Name { const char* name; VType type; };
     static constexpr Name names[] = {
+        // vtkIdType: VTK's legacy writer writes ids as 32-bit ints (vtkDataWriter::WriteArray).
         {"bit", VType::bit},          {"unsigned_char", VType::u8},   {"char", VType::i8},
         {"signed_char", VType::i8},   {"unsigned_short", VType::u16}, {"short", VType::i16},
         {"unsigned_int", VType::u32}, {"int", VType::i32},            {"unsigned_long", VType::u64},
         {"long", VType::i64},         {"float", VType::f32},          {"double", VType::f64},
-        {"vtktypeint64", VType::i64}, {"vtktypeuint64", VType::u64},  {"vtkidtype", VType::i64},
+        {"vtktypeint64", VType::i64}, {"vtktypeuint64", VType::u64},  {"vtkidtype", VType::i32},
         {"vtktypeint32", VType::i32}, {"vtktypeuint32", VType::u32},  {"string", VType::string},
         {"utf8_string", VType::string}};
     for (const Name& n : names)
@@ -152,6 +153,9 @@ private:
         return iequals(tc_.peek(), word);
     }
     void read_attribute(std::string_view keyword);
+    /// n strings at the cursor: one a line in ASCII (names %-encoded), each after its length
+    /// in BINARY (VTK's 1, 2, 4 or 8 byte big-endian count, its top two bits saying which).
+    std::vector<std::string> strings(std::size_t n, const std::string& array);
     void read_field(bool in_data_section);
     void read_cells();
     void skip_metadata();
@@ -185,6 +189,10 @@ private:
     std::size_t section_count_ = 0;
     std::vector<FileField> fields_;
     std::vector<std::pair<std::string, double>> attributes_;
+    std::vector<DatasetArray> dataset_arrays_;
+    std::vector<std::string> not_read_;  ///< arrays read past, named for the note
+    /// Fills the mesh's whole-grid arrays and says what was read past (one line, counted).
+    void finish_arrays(MeshData& m);
 };
 
 template <class T, class V>
@@ -367,6 +375,14 @@ void LegacyReader::read_attribute(std::string_view keyword) {
         t = type_token();
         nc = iequals(keyword, "TENSORS") ? 9 : 6;
         header_done();
+    } else if (iequals(keyword, "GLOBAL_IDS") || iequals(keyword, "PEDIGREE_IDS")) {
+        t = type_token();  // one id a point or cell; pedigree ids may be strings
+        header_done();
+        if (t == VType::string) {
+            strings(section_count_, f.name);
+            not_read_.push_back(f.name + " (" + std::string(keyword) + " of strings)");
+            return;
+        }
     } else if (iequals(keyword, "TEXTURE_COORDINATES")) {
         nc = tc_.number<std::size_t>("a dimension");
         if (nc < 1 || nc > 3) tc_.fail_at_token("texture coordinates have 1 to 3 dimensions");
@@ -387,6 +403,41 @@ void LegacyReader::read_attribute(std::string_view keyword) {
     fields_.push_back(std::move(f));
 }
 
+std::vector<std::string> LegacyReader::strings(std::size_t n, const std::string& array) {
+    check_announced(n, "strings");
+    std::vector<std::string> out;
+    out.reserve(n);
+    if (!binary_) {
+        tc_.end_line();
+        for (std::size_t i = 0; i < n; ++i) {
+            if (tc_.offset() >= tc_.size()) tc_.fail("file ends inside string array '" + array + "'");
+            out.push_back(decode_name(tc_.rest_of_line()));
+        }
+        return out;
+    }
+    ByteCursor bc(bytes_, file_, Endian::big);
+    bc.seek(tc_.offset());
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t at = bc.offset();
+        if (bc.remaining() < 1) throw Error::at_byte("file ends inside string array '" + array + "'", file_, at);
+        const std::uint8_t first = bytes_[at];
+        std::uint64_t length = 0;
+        switch (first >> 6) {
+            case 3: length = bc.read<std::uint8_t>("a string length") & 0x3fu; break;
+            case 2: length = bc.read<std::uint16_t>("a string length") & 0x3fffu; break;
+            case 1: length = bc.read<std::uint32_t>("a string length") & 0x3fffffffu; break;
+            default: length = bc.read<std::uint64_t>("a string length"); break;
+        }
+        if (length > bc.remaining())
+            throw Error::at_byte("string " + std::to_string(i) + " of array '" + array + "' runs past the end of the file",
+                                 file_, at);
+        out.emplace_back(reinterpret_cast<const char*>(bytes_.data()) + bc.offset(), static_cast<std::size_t>(length));
+        bc.seek(bc.offset() + static_cast<std::size_t>(length));
+    }
+    tc_.seek(bc.offset());
+    return out;
+}
+
 void LegacyReader::read_field(bool in_data_section) {
     tc_.token("a field name");
     const std::size_t n_arrays = tc_.number<std::size_t>("an array count");
@@ -401,9 +452,24 @@ void LegacyReader::read_field(bool in_data_section) {
         header_done();
         if (nc == 0 || nt > bytes_.size() || nc > bytes_.size() / std::max<std::size_t>(nt, 1))
             tc_.fail_at_token("array '" + name + "' has an impossible size");
-        if (t == VType::string && !binary_) {  // one string a line; not kept
-            tc_.end_line();
-            for (std::size_t i = 0; i < nt * nc; ++i) tc_.rest_of_line();
+        const bool per_entity = in_data_section && nt == section_count_;
+        if (t == VType::string) {
+            std::vector<std::string> values = strings(nt * nc, name);
+            if (per_entity) {  // no property holds a string per point or cell
+                not_read_.push_back(name + " (strings)");
+                continue;
+            }
+            DatasetArray d;
+            d.name = std::move(name);
+            d.n_components = static_cast<int>(nc);
+            d.is_string = true;
+            d.strings = std::move(values);
+            dataset_arrays_.push_back(std::move(d));
+            continue;
+        }
+        if (t == VType::bit) {
+            values<double>(t, nt * nc, name.c_str());  // fails in binary files: a message naming bits
+            not_read_.push_back(name + " (bits)");
             continue;
         }
         FileField f;
@@ -411,15 +477,33 @@ void LegacyReader::read_field(bool in_data_section) {
         f.n_components = static_cast<int>(nc);
         f.integer = is_integer(t);
         f.values = values<double>(t, nt * nc, f.name.c_str());
-        if (in_data_section && nt == section_count_) {
+        if (per_entity) {
             f.on_cells = section_ == Section::cells;
             fields_.push_back(std::move(f));
-        } else if (!in_data_section && f.values.size() == 1) {
-            // Data-set field data: one value, e.g. TIME or CYCLE.
-            attributes_.emplace_back(f.name, f.values[0]);
+        } else if (f.values.size() == 1) {
+            attributes_.emplace_back(f.name, f.values[0]);  // one value, e.g. TIME or CYCLE
+        } else {
+            // About the whole data set (VTK keeps a FIELD of another length in a data
+            // section as field data too).
+            DatasetArray d;
+            d.name = std::move(f.name);
+            d.n_components = f.n_components;
+            d.integer = f.integer;
+            d.values = std::move(f.values);
+            dataset_arrays_.push_back(std::move(d));
         }
-        // Other arrays (tuple count not matching the section) describe nothing we keep.
     }
+}
+
+void LegacyReader::finish_arrays(MeshData& m) {
+    for (const auto& [n, v] : attributes_) m.attributes[n] = v;
+    m.dataset_arrays = std::move(dataset_arrays_);
+    if (not_read_.empty()) return;
+    std::string list;
+    for (const std::string& n : not_read_) list += (list.empty() ? "" : ", ") + n;
+    std::fprintf(stderr, "polyvol: %s: arrays not read (no field holds strings or bits per point or cell): %s\n",
+                 file_.c_str(), list.c_str());
+    m.read_counts["arrays_not_read"] = not_read_.size();
 }
 
 void LegacyReader::read_polydata_cells(std::string_view keyword) {
@@ -540,7 +624,7 @@ void LegacyReader::parse() {
             section_ = cells ? Section::cells : Section::points;
         } else if (iequals(kw, "SCALARS") || iequals(kw, "VECTORS") || iequals(kw, "NORMALS") ||
                    iequals(kw, "TENSORS") || iequals(kw, "TENSORS6") || iequals(kw, "TEXTURE_COORDINATES") ||
-                   iequals(kw, "COLOR_SCALARS")) {
+                   iequals(kw, "COLOR_SCALARS") || iequals(kw, "GLOBAL_IDS") || iequals(kw, "PEDIGREE_IDS")) {
             read_attribute(kw);
         } else if (iequals(kw, "LOOKUP_TABLE")) {  // a colour table: read past it
             tc_.token("a table name");
@@ -588,15 +672,22 @@ MeshData LegacyReader::read() {
                 fields_.erase(it);
                 break;
             }
+        const std::size_t hidden_points = detail::blank_hidden_points(fields_, positions_.size(), iblank);
         MeshData m;
         try {
             m = make_curvilinear_mesh(name, *dims_, std::move(positions_), iblank);
         } catch (const Error& e) {
             throw Error(e.message(), file_);
         }
-        const std::vector<std::size_t> kept = detail::unblanked_cells(*dims_, iblank);
-        detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_, kept);
-        for (const auto& [n, v] : attributes_) m.attributes[n] = v;
+        detail::keep_cell_values(fields_, detail::unblanked_cells(*dims_, iblank));
+        const std::size_t hidden_cells = detail::drop_hidden_cells(m.cells, fields_);
+        if (hidden_cells) {  // no longer a whole block
+            m.kind = GridKind::unstructured, m.dims = {0, 0, 0};
+            m.cell_properties.set_n_entities(m.cells.size());
+        }
+        detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_);
+        detail::note_hidden(m.read_counts, file_, hidden_points, true, hidden_cells, hidden_cells != 0);
+        finish_arrays(m);
         return m;
     }
 
@@ -721,19 +812,52 @@ MeshData LegacyReader::read() {
     detail::note_quadratic_cells(file_, quadratic);
     cell_list_ = {}, cell_conn_ = {}, cell_offsets_ = {};  // before the fields take their memory
     kept.keep_volume_cell_values(fields_, aside);
+    const std::size_t hidden_cells = detail::drop_hidden_cells(cells, fields_);
     MeshData m = detail::make_mesh_data(name, std::move(positions_), std::move(cells));
     m.set_aside = std::move(aside);
+    detail::note_hidden(m.read_counts, file_, detail::count_hidden_points(fields_), false, hidden_cells, false);
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields_, file_);
-    for (const auto& [n, v] : attributes_) m.attributes[n] = v;
+    finish_arrays(m);
     return m;
 }
 
 // ---- writing
 
+/// Strings as the legacy reader takes them: one a line (%-encoded) or, in binary, each after
+/// VTK's length prefix (the top two bits of its first byte give its size: 1, 2, 4 or 8 bytes).
+void put_strings(detail::ByteBuffer& b, bool binary, std::span<const std::string> strings) {
+    for (const std::string& s : strings) {
+        if (!binary) {
+            std::string line;
+            for (unsigned char c : s) {  // VTK's own escapes: spaces and what is not printable
+                if (c <= ' ' || c == '%' || c >= 127) {
+                    static const char hex[] = "0123456789ABCDEF";
+                    line += '%', line += hex[c >> 4], line += hex[c & 15];
+                } else {
+                    line += static_cast<char>(c);
+                }
+            }
+            b.text(line + "\n");
+            continue;
+        }
+        const std::uint64_t n = s.size();
+        if (n < (1u << 6)) b.value<std::uint8_t>(static_cast<std::uint8_t>(0xC0u | n), Endian::big);
+        else if (n < (1u << 14)) b.value<std::uint16_t>(static_cast<std::uint16_t>(0x8000u | n), Endian::big);
+        else if (n < (1u << 30)) b.value<std::uint32_t>(static_cast<std::uint32_t>(0x40000000u | n), Endian::big);
+        else b.value<std::uint64_t>(n, Endian::big);
+        b.raw(s.data(), s.size());
+    }
+    if (binary) b.byte('\n');
+}
+
 void put_values(detail::ByteBuffer& b, bool binary, std::size_t n, int nc, const detail::OutField& f) {
     if (binary) {
         if (f.integers) b.values<std::int32_t>(std::span(f.integers, n), Endian::big);
         else if (f.scalars) b.values<double>(std::span(f.scalars, n), Endian::big);
+        else if (f.tuples && f.integer_tuples) {
+            const std::vector<std::int32_t> v(f.tuples, f.tuples + n * f.tuple_stride);
+            b.values<std::int32_t>(std::span<const std::int32_t>(v), Endian::big);
+        } else if (f.tuples) b.values<double>(std::span(f.tuples, n * f.tuple_stride), Endian::big);
         else b.values<double>(std::span(n ? &f.vectors[0].x : nullptr, 3 * n), Endian::big);
         b.byte('\n');
         return;
@@ -741,6 +865,7 @@ void put_values(detail::ByteBuffer& b, bool binary, std::size_t n, int nc, const
     for (std::size_t i = 0; i < n; ++i)
         for (int k = 0; k < nc; ++k) {
             if (f.integers) b.number(f.integers[i]);
+            else if (f.integer_tuples) b.number(static_cast<std::int32_t>(f.component(i, k)));
             else b.number(f.component(i, k));
             b.byte(k + 1 == nc ? '\n' : ' ');
         }
@@ -808,13 +933,33 @@ void write_vtk_legacy(const MeshView& g, const std::string& path, const WriteOpt
         b.text(title.substr(0, 255) + "\n");
         b.text(binary ? "BINARY\n" : "ASCII\n");
         b.text(structured ? "DATASET STRUCTURED_GRID\n" : "DATASET UNSTRUCTURED_GRID\n");
-        if (!g.attributes.empty()) {
-            b.text("FIELD FieldData " + std::to_string(g.attributes.size()) + "\n");
+        if (!g.attributes.empty() || !g.dataset_arrays.empty()) {
+            b.text("FIELD FieldData " + std::to_string(g.attributes.size() + g.dataset_arrays.size()) + "\n");
             for (const auto& [name, v] : g.attributes) {
                 b.text(encode_name(name) + " 1 1 double\n");
                 if (binary) b.value(v, Endian::big);
                 else b.number(v);
                 b.byte('\n');
+            }
+            for (const DatasetArray& a : g.dataset_arrays) {
+                const bool ints = !a.is_string && a.integer && std::all_of(a.values.begin(), a.values.end(), [](double v) {
+                    return v >= std::numeric_limits<std::int32_t>::min() && v <= std::numeric_limits<std::int32_t>::max();
+                });
+                b.text(encode_name(a.name) + " " + std::to_string(a.n_components) + " " + std::to_string(a.n_tuples()) +
+                       (a.is_string ? " string\n" : ints ? " int\n" : " double\n"));
+                if (a.is_string) {
+                    put_strings(b, binary, a.strings);
+                } else if (binary) {
+                    if (ints) b.values<std::int32_t>(std::span<const double>(a.values), Endian::big);
+                    else b.values<double>(std::span<const double>(a.values), Endian::big);
+                    b.byte('\n');
+                } else {
+                    for (std::size_t i = 0; i < a.values.size(); ++i) {
+                        if (ints) b.number(static_cast<std::int32_t>(a.values[i]));
+                        else b.number(a.values[i]);
+                        b.byte((i + 1) % std::size_t(a.n_components) == 0 ? '\n' : ' ');
+                    }
+                }
             }
         }
         if (structured)
@@ -894,15 +1039,31 @@ void write_vtk_legacy(const MeshView& g, const std::string& path, const WriteOpt
         }
         for (bool on_cells : {false, true}) {
             bool first = true;
+            // Scalars, vectors and 9-component tensors as their attributes; arrays of any
+            // other component count in one FIELD of the section (VTK reads both as arrays).
+            std::vector<const detail::OutField*> in_field;
             for (const detail::OutField& f : fields) {
                 if (f.on_cells != on_cells) continue;
                 if (first) {
                     b.text(std::string(on_cells ? "CELL_DATA " : "POINT_DATA ") + std::to_string(f.n) + "\n");
                     first = false;
                 }
-                if (f.n_components == 3) b.text("VECTORS " + encode_name(f.name) + " double\n");
-                else b.text("SCALARS " + encode_name(f.name) + (f.integers ? " int 1\n" : " double 1\n") + "LOOKUP_TABLE default\n");
+                const std::string type = f.integers || f.integer_tuples ? " int" : " double";
+                if (f.tuples && f.n_components == 9) b.text("TENSORS " + encode_name(f.name) + type + "\n");
+                else if (f.n_components == 3) b.text("VECTORS " + encode_name(f.name) + type + "\n");
+                else if (f.n_components == 1) b.text("SCALARS " + encode_name(f.name) + type + " 1\nLOOKUP_TABLE default\n");
+                else {
+                    in_field.push_back(&f);
+                    continue;
+                }
                 put_values(b, binary, f.n, f.n_components, f);
+            }
+            if (in_field.empty()) continue;
+            b.text("FIELD FieldData " + std::to_string(in_field.size()) + "\n");
+            for (const detail::OutField* f : in_field) {
+                b.text(encode_name(f->name) + " " + std::to_string(f->n_components) + " " + std::to_string(f->n) +
+                       (f->integer_tuples ? " int\n" : " double\n"));
+                put_values(b, binary, f->n, f->n_components, *f);
             }
         }
     });

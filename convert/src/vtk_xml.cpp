@@ -129,7 +129,7 @@ private:
         auto* d = static_cast<XmlDoc*>(ud);
         if (d->stack_.empty()) return;
         XmlNode& n = d->nodes[d->stack_.back()];
-        if (n.name != "DataArray") return;
+        if (n.name != "DataArray" && n.name != "Array") return;  // Array: VTK's string arrays
         const auto at = static_cast<std::size_t>(XML_GetCurrentByteIndex(d->parser_));
         const auto count = static_cast<std::size_t>(XML_GetCurrentByteCount(d->parser_));
         const auto n_chars = static_cast<std::size_t>(len);
@@ -251,14 +251,15 @@ public:
     /// could never hold is a lie, not an allocation. Each value takes a character of ascii
     /// text at least, or its bytes in the file: at most the file's size, times deflate's
     /// largest ratio (1032:1) when compressed.
-    void check_count(const XmlNode& da, std::size_t n_values) const {
+    void check_count(const XmlNode& da, std::size_t n_values) const { check_count(da, n_values, type_of(da)); }
+    void check_count(const XmlNode& da, std::size_t n_values, XType type) const {
         const std::string* format = da.attr("format");
         if (format && *format == "ascii") {
             if (n_values > doc_.text(da).size())
                 fail(da, std::to_string(n_values) + " values expected; the DataArray's text is too short");
             return;
         }
-        const std::size_t elem = xtype_size(type_of(da));
+        const std::size_t elem = xtype_size(type);
         const double most = static_cast<double>(bytes_.size()) * (compressed_ ? 1032.0 : 1.0) / static_cast<double>(elem);
         if (static_cast<double>(n_values) > most)
             fail(da, std::to_string(n_values) + " values expected; the file (" + std::to_string(bytes_.size()) +
@@ -279,6 +280,8 @@ public:
     /// file's type is T, converted from one raw copy otherwise.
     template <class T>
     void values_into(const XmlNode& da, std::span<T> out) const;
+    /// The strings of an <Array type="String">: n_strings of them, each ended by a 0 byte.
+    std::vector<std::string> strings(const XmlNode& da, std::size_t n_strings) const;
     XType type_of(const XmlNode& da) const {
         const auto* t = da.attr("type");
         if (!t) fail(da, "<DataArray> has no type");
@@ -307,6 +310,10 @@ public:
     }
 
 private:
+    /// A binary DataArray's encoded bytes: base64 decoded into `decoded` (inline, or an
+    /// appended base64 section), or a view of the appended raw section (`at` its offset).
+    std::span<const std::uint8_t> encoded(const XmlNode& da, DefaultInitVector<std::uint8_t>& decoded,
+                                          std::size_t& at) const;
     /// Binary payload p: header word(s), then raw or zlib blocks, of n_bytes raw bytes. `at`
     /// is the file offset of p (appended raw data) or npos (base64: errors name the element's
     /// line). Uncompressed: a view of the raw bytes in p. Compressed: inflated into `into`
@@ -372,6 +379,95 @@ std::span<const std::uint8_t> XmlReader::payload(const XmlNode& da, std::span<co
     return into.first(n_bytes);
 }
 
+std::span<const std::uint8_t> XmlReader::encoded(const XmlNode& da, DefaultInitVector<std::uint8_t>& decoded,
+                                                 std::size_t& at) const {
+    const std::string* format = da.attr("format");
+    // The payload: base64 decoded (inline, or an appended base64 section), or a view of the
+    // appended raw section. Inline text is decoded from the file's own bytes.
+    std::span<const std::uint8_t> p;
+    const auto decode = [&](std::string_view text, auto&& on_bad) {
+        std::size_t bad_at = 0;
+        if (!detail::base64_decode(text, decoded, bad_at)) on_bad(bad_at);
+        p = decoded;
+    };
+    if (*format == "binary") {
+        decode(doc_.text(da), [&](std::size_t bad_at) {
+            fail(da, "bad base64 data at character " + std::to_string(bad_at) + " of the DataArray");
+        });
+        if (!da.text_copied) bytes_.drop(da.text_begin, da.text_end);
+    } else if (*format == "appended") {
+        if (doc_.appended_start == std::string::npos) fail(da, "format=\"appended\" but the file has no <AppendedData>");
+        const std::uint64_t off = parse_count(da, "offset", file_);
+        const std::size_t base = doc_.appended_start;
+        if (off > doc_.appended_end - base) fail(da, "offset " + std::to_string(off) + " is past the appended data");
+        const std::size_t from = base + static_cast<std::size_t>(off);
+        const XmlNode* ad = doc_.child(doc_.root(), "AppendedData");
+        const std::string* enc = ad ? ad->attr("encoding") : nullptr;
+        if (enc && *enc == "base64") {
+            // Decode up to the next array's offset (or the section's end).
+            std::size_t to = doc_.appended_end;
+            for (const XmlNode& other : doc_.nodes)
+                if ((other.name == "DataArray" || other.name == "Array") && other.attr("offset") && other.attr("format") && *other.attr("format") == "appended") {
+                    std::uint64_t o = 0;
+                    if (TextCursor::parse(std::string_view(*other.attr("offset")), o) && base + o > from)
+                        to = std::min<std::size_t>(to, base + static_cast<std::size_t>(o));
+                }
+            decode(std::string_view(reinterpret_cast<const char*>(bytes_.data()) + from, to - from),
+                   [&](std::size_t bad_at) { throw Error::at_byte("bad base64 appended data", file_, from + bad_at); });
+        } else {
+            p = std::span<const std::uint8_t>(bytes_).subspan(from, doc_.appended_end - from);
+            at = from;
+        }
+    } else {
+        fail(da, "unknown DataArray format \"" + *format + "\"");
+    }
+    return p;
+}
+
+std::vector<std::string> XmlReader::strings(const XmlNode& da, std::size_t n_strings) const {
+    const std::string* format = da.attr("format");
+    if (!format) fail(da, "<" + da.name + "> has no format");
+    std::vector<std::uint8_t> bytes;
+    if (*format == "ascii") {
+        const std::string_view text = doc_.text(da);
+        TextCursor tc(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), file_);
+        try {
+            while (!tc.at_end()) bytes.push_back(tc.number<std::uint8_t>("a character code"));
+        } catch (const Error& e) {
+            throw Error::at_line(e.message() + " in a string array", file_, da.line + e.position() - 1);
+        }
+    } else {
+        // The byte count is only in the data's header: read it, then the bytes as UInt8.
+        DefaultInitVector<std::uint8_t> decoded;
+        std::size_t at = std::string::npos;
+        const std::span<const std::uint8_t> p = encoded(da, decoded, at);
+        ByteCursor c(p, file_, endian_);
+        const auto word = [&]() -> std::uint64_t {
+            if (c.remaining() < std::size_t(header_bytes_)) fail(da, "string data ends inside its header");
+            return header_bytes_ == 8 ? c.read<std::uint64_t>() : c.read<std::uint32_t>();
+        };
+        std::uint64_t n_bytes = word();
+        if (compressed_) {
+            const std::uint64_t bs = word(), last = word();
+            n_bytes = n_bytes == 0 ? 0 : (n_bytes - 1) * bs + (last == 0 ? bs : last);
+        }
+        check_count(da, n_bytes, XType::u8);
+        bytes.resize(n_bytes);
+        DefaultInitVector<std::uint8_t> inflated;
+        if (compressed_) inflated.resize(n_bytes);
+        const auto raw = payload(da, p, at, n_bytes, inflated);
+        std::copy(raw.begin(), raw.end(), bytes.begin());
+    }
+    std::vector<std::string> out;
+    std::size_t begin = 0;
+    for (std::size_t i = 0; i < bytes.size(); ++i)
+        if (bytes[i] == 0) out.emplace_back(reinterpret_cast<const char*>(bytes.data()) + begin, i - begin), begin = i + 1;
+    if (out.size() != n_strings)
+        fail(da, "string array '" + (da.attr("Name") ? *da.attr("Name") : std::string()) + "' holds " +
+                     std::to_string(out.size()) + " strings; " + std::to_string(n_strings) + " expected");
+    return out;
+}
+
 template <class T>
 void XmlReader::values_into(const XmlNode& da, std::span<T> out) const {
     const std::size_t n = out.size();
@@ -401,47 +497,9 @@ void XmlReader::values_into(const XmlNode& da, std::span<T> out) const {
     }
     const std::size_t elem = xtype_size(t);
     if (n > std::numeric_limits<std::size_t>::max() / elem) fail(da, "array too large");
-    // The payload: base64 decoded (inline, or an appended base64 section), or a view of the
-    // appended raw section. Inline text is decoded from the file's own bytes.
     DefaultInitVector<std::uint8_t> decoded;
-    std::span<const std::uint8_t> p;
     std::size_t at = std::string::npos;
-    const auto decode = [&](std::string_view text, auto&& on_bad) {
-        std::size_t bad_at = 0;
-        if (!detail::base64_decode(text, decoded, bad_at)) on_bad(bad_at);
-        p = decoded;
-    };
-    if (*format == "binary") {
-        decode(doc_.text(da), [&](std::size_t bad_at) {
-            fail(da, "bad base64 data at character " + std::to_string(bad_at) + " of the DataArray");
-        });
-        if (!da.text_copied) bytes_.drop(da.text_begin, da.text_end);
-    } else if (*format == "appended") {
-        if (doc_.appended_start == std::string::npos) fail(da, "format=\"appended\" but the file has no <AppendedData>");
-        const std::uint64_t off = parse_count(da, "offset", file_);
-        const std::size_t base = doc_.appended_start;
-        if (off > doc_.appended_end - base) fail(da, "offset " + std::to_string(off) + " is past the appended data");
-        const std::size_t from = base + static_cast<std::size_t>(off);
-        const XmlNode* ad = doc_.child(doc_.root(), "AppendedData");
-        const std::string* enc = ad ? ad->attr("encoding") : nullptr;
-        if (enc && *enc == "base64") {
-            // Decode up to the next array's offset (or the section's end).
-            std::size_t to = doc_.appended_end;
-            for (const XmlNode& other : doc_.nodes)
-                if (other.name == "DataArray" && other.attr("offset") && other.attr("format") && *other.attr("format") == "appended") {
-                    std::uint64_t o = 0;
-                    if (TextCursor::parse(std::string_view(*other.attr("offset")), o) && base + o > from)
-                        to = std::min<std::size_t>(to, base + static_cast<std::size_t>(o));
-                }
-            decode(std::string_view(reinterpret_cast<const char*>(bytes_.data()) + from, to - from),
-                   [&](std::size_t bad_at) { throw Error::at_byte("bad base64 appended data", file_, from + bad_at); });
-        } else {
-            p = std::span<const std::uint8_t>(bytes_).subspan(from, doc_.appended_end - from);
-            at = from;
-        }
-    } else {
-        fail(da, "unknown DataArray format \"" + *format + "\"");
-    }
+    const std::span<const std::uint8_t> p = encoded(da, decoded, at);
     const std::size_t n_bytes = n * elem;
     if (xtype_is<T>(t) && endian_ == native_endian) {
         // The file's array is T already: inflated, or copied, straight into out.
@@ -486,28 +544,71 @@ std::vector<glm::dvec3> read_points(const XmlReader& r, const XmlNode& piece, st
     return p;
 }
 
+/// The piece's point or cell arrays as fields; the ones no property can hold (strings, bits)
+/// are named in `not_read`.
 void read_data(const XmlReader& r, const XmlNode& piece, const char* section, std::size_t n, bool on_cells,
-               std::vector<FileField>& out) {
+               std::vector<FileField>& out, std::vector<std::string>& not_read) {
     const XmlNode* s = r.doc().child(piece, section);
     if (!s) return;
-    for (const XmlNode* da : r.doc().children(*s, "DataArray")) {
-        const auto* t = da->attr("type");
-        if (t && (*t == "String" || *t == "Bit")) continue;  // nothing polyvol keeps
-        out.push_back(r.field(*da, n, on_cells));
+    for (std::size_t c : s->children) {
+        const XmlNode& da = r.doc().nodes[c];
+        if (da.name != "DataArray" && da.name != "Array") continue;
+        const auto* t = da.attr("type");
+        if (da.name == "Array" || (t && (*t == "String" || *t == "Bit"))) {
+            const auto* name = da.attr("Name");
+            not_read.push_back((name ? *name : std::string("unnamed")) + " (" + (t ? *t : std::string("untyped")) + ")");
+            continue;
+        }
+        out.push_back(r.field(da, n, on_cells));
     }
 }
 
-void read_field_data(const XmlReader& r, const XmlNode& grid_node, std::map<std::string, double, std::less<>>& attributes) {
+/// A grid element's <FieldData>: single numbers into `attributes`, other numeric and string
+/// arrays into `arrays`; bit arrays are named in `not_read`.
+void read_field_data(const XmlReader& r, const XmlNode& grid_node, std::map<std::string, double, std::less<>>& attributes,
+                     std::vector<DatasetArray>& arrays, std::vector<std::string>& not_read) {
     const XmlNode* fd = r.doc().child(grid_node, "FieldData");
     if (!fd) return;
-    for (const XmlNode* da : r.doc().children(*fd, "DataArray")) {
-        const auto* t = da->attr("type");
-        const auto* name = da->attr("Name");
-        if (!name || (t && (*t == "String" || *t == "Bit"))) continue;
-        const std::uint64_t nt = da->attr("NumberOfTuples") ? parse_count(*da, "NumberOfTuples", r.file()) : 1;
-        if (nt != 1 || r.components(*da) != 1) continue;
-        attributes[*name] = r.values<double>(*da, 1)[0];
+    for (std::size_t c : fd->children) {
+        const XmlNode& da = r.doc().nodes[c];
+        if (da.name != "DataArray" && da.name != "Array") continue;
+        const auto* t = da.attr("type");
+        const auto* name = da.attr("Name");
+        DatasetArray a;
+        a.name = name && !name->empty() ? *name : std::string("unnamed");
+        if (t && *t == "Bit") {
+            not_read.push_back(a.name + " (Bit)");
+            continue;
+        }
+        const std::uint64_t nt = da.attr("NumberOfTuples") ? parse_count(da, "NumberOfTuples", r.file()) : 1;
+        a.n_components = r.components(da);
+        const std::size_t n = static_cast<std::size_t>(nt) * static_cast<std::size_t>(a.n_components);
+        if (t && *t == "String") {
+            a.is_string = true;
+            a.strings = r.strings(da, n);
+        } else {
+            a.integer = xtype_integer(r.type_of(da));
+            a.values = r.values<double>(da, n);
+            if (n == 1 && !attributes.contains(a.name)) {
+                attributes[a.name] = a.values[0];
+                continue;
+            }
+        }
+        arrays.push_back(std::move(a));
     }
+}
+
+/// One line naming the arrays a VTK XML file held that polyvol does not keep, counted in
+/// read_counts ("arrays_not_read").
+void note_not_read(MeshData& m, std::vector<std::string>& not_read, const std::string& file) {
+    if (not_read.empty()) return;
+    std::sort(not_read.begin(), not_read.end());  // pieces name the same arrays again
+    not_read.erase(std::unique(not_read.begin(), not_read.end()), not_read.end());
+    std::string list;
+    for (const std::string& n : not_read) list += (list.empty() ? "" : ", ") + n;
+    std::fprintf(stderr, "polyvol: %s: arrays not read (no field holds strings or bits per point or cell): %s\n",
+                 file.c_str(), list.c_str());
+    m.read_counts["arrays_not_read"] = not_read.size();
 }
 
 /// Fields of several pieces joined; a field missing from some piece is dropped.
@@ -571,6 +672,7 @@ MeshData read_unstructured(const XmlReader& r) {
     SetAsideCells aside;
     detail::KeptCells kept;
     std::size_t file_cells = 0;  // the cells of earlier pieces
+    std::vector<std::string> not_read;
     for (const XmlNode* piece : doc.children(*grid, "Piece")) {
         const std::uint64_t np = parse_count(*piece, "NumberOfPoints", r.file());
         const std::uint64_t nc = parse_count(*piece, "NumberOfCells", r.file());
@@ -681,8 +783,8 @@ MeshData read_unstructured(const XmlReader& r) {
             }
         }
         std::vector<FileField> fields;
-        read_data(r, *piece, "PointData", static_cast<std::size_t>(np), false, fields);
-        read_data(r, *piece, "CellData", static_cast<std::size_t>(nc), true, fields);
+        read_data(r, *piece, "PointData", static_cast<std::size_t>(np), false, fields, not_read);
+        read_data(r, *piece, "CellData", static_cast<std::size_t>(nc), true, fields, not_read);
         piece_fields.push_back(std::move(fields));
         file_cells += static_cast<std::size_t>(nc);
     }
@@ -690,10 +792,13 @@ MeshData read_unstructured(const XmlReader& r) {
     detail::note_quadratic_cells(r.file(), quadratic);
     auto fields = join_fields(piece_fields, r.file());
     kept.keep_volume_cell_values(fields, aside);
+    const std::size_t hidden_cells = detail::drop_hidden_cells(cells, fields);
     MeshData m = detail::make_mesh_data(detail::file_stem(r.file()), std::move(positions), std::move(cells));
     m.set_aside = std::move(aside);
+    detail::note_hidden(m.read_counts, r.file(), detail::count_hidden_points(fields), false, hidden_cells, false);
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields, r.file());
-    read_field_data(r, *grid, m.attributes);
+    read_field_data(r, *grid, m.attributes, m.dataset_arrays, not_read);
+    note_not_read(m, not_read, r.file());
     return m;
 }
 
@@ -727,6 +832,7 @@ MeshData read_structured(const XmlReader& r) {
     std::vector<glm::dvec3> positions(n_points);
     std::vector<std::uint8_t> covered(n_points, 0);
     std::vector<FileField> fields;  // over the whole extent
+    std::vector<std::string> not_read;
     bool first = true;
     for (const XmlNode* piece : doc.children(*grid, "Piece")) {
         const auto e = parse_extent(r, *piece, "Extent");
@@ -750,8 +856,8 @@ MeshData read_structured(const XmlReader& r) {
         };
         for (std::size_t l = 0; l < np; ++l) positions[point_index(l)] = p[l], covered[point_index(l)] = 1;
         std::vector<FileField> pf;
-        read_data(r, *piece, "PointData", np, false, pf);
-        read_data(r, *piece, "CellData", nc, true, pf);
+        read_data(r, *piece, "PointData", np, false, pf, not_read);
+        read_data(r, *piece, "CellData", nc, true, pf, not_read);
         for (FileField& f : pf) {
             const std::size_t ncomp = static_cast<std::size_t>(f.n_components);
             auto it = std::find_if(fields.begin(), fields.end(),
@@ -781,14 +887,23 @@ MeshData read_structured(const XmlReader& r) {
             fields.erase(it);
             break;
         }
+    const std::size_t hidden_points = detail::blank_hidden_points(fields, n_points, iblank);
     MeshData m;
     try {
         m = make_curvilinear_mesh(detail::file_stem(r.file()), dims, std::move(positions), iblank);
     } catch (const Error& e) {
         throw Error(e.message(), r.file());
     }
-    detail::attach_fields(m.vertex_properties, m.cell_properties, fields, r.file(), detail::unblanked_cells(dims, iblank));
-    read_field_data(r, *grid, m.attributes);
+    detail::keep_cell_values(fields, detail::unblanked_cells(dims, iblank));
+    const std::size_t hidden_cells = detail::drop_hidden_cells(m.cells, fields);
+    if (hidden_cells) {  // no longer a whole block
+        m.kind = GridKind::unstructured, m.dims = {0, 0, 0};
+        m.cell_properties.set_n_entities(m.cells.size());
+    }
+    detail::attach_fields(m.vertex_properties, m.cell_properties, fields, r.file());
+    detail::note_hidden(m.read_counts, r.file(), hidden_points, true, hidden_cells, hidden_cells != 0);
+    read_field_data(r, *grid, m.attributes, m.dataset_arrays, not_read);
+    note_not_read(m, not_read, r.file());
     return m;
 }
 
@@ -803,16 +918,33 @@ void write_arrays(detail::VtkXmlDataWriter& w, std::string& xml, const std::vect
         if (f.on_cells != on_cells) continue;
         if (f.integers) w.data_array<std::int32_t>(xml, "        ", f.name, 1, std::span(f.integers, f.n));
         else if (f.scalars) w.data_array<double>(xml, "        ", f.name, 1, std::span(f.scalars, f.n));
+        else if (f.tuples && f.integer_tuples) {
+            const std::vector<std::int32_t> v(f.tuples, f.tuples + f.n * f.tuple_stride);
+            w.data_array<std::int32_t>(xml, "        ", f.name, f.n_components, std::span<const std::int32_t>(v));
+        } else if (f.tuples) w.data_array<double>(xml, "        ", f.name, f.n_components, std::span(f.tuples, f.n * f.tuple_stride));
         else w.data_array<double>(xml, "        ", f.name, 3, std::span(f.n ? &f.vectors[0].x : nullptr, f.n * 3));
     }
     xml += on_cells ? "      </CellData>\n" : "      </PointData>\n";
 }
 
 void write_field_data(detail::VtkXmlDataWriter& w, std::string& xml, const MeshView& g) {
-    if (g.attributes.empty()) return;
+    if (g.attributes.empty() && g.dataset_arrays.empty()) return;
     xml += "    <FieldData>\n";
     for (const auto& [name, v] : g.attributes)
         w.data_array<double>(xml, "      ", name, 1, std::span(&v, 1), " NumberOfTuples=\"1\"");
+    for (const DatasetArray& a : g.dataset_arrays) {
+        const std::string tuples = " NumberOfTuples=\"" + std::to_string(a.n_tuples()) + "\"";
+        if (a.is_string) {
+            w.string_array(xml, "      ", a.name, a.n_components, a.strings);
+        } else if (a.integer && std::all_of(a.values.begin(), a.values.end(), [](double v) {
+                       return v >= std::numeric_limits<std::int32_t>::min() && v <= std::numeric_limits<std::int32_t>::max();
+                   })) {
+            const std::vector<std::int32_t> v(a.values.begin(), a.values.end());
+            w.data_array<std::int32_t>(xml, "      ", a.name, a.n_components, std::span<const std::int32_t>(v), tuples);
+        } else {
+            w.data_array<double>(xml, "      ", a.name, a.n_components, std::span<const double>(a.values), tuples);
+        }
+    }
     xml += "    </FieldData>\n";
 }
 

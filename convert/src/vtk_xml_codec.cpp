@@ -180,6 +180,89 @@ std::string VtkXmlDataWriter::escape(std::string_view s) {
     return out;
 }
 
+template <class T>
+ByteBuffer VtkXmlDataWriter::ascii_text(std::string_view indent, std::span<const T> values) {
+    ByteBuffer b;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        if (i % 12 == 0) b.text(i ? "\n" : ""), b.text(indent), b.text("  ");
+        else b.byte(' ');
+        b.number(values[i]);
+    }
+    return b;
+}
+template ByteBuffer VtkXmlDataWriter::ascii_text(std::string_view, std::span<const std::uint8_t>);
+template ByteBuffer VtkXmlDataWriter::ascii_text(std::string_view, std::span<const std::int32_t>);
+template ByteBuffer VtkXmlDataWriter::ascii_text(std::string_view, std::span<const std::int64_t>);
+template ByteBuffer VtkXmlDataWriter::ascii_text(std::string_view, std::span<const float>);
+template ByteBuffer VtkXmlDataWriter::ascii_text(std::string_view, std::span<const double>);
+
+void VtkXmlDataWriter::open_element(std::string& xml, std::string_view indent, std::string_view tag,
+                                    std::string_view type, std::string_view name, int n_components,
+                                    std::string_view attributes) const {
+    xml += indent;
+    xml += '<';
+    xml += tag;
+    xml += " type=\"";
+    xml += type;
+    xml += '"';
+    if (!name.empty()) xml += " Name=\"" + escape(name) + '"';
+    xml += attributes;
+    xml += " NumberOfComponents=\"" + std::to_string(n_components) + '"';
+}
+
+void VtkXmlDataWriter::close_ascii(std::string& xml, std::string_view indent, std::string_view tag,
+                                   const ByteBuffer& values) const {
+    xml += " format=\"ascii\">\n";
+    xml.append(values.bytes().begin(), values.bytes().end());
+    xml += "\n";
+    xml += indent;
+    xml += "</";
+    xml += tag;
+    xml += ">\n";
+}
+
+void VtkXmlDataWriter::binary_data(std::string& xml, std::string_view indent, std::string_view tag,
+                                   std::span<const std::uint8_t> raw) {
+    if (appended_mode_) {
+        xml += " format=\"appended\" offset=\"" + std::to_string(appended_bytes_) + "\"/>\n";
+        appended_.push_back(encode(raw));
+        appended_bytes_ += appended_.back().size();
+        return;
+    }
+    xml += " format=\"binary\">\n";
+    xml += indent;
+    xml += "  ";
+    inline_.push_back({std::move(xml), encode(raw)});
+    xml = "\n";
+    xml += indent;
+    xml += "</";
+    xml += tag;
+    xml += ">\n";
+}
+
+void VtkXmlDataWriter::string_array(std::string& xml, std::string_view indent, std::string_view name, int n_components,
+                                    std::span<const std::string> strings) {
+    std::vector<std::uint8_t> raw;
+    for (const std::string& s : strings) {
+        raw.insert(raw.end(), s.begin(), s.end());
+        raw.push_back(0);
+    }
+    const std::string tuples =
+        " NumberOfTuples=\"" + std::to_string(n_components > 0 ? strings.size() / std::size_t(n_components) : 0) + '"';
+    open_element(xml, indent, "Array", "String", name, n_components, tuples);
+    if (encoding_ == Encoding::ascii) {
+        ByteBuffer b;
+        for (std::size_t i = 0; i < raw.size(); ++i) {
+            if (i % 24 == 0) b.text(i ? "\n" : ""), b.text(indent), b.text("  ");
+            else b.byte(' ');
+            b.number(std::int32_t(raw[i]));
+        }
+        close_ascii(xml, indent, "Array", b);
+        return;
+    }
+    binary_data(xml, indent, "Array", raw);
+}
+
 void VtkXmlDataWriter::put_header_word(std::uint64_t v, std::vector<std::uint8_t>& out) const {
     if (header_bytes_ == 8) {
         const auto* p = reinterpret_cast<const std::uint8_t*>(&v);

@@ -50,43 +50,19 @@ public:
     template <class T>
     void data_array(std::string& xml, std::string_view indent, std::string_view name, int n_components,
                     std::span<const T> values, std::string_view attributes = {}) {
-        xml += indent;
-        xml += "<DataArray type=\"";
-        xml += vtk_xml_type<T>;
-        xml += '"';
-        if (!name.empty()) xml += " Name=\"" + escape(name) + '"';
-        xml += attributes;
-        xml += " NumberOfComponents=\"" + std::to_string(n_components) + '"';
+        open_element(xml, indent, "DataArray", vtk_xml_type<T>, name, n_components, attributes);
         if (encoding_ == Encoding::ascii) {
-            xml += " format=\"ascii\">\n";
-            ByteBuffer b;
-            for (std::size_t i = 0; i < values.size(); ++i) {
-                if (i % 12 == 0) b.text(i ? "\n" : ""), b.text(indent), b.text("  ");
-                else b.byte(' ');
-                b.number(values[i]);
-            }
-            xml.append(b.bytes().begin(), b.bytes().end());
-            xml += "\n";
-            xml += indent;
-            xml += "</DataArray>\n";
+            close_ascii(xml, indent, "DataArray", ascii_text(indent, values));
             return;
         }
         const auto* p = reinterpret_cast<const std::uint8_t*>(values.data());
-        const std::span<const std::uint8_t> raw(p, values.size() * sizeof(T));
-        if (appended_mode_) {
-            xml += " format=\"appended\" offset=\"" + std::to_string(appended_bytes_) + "\"/>\n";
-            appended_.push_back(encode(raw));
-            appended_bytes_ += appended_.back().size();
-            return;
-        }
-        xml += " format=\"binary\">\n";
-        xml += indent;
-        xml += "  ";
-        inline_.push_back({std::move(xml), encode(raw)});
-        xml = "\n";
-        xml += indent;
-        xml += "</DataArray>\n";
+        binary_data(xml, indent, "DataArray", std::span<const std::uint8_t>(p, values.size() * sizeof(T)));
     }
+
+    /// Appends one <Array type="String"> element as VTK writes it: each string's bytes and a
+    /// terminating 0 (as numbers in ascii). NumberOfTuples is strings.size() / n_components.
+    void string_array(std::string& xml, std::string_view indent, std::string_view name, int n_components,
+                      std::span<const std::string> strings);
 
     /// Streams the XML with its inline data, then `xml_tail` (the XML after the last inline
     /// array), the <AppendedData> section when arrays went there, and </VTKFile>.
@@ -108,6 +84,16 @@ private:
     };
 
     Encoded encode(std::span<const std::uint8_t> raw) const;
+    /// The values as ascii lines of 12 (out of line, instantiated for the types written).
+    template <class T>
+    static ByteBuffer ascii_text(std::string_view indent, std::span<const T> values);
+    /// The element's start tag up to its format attribute.
+    void open_element(std::string& xml, std::string_view indent, std::string_view tag, std::string_view type,
+                      std::string_view name, int n_components, std::string_view attributes) const;
+    /// format="ascii", the text in `values`, and the end tag.
+    void close_ascii(std::string& xml, std::string_view indent, std::string_view tag, const ByteBuffer& values) const;
+    /// The binary data of the element, appended or inline, and its end.
+    void binary_data(std::string& xml, std::string_view indent, std::string_view tag, std::span<const std::uint8_t> raw);
     void put_header_word(std::uint64_t v, std::vector<std::uint8_t>& out) const;
 
     Encoding encoding_;

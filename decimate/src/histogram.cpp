@@ -99,7 +99,7 @@ std::vector<double> field_values(const Grid& grid, std::string_view field) {
     }
     std::string have;
     for (const auto& [name, array] : grid.vertex_properties.all())
-        if (!std::holds_alternative<std::vector<std::int32_t>>(array))
+        if (!std::holds_alternative<std::vector<std::int32_t>>(array) && !std::holds_alternative<TupleArray>(array))
             have += (have.empty() ? "" : ", ") + name;
     throw Error("grid '" + grid.name + "' has no vertex field '" + std::string(field) + "'" +
                 (have.empty() ? std::string(" (it has no fields)") : " (it has: " + have + ")"));

@@ -10,6 +10,25 @@ void PropertySet::set_n_entities(std::size_t n) {
     n_entities_ = n;
 }
 
+TupleArray& PropertySet::add_tuples(const std::string& name, TupleArray values) {
+    if (values.n_components < 1 || values.values.size() != n_entities_ * std::size_t(values.n_components))
+        throw Error(entity_ + " property '" + name + "' has " + std::to_string(values.values.size()) + " values for " +
+                    std::to_string(n_entities_) + " " + entities_ + " of " + std::to_string(values.n_components) +
+                    " components");
+    auto& slot = properties_[name];
+    slot = std::move(values);
+    return std::get<TupleArray>(slot);
+}
+
+void PropertySet::add_array(const std::string& name, PropertyArray values) {
+    std::visit(
+        [&]<class A>(A& v) {
+            if constexpr (std::is_same_v<A, TupleArray>) add_tuples(name, std::move(v));
+            else add(name, std::move(v));
+        },
+        values);
+}
+
 void PropertySet::remove(std::string_view name) {
     auto it = properties_.find(name);
     if (it != properties_.end()) properties_.erase(it);
@@ -24,7 +43,12 @@ std::vector<std::string> PropertySet::names() const {
 std::size_t PropertySet::bytes() const {
     std::size_t b = 0;
     for (const auto& [name, array] : properties_)
-        std::visit([&](const auto& v) { b += v.capacity() * sizeof(v[0]); }, array);
+        std::visit(
+            [&]<class A>(const A& v) {
+                if constexpr (std::is_same_v<A, TupleArray>) b += v.values.capacity() * sizeof(double);
+                else b += v.capacity() * sizeof(v[0]);
+            },
+            array);
     return b;
 }
 

@@ -44,6 +44,11 @@ json describe(const Grid& g) {
             } else if (auto* v = std::get_if<std::vector<glm::dvec3>>(&array)) {
                 r = magnitude_range(*v), type = "vector";
                 for (const glm::dvec3& x : *v) nonfinite += !(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z));
+            } else if (auto* tu = std::get_if<TupleArray>(&array)) {
+                // Tensors and other shapes: kept and written back whole; the range is over
+                // every component. Not a field to render or decimate by (no one scalar).
+                r = value_range(tu->values), type = "tuple";
+                for (double v : tu->values) nonfinite += !std::isfinite(v);
             } else if (auto* l = std::get_if<std::vector<std::int32_t>>(&array)) {
                 // Integer labels (iblank, Gmsh tags, Medit refs, global ids): listed with their
                 // range, not fields to render or decimate by.
@@ -54,6 +59,7 @@ json describe(const Grid& g) {
                 }
             }
             json f = {{"type", type}, {"association", association}, {"nonfinite", nonfinite}};
+            if (auto* tu = std::get_if<TupleArray>(&array)) f["components"] = tu->n_components;
             if (std::string_view(association) == "cell") f["rendered"] = "averaged to vertices (render --cell-data constant: per cell)";
             if (r) f["min"] = r->min, f["max"] = r->max;
             else f["min"] = nullptr, f["max"] = nullptr;
@@ -78,6 +84,15 @@ json describe(const Grid& g) {
               {"bytes", g.bytes()}};
     if (g.kind == GridKind::curvilinear) j["dims"] = g.dims;
     if (!g.attributes.empty()) j["attributes"] = g.attributes;
+    if (!g.dataset_arrays.empty()) {
+        json arrays = json::array();
+        for (const DatasetArray& a : g.dataset_arrays)
+            arrays.push_back({{"name", a.name},
+                              {"type", a.is_string ? "string" : a.integer ? "integer" : "real"},
+                              {"components", a.n_components},
+                              {"tuples", a.n_tuples()}});
+        j["dataset_arrays"] = arrays;
+    }
     if (!g.read_counts.empty()) j["read_counts"] = g.read_counts;
     return j;
 }

@@ -100,6 +100,9 @@ py::array property_view(const PropertyArray& array, py::handle base, bool writab
     if (auto* v = std::get_if<std::vector<glm::dvec3>>(&array))
         return view(reinterpret_cast<const double*>(v->data()), {static_cast<py::ssize_t>(v->size()), 3},
                     {sizeof(glm::dvec3), sizeof(double)}, base, writable);
+    if (auto* t = std::get_if<TupleArray>(&array))  // (n, components): a tensor, a 2D vector, ...
+        return view(t->values.data(), {static_cast<py::ssize_t>(t->size()), static_cast<py::ssize_t>(t->n_components)},
+                    {static_cast<py::ssize_t>(std::size_t(t->n_components) * sizeof(double)), py::ssize_t(sizeof(double))}, base, writable);
     const auto& i = std::get<std::vector<std::int32_t>>(array);
     return view(i.data(), {static_cast<py::ssize_t>(i.size())}, {sizeof(std::int32_t)}, base, writable);
 }

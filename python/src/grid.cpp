@@ -281,7 +281,7 @@ A curvilinear block: xyz[i, j, k] = (x, y, z), shape (ni, nj, nk, 3); iblank (ni
                 if (it == all.end()) (void)g.vertex_properties.get<double>(name);  // throws naming the fields
                 py::array flat = property_view(it->second, self, true);
                 std::vector<py::ssize_t> shape{g.dims[0], g.dims[1], g.dims[2]};
-                if (flat.ndim() == 2) shape.push_back(3);
+                if (flat.ndim() == 2) shape.push_back(flat.shape(1));  // a vector's 3, a tuple's components
                 return flat.attr("reshape")(py::tuple(py::cast(shape)), py::arg("order") = "F");
             },
             py::arg("name"), "A vertex field of a curvilinear block as an (ni, nj, nk[, 3]) writable view.")

@@ -27,7 +27,12 @@ std::uint64_t PyScene::fingerprint(const std::string& field) const {
     for (const Grid& g : scene->grids())
         for (const PropertySet* set : {&g.vertex_properties, &g.cell_properties})
             if (auto it = set->all().find(field); it != set->all().end())
-                std::visit([&](const auto& v) { mix(v.data(), v.size() * sizeof(v[0])); }, it->second);
+                std::visit(
+                    [&]<class A>(const A& v) {
+                        if constexpr (std::is_same_v<A, TupleArray>) mix(v.values.data(), v.values.size() * sizeof(double));
+                        else mix(v.data(), v.size() * sizeof(v[0]));
+                    },
+                    it->second);
     return h;
 }
 

@@ -106,16 +106,20 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         if (!vprop) vprop = magnitude(g.vertex_properties.find<glm::dvec3>(s.field), vertex_magnitude);
         if (!cprop) cprop = magnitude(g.cell_properties.find<glm::dvec3>(s.field), cell_magnitude);
         if (!vprop && !cprop) {
-            // Integer arrays are labels (iblank, tags, ids), named apart: they are not fields.
-            std::string names, labels;
+            // Integer arrays are labels (iblank, tags, ids), named apart: they are not fields;
+            // nor are tensors and other tuples (no one scalar stands for them).
+            std::string names, labels, tuples;
             for (const auto* set : {&g.vertex_properties, &g.cell_properties})
                 for (const auto& [n, array] : set->all()) {
-                    std::string& to = std::holds_alternative<std::vector<std::int32_t>>(array) ? labels : names;
+                    std::string& to = std::holds_alternative<std::vector<std::int32_t>>(array) ? labels
+                                      : std::holds_alternative<TupleArray>(array)              ? tuples
+                                                                                               : names;
                     to += (to.empty() ? "" : ", ") + n + (set == &g.cell_properties ? " (cell)" : "");
                 }
             throw Error("grid '" + g.name + "' has no field '" + s.field + "'; it has: " +
                         (names.empty() ? std::string("none") : names) +
-                        (labels.empty() ? std::string() : "; integer labels, not fields: " + labels));
+                        (labels.empty() ? std::string() : "; integer labels, not fields: " + labels) +
+                        (tuples.empty() ? std::string() : "; arrays of several components (tensors), not fields: " + tuples));
         }
         // A vertex field is used as it is; "constant per cell" applies to cell fields only.
         p.cell_constant = cell_constant && cprop;

@@ -69,7 +69,9 @@ std::vector<std::string> common_fields(const Scene& scene) {
         std::vector<std::string> n;
         // Scalar and vector fields (a vector field is shown by its magnitude, as every command
         // uses it); integer arrays (iblank, tags) are not fields to render.
-        const auto renderable = [](const PropertyArray& arr) { return !std::holds_alternative<std::vector<std::int32_t>>(arr); };
+        const auto renderable = [](const PropertyArray& arr) {
+            return !std::holds_alternative<std::vector<std::int32_t>>(arr) && !std::holds_alternative<TupleArray>(arr);
+        };
         for (const auto& [name, arr] : g.vertex_properties.all())
             if (renderable(arr)) n.push_back(name);
         for (const auto& [name, arr] : g.cell_properties.all())

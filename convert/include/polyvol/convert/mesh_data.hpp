@@ -46,6 +46,7 @@ struct MeshData {
     PropertySet vertex_properties{"vertex", "vertices"};
     PropertySet cell_properties{"cell", "cells"};
     std::map<std::string, double, std::less<>> attributes;
+    std::vector<DatasetArray> dataset_arrays;  ///< as Grid::dataset_arrays
     SetAsideCells set_aside;  ///< what the reader kept apart; emptied by load_scene/load_meshes
     ReadCounts read_counts;   ///< what reading set aside or changed (see read_counts.hpp)
 };
@@ -67,11 +68,11 @@ struct MeshView {
     MeshView(const Grid& g)
         : name(g.name), kind(g.kind), dims(g.dims), positions(g.positions), cells(g.topology.cells()),
           vertex_properties(g.vertex_properties), cell_properties(g.cell_properties), attributes(g.attributes),
-          read_counts(g.read_counts) {}
+          dataset_arrays(g.dataset_arrays), read_counts(g.read_counts) {}
     MeshView(const MeshData& m)
         : name(m.name), kind(m.kind), dims(m.dims), positions(m.positions), cells(m.cells),
           vertex_properties(m.vertex_properties), cell_properties(m.cell_properties), attributes(m.attributes),
-          read_counts(m.read_counts) {}
+          dataset_arrays(m.dataset_arrays), read_counts(m.read_counts) {}
 
     const std::string& name;
     GridKind kind;
@@ -81,6 +82,7 @@ struct MeshView {
     const PropertySet& vertex_properties;
     const PropertySet& cell_properties;
     const std::map<std::string, double, std::less<>>& attributes;
+    const std::vector<DatasetArray>& dataset_arrays;
     const ReadCounts& read_counts;
 
     std::size_t n_cells() const { return cells.size(); }

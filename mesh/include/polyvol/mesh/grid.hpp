@@ -57,6 +57,8 @@ public:
     /// Scalars that describe the whole grid, e.g. PLOT3D's free-stream "mach", "alpha",
     /// "reynolds", "time".
     std::map<std::string, double, std::less<>> attributes;
+    /// The other whole-grid arrays its file held (VTK FieldData: series, strings).
+    std::vector<DatasetArray> dataset_arrays;
     /// What its file held beside the grid or listed differently (see read_counts.hpp).
     ReadCounts read_counts;
 

@@ -17,8 +17,40 @@
 
 namespace polyvol {
 
+/// An array of n_components values per entity for the shapes that are neither a scalar nor
+/// a 3-vector: 2D vectors (2), symmetric tensors (6), full tensors (9), any count a file
+/// holds. Kept whole, not as one property per component, so a writer gives it back with its
+/// shape. values: n_entities x n_components, row-major (one entity's components together).
+struct TupleArray {
+    int n_components = 2;
+    std::vector<double> values;
+    /// Every value an int32 from an integer array of the file (written back as Int32).
+    bool integer = false;
+
+    std::size_t size() const { return n_components > 0 ? values.size() / std::size_t(n_components) : 0; }
+    bool operator==(const TupleArray&) const = default;
+};
+
 using PropertyArray =
-    std::variant<std::vector<double>, std::vector<glm::dvec3>, std::vector<std::int32_t>>;
+    std::variant<std::vector<double>, std::vector<glm::dvec3>, std::vector<std::int32_t>, TupleArray>;
+
+/// One array about the whole data set rather than its entities (VTK's FieldData beyond a
+/// single number, which Grid::attributes holds): a time series, a QA or info record, a
+/// title. n_tuples x n_components numbers, or as many strings.
+struct DatasetArray {
+    std::string name;
+    int n_components = 1;
+    bool integer = false;              ///< numbers from an integer array of the file
+    bool is_string = false;            ///< strings (values empty) rather than numbers
+    std::vector<double> values;        ///< n_tuples x n_components, row-major
+    std::vector<std::string> strings;  ///< n_tuples x n_components, for a string array
+
+    std::size_t n_tuples() const {
+        const std::size_t n = is_string ? strings.size() : values.size();
+        return n_components > 0 ? n / std::size_t(n_components) : 0;
+    }
+    bool operator==(const DatasetArray&) const = default;
+};
 
 template <class T>
 inline constexpr bool is_property_type =
@@ -45,6 +77,18 @@ public:
         auto& slot = properties_[name];
         slot = std::move(values);
         return std::get<std::vector<T>>(slot);
+    }
+
+    /// Adds (or replaces) an array of several components per entity; values must hold
+    /// n_entities() x n_components.
+    TupleArray& add_tuples(const std::string& name, TupleArray values);
+
+    /// Adds (or replaces) a property of any of the types, checked as add and add_tuples do.
+    void add_array(const std::string& name, PropertyArray values);
+
+    const TupleArray* find_tuples(std::string_view name) const {
+        auto it = properties_.find(name);
+        return it == properties_.end() ? nullptr : std::get_if<TupleArray>(&it->second);
     }
 
     template <class T>
