@@ -11,6 +11,7 @@
 
 #include "polyvol/convert/gmsh.hpp"
 #include "polyvol/convert/medit.hpp"
+#include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/vtk_legacy.hpp"
 #include "polyvol/convert/vtk_xml.hpp"
 #include "test_format_util.hpp"
@@ -175,6 +176,89 @@ TEST(VtkFidelity, MeditBinaryKeepsFieldNamesAndTensorShapes) {
     EXPECT_EQ(*v.find<double>("uv_1"), range(-2, 2, 5));
     ASSERT_NE(back.cell_properties.find_tuples("cell_stress"), nullptr);
     EXPECT_EQ(back.cell_properties.find_tuples("cell_stress")->values, range(-8, 1, 18));
+}
+
+// ---- every writer: each array arrives, or the writer refuses, or stderr names it
+
+/// A property as (components, values as reals): what "arrives" compares, whatever its type.
+std::pair<int, std::vector<double>> flat(const PropertyArray& a) {
+    if (auto* d = std::get_if<std::vector<double>>(&a)) return {1, *d};
+    if (auto* i = std::get_if<std::vector<std::int32_t>>(&a)) return {1, std::vector<double>(i->begin(), i->end())};
+    if (auto* t = std::get_if<TupleArray>(&a)) return {t->n_components, t->values};
+    std::vector<double> v;
+    for (const glm::dvec3& x : std::get<std::vector<glm::dvec3>>(a)) v.insert(v.end(), {x.x, x.y, x.z});
+    return {3, v};
+}
+
+bool names_word(const std::string& text, const std::string& name) {
+    for (std::size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1)) {
+        const auto edge = [&](std::size_t i) { return i >= text.size() || !(std::isalnum((unsigned char)text[i]) || text[i] == '_'); };
+        if ((at == 0 || edge(at - 1)) && edge(at + name.size())) return true;
+    }
+    return false;
+}
+
+TEST(VtkFidelity, EveryWriterKeepsEachArrayOrSaysSo) {
+    const MeshData in = quiet([] { return read_vtk_xml_data(data("vtk91_arrays.vtu")); });
+    struct Row {
+        const char* file;
+        Encoding encoding;
+        int gmsh_version;
+    };
+    const Row rows[] = {{"t.vtu", Encoding::ascii, 41},     {"t_b.vtu", Encoding::binary, 41}, {"t_z.vtu", Encoding::compressed, 41},
+                        {"t.vtk", Encoding::ascii, 41},     {"t_b.vtk", Encoding::binary, 41}, {"t.vtm", Encoding::binary, 41},
+                        {"t.msh", Encoding::binary, 41},    {"t22.msh", Encoding::ascii, 22},  {"t.mesh", Encoding::ascii, 41},
+                        {"t.meshb", Encoding::binary, 41},  {"t.node", Encoding::ascii, 41},   {"t.cgns", Encoding::binary, 41},
+                        {"t.xyz", Encoding::binary, 41},    {"t.obj", Encoding::ascii, 41},    {"t.stl", Encoding::binary, 41}};
+    for (const Row& row : rows) {
+        SCOPED_TRACE(row.file);
+        const std::string path = test::temp_path(row.file);
+        const FileFormat format = *format_from_extension(path);
+        WriteOptions o;
+        o.encoding = row.encoding;
+        o.gmsh_version = row.gmsh_version;
+        ::testing::internal::CaptureStderr();
+        std::string refused;
+        try {
+            if (format == FileFormat::plot3d || format == FileFormat::surface) {
+                Scene scene;
+                scene.add(to_grid(in, "in"));
+                write_scene(scene, path, format, o);
+            } else {
+                const MeshView view(in);
+                write_meshes(std::span<const MeshView>(&view, 1), path, format, o);
+            }
+        } catch (const Error& e) {
+            refused = e.what();
+        }
+        const std::string said = ::testing::internal::GetCapturedStderr();
+        if (!refused.empty()) {  // refusing is an answer: PLOT3D holds curvilinear blocks only
+            EXPECT_EQ(format, FileFormat::plot3d) << refused;
+            continue;
+        }
+        const std::vector<std::string> specs{path};
+        const std::vector<MeshData> back = quiet([&] { return load_meshes(specs); });
+        ASSERT_LE(back.size(), 1u);
+        const MeshData* b = back.empty() ? nullptr : &back[0];
+        for (const PropertySet* set : {&in.vertex_properties, &in.cell_properties}) {
+            const bool cells = set == &in.cell_properties;
+            for (const auto& [name, array] : set->all()) {
+                const PropertySet* out = b ? (cells ? &b->cell_properties : &b->vertex_properties) : nullptr;
+                const auto it = out ? out->all().find(name) : decltype(out->all().end()){};
+                const bool arrived = out && it != out->all().end() && flat(it->second) == flat(array);
+                EXPECT_TRUE(arrived || names_word(said, name))
+                    << (cells ? "cell" : "vertex") << " array '" << name << "' neither arrives nor is named; stderr: " << said;
+            }
+        }
+        for (const DatasetArray& a : in.dataset_arrays) {
+            const bool arrived = b && std::find(b->dataset_arrays.begin(), b->dataset_arrays.end(), a) != b->dataset_arrays.end();
+            EXPECT_TRUE(arrived || names_word(said, a.name)) << "FieldData '" << a.name << "'; stderr: " << said;
+        }
+        for (const auto& [name, value] : in.attributes) {
+            const bool arrived = b && b->attributes.contains(name) && b->attributes.at(name) == value;
+            EXPECT_TRUE(arrived || names_word(said, name)) << "attribute '" << name << "'; stderr: " << said;
+        }
+    }
 }
 
 // ---- vtkGhostType blanking (fixtures written by VTK 9.1's BlankCell and BlankPoint)

@@ -214,16 +214,20 @@ std::vector<OutField> out_fields(const MeshView& g, std::span<const std::string>
     return out;
 }
 
-void note_dataset_arrays_dropped(std::span<const MeshView> meshes, const std::string& path, std::string_view format) {
+void note_whole_grid_dropped(std::span<const MeshView> meshes, const std::string& path, std::string_view format,
+                             const std::function<bool(std::string_view)>& attribute_kept) {
     std::vector<std::string> names;
-    for (const MeshView& g : meshes)
+    for (const MeshView& g : meshes) {
         for (const DatasetArray& a : g.dataset_arrays) names.push_back(a.name);
+        for (const auto& [name, value] : g.attributes)
+            if (!attribute_kept || !attribute_kept(name)) names.push_back(name);
+    }
     if (names.empty()) return;
     std::sort(names.begin(), names.end());
     names.erase(std::unique(names.begin(), names.end()), names.end());
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    std::fprintf(stderr, "polyvol: %s: whole-grid arrays not written (a %s file has no place for them): %s\n", path.c_str(),
+    std::fprintf(stderr, "polyvol: %s: whole-grid data not written (a %s file has no place for it): %s\n", path.c_str(),
                  std::string(format).c_str(), list.c_str());
 }
 

@@ -4,6 +4,7 @@
 /// arrays as FileFields and attach them once the grid exists; writers walk the selected
 /// properties as OutFields, one shape for every format.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -90,9 +91,10 @@ struct OutField {
 std::vector<OutField> out_fields(const MeshView& g, std::span<const std::string> selected, const std::string& path,
                                  std::span<const int> holds = {});
 
-/// Says, in one line on stderr naming `path`, the whole-grid arrays of the meshes (VTK
-/// FieldData: Grid::dataset_arrays) that a `format` file does not keep; nothing when there
-/// are none.
-void note_dataset_arrays_dropped(std::span<const MeshView> meshes, const std::string& path, std::string_view format);
+/// Says, in one line on stderr naming `path`, what of the meshes' whole-grid data a `format`
+/// file does not keep: its arrays (VTK FieldData: Grid::dataset_arrays) and the attributes
+/// `attribute_kept` refuses (all when it is empty); nothing when there is none.
+void note_whole_grid_dropped(std::span<const MeshView> meshes, const std::string& path, std::string_view format,
+                             const std::function<bool(std::string_view)>& attribute_kept = {});
 
 }  // namespace polyvol::detail

@@ -429,7 +429,9 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
                      path.c_str(), list.c_str());
     }
     const std::vector<MeshView> views(grids.begin(), grids.end());
-    detail::note_dataset_arrays_dropped(views, path, "PLOT3D");
+    detail::note_whole_grid_dropped(views, path, "PLOT3D", [&](std::string_view a) {  // the Q file's header
+        return write_q && (a == "mach" || a == "alpha" || a == "reynolds" || a == "time");
+    });
     const std::filesystem::path base(path);
     const std::string q_path = write_q ? std::filesystem::path(base).replace_extension(".q").string() : "";
     write_plot3d(path, q_path, grids, layout);
@@ -443,7 +445,7 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
                   const WriteOptions& options) {
     if (format == FileFormat::vtm) return write_vtm(meshes, path, options);
     if (format == FileFormat::cgns) {  // zones of one base
-        detail::note_dataset_arrays_dropped(meshes, path, format_name(format));
+        detail::note_whole_grid_dropped(meshes, path, format_name(format));
         return write_cgns(meshes, path, options);
     }
     if (meshes.size() != 1)
@@ -454,7 +456,7 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
         throw Error("writing " + std::string(format_name(format)) + " files needs the grids' faces (write_scene)", path);
     const MeshView& g = meshes[0];
     if (format != FileFormat::vtk_legacy && format != FileFormat::vtu && format != FileFormat::vts)
-        detail::note_dataset_arrays_dropped(meshes, path, format_name(format));
+        detail::note_whole_grid_dropped(meshes, path, format_name(format));
     switch (format) {
         case FileFormat::vtk_legacy: return write_vtk_legacy(g, path, options);
         case FileFormat::vtu: return write_vtu(g, path, options);
@@ -478,7 +480,19 @@ namespace {
 /// The grids' outer boundary as a surface file, with a note of the coincident points merged.
 void write_boundary_surface(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
     const std::vector<MeshView> views(grids.begin(), grids.end());
-    detail::note_dataset_arrays_dropped(views, path, "surface");
+    detail::note_whole_grid_dropped(views, path, "surface");
+    std::vector<std::string> fields;
+    for (const MeshView& g : views)
+        for (const PropertySet* set : {&g.vertex_properties, &g.cell_properties})
+            for (const std::string& n : set->names()) fields.push_back(n);
+    std::sort(fields.begin(), fields.end());
+    fields.erase(std::unique(fields.begin(), fields.end()), fields.end());
+    if (!fields.empty()) {
+        std::string list;
+        for (const std::string& n : fields) list += (list.empty() ? "" : ", ") + n;
+        std::fprintf(stderr, "polyvol: %s: fields not written (a surface file holds points and triangles): %s\n", path.c_str(),
+                     list.c_str());
+    }
     BoundaryMerge merge;
     const Surface s = boundary_surface(grids, &merge);
     write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
