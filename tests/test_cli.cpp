@@ -137,7 +137,11 @@ TEST(CliSurfaces, BoundaryExportedAndReadBackAsAnOpaqueSurface) {
     ASSERT_EQ(c.code, 0) << c.err;
     // The blunt fin repeats 39 points along its collapsed line: merged, and the faces along
     // it that have no area left go.
+    // A surface holds no fields: what is not written is named (issue 19).
     EXPECT_EQ(c.err, "polyvol: " + obj +
+                         ": not written (a surface file holds points and triangles): fields density, energy, mach, momentum, "
+                         "pressure, velocity, velocity_magnitude; whole-grid data alpha, mach, reynolds, time\n"
+                         "polyvol: " + obj +
                          ": 39 coincident boundary points merged; 38 faces left out as collapsed (under 3 corners)\n");
     const auto r = run_cli("info --json " + bluntfin_spec() + " " + obj);
     ASSERT_EQ(r.code, 0) << r.err;

@@ -184,7 +184,8 @@ TEST(WildFilesCli, MultiBlockBoundaryIsClosedAndMeshesAgain) {
     const auto surface = temp("two_blocks.obj"), mesh = temp("two_blocks.vtu");
     const auto r = run_cli("convert " + fixture("two_blocks.vtm") + " " + surface.string());
     EXPECT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(r.err, "polyvol: " + surface.string() +
+    EXPECT_EQ(r.err, "polyvol: " + surface.string() + ": not written (a surface file holds points and triangles): fields x\n" +
+                         "polyvol: " + surface.string() +
                          ": 4 coincident boundary points merged; 2 faces between them left out (inner walls)\n");
     const auto s = json_of(run_cli("info " + surface.string() + " --json"));
     EXPECT_EQ(s["surfaces"][0]["points"], 12);

@@ -479,20 +479,26 @@ namespace {
 
 /// The grids' outer boundary as a surface file, with a note of the coincident points merged.
 void write_boundary_surface(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
-    const std::vector<MeshView> views(grids.begin(), grids.end());
-    detail::note_whole_grid_dropped(views, path, "surface");
-    std::vector<std::string> fields;
-    for (const MeshView& g : views)
+    // What a surface file has no place for, in one line: fields, attributes, FieldData arrays.
+    std::vector<std::string> fields, whole;
+    for (const Grid& g : grids) {
         for (const PropertySet* set : {&g.vertex_properties, &g.cell_properties})
             for (const std::string& n : set->names()) fields.push_back(n);
-    std::sort(fields.begin(), fields.end());
-    fields.erase(std::unique(fields.begin(), fields.end()), fields.end());
-    if (!fields.empty()) {
-        std::string list;
-        for (const std::string& n : fields) list += (list.empty() ? "" : ", ") + n;
-        std::fprintf(stderr, "polyvol: %s: fields not written (a surface file holds points and triangles): %s\n", path.c_str(),
-                     list.c_str());
+        for (const auto& [n, v] : g.attributes) whole.push_back(n);
+        for (const DatasetArray& a : g.dataset_arrays) whole.push_back(a.name);
     }
+    const auto listed = [](std::vector<std::string>& list_of) {
+        std::sort(list_of.begin(), list_of.end());
+        list_of.erase(std::unique(list_of.begin(), list_of.end()), list_of.end());
+        std::string list;
+        for (const std::string& n : list_of) list += (list.empty() ? "" : ", ") + n;
+        return list;
+    };
+    const std::string field_list = listed(fields), whole_list = listed(whole);
+    if (!field_list.empty() || !whole_list.empty())
+        std::fprintf(stderr, "polyvol: %s: not written (a surface file holds points and triangles): %s%s%s%s\n", path.c_str(),
+                     field_list.empty() ? "" : "fields ", field_list.c_str(), !field_list.empty() && !whole_list.empty() ? "; " : "",
+                     whole_list.empty() ? "" : ("whole-grid data " + whole_list).c_str());
     BoundaryMerge merge;
     const Surface s = boundary_surface(grids, &merge);
     write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
