@@ -79,14 +79,26 @@ void expect_fixture_arrays(const MeshData& m, const std::string& what) {
 }
 
 TEST(VtkFidelity, Vtk91XmlKeepsEveryShapeAndFieldData) {
-    expect_fixture_arrays(quiet([] { return read_vtk_xml_data(data("vtk91_arrays.vtu")); }), "vtu");
+    ::testing::internal::CaptureStderr();
+    const MeshData m = read_vtk_xml_data(data("vtk91_arrays.vtu"));
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    expect_fixture_arrays(m, "vtu");
+    EXPECT_NE(err.find("arrays not read (no field holds strings or bits per point or cell): visible (Bit)"), std::string::npos) << err;
+    EXPECT_EQ(m.read_counts.at("arrays_not_read"), 1u);
 }
 
 TEST(VtkFidelity, Vtk91LegacyAsciiAndBinaryReadEverySection) {
     // GLOBAL_IDS, FIELD arrays in CELL_DATA and POINT_DATA, METADATA/INFORMATION blocks and
     // string arrays (%20-escaped lines in ASCII, length-prefixed in BINARY).
-    expect_fixture_arrays(read_vtk_legacy_data(data("vtk91_arrays_ascii.vtk")), "ascii");
-    expect_fixture_arrays(read_vtk_legacy_data(data("vtk91_arrays_binary.vtk")), "binary");
+    // A bit array is read past and named.
+    for (const char* file : {"vtk91_arrays_ascii.vtk", "vtk91_arrays_binary.vtk"}) {
+        ::testing::internal::CaptureStderr();
+        const MeshData m = read_vtk_legacy_data(data(file));
+        const std::string err = ::testing::internal::GetCapturedStderr();
+        expect_fixture_arrays(m, file);
+        EXPECT_NE(err.find("arrays not read (no field holds strings or bits per point or cell): visible (bits)"), std::string::npos) << err;
+        EXPECT_EQ(m.read_counts.at("arrays_not_read"), 1u);
+    }
 }
 
 TEST(VtkFidelity, WrittenBackInEveryVtkEncodingReadsTheSame) {

@@ -467,8 +467,14 @@ void LegacyReader::read_field(bool in_data_section) {
             dataset_arrays_.push_back(std::move(d));
             continue;
         }
-        if (t == VType::bit) {
-            values<double>(t, nt * nc, name.c_str());  // fails in binary files: a message naming bits
+        if (t == VType::bit) {  // read past: 0/1 tokens, or in BINARY bytes of 8 bits
+            if (binary_) {
+                const std::size_t n_bytes = (nt * nc + 7) / 8;
+                check_announced(n_bytes, "bits");
+                tc_.seek(tc_.offset() + n_bytes);
+            } else {
+                values<double>(VType::u8, nt * nc, name.c_str());
+            }
             not_read_.push_back(name + " (bits)");
             continue;
         }

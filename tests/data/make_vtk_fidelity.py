@@ -46,6 +46,11 @@ def tets():
     for i in range(5):
         gid.InsertNextValue(100 + i)
     pd.SetGlobalIds(gid)
+    bits = vtk.vtkBitArray()  # no field holds bits: named as not read
+    bits.SetName("visible")
+    for b in (1, 0, 1, 1, 0):
+        bits.InsertNextValue(b)
+    pd.AddArray(bits)
     cd.AddArray(array(np.array([[1, 2], [3, 4]], dtype=np.int32), "pair"))
     cd.AddArray(array(np.arange(18, dtype=float).reshape(2, 9) - 8.0, "cell_stress"))
     field_data(ug)
