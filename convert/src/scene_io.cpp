@@ -400,6 +400,10 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
                 left.push_back(f + " (integer)");
                 continue;
             }
+            if (const auto* t = std::get_if<TupleArray>(&array)) {
+                left.push_back(f + " (" + std::to_string(t->n_components) + " components)");
+                continue;
+            }
             const bool everywhere = std::all_of(grids.begin(), grids.end(), [&](const Grid& g) { return kind(g, f) == kind(grids[0], f); });
             if (everywhere) function_fields.push_back(f);
             else left.push_back(f + " (not on every grid)");
@@ -424,6 +428,10 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
         std::fprintf(stderr, "polyvol: %s: not written (PLOT3D holds real vertex fields of every grid): %s\n",
                      path.c_str(), list.c_str());
     }
+    const std::vector<MeshView> views(grids.begin(), grids.end());
+    detail::note_whole_grid_dropped(views, path, "PLOT3D", [&](std::string_view a) {  // the Q file's header
+        return write_q && (a == "mach" || a == "alpha" || a == "reynolds" || a == "time");
+    });
     const std::filesystem::path base(path);
     const std::string q_path = write_q ? std::filesystem::path(base).replace_extension(".q").string() : "";
     write_plot3d(path, q_path, grids, layout);
@@ -436,7 +444,10 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
 void write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
                   const WriteOptions& options) {
     if (format == FileFormat::vtm) return write_vtm(meshes, path, options);
-    if (format == FileFormat::cgns) return write_cgns(meshes, path, options);  // zones of one base
+    if (format == FileFormat::cgns) {  // zones of one base
+        detail::note_whole_grid_dropped(meshes, path, format_name(format));
+        return write_cgns(meshes, path, options);
+    }
     if (meshes.size() != 1)
         throw Error("the scene has " + std::to_string(meshes.size()) + " grids; a " + std::string(format_name(format)) +
                         " file holds one (write .vtm for several)",
@@ -444,6 +455,8 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
     if (format == FileFormat::plot3d || format == FileFormat::surface)
         throw Error("writing " + std::string(format_name(format)) + " files needs the grids' faces (write_scene)", path);
     const MeshView& g = meshes[0];
+    if (format != FileFormat::vtk_legacy && format != FileFormat::vtu && format != FileFormat::vts)
+        detail::note_whole_grid_dropped(meshes, path, format_name(format));
     switch (format) {
         case FileFormat::vtk_legacy: return write_vtk_legacy(g, path, options);
         case FileFormat::vtu: return write_vtu(g, path, options);
@@ -466,6 +479,26 @@ namespace {
 
 /// The grids' outer boundary as a surface file, with a note of the coincident points merged.
 void write_boundary_surface(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
+    // What a surface file has no place for, in one line: fields, attributes, FieldData arrays.
+    std::vector<std::string> fields, whole;
+    for (const Grid& g : grids) {
+        for (const PropertySet* set : {&g.vertex_properties, &g.cell_properties})
+            for (const std::string& n : set->names()) fields.push_back(n);
+        for (const auto& [n, v] : g.attributes) whole.push_back(n);
+        for (const DatasetArray& a : g.dataset_arrays) whole.push_back(a.name);
+    }
+    const auto listed = [](std::vector<std::string>& list_of) {
+        std::sort(list_of.begin(), list_of.end());
+        list_of.erase(std::unique(list_of.begin(), list_of.end()), list_of.end());
+        std::string list;
+        for (const std::string& n : list_of) list += (list.empty() ? "" : ", ") + n;
+        return list;
+    };
+    const std::string field_list = listed(fields), whole_list = listed(whole);
+    if (!field_list.empty() || !whole_list.empty())
+        std::fprintf(stderr, "polyvol: %s: not written (a surface file holds points and triangles): %s%s%s%s\n", path.c_str(),
+                     field_list.empty() ? "" : "fields ", field_list.c_str(), !field_list.empty() && !whole_list.empty() ? "; " : "",
+                     whole_list.empty() ? "" : ("whole-grid data " + whole_list).c_str());
     BoundaryMerge merge;
     const Surface s = boundary_surface(grids, &merge);
     write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
