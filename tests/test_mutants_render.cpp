@@ -193,6 +193,29 @@ TEST(MutantsRender, FacesBetweenPixelCentresAreCulledAsSubPixel) {
     EXPECT_GT(on.triangles_drawn, 0u);
 }
 
+// --- walls.cpp -----------------------------------------------------------------------------
+
+TEST(MutantsRender, WallsOfABlockOfThreeSidesOfDifferentLength) {
+    // 3 x 4 x 5 points: an i wall holds (4-1)(5-1) = 12 quads, a j wall (3-1)(5-1) = 8, a k
+    // wall (3-1)(4-1) = 6; each wall's faces lie on its plane.
+    const Grid g = test::make_block({3, 4, 5}, {0, 0, 0}, {2, 3, 4}, 0.0, [](const glm::dvec3& p) { return p.x; });
+    const std::pair<const char*, std::size_t> walls[] = {{"i=1", 12}, {"i=max", 12}, {"j=1", 8},
+                                                         {"j=max", 8}, {"k=1", 6},   {"k=max", 6}};
+    for (const auto& [spec, expected] : walls) {
+        const std::vector<std::uint8_t> flags = block_wall_faces(g, spec);
+        ASSERT_EQ(flags.size(), g.topology.n_faces());
+        std::size_t n = 0;
+        for (Index f = 0; f < g.topology.n_faces(); ++f) {
+            if (!flags[f]) continue;
+            ++n;
+            const int axis = spec[0] - 'i';
+            const double at = std::string(spec).ends_with("max") ? (axis == 0 ? 2.0 : axis == 1 ? 3.0 : 4.0) : 0.0;
+            for (Index v : g.topology.face_vertices(FaceHandle(f))) EXPECT_EQ(g.positions[v][axis], at) << spec;
+        }
+        EXPECT_EQ(n, expected) << spec;
+    }
+}
+
 // --- camera.cpp, xray_error.cpp, transfer_function.cpp: what they refuse -----------------
 
 TEST(MutantsRender, ImageSidesOfOneTo16384Pixels) {
