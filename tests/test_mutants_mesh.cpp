@@ -230,4 +230,21 @@ TEST(MutantsTopology, RowsOfOneLengthKeepNoOffsets) {
     EXPECT_EQ(m.cell_halffaces(CellHandle(1)).size(), 4u);
 }
 
+TEST(MutantsTopology, BytesAreTheSumOfItsArraysAndTheNeighbourListIsWhole) {
+    // The two tetrahedra of a shared face: 5 vertices, neighbours 4 + 4 + 4 + 3 + 3 = 18
+    // (0, 1, 2 touch every other vertex; 3 and 4 touch 0, 1, 2).
+    CellArrays tets;
+    tets.add(CellType::tetrahedron, {0, 1, 2, 3});
+    tets.add(CellType::tetrahedron, {1, 0, 2, 4});
+    Topology t = Topology::from_cells(5, tets);
+    t.build_vertex_neighbours();
+    EXPECT_EQ(t.neighbour_offsets().back(), 18u);
+    EXPECT_EQ(t.neighbour_indices().size(), 18u);
+    EXPECT_EQ(t.bytes(), t.cells().bytes() + t.cell_halfface_array().bytes() + t.face_vertex_array().bytes() +
+                             t.halfface_cells().capacity() * sizeof(Index) + t.vertex_exterior().capacity() +
+                             t.neighbour_offsets().capacity() * sizeof(Index) +
+                             t.neighbour_indices().capacity() * sizeof(Index));
+    EXPECT_GE(t.bytes(), 2 * 4 * sizeof(Index) + 7 * 3 * sizeof(Index) + 18 * sizeof(Index));
+}
+
 }  // namespace
