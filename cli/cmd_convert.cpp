@@ -134,13 +134,14 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         return r;
     };
     std::future<std::vector<CellVolumeCheck>> volumes_future;
+    std::vector<SurfaceLeftOut> surfaces_left_out;  // surface files among the inputs of a volume format
     if (*format == FileFormat::plot3d || *format == FileFormat::surface) {
         scene = pipeline::load(o.input.request());
         views = std::vector<MeshView>(scene.grids().begin(), scene.grids().end());
         volumes_future = std::async(std::launch::async, check_volumes);
         write_scene(scene, out, *format, w);
     } else {
-        meshes = load_meshes(o.input.inputs, o.input.load_options());
+        meshes = load_meshes(o.input.inputs, o.input.load_options(), &surfaces_left_out);
         if (meshes.empty())
             throw Error("the inputs hold no volume grid to write, only surfaces; write a surface (.obj .ply .stl .off)", out);
         // A volume format holds no surface: the 2D cells a file listed beside its volume are
@@ -149,6 +150,9 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
             if (const auto t = m.read_counts.find("surface_triangles"); t != m.read_counts.end())
                 std::fprintf(stderr, "polyvol: %s: the surface of %zu triangles read beside grid '%s' is not written (a %s file holds volume grids)\n",
                              out.c_str(), t->second, m.name.c_str(), std::string(format_name(*format)).c_str());
+        for (const SurfaceLeftOut& l : surfaces_left_out)
+            std::fprintf(stderr, "polyvol: %s: surface '%s' (%zu points, %zu triangles) is not written: a %s file holds volume grids; write it to a surface format (.obj .ply .stl .off)\n",
+                         out.c_str(), l.name.c_str(), l.points, l.triangles, std::string(format_name(*format)).c_str());
         views = std::vector<MeshView>(meshes.begin(), meshes.end());
         volumes_future = std::async(std::launch::async, check_volumes);
         write_meshes(views, out, *format, w);
@@ -172,8 +176,12 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
     if (o.json) {
         nlohmann::json grids = nlohmann::json::array();
         for (std::size_t i = 0; i < views.size(); ++i) grids.push_back(summary(views[i], repeated[i], volumes[i]));
+        nlohmann::json left_out = nlohmann::json::array();
+        for (const SurfaceLeftOut& l : surfaces_left_out)
+            left_out.push_back({{"name", l.name}, {"points", l.points}, {"triangles", l.triangles}});
         std::cout << nlohmann::json{{"inputs", inputs},
                                     {"output", out},
+                                    {"surfaces_not_written", left_out},
                                     {"format", std::string(format_name(*format))},
                                     {"encoding", encoding},
                                     {"grids", grids},

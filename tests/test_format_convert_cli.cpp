@@ -196,3 +196,26 @@ TEST(ConvertCli, BadInputExitsTwoWithoutOutput) {
 }
 
 }  // namespace
+
+TEST(ConvertCli, ASurfaceAVolumeFormatCannotHoldIsNamed) {
+    // The blunt fin and its boundary as an STL: a .vtm holds the grid; the surface is named
+    // as not written, on stderr and in --json, and the exit is 0 (the grid is written whole).
+    const std::string fin = polyvol::testing::data("bluntfinxyz.bin") + "+" + polyvol::testing::data("bluntfinq.bin");
+    const std::string stl = test::temp_path("cli_fin_boundary.stl");
+    ASSERT_EQ(run_cli("convert " + fin + " " + stl).code, 0);
+    const std::string out = test::temp_path("cli_fin_and_surface.vtm");
+    const auto r = run_cli("convert " + fin + " " + stl + " " + out + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["grids"].size(), 1u);
+    ASSERT_EQ(j["surfaces_not_written"].size(), 1u);
+    EXPECT_EQ(j["surfaces_not_written"][0]["name"], "cli_fin_boundary");
+    EXPECT_GT(j["surfaces_not_written"][0]["triangles"].get<std::size_t>(), 10000u);
+    EXPECT_NE(r.err.find("surface 'cli_fin_boundary' ("), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is not written: a vtm file holds volume grids"), std::string::npos) << r.err;
+    // A grid alone: nothing to name.
+    const auto alone = run_cli("convert " + fin + " " + out + " --json");
+    ASSERT_EQ(alone.code, 0) << alone.err;
+    EXPECT_TRUE(nlohmann::json::parse(alone.out)["surfaces_not_written"].empty());
+    EXPECT_EQ(alone.err.find("is not written"), std::string::npos) << alone.err;
+}

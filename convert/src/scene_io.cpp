@@ -331,7 +331,8 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
     return scene;
 }
 
-std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options) {
+std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options,
+                                  std::vector<SurfaceLeftOut>* surfaces_left_out) {
     check_time_option(specs, options);
     std::vector<MeshData> meshes;
     auto add = [&](MeshData m) {  // names made unique as Scene::add makes them
@@ -342,7 +343,11 @@ std::vector<MeshData> load_meshes(std::span<const std::string> specs, const Load
     };
     const SpecSink sink{[&](Grid g) { add(to_mesh_data(std::move(g))); },
                         [&](MeshData m, const std::string&) { add(std::move(m)); },
-                        [](Surface) {}};
+                        [&](Surface surface) {
+                            if (surfaces_left_out)
+                                surfaces_left_out->push_back(
+                                    {surface.name, surface.positions.size(), surface.triangles.size()});
+                        }};
     for (const std::string& spec : specs) load_spec(spec, options, sink);
     return meshes;
 }

@@ -66,10 +66,18 @@ void check_magic(const std::string& path, FileFormat format);
 /// Reads every spec into one scene. Throws polyvol::Error naming the file at fault.
 Scene load_scene(std::span<const std::string> specs, const LoadOptions& options = {});
 
+/// A surface that load_meshes read and did not keep: its name and size, for the report.
+struct SurfaceLeftOut {
+    std::string name;
+    std::size_t points = 0, triangles = 0;
+};
+
 /// Reads every spec as meshes without faces (what `polyvol convert` passes through), named
-/// as load_scene names its grids; surfaces are left out. TetGen files are read as a Grid
-/// (their .face markers are face properties) that gives up its faces afterwards.
-std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options = {});
+/// as load_scene names its grids; surfaces (a surface file among the specs) are left out,
+/// and listed in `surfaces_left_out` when given. TetGen files are read as a Grid (their
+/// .face markers are face properties) that gives up its faces afterwards.
+std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options = {},
+                                  std::vector<SurfaceLeftOut>* surfaces_left_out = nullptr);
 
 /// Writes meshes: several into one .vtm, one into any volume format but PLOT3D and surfaces
 /// (they need Grids: use write_scene); several in a one-grid format are an error.
