@@ -144,12 +144,9 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         meshes = load_meshes(o.input.inputs, o.input.load_options(), &surfaces_left_out);
         if (meshes.empty())
             throw Error("the inputs hold no volume grid to write, only surfaces; write a surface (.obj .ply .stl .off)", out);
-        // A volume format holds no surface: the 2D cells a file listed beside its volume are
-        // said to be left out (VTK XML's .vtm has no surface block polyvol writes).
-        for (const MeshData& m : meshes)
-            if (const auto t = m.read_counts.find("surface_triangles"); t != m.read_counts.end())
-                std::fprintf(stderr, "polyvol: %s: the surface of %zu triangles read beside grid '%s' is not written (a %s file holds volume grids)\n",
-                             out.c_str(), t->second, m.name.c_str(), std::string(format_name(*format)).c_str());
+        // A volume format holds no surface (VTK XML's .vtm has no surface block polyvol
+        // writes): a surface file among the inputs, or the 2D cells a file listed beside its
+        // volume, is said to be left out.
         for (const SurfaceLeftOut& l : surfaces_left_out)
             std::fprintf(stderr, "polyvol: %s: surface '%s' (%zu points, %zu triangles) is not written: a %s file holds volume grids; write it to a surface format (.obj .ply .stl .off)\n",
                          out.c_str(), l.name.c_str(), l.points, l.triangles, std::string(format_name(*format)).c_str());

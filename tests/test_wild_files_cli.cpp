@@ -65,10 +65,12 @@ TEST(WildFilesCli, ConvertWritesTheVolumeAndSaysTheSurfaceIsNot) {
     EXPECT_EQ(j["grids"][0]["cells"], (nlohmann::json{{"tet", 2}}));
     EXPECT_EQ(j["grids"][0]["read_counts"], tets_counts);
     EXPECT_NE(r.err.find("polyvol: " + out.string() +
-                         ": the surface of 6 triangles read beside grid 'tets_boundary' is not written (a vtu file holds "
-                         "volume grids)\n"),
+                         ": surface 'tets_boundary' (5 points, 6 triangles) is not written: a vtu file holds volume "
+                         "grids; write it to a surface format (.obj .ply .stl .off)\n"),
               std::string::npos)
         << r.err;
+    ASSERT_EQ(j["surfaces_not_written"].size(), 1u);
+    EXPECT_EQ(j["surfaces_not_written"][0]["triangles"], 6);
     EXPECT_EQ(lines(r.err), 2u) << r.err;  // what the reader set aside, what the writer left out
     // The volume cells' fields went through: gmsh:physical 10 and 11, quality 0.5 and 0.25.
     const auto info = json_of(run_cli("info " + out.string() + " --json"));
