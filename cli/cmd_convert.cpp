@@ -137,6 +137,9 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
     std::vector<SurfaceLeftOut> surfaces_left_out;  // surface files among the inputs of a volume format
     if (*format == FileFormat::plot3d || *format == FileFormat::surface) {
         scene = pipeline::load(o.input.request());
+        if (*format == FileFormat::plot3d)  // PLOT3D holds curvilinear blocks only
+            for (const Surface& surface : scene.surfaces())
+                surfaces_left_out.push_back({surface.name, surface.positions.size(), surface.triangles.size()});
         views = std::vector<MeshView>(scene.grids().begin(), scene.grids().end());
         volumes_future = std::async(std::launch::async, check_volumes);
         write_scene(scene, out, *format, w);
@@ -147,13 +150,13 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         // A volume format holds no surface (VTK XML's .vtm has no surface block polyvol
         // writes): a surface file among the inputs, or the 2D cells a file listed beside its
         // volume, is said to be left out.
-        for (const SurfaceLeftOut& l : surfaces_left_out)
-            std::fprintf(stderr, "polyvol: %s: surface '%s' (%zu points, %zu triangles) is not written: a %s file holds volume grids; write it to a surface format (.obj .ply .stl .off)\n",
-                         out.c_str(), l.name.c_str(), l.points, l.triangles, std::string(format_name(*format)).c_str());
         views = std::vector<MeshView>(meshes.begin(), meshes.end());
         volumes_future = std::async(std::launch::async, check_volumes);
         write_meshes(views, out, *format, w);
     }
+    for (const SurfaceLeftOut& l : surfaces_left_out)
+        std::fprintf(stderr, "polyvol: %s: surface '%s' (%zu points, %zu triangles) is not written: a %s file holds volume grids; write it to a surface format (.obj .ply .stl .off)\n",
+                     out.c_str(), l.name.c_str(), l.points, l.triangles, std::string(format_name(*format)).c_str());
     const std::vector<CellVolumeCheck> volumes = volumes_future.get();
     std::vector<RepeatedVertexCheck> repeated;
     for (std::size_t i = 0; i < views.size(); ++i) {

@@ -213,6 +213,12 @@ TEST(ConvertCli, ASurfaceAVolumeFormatCannotHoldIsNamed) {
     EXPECT_GT(j["surfaces_not_written"][0]["triangles"].get<std::size_t>(), 10000u);
     EXPECT_NE(r.err.find("surface 'cli_fin_boundary' ("), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("is not written: a vtm file holds volume grids"), std::string::npos) << r.err;
+    // PLOT3D holds blocks only: the same.
+    const auto p3 = run_cli("convert " + fin + " " + stl + " " + test::temp_path("cli_fin_and_surface.xyz") + " --json");
+    ASSERT_EQ(p3.code, 0) << p3.err;
+    EXPECT_EQ(nlohmann::json::parse(p3.out)["surfaces_not_written"].size(), 1u);
+    EXPECT_NE(p3.err.find("surface 'cli_fin_boundary' ("), std::string::npos) << p3.err;
+    EXPECT_NE(p3.err.find("is not written: a plot3d file holds volume grids"), std::string::npos) << p3.err;
     // A grid alone: nothing to name.
     const auto alone = run_cli("convert " + fin + " " + out + " --json");
     ASSERT_EQ(alone.code, 0) << alone.err;

@@ -18,6 +18,7 @@
 
 #include <glm/glm.hpp>
 
+#include "error_of.hpp"
 #include "polyvol/mesh/error.hpp"
 #include "polyvol/mesh/topology.hpp"
 
@@ -172,12 +173,7 @@ Topology build_in_threads(int threads, const TestMesh& m) {
 }
 
 std::string error_in_threads(int threads, const TestMesh& m) {
-    try {
-        build_in_threads(threads, m);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "no error";
+    return error_of([&] { build_in_threads(threads, m); });
 }
 
 TEST(TopologyParallel, EqualsASerialMatcherInEveryThreadCount) {

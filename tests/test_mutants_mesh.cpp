@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include "error_of.hpp"
 #include "polyvol/mesh/atomic_file.hpp"
 #include "polyvol/mesh/cell_volume.hpp"
 #include "polyvol/mesh/error.hpp"
@@ -48,15 +49,6 @@ std::vector<std::string> files_in(const fs::path& d) {
     for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "no error";
 }
 
 // --- atomic_file.cpp ---------------------------------------------------------------------

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "error_of.hpp"
 #include "polyvol/render.hpp"
 #include "render_reference.hpp"
 
@@ -32,15 +33,6 @@ Camera front_camera(int size) {
     c.ortho_height = 1.4;
     c.width = c.height = size;
     return c;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "no error";
 }
 
 // --- renderer.cpp, composite.cpp, segment_integration.cpp: the frame's counts ---------------

@@ -123,6 +123,39 @@ int relative_orientation(std::span<const Index> a, std::span<const Index> b) {
     return forward ? 1 : backward ? -1 : 0;
 }
 
+/// The parallel builds below (faces, vertex neighbours) cut the cells into chunks, a few a
+/// thread to balance the load without making the chunk x part table large, and the vertex
+/// range into parts of 2^part_shift vertices.
+constexpr int part_shift = 10;
+
+struct ChunkCut {
+    std::size_t n_chunks, cells_per_chunk;
+};
+
+ChunkCut cut_into_chunks(std::size_t n_cells) {
+    const std::size_t n_chunks = std::clamp<std::size_t>(
+        n_cells / 16384, 1, 8 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
+    return {n_chunks, std::max<std::size_t>(1, (n_cells + n_chunks - 1) / n_chunks)};
+}
+
+/// Turns chunk_part (chunk-major counts, n_chunks x n_parts) into each chunk's first write
+/// position in each part, the parts laid out one after another and within a part the
+/// chunks in order; returns where each part begins (n_parts + 1 entries).
+std::vector<Index> part_starts(std::vector<Index>& chunk_part, std::size_t n_chunks, std::size_t n_parts) {
+    std::vector<Index> part_begin(n_parts + 1, 0);
+    Index running = 0;
+    for (std::size_t p = 0; p < n_parts; ++p) {
+        part_begin[p] = running;
+        for (std::size_t k = 0; k < n_chunks; ++k) {
+            const Index n = chunk_part[k * n_parts + p];
+            chunk_part[k * n_parts + p] = running;
+            running += n;
+        }
+    }
+    part_begin[n_parts] = running;
+    return part_begin;
+}
+
 void validate_cells(Index n_vertices, const CellArrays& cells) {
     if (cells.vertices.size() != cells.size())
         throw Error("cell arrays disagree: " + std::to_string(cells.size()) + " types for " +
@@ -200,12 +233,10 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
     t.n_vertices_ = n_vertices;
     const CellFaceWalker walker(cells);
 
-    // The cells are walked in chunks, in parallel; a few per thread balance the load
-    // without making the chunk x part count table large.
+    // The cells are walked in chunks, in parallel.
     const std::size_t n_cells = cells.size();
-    const std::size_t n_chunks = std::clamp<std::size_t>(
-        n_cells / 16384, 1, 8 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
-    const std::size_t cells_per_chunk = std::max<std::size_t>(1, (n_cells + n_chunks - 1) / n_chunks);
+    const ChunkCut cut = cut_into_chunks(n_cells);  // not a structured binding: clang 14 cannot capture one
+    const std::size_t n_chunks = cut.n_chunks, cells_per_chunk = cut.cells_per_chunk;
     std::vector<WalkStart> chunk_start(n_chunks + 1);
 
     // Cell-half-face slots: one per local face, rows aligned with the cells.
@@ -244,7 +275,6 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
     // records, so no two threads touch one counter), then within each part, in parallel,
     // by vertex. Larger polygons, which only polyhedra have, are matched by their full
     // vertex set. The result is the serial order: by smallest vertex, the other three, slot.
-    constexpr int part_shift = 10;
     const std::size_t n_parts = (std::size_t(n_vertices) >> part_shift) + 1;
     std::vector<Index> chunk_part(n_chunks * n_parts, 0);  // counts, then write positions
     std::vector<std::vector<Index>> chunk_large(n_chunks);
@@ -256,19 +286,7 @@ Topology Topology::from_cells(Index n_vertices, CellArrays cells) {
                              else chunk_large[k].push_back(static_cast<Index>(slot));
                          });
     });
-    std::vector<Index> part_begin(n_parts + 1, 0);
-    {
-        Index running = 0;
-        for (std::size_t p = 0; p < n_parts; ++p) {
-            part_begin[p] = running;
-            for (std::size_t k = 0; k < n_chunks; ++k) {
-                const Index n = chunk_part[k * n_parts + p];
-                chunk_part[k * n_parts + p] = running;
-                running += n;
-            }
-        }
-        part_begin[n_parts] = running;
-    }
+    const std::vector<Index> part_begin = part_starts(chunk_part, n_chunks, n_parts);
     const std::size_t n_small = part_begin[n_parts];
     // Left uninitialised: every record is written by the fill pass below. One more at the
     // end, with no vertex, ends the last part's runs: a run never crosses a part's end,
@@ -518,12 +536,10 @@ void Topology::build_vertex_neighbours() {
     // of 1024 vertices it touches (in cell order); each part then finds its vertices' cells
     // (vertex -> cells, CSR) and gathers their neighbours, with a stamp per vertex
     // instead of sorting every gathered list. The result is the serial one.
-    constexpr int part_shift = 10;
     constexpr Index part_size = Index(1) << part_shift;
     const std::size_t n_parts = (nv >> part_shift) + 1;
-    const std::size_t n_chunks = std::clamp<std::size_t>(
-        n_cells / 16384, 1, 8 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
-    const std::size_t cells_per_chunk = std::max<std::size_t>(1, (n_cells + n_chunks - 1) / n_chunks);
+    const ChunkCut cut = cut_into_chunks(n_cells);  // not a structured binding: clang 14 cannot capture one
+    const std::size_t n_chunks = cut.n_chunks, cells_per_chunk = cut.cells_per_chunk;
     auto for_cell_parts = [&](std::size_t k, auto&& fn) {  // fn(cell, part), each pair once
         const std::size_t end = std::min(n_cells, (k + 1) * cells_per_chunk);
         for (std::size_t c = k * cells_per_chunk; c < end; ++c) {
@@ -541,19 +557,7 @@ void Topology::build_vertex_neighbours() {
         Index* count = chunk_part.data() + k * n_parts;
         for_cell_parts(k, [&](Index, Index p) { ++count[p]; });
     });
-    std::vector<Index> part_begin(n_parts + 1, 0);
-    {
-        Index running = 0;
-        for (std::size_t p = 0; p < n_parts; ++p) {
-            part_begin[p] = running;
-            for (std::size_t k = 0; k < n_chunks; ++k) {
-                const Index n = chunk_part[k * n_parts + p];
-                chunk_part[k * n_parts + p] = running;
-                running += n;
-            }
-        }
-        part_begin[n_parts] = running;
-    }
+    const std::vector<Index> part_begin = part_starts(chunk_part, n_chunks, n_parts);
     // Left uninitialised: every entry is written by the fill pass below.
     std::unique_ptr<Index[]> part_cells(new Index[part_begin[n_parts]]);
     advise_huge_pages(part_cells.get(), part_begin[n_parts] * sizeof(Index));
