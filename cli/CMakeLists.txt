@@ -2,6 +2,7 @@
 add_executable(polyvol
   main.cpp
   memory_option.cpp
+  note_log.cpp
   scene_options.cpp
   level_options.cpp
   histogram_plot.cpp

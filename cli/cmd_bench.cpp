@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "note_log.hpp"
 #include "line_plot.hpp"
 #include "metric_options.hpp"
 #include "option_checks.hpp"
@@ -214,6 +215,7 @@ void run(const BenchArgs& a, const CLI::App& cmd) {
         nlohmann::json j = pipeline::sweep_report(session, timing, metric, rows);
         j["view"] = a.view;  // the colour frames' view, as "render_size" their size
         if (a.threads > 0) j["threads"] = a.threads;
+        j["notes"] = notes_json();
         std::cout << j.dump(2) << "\n";
         return;
     }

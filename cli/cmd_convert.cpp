@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "note_log.hpp"
+#include "polyvol/convert/notes.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/mesh/cell_volume.hpp"
 #include "option_checks.hpp"
@@ -100,6 +102,8 @@ std::string check_write_options(const ConvertOptions& o, const CLI::App& cmd, Fi
     refuse_if_given(cmd, "--vtk-inline", !xml, "places VTK XML's binary data; a " + what + " file has no such choice");
     refuse_if_given(cmd, "--vtk-inline", xml && encoding == "ascii", "places binary data; --encoding ascii is inline text");
     refuse_if_given(cmd, "--gmsh-version", format != FileFormat::gmsh, "is for Gmsh output (.msh), not " + what);
+    refuse_if_given(cmd, "--field", format == FileFormat::surface,
+                    "selects the fields written; a " + what + " file holds points and triangles, no field");
     return encoding;
 }
 
@@ -135,6 +139,7 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
     };
     std::future<std::vector<CellVolumeCheck>> volumes_future;
     std::vector<SurfaceLeftOut> surfaces_left_out;  // surface files among the inputs of a volume format
+    WriteSummary written;
     if (*format == FileFormat::plot3d || *format == FileFormat::surface) {
         scene = pipeline::load(o.input.request());
         if (*format == FileFormat::plot3d)  // PLOT3D holds curvilinear blocks only
@@ -142,7 +147,7 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
                 surfaces_left_out.push_back({surface.name, surface.positions.size(), surface.triangles.size()});
         views = std::vector<MeshView>(scene.grids().begin(), scene.grids().end());
         volumes_future = std::async(std::launch::async, check_volumes);
-        write_scene(scene, out, *format, w);
+        written = write_scene(scene, out, *format, w);
     } else {
         meshes = load_meshes(o.input.inputs, o.input.load_options(), &surfaces_left_out);
         if (meshes.empty())
@@ -155,22 +160,23 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         write_meshes(views, out, *format, w);
     }
     for (const SurfaceLeftOut& l : surfaces_left_out)
-        std::fprintf(stderr, "polyvol: %s: surface '%s' (%zu points, %zu triangles) is not written: a %s file holds volume grids; write it to a surface format (.obj .ply .stl .off)\n",
-                     out.c_str(), l.name.c_str(), l.points, l.triangles, std::string(format_name(*format)).c_str());
+        note(out, "surface '" + l.name + "' (" + std::to_string(l.points) + " points, " + std::to_string(l.triangles) +
+                      " triangles) is not written: a " + std::string(format_name(*format)) +
+                      " file holds volume grids; write it to a surface format (.obj .ply .stl .off)");
     const std::vector<CellVolumeCheck> volumes = volumes_future.get();
     std::vector<RepeatedVertexCheck> repeated;
     for (std::size_t i = 0; i < views.size(); ++i) {
         const MeshView& g = views[i];
         repeated.push_back(check_repeated_vertices(g.cells));
         if (repeated.back().count)
-            std::fprintf(stderr, "polyvol: warning: grid '%s' has %zu cells that list a vertex twice (the first: cell %u)\n",
-                         g.name.c_str(), repeated.back().count, static_cast<unsigned>(repeated.back().first));
+            note(out, "warning: grid '" + g.name + "' has " + std::to_string(repeated.back().count) +
+                          " cells that list a vertex twice (the first: cell " + std::to_string(repeated.back().first) + ")");
         if (volumes[i].inverted)
-            std::fprintf(stderr, "polyvol: warning: grid '%s' has %zu inverted cells, of negative volume (the first: cell %u)\n",
-                         g.name.c_str(), volumes[i].inverted, static_cast<unsigned>(volumes[i].first_inverted));
+            note(out, "warning: grid '" + g.name + "' has " + std::to_string(volumes[i].inverted) +
+                          " inverted cells, of negative volume (the first: cell " + std::to_string(volumes[i].first_inverted) + ")");
         if (volumes[i].flat)
-            std::fprintf(stderr, "polyvol: warning: grid '%s' has %zu cells of zero volume (the first: cell %u)\n",
-                         g.name.c_str(), volumes[i].flat, static_cast<unsigned>(volumes[i].first_flat));
+            note(out, "warning: grid '" + g.name + "' has " + std::to_string(volumes[i].flat) +
+                          " cells of zero volume (the first: cell " + std::to_string(volumes[i].first_flat) + ")");
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.json) {
@@ -179,18 +185,25 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         nlohmann::json left_out = nlohmann::json::array();
         for (const SurfaceLeftOut& l : surfaces_left_out)
             left_out.push_back({{"name", l.name}, {"points", l.points}, {"triangles", l.triangles}});
-        std::cout << nlohmann::json{{"inputs", inputs},
-                                    {"output", out},
-                                    {"surfaces_not_written", left_out},
-                                    {"format", std::string(format_name(*format))},
-                                    {"encoding", encoding},
-                                    {"grids", grids},
-                                    {"seconds", seconds}}
-                         .dump(2)
-                  << "\n";
-    } else if (views.empty() && scene.surfaces().size() == 1) {  // a surface file, or a file of 2D cells only
-        std::printf("wrote %s (surface): 1 surface, %zu points, %zu triangles\n", out.c_str(),
-                    scene.surfaces()[0].positions.size(), scene.surfaces()[0].triangles.size());
+        nlohmann::json j = {{"inputs", inputs},
+                            {"output", out},
+                            {"surfaces_not_written", left_out},
+                            {"format", std::string(format_name(*format))},
+                            {"encoding", encoding},
+                            {"grids", grids},
+                            {"notes", notes_json()},
+                            {"seconds", seconds}};
+        // A surface file holds the grids' boundary (or the scene's surfaces), x, y, z only.
+        if (*format == FileFormat::surface)
+            j["surface_written"] = {{"points", written.surface_points}, {"triangles", written.surface_triangles},
+                                    {"of", views.empty() ? "surfaces" : "boundary"}};
+        std::cout << j.dump(2) << "\n";
+    } else if (*format == FileFormat::surface) {
+        const std::size_t surfaces = scene.surfaces().size();
+        const std::string of = !views.empty() ? "the boundary of " + std::to_string(views.size()) + (views.size() == 1 ? " grid" : " grids")
+                               : std::to_string(surfaces) + (surfaces == 1 ? " surface" : " surfaces");
+        std::printf("wrote %s (surface): %s, %zu points, %zu triangles\n", out.c_str(), of.c_str(), written.surface_points,
+                    written.surface_triangles);
     } else {
         std::size_t cells = 0, vertices = 0;
         for (const MeshView& g : views) cells += g.n_cells(), vertices += g.positions.size();

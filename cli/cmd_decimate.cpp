@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "note_log.hpp"
 #include "polyvol/mesh/atomic_file.hpp"
 #include "histogram_plot.hpp"
 #include "level_options.hpp"
@@ -75,7 +76,9 @@ void run(const DecimateArgs& a, const CLI::App& cmd) {
     }
 
     if (a.json) {
-        std::cout << pipeline::decimate_report(session, request, level).dump(2) << "\n";
+        nlohmann::json j = pipeline::decimate_report(session, request, level);
+        j["notes"] = notes_json();
+        std::cout << j.dump(2) << "\n";
         return;
     }
     const Scene& scene = session.scene();

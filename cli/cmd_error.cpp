@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "note_log.hpp"
 #include "polyvol/mesh/atomic_file.hpp"
 #include "level_options.hpp"
 #include "metric_options.hpp"
@@ -85,6 +86,7 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
         if (colour) j["colour_error"] = pipeline::colour_error_json(*colour, a.tf);
         if (!a.images.empty()) j["images"] = a.images;
         if (a.threads > 0) j["threads"] = a.threads;
+        j["notes"] = notes_json();
         std::cout << j.dump(2) << "\n";
         return;
     }

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "note_log.hpp"
 #include "polyvol/pipeline/report.hpp"
 #include "scene_options.hpp"
 
@@ -63,8 +64,9 @@ void add_info_command(CLI::App& app) {
     cmd->add_flag("--json", *json_out, "Print one JSON object");
     cmd->callback([scene_options, json_out] {
         Scene scene = pipeline::load(scene_options->request());
-        const nlohmann::json report = pipeline::info_report(scene);
+        nlohmann::json report = pipeline::info_report(scene);
         if (*json_out) {
+            report["notes"] = notes_json();
             std::cout << report.dump(2) << "\n";
             return;
         }

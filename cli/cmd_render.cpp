@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "note_log.hpp"
 #include "polyvol/mesh/atomic_file.hpp"
 #include "level_options.hpp"
 #include "option_checks.hpp"
@@ -235,6 +236,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
         }
         if (a.threads > 0) j["threads"] = a.threads;
         if (budgeted) j["budget"] = pipeline::budget_report(*budgeted, ladder.levels, *budget);
+        j["notes"] = notes_json();
         std::cout << j.dump(2) << "\n";
         return;
     }

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "note_log.hpp"
+#include "polyvol/convert/notes.hpp"
 #include "polyvol/convert/csv_points.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/surface_io.hpp"
@@ -154,14 +156,14 @@ void run(const TetrahedralizeOptions& o) {
             // Tetrahedra turned over by the split are said, with the other split's count
             // when it was tried (and kept when it turns over fewer).
             if (c.other && c.split == HexSplit::six)
-                std::fprintf(stderr, "polyvol: %s: grid '%s': the 5 split turns %zu tetrahedra over; split 6 per hexahedron instead (%zu)\n",
-                             o.input.c_str(), g.name.c_str(), c.other->inverted, c.volumes.inverted);
+                note(o.input, "grid '" + g.name + "': the 5 split turns " + std::to_string(c.other->inverted) +
+                                  " tetrahedra over; split 6 per hexahedron instead (" + std::to_string(c.volumes.inverted) + ")");
             if (c.volumes.inverted > 0)
-                std::fprintf(stderr, "polyvol: %s: grid '%s': %zu of %zu tetrahedra inverted (first: %u)%s\n", o.input.c_str(),
-                             g.name.c_str(), c.volumes.inverted, std::size_t(c.grid.topology.n_cells()),
-                             unsigned(c.volumes.first_inverted),
-                             c.other ? "; the other split inverts as many or more" :
-                             g.kind == GridKind::curvilinear && asked ? "; try the other --split" : "");
+                note(o.input, "grid '" + g.name + "': " + std::to_string(c.volumes.inverted) + " of " +
+                                  std::to_string(c.grid.topology.n_cells()) + " tetrahedra inverted (first: " +
+                                  std::to_string(c.volumes.first_inverted) + ")" +
+                                  (c.other ? "; the other split inverts as many or more"
+                                   : g.kind == GridKind::curvilinear && asked ? "; try the other --split" : ""));
             inverted += c.volumes.inverted;
             flat += c.volumes.flat;
             result.add(std::move(c.grid));
@@ -190,6 +192,7 @@ void run(const TetrahedralizeOptions& o) {
         if (kind == InputKind::grid) j["split"] = method, j["inverted_tetrahedra"] = inverted, j["flat_tetrahedra"] = flat;
         else j["tetgen_switches"] = method;
         if (kind == InputKind::points) j["merged_points"] = merged;
+        j["notes"] = notes_json();
         std::cout << j.dump(2) << "\n";
     } else {
         std::printf("wrote %s: %zu tetrahedra over %zu vertices from %zu input points (%s: %s), %.3f s\n",

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "memory_option.hpp"
+#include "note_log.hpp"
 #include "polyvol/mesh/error.hpp"
 
 namespace {
@@ -78,6 +79,7 @@ void check_command_name(CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
     reexec_with_huge_page_malloc(argv);
+    polyvol::cli::start_note_log();
     CLI::App app{"polyvol: convert, decimate and render irregular CFD volumes"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "polyvol 0.1.0");

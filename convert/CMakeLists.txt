@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 add_library(polyvol_convert
   src/file_io.cpp
+  src/notes.cpp
   src/mesh_data.cpp
   src/plot3d.cpp
   src/plot3d_layout.cpp

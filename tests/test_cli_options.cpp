@@ -209,6 +209,7 @@ std::vector<Row> make_rows() {
         refused("convert", "--vtk-header", convert_vtu + " --encoding ascii --vtk-header 4"),
         refused("convert", "--vtk-inline", "convert {fin} {d}/c.msh --vtk-inline"),
         refused("convert", "--gmsh-version", convert_vtu + " --gmsh-version 22"),
+        refused("convert", "--field", "convert {fin} --field density {d}/c.stl"),
         // A repeatable option takes one word: the output stays the output.
         differs("convert", "--field", convert_vtu, "convert {fin} --field density {d}/c.vtu --json", "{d}/c.vtu"),
     });

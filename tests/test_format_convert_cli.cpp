@@ -225,3 +225,41 @@ TEST(ConvertCli, ASurfaceAVolumeFormatCannotHoldIsNamed) {
     EXPECT_TRUE(nlohmann::json::parse(alone.out)["surfaces_not_written"].empty());
     EXPECT_EQ(alone.err.find("is not written"), std::string::npos) << alone.err;
 }
+
+TEST(ConvertCli, ASurfaceFileReportsWhatItHolds) {
+    // The blunt fin to STL: the file holds its boundary, x, y, z only. The summary gives the
+    // boundary's counts (not the volume's), and every note is in --json as it is on stderr.
+    const std::string fin = polyvol::testing::data("bluntfinxyz.bin") + "+" + polyvol::testing::data("bluntfinq.bin");
+    const std::string stl = test::temp_path("cli_fin_summary.stl");
+    const auto r = run_cli("convert " + fin + " " + stl + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["surface_written"], (nlohmann::json{{"points", 6721}, {"triangles", 13438}, {"of", "boundary"}}));
+    ASSERT_EQ(j["notes"].size(), 2u);
+    std::string err;
+    for (const auto& n : j["notes"]) {
+        EXPECT_EQ(n["file"], stl);
+        err += "polyvol: " + n["file"].get<std::string>() + ": " + n["text"].get<std::string>() + "\n";
+    }
+    EXPECT_EQ(r.err, err);
+    EXPECT_EQ(j["notes"][0]["text"].get<std::string>().rfind("not written (a surface file holds points and triangles): "
+                                                              "fields density, energy, mach, momentum, pressure, velocity, "
+                                                              "velocity_magnitude; whole-grid data alpha, mach, reynolds, time", 0), 0u);
+    EXPECT_EQ(j["notes"][1]["text"], "39 coincident boundary points merged; 38 faces left out as collapsed (under 3 corners)");
+    const auto text = run_cli("convert " + fin + " " + stl);
+    EXPECT_EQ(text.out, "wrote " + stl + " (surface): the boundary of 1 grid, 6721 points, 13438 triangles\n");
+    // Two surface files to one OBJ: joined, their counts summed, nothing to note.
+    const std::string obj = test::temp_path("cli_fin_joined.obj");
+    const auto joined = run_cli("convert " + stl + " " + stl + " " + obj + " --json");
+    ASSERT_EQ(joined.code, 0) << joined.err;
+    const auto jj = nlohmann::json::parse(joined.out);
+    EXPECT_EQ(jj["surface_written"], (nlohmann::json{{"points", 2 * 6721}, {"triangles", 2 * 13438}, {"of", "surfaces"}}));
+    EXPECT_TRUE(jj["notes"].empty());
+    EXPECT_EQ(joined.err, "");
+    const auto back = run_cli("info " + obj + " --json");
+    ASSERT_EQ(back.code, 0) << back.err;
+    const auto surfaces = nlohmann::json::parse(back.out)["surfaces"];
+    ASSERT_EQ(surfaces.size(), 1u);
+    EXPECT_EQ(surfaces[0]["points"], 2 * 6721);
+    EXPECT_EQ(surfaces[0]["triangles"], 2 * 13438);
+}

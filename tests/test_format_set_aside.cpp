@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "polyvol/convert/notes.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "test_format_util.hpp"
 
@@ -100,6 +101,26 @@ TEST(SetAside, LegacyVtkKeepsTrianglesAsSurfaceDropsLinesAndPoints) {
     EXPECT_EQ(err, "polyvol: " + path +
                        ": 6 triangles kept as a surface, 3 lines and 2 points dropped; their cell field values are not "
                        "kept\n");
+}
+
+TEST(SetAside, NotesGoToTheInstalledHandlerThenBackToStderr) {
+    // A front end that reports notes in its --json installs a handler: the note reaches it,
+    // file and text apart, and not stderr; once the handler is gone, stderr again.
+    const std::string path = fixture("tets_boundary.vtk");
+    const std::string text = "6 triangles kept as a surface, 3 lines and 2 points dropped; their cell field values are not kept";
+    std::vector<Note> kept;
+    std::string err;
+    {
+        const ScopedNoteHandler handler([&kept](const Note& n) { kept.push_back(n); });
+        load_noting(path, err);
+    }
+    EXPECT_EQ(err, "");
+    ASSERT_EQ(kept.size(), 1u);
+    EXPECT_EQ(kept[0].file, path);
+    EXPECT_EQ(kept[0].text, text);
+    load_noting(path, err);
+    EXPECT_EQ(err, "polyvol: " + path + ": " + text + "\n");
+    EXPECT_EQ(kept.size(), 1u);
 }
 
 TEST(SetAside, VtuPiecesWithPolygonAndPolyVertex) {

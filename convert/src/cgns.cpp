@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/cgns.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <unistd.h>
 
@@ -196,8 +197,7 @@ public:
             if (skipped_) m.attributes["cgns:skipped_boundary_elements"] = static_cast<double>(skipped_);
         }
         if (skipped_)
-            std::fprintf(stderr, "polyvol: %s: %s: %zu boundary (2D) and 1D elements skipped\n", f_.file().c_str(),
-                         where_.c_str(), skipped_);
+            note(f_.file(), where_ + ": " + std::to_string(skipped_) + " boundary (2D) and 1D elements skipped");
         detail::note_quadratic_cells(f_.file(), quadratic_);
         return m;
     }
@@ -236,12 +236,11 @@ private:
             cgsize_t npnts = 0;
             f_.check(cg_sol_ptset_info(f_.fn(), B_, Z_, S, &ptset, &npnts), sw);
             if (loc != CGNS_ENUMV(Vertex) && loc != CGNS_ENUMV(CellCenter)) {
-                std::fprintf(stderr, "polyvol: %s: %s: at %s, neither Vertex nor CellCenter; not read\n", f_.file().c_str(),
-                             sw.c_str(), cg_GridLocationName(loc));
+                note(f_.file(), sw + ": at " + cg_GridLocationName(loc) + ", neither Vertex nor CellCenter; not read");
                 continue;
             }
             if (ptset != CGNS_ENUMV(PointSetTypeNull)) {
-                std::fprintf(stderr, "polyvol: %s: %s: a point-set solution; not read\n", f_.file().c_str(), sw.c_str());
+                note(f_.file(), sw + ": a point-set solution; not read");
                 continue;
             }
             const bool on_cells = loc == CGNS_ENUMV(CellCenter);
@@ -252,8 +251,8 @@ private:
             std::size_t stored = 1;
             for (int d = 0; d < data_dim; ++d) stored *= static_cast<std::size_t>(dim_vals[d]);
             if (stored != n) {  // rind planes
-                std::fprintf(stderr, "polyvol: %s: %s: %zu values for %zu %s (rind planes); not read\n", f_.file().c_str(),
-                             sw.c_str(), stored, n, on_cells ? "cells" : "vertices");
+                note(f_.file(), sw + ": " + std::to_string(stored) + " values for " + std::to_string(n) +
+                                    (on_cells ? " cells" : " vertices") + " (rind planes); not read");
                 continue;
             }
             cgsize_t rmin[3] = {1, 1, 1}, rmax[3] = {1, 1, 1};
@@ -328,8 +327,7 @@ private:
         int nsub = 0;
         f_.check(cg_nsubregs(f_.fn(), B_, Z_, &nsub), where_);
         if (nsub > read)
-            std::fprintf(stderr, "polyvol: %s: %s: %d ZoneSubRegion nodes not read\n", f_.file().c_str(), where_.c_str(),
-                         nsub - read);
+            note(f_.file(), where_ + ": " + std::to_string(nsub - read) + " ZoneSubRegion nodes not read");
     }
 
     /// Overset blanking held in a structured zone's ZoneSubRegions: an "Iblank" array over
@@ -583,8 +581,8 @@ std::vector<MeshData> read_cgns_meshes(const std::string& path) {
         f.check(cg_base_read(f.fn(), B, base_name, &cell_dim, &phys_dim), "base " + std::to_string(B));
         const std::string bw = std::string("base '") + base_name + "'";
         if (cell_dim != 3 || phys_dim != 3) {
-            std::fprintf(stderr, "polyvol: %s: %s: cells of dimension %d in %d-D space, not volumes; not read\n", path.c_str(),
-                         bw.c_str(), cell_dim, phys_dim);
+            note(path, bw + ": cells of dimension " + std::to_string(cell_dim) + " in " + std::to_string(phys_dim) +
+                           "-D space, not volumes; not read");
             continue;
         }
         int nzones = 0;
@@ -600,8 +598,7 @@ std::vector<MeshData> read_cgns_meshes(const std::string& path) {
             int nholes = 0;
             f.check(cg_nholes(f.fn(), B, Z, &nholes), zw);
             if (nholes)
-                std::fprintf(stderr, "polyvol: %s: %s: %d OversetHoles not read (blanking comes from an Iblank field only)\n",
-                             path.c_str(), zw.c_str(), nholes);
+                note(path, zw + ": " + std::to_string(nholes) + " OversetHoles not read (blanking comes from an Iblank field only)");
             const std::string name = nbases > 1 ? std::string(base_name) + "/" + zone_name : std::string(zone_name);
             ZoneReader z(f, B, Z, zw);
             out.push_back(z.read(name, type == CGNS_ENUMV(Structured), size));

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/exodus.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <algorithm>
 #include <array>
@@ -294,13 +295,13 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
         }
         m.attributes["time"] = step_time;
     } else if (n_nod_vars + n_elem_vars > 0) {
-        std::fprintf(stderr, "polyvol: %s: %d variables but no time step; none read\n", path.c_str(), n_nod_vars + n_elem_vars);
+        note(path, std::to_string(n_nod_vars + n_elem_vars) + " variables but no time step; none read");
     }
     detail::attach_fields(m.vertex_properties, m.cell_properties, fields, path);
     detail::add_property_from_file(path, m.cell_properties, "exodus:block", std::move(block_of_cell));
     if (skipped) {
         m.attributes["exodus:skipped_elements"] = static_cast<double>(skipped);
-        std::fprintf(stderr, "polyvol: %s: %zu 2D and 1D elements (faces, shells, bars) skipped\n", path.c_str(), skipped);
+        note(path, std::to_string(skipped) + " 2D and 1D elements (faces, shells, bars) skipped");
     }
     detail::note_quadratic_cells(path, quadratic);
     std::vector<MeshData> out;

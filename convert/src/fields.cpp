@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "fields.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -170,7 +171,7 @@ void note_hidden(ReadCounts& counts, const std::string& file, std::size_t hidden
                 (block_to_cells ? ", so the block is read as an unstructured grid of its other cells" : "");
         counts["hidden_cells_dropped"] = hidden_cells;
     }
-    std::fprintf(stderr, "polyvol: %s: %s\n", file.c_str(), note.c_str());
+    polyvol::note(file, note);
 }
 
 std::vector<OutField> out_fields(const MeshView& g, std::span<const std::string> selected, const std::string& path,
@@ -209,8 +210,7 @@ std::vector<OutField> out_fields(const MeshView& g, std::span<const std::string>
         }
     }
     if (!split.empty())
-        std::fprintf(stderr, "polyvol: %s: fields of more components than this format holds written as their components (NAME_0, NAME_1, ...): %s\n",
-                     path.c_str(), split.c_str());
+        note(path, "fields of more components than this format holds written as their components (NAME_0, NAME_1, ...): " + split);
     return out;
 }
 
@@ -227,8 +227,7 @@ void note_whole_grid_dropped(std::span<const MeshView> meshes, const std::string
     names.erase(std::unique(names.begin(), names.end()), names.end());
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    std::fprintf(stderr, "polyvol: %s: whole-grid data not written (a %s file has no place for it): %s\n", path.c_str(),
-                 std::string(format).c_str(), list.c_str());
+    note(path, "whole-grid data not written (a " + std::string(format) + " file has no place for it): " + list);
 }
 
 }  // namespace polyvol::detail

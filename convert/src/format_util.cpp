@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
+#include "polyvol/convert/notes.hpp"
 #include <filesystem>
 
 #include "byte_buffer.hpp"
@@ -12,8 +13,7 @@ std::string file_stem(const std::string& path) {
 
 void note_quadratic_cells(const std::string& file, std::size_t count) {
     if (count == 0) return;
-    std::fprintf(stderr, "polyvol: %s: %zu quadratic cells read by their corner vertices only\n",
-                 file.c_str(), count);
+    note(file, std::to_string(count) + " quadratic cells read by their corner vertices only");
 }
 
 bool field_selected(std::span<const std::string> fields, std::string_view name) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/medit.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -541,8 +542,8 @@ void write_medit(const MeshView& g, const std::string& path, const WriteOptions&
                     s->buffer().raw(name.data(), name.size());
                 }
             if (!long_names.empty())
-                std::fprintf(stderr, "polyvol: %s: field names cut to %zu bytes (a .solb name's room): %s\n",
-                             sol_path.c_str(), reference_string_bytes - 1, long_names.c_str());
+                note(sol_path, "field names cut to " + std::to_string(reference_string_bytes - 1) +
+                                   " bytes (a .solb name's room): " + long_names);
         }
         auto section = [&](int code, const std::vector<const detail::OutField*>& fs, const std::vector<Index>* ids, std::size_t n) {
             s->begin(code, keyword_name(code));

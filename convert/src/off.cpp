@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/off.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -80,7 +81,7 @@ MeshData read_off_tetrahedra_data(const std::string& path) {
         for (int k = 0; k < 4; ++k) tets[t * 4 + std::size_t(k)] = v[k];
     }
     if (!tc.at_end()) tc.fail("more than the " + std::to_string(nt) + " tetrahedra announced");
-    if (flipped) std::fprintf(stderr, "polyvol: %s: %zu tetrahedra of negative volume turned over\n", path.c_str(), flipped);
+    if (flipped) note(path, std::to_string(flipped) + " tetrahedra of negative volume turned over");
     CellArrays cells;
     cells.type.assign(nt, CellType::tetrahedron);
     cells.vertices = RaggedArray::uniform(4, std::move(tets));

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/openfoam.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <algorithm>
 #include <array>
@@ -900,9 +901,6 @@ bool parse_time(const std::string& s, double& v) {
     return r.ec == std::errc() && r.ptr == e && std::isfinite(v);
 }
 
-void note(const std::string& file, const std::string& what) {
-    std::fprintf(stderr, "polyvol: %s: %s\n", file.c_str(), what.c_str());
-}
 
 }  // namespace
 

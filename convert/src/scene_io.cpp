@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/scene_io.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <algorithm>
 #include <array>
@@ -425,13 +426,11 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
     for (const std::string& f : function_fields)
         if (kind(grids[0], f) == 3) vectors += (vectors.empty() ? "" : ", ") + f;
     if (!vectors.empty())
-        std::fprintf(stderr, "polyvol: %s: vector fields written as their x, y and z components (NAME_x ...): %s\n",
-                     path.c_str(), vectors.c_str());
+        note(path, "vector fields written as their x, y and z components (NAME_x ...): " + vectors);
     if (!left.empty()) {
         std::string list;
         for (const std::string& f : left) list += (list.empty() ? "" : ", ") + f;
-        std::fprintf(stderr, "polyvol: %s: not written (PLOT3D holds real vertex fields of every grid): %s\n",
-                     path.c_str(), list.c_str());
+        note(path, "not written (PLOT3D holds real vertex fields of every grid): " + list);
     }
     const std::vector<MeshView> views(grids.begin(), grids.end());
     detail::note_whole_grid_dropped(views, path, "PLOT3D", [&](std::string_view a) {  // the Q file's header
@@ -483,7 +482,7 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
 namespace {
 
 /// The grids' outer boundary as a surface file, with a note of the coincident points merged.
-void write_boundary_surface(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
+WriteSummary write_boundary_surface(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
     // What a surface file has no place for, in one line: fields, attributes, FieldData arrays.
     std::vector<std::string> fields, whole;
     for (const Grid& g : grids) {
@@ -501,37 +500,66 @@ void write_boundary_surface(std::span<const Grid> grids, const std::string& path
     };
     const std::string field_list = listed(fields), whole_list = listed(whole);
     if (!field_list.empty() || !whole_list.empty())
-        std::fprintf(stderr, "polyvol: %s: not written (a surface file holds points and triangles): %s%s%s%s\n", path.c_str(),
-                     field_list.empty() ? "" : "fields ", field_list.c_str(), !field_list.empty() && !whole_list.empty() ? "; " : "",
-                     whole_list.empty() ? "" : ("whole-grid data " + whole_list).c_str());
+        note(path, "not written (a surface file holds points and triangles): " +
+                           (field_list.empty() ? "" : "fields " + field_list) +
+                           (!field_list.empty() && !whole_list.empty() ? "; " : "") +
+                           (whole_list.empty() ? "" : "whole-grid data " + whole_list));
     BoundaryMerge merge;
     const Surface s = boundary_surface(grids, &merge);
     write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
-    if (!merge.points) return;
-    std::string note = std::to_string(merge.points) + " coincident boundary points merged";
-    if (merge.faces) note += "; " + std::to_string(merge.faces) + " faces between them left out (inner walls)";
-    if (merge.collapsed) note += "; " + std::to_string(merge.collapsed) + " faces left out as collapsed (under 3 corners)";
-    std::fprintf(stderr, "polyvol: %s: %s\n", path.c_str(), note.c_str());
+    const WriteSummary written{s.positions.size(), s.triangles.size()};
+    if (!merge.points) return written;
+    std::string text = std::to_string(merge.points) + " coincident boundary points merged";
+    if (merge.faces) text += "; " + std::to_string(merge.faces) + " faces between them left out (inner walls)";
+    if (merge.collapsed) text += "; " + std::to_string(merge.collapsed) + " faces left out as collapsed (under 3 corners)";
+    note(path, text);
+    return written;
+}
+
+/// The scene's surfaces joined into one file (a surface file, or a file of 2D cells only).
+WriteSummary write_joined_surfaces(std::span<const Surface> surfaces, const std::string& path, const WriteOptions& options) {
+    const bool binary = options.encoding != Encoding::ascii;
+    if (surfaces.size() == 1) {
+        write_surface(path, surfaces[0].positions, surfaces[0].triangles, binary);
+        return {surfaces[0].positions.size(), surfaces[0].triangles.size()};
+    }
+    Surface joined;
+    for (const Surface& s : surfaces) {
+        const auto offset = static_cast<Index>(joined.positions.size());
+        joined.positions.insert(joined.positions.end(), s.positions.begin(), s.positions.end());
+        for (const auto& t : s.triangles) joined.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    }
+    write_surface(path, joined.positions, joined.triangles, binary);
+    return {joined.positions.size(), joined.triangles.size()};
 }
 
 }  // namespace
 
-void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options) {
-    if (format == FileFormat::plot3d) return write_plot3d_grids(std::span<const Grid>(&grid, 1), path, options);
+WriteSummary write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options) {
     if (format == FileFormat::surface) return write_boundary_surface(std::span<const Grid>(&grid, 1), path, options);
-    const MeshView view(grid);
-    write_meshes(std::span<const MeshView>(&view, 1), path, format, options);
+    if (format == FileFormat::plot3d) write_plot3d_grids(std::span<const Grid>(&grid, 1), path, options);
+    else {
+        const MeshView view(grid);
+        write_meshes(std::span<const MeshView>(&view, 1), path, format, options);
+    }
+    return {};
 }
 
-void write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options) {
-    if (format == FileFormat::plot3d) return write_plot3d_grids(scene.grids(), path, options);
-    if (format == FileFormat::surface && scene.size() >= 1) return write_boundary_surface(scene.grids(), path, options);
-    if (format == FileFormat::surface && scene.size() == 0 && scene.surfaces().size() == 1) {
-        const Surface& s = scene.surfaces()[0];  // a surface file, or a file of 2D cells only
-        return write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
+WriteSummary write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options) {
+    if (format == FileFormat::surface && scene.size() >= 1) {
+        for (const Surface& s : scene.surfaces())
+            note(path, "surface '" + s.name + "' (" + std::to_string(s.positions.size()) + " points, " +
+                           std::to_string(s.triangles.size()) + " triangles) is not written: the file holds the grids' boundary");
+        return write_boundary_surface(scene.grids(), path, options);
+    }
+    if (format == FileFormat::surface && !scene.surfaces().empty()) return write_joined_surfaces(scene.surfaces(), path, options);
+    if (format == FileFormat::plot3d) {
+        write_plot3d_grids(scene.grids(), path, options);
+        return {};
     }
     const std::vector<MeshView> views(scene.grids().begin(), scene.grids().end());
     write_meshes(views, path, format, options);
+    return {};
 }
 
 }  // namespace polyvol

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "set_aside.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <cstdio>
 
@@ -135,7 +136,7 @@ std::optional<Surface> set_aside_surface(MeshData& mesh, const std::string& file
                     std::to_string(descriptor(type).n_vertices) + " corners";
             total += n;
         }
-        std::fprintf(stderr, "polyvol: %s: %s (the other points stay, used by no cell)\n", file.c_str(), note.c_str());
+        polyvol::note(file, note + " (the other points stay, used by no cell)");
         mesh.read_counts["cells_read_by_corners"] = total;
     }
     if (s.faces + s.lines + s.points == 0) return std::nullopt;
@@ -156,7 +157,7 @@ std::optional<Surface> set_aside_surface(MeshData& mesh, const std::string& file
         if (s.points) mesh.read_counts["points_dropped"] = s.points;
     }
     if (s.cell_fields) note += "; their cell field values are not kept";
-    std::fprintf(stderr, "polyvol: %s: %s\n", file.c_str(), note.c_str());
+    polyvol::note(file, note);
     if (s.triangles.empty()) return std::nullopt;
 
     Surface surface;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Triangle surfaces through OpenMesh, and the boundary surface of a grid.
 #include "polyvol/convert/surface_io.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <unistd.h>
 
@@ -245,7 +246,7 @@ ReadCounts note_openmesh_read(const std::string& path, const std::string& messag
         counts["faces_dropped"] = dropped;
     }
     if (other) note += " (and " + std::to_string(other) + " other OpenMesh messages, the first: " + first_other + ")";
-    std::fprintf(stderr, "polyvol: %s: %s\n", path.c_str(), note.c_str());
+    polyvol::note(path, note);
     return counts;
 }
 

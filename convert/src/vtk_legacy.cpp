@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/vtk_legacy.hpp"
+#include "polyvol/convert/notes.hpp"
 
 #include <algorithm>
 #include <array>
@@ -507,8 +508,7 @@ void LegacyReader::finish_arrays(MeshData& m) {
     if (not_read_.empty()) return;
     std::string list;
     for (const std::string& n : not_read_) list += (list.empty() ? "" : ", ") + n;
-    std::fprintf(stderr, "polyvol: %s: arrays not read (no field holds strings or bits per point or cell): %s\n",
-                 file_.c_str(), list.c_str());
+    note(file_, "arrays not read (no field holds strings or bits per point or cell): " + list);
     m.read_counts["arrays_not_read"] = not_read_.size();
 }
 

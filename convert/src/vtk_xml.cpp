@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/vtk_xml.hpp"
+#include "polyvol/convert/notes.hpp"
 #include "polyvol/mesh/memory.hpp"
 
 #include <tbb/parallel_for.h>
@@ -606,8 +607,7 @@ void note_not_read(MeshData& m, std::vector<std::string>& not_read, const std::s
     not_read.erase(std::unique(not_read.begin(), not_read.end()), not_read.end());
     std::string list;
     for (const std::string& n : not_read) list += (list.empty() ? "" : ", ") + n;
-    std::fprintf(stderr, "polyvol: %s: arrays not read (no field holds strings or bits per point or cell): %s\n",
-                 file.c_str(), list.c_str());
+    note(file, "arrays not read (no field holds strings or bits per point or cell): " + list);
     m.read_counts["arrays_not_read"] = not_read.size();
 }
 
@@ -624,7 +624,7 @@ std::vector<FileField> join_fields(std::vector<std::vector<FileField>>& pieces, 
             everywhere = it != pieces[p].end();
         }
         if (!everywhere) {
-            std::fprintf(stderr, "polyvol: %s: field '%s' is missing from some pieces; not read\n", file.c_str(), f.name.c_str());
+            note(file, "field '" + f.name + "' is missing from some pieces; not read");
             continue;
         }
         FileField j = std::move(f);

@@ -24,7 +24,11 @@ def run_cli(*args, check=True):
 
 
 def cli_json(*args):
-    return json.loads(run_cli(*args, "--json").stdout)
+    """The command's --json without "notes": the CLI keeps its stderr notes there, the module
+    leaves them on stderr, so the rest is what both report."""
+    j = json.loads(run_cli(*args, "--json").stdout)
+    assert isinstance(j.pop("notes"), list)
+    return j
 
 
 def without_timings(j):

@@ -45,6 +45,7 @@ def test_colour_equals_the_cli_png_and_json(tmp_path, fin):
     import json
     j = json.loads(p.stdout)
     j.pop("out")
+    assert j.pop("notes") == []  # the CLI's record of its stderr notes (none here)
     assert without_timings(img.stats) == without_timings(j)
     assert img.png()[:8] == b"\x89PNG\r\n\x1a\n" and img._repr_png_() == img.png()
 

@@ -84,13 +84,21 @@ std::vector<MeshData> load_meshes(std::span<const std::string> specs, const Load
 void write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
                   const WriteOptions& options = {});
 
+/// What a write put in a surface file, which holds other things than the scene it was given:
+/// the grids' outer boundary, or the scene's surfaces. Zero for the other formats.
+struct WriteSummary {
+    std::size_t surface_points = 0;
+    std::size_t surface_triangles = 0;
+};
+
 /// Writes one grid in `format` (see each format's writer for what it carries).
-void write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options = {});
+WriteSummary write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options = {});
 
 /// Writes a scene: every grid into one .vtm, or a one-grid scene into any volume format;
 /// several grids in a one-grid format are an error that suggests .vtm. A surface format
-/// takes the grids' outer boundary (boundary_surface: coincident points merged), or the
-/// scene's one surface when it has no grid.
-void write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options = {});
+/// takes the grids' outer boundary (boundary_surface: coincident points merged; the scene's
+/// surfaces are then left out, with a note), or the scene's surfaces joined into one when it
+/// has no grid.
+WriteSummary write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options = {});
 
 }  // namespace polyvol
