@@ -138,31 +138,23 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         return r;
     };
     std::future<std::vector<CellVolumeCheck>> volumes_future;
-    std::vector<SurfaceLeftOut> surfaces_left_out;  // surface files among the inputs of a volume format
+    std::vector<Surface> surfaces;  // surface files among the inputs, 2D cells beside a volume
     WriteSummary written;
     if (*format == FileFormat::plot3d || *format == FileFormat::surface) {
         scene = pipeline::load(o.input.request());
-        if (*format == FileFormat::plot3d)  // PLOT3D holds curvilinear blocks only
-            for (const Surface& surface : scene.surfaces())
-                surfaces_left_out.push_back({surface.name, surface.positions.size(), surface.triangles.size()});
         views = std::vector<MeshView>(scene.grids().begin(), scene.grids().end());
         volumes_future = std::async(std::launch::async, check_volumes);
         written = write_scene(scene, out, *format, w);
     } else {
-        meshes = load_meshes(o.input.inputs, o.input.load_options(), &surfaces_left_out);
+        meshes = load_meshes(o.input.inputs, o.input.load_options(), &surfaces);
         if (meshes.empty())
             throw Error("the inputs hold no volume grid to write, only surfaces; write a surface (.obj .ply .stl .off)", out);
-        // A volume format holds no surface (VTK XML's .vtm has no surface block polyvol
-        // writes): a surface file among the inputs, or the 2D cells a file listed beside its
-        // volume, is said to be left out.
+        // A .vtm holds the surfaces as PolyData blocks; the other volume formats name them
+        // as not written.
         views = std::vector<MeshView>(meshes.begin(), meshes.end());
         volumes_future = std::async(std::launch::async, check_volumes);
-        write_meshes(views, out, *format, w);
+        written = write_meshes(views, out, *format, w, surfaces);
     }
-    for (const SurfaceLeftOut& l : surfaces_left_out)
-        note(out, "surface '" + l.name + "' (" + std::to_string(l.points) + " points, " + std::to_string(l.triangles) +
-                      " triangles) is not written: a " + std::string(format_name(*format)) +
-                      " file holds volume grids; write it to a surface format (.obj .ply .stl .off)");
     const std::vector<CellVolumeCheck> volumes = volumes_future.get();
     std::vector<RepeatedVertexCheck> repeated;
     for (std::size_t i = 0; i < views.size(); ++i) {
@@ -183,7 +175,7 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         nlohmann::json grids = nlohmann::json::array();
         for (std::size_t i = 0; i < views.size(); ++i) grids.push_back(summary(views[i], repeated[i], volumes[i]));
         nlohmann::json left_out = nlohmann::json::array();
-        for (const SurfaceLeftOut& l : surfaces_left_out)
+        for (const SurfaceLeftOut& l : written.surfaces_not_written)
             left_out.push_back({{"name", l.name}, {"points", l.points}, {"triangles", l.triangles}});
         nlohmann::json j = {{"inputs", inputs},
                             {"output", out},
@@ -199,16 +191,18 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
                                     {"of", views.empty() ? "surfaces" : "boundary"}};
         std::cout << j.dump(2) << "\n";
     } else if (*format == FileFormat::surface) {
-        const std::size_t surfaces = scene.surfaces().size();
+        const std::size_t n = scene.surfaces().size();
         const std::string of = !views.empty() ? "the boundary of " + std::to_string(views.size()) + (views.size() == 1 ? " grid" : " grids")
-                               : std::to_string(surfaces) + (surfaces == 1 ? " surface" : " surfaces");
+                               : std::to_string(n) + (n == 1 ? " surface" : " surfaces");
         std::printf("wrote %s (surface): %s, %zu points, %zu triangles\n", out.c_str(), of.c_str(), written.surface_points,
                     written.surface_triangles);
     } else {
         std::size_t cells = 0, vertices = 0;
         for (const MeshView& g : views) cells += g.n_cells(), vertices += g.positions.size();
-        std::printf("wrote %s (%s): %zu grid%s, %zu vertices, %zu cells\n", out.c_str(),
-                    std::string(format_name(*format)).c_str(), views.size(), views.size() == 1 ? "" : "s", vertices, cells);
+        const std::size_t n = *format == FileFormat::vtm ? surfaces.size() : 0;  // a .vtm's PolyData blocks
+        std::printf("wrote %s (%s): %zu grid%s, %zu vertices, %zu cells%s\n", out.c_str(),
+                    std::string(format_name(*format)).c_str(), views.size(), views.size() == 1 ? "" : "s", vertices, cells,
+                    n == 0 ? "" : (", " + std::to_string(n) + (n == 1 ? " surface" : " surfaces")).c_str());
     }
 }
 

@@ -204,21 +204,36 @@ TEST(ConvertCli, ASurfaceAVolumeFormatCannotHoldIsNamed) {
     const std::string stl = test::temp_path("cli_fin_boundary.stl");
     ASSERT_EQ(run_cli("convert " + fin + " " + stl).code, 0);
     const std::string out = test::temp_path("cli_fin_and_surface.vtm");
+    // A .vtm holds both: the surface as a PolyData block, read back as the same triangles.
     const auto r = run_cli("convert " + fin + " " + stl + " " + out + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     ASSERT_EQ(j["grids"].size(), 1u);
-    ASSERT_EQ(j["surfaces_not_written"].size(), 1u);
-    EXPECT_EQ(j["surfaces_not_written"][0]["name"], "cli_fin_boundary");
-    EXPECT_GT(j["surfaces_not_written"][0]["triangles"].get<std::size_t>(), 10000u);
-    EXPECT_NE(r.err.find("surface 'cli_fin_boundary' ("), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("is not written: a vtm file holds volume grids"), std::string::npos) << r.err;
-    // PLOT3D holds blocks only: the same.
+    EXPECT_TRUE(j["surfaces_not_written"].empty());
+    EXPECT_EQ(r.err, "");
+    const auto text = run_cli("convert " + fin + " " + stl + " " + out);
+    EXPECT_EQ(text.out, "wrote " + out + " (vtm): 1 grid, 40960 vertices, 37479 cells, 1 surface\n");
+    const polyvol::Scene back = polyvol::load_scene(std::vector<std::string>{out});
+    const polyvol::Scene boundary = polyvol::load_scene(std::vector<std::string>{stl});
+    ASSERT_EQ(back.size(), 1u);
+    ASSERT_EQ(back.surfaces().size(), 1u);
+    EXPECT_EQ(back.surfaces()[0].name, "cli_fin_boundary");
+    EXPECT_EQ(back.surfaces()[0].triangles, boundary.surfaces()[0].triangles);
+    EXPECT_EQ(back.surfaces()[0].positions, boundary.surfaces()[0].positions);
+    // PLOT3D holds blocks only: the surface is named as not written.
     const auto p3 = run_cli("convert " + fin + " " + stl + " " + test::temp_path("cli_fin_and_surface.xyz") + " --json");
     ASSERT_EQ(p3.code, 0) << p3.err;
-    EXPECT_EQ(nlohmann::json::parse(p3.out)["surfaces_not_written"].size(), 1u);
-    EXPECT_NE(p3.err.find("surface 'cli_fin_boundary' ("), std::string::npos) << p3.err;
-    EXPECT_NE(p3.err.find("is not written: a plot3d file holds volume grids"), std::string::npos) << p3.err;
+    const auto jp = nlohmann::json::parse(p3.out);
+    ASSERT_EQ(jp["surfaces_not_written"].size(), 1u);
+    EXPECT_EQ(jp["surfaces_not_written"][0]["name"], "cli_fin_boundary");
+    EXPECT_EQ(jp["surfaces_not_written"][0]["triangles"], 13438);
+    EXPECT_NE(p3.err.find("surface 'cli_fin_boundary' (6721 points, 13438 triangles) is not written: a plot3d file holds "
+                          "volume grids"), std::string::npos) << p3.err;
+    // .vtu too, from load_meshes' path.
+    const auto vtu = run_cli("convert " + fin + " " + stl + " " + test::temp_path("cli_fin_and_surface.vtu") + " --json");
+    ASSERT_EQ(vtu.code, 0) << vtu.err;
+    EXPECT_EQ(nlohmann::json::parse(vtu.out)["surfaces_not_written"].size(), 1u);
+    EXPECT_NE(vtu.err.find("is not written: a vtu file holds volume grids"), std::string::npos) << vtu.err;
     // A grid alone: nothing to name.
     const auto alone = run_cli("convert " + fin + " " + out + " --json");
     ASSERT_EQ(alone.code, 0) << alone.err;

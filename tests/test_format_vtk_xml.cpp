@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "polyvol/convert/notes.hpp"
 #include "polyvol/convert/vtk_xml.hpp"
 #include "test_format_util.hpp"
 
@@ -507,6 +508,96 @@ TEST(VtkXml, FailedVtmWriteLeavesNoBlocks) {
     std::sort(left.begin(), left.end());
     EXPECT_EQ(left, (std::vector<std::string>{"0_mixed.vtu", "1_mixed.vtu", "keep.txt"}));
     std::filesystem::remove_all(dir);
+}
+
+TEST(VtkXml, PolyDataPolygonsAndStripsAsTriangles) {
+    // A quad fans from its first corner; a 5-point strip gives 3 triangles, every other one
+    // turned so that all face one way; the vertex, the line and the arrays are named as not
+    // kept. Two pieces: the second's indices are its own. Version 2.2: n + 1 offsets.
+    const std::string path = write_file("walls.vtp", R"(<?xml version="1.0"?>
+<VTKFile type="PolyData" version="2.2">
+  <PolyData>
+    <Piece NumberOfPoints="5" NumberOfVerts="1" NumberOfLines="1" NumberOfStrips="1" NumberOfPolys="1">
+      <PointData><DataArray type="Float64" Name="temperature" format="ascii">1 2 3 4 5</DataArray></PointData>
+      <Points><DataArray type="Float32" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 1 1 0 0 1 0 2 0 0</DataArray></Points>
+      <Verts><DataArray type="Int64" Name="connectivity" format="ascii">4</DataArray>
+             <DataArray type="Int64" Name="offsets" format="ascii">0 1</DataArray></Verts>
+      <Lines><DataArray type="Int64" Name="connectivity" format="ascii">0 4</DataArray>
+             <DataArray type="Int64" Name="offsets" format="ascii">0 2</DataArray></Lines>
+      <Strips><DataArray type="Int32" Name="connectivity" format="ascii">0 1 3 2 4</DataArray>
+              <DataArray type="Int32" Name="offsets" format="ascii">0 5</DataArray></Strips>
+      <Polys><DataArray type="Int32" Name="connectivity" format="ascii">0 1 2 3</DataArray>
+             <DataArray type="Int32" Name="offsets" format="ascii">0 4</DataArray></Polys>
+    </Piece>
+    <Piece NumberOfPoints="3" NumberOfPolys="1">
+      <Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 1 1 0 1 0 1 1</DataArray></Points>
+      <Polys><DataArray type="Int32" Name="connectivity" format="ascii">2 0 1</DataArray>
+             <DataArray type="Int32" Name="offsets" format="ascii">0 3</DataArray></Polys>
+    </Piece>
+  </PolyData>
+</VTKFile>
+)");
+    std::vector<Note> notes;
+    Surface s;
+    {
+        const ScopedNoteHandler keep([&notes](const Note& n) { notes.push_back(n); });
+        s = read_vtp(path);
+    }
+    EXPECT_EQ(s.name, "walls");
+    ASSERT_EQ(s.positions.size(), 8u);
+    EXPECT_EQ(s.positions[4], glm::dvec3(2, 0, 0));
+    EXPECT_EQ(s.positions[7], glm::dvec3(0, 1, 1));
+    using T = std::array<Index, 3>;
+    EXPECT_EQ(s.triangles, (std::vector<T>{{0, 1, 2}, {0, 2, 3},               // the polygon
+                                           {0, 1, 3}, {3, 1, 2}, {3, 2, 4},    // the strip
+                                           {7, 5, 6}}));                       // the second piece
+    EXPECT_EQ(s.read_counts, (ReadCounts{{"arrays_not_read", 1}, {"lines_dropped", 1}, {"points_dropped", 1}}));
+    ASSERT_EQ(notes.size(), 2u);
+    EXPECT_EQ(notes[0].text, "1 vertex and 1 line cells dropped (a surface holds triangles)");
+    EXPECT_EQ(notes[1].text, "arrays not read (a surface holds positions only): temperature");
+    EXPECT_EQ(notes[1].file, path);
+
+    // An index past the piece's points names the array's line.
+    std::ifstream in(path, std::ios::binary);
+    std::string bad{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    bad.replace(bad.find(">2 0 1<"), 7, ">2 0 3<");
+    const std::string bad_path = write_file("walls_bad.vtp", bad);
+    expect_error_at([&] { read_vtp(bad_path); }, bad_path, Error::Where::line, 18,
+                    "point index 3 outside the piece's 3 points");
+}
+
+TEST(VtkXml, MultiBlockWithSurfacesRoundTrip) {
+    // Grids and surfaces into one .vtm: the surfaces as .vtp blocks after the grids, read
+    // back by name with the same points and triangles, in every encoding.
+    const Grid grid = test::every_cell_type_grid();
+    Surface wall;
+    wall.name = "wall";
+    wall.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.5}};
+    wall.triangles = {{0, 1, 2}, {2, 1, 3}};
+    for (Encoding e : {Encoding::ascii, Encoding::binary, Encoding::compressed}) {
+        WriteOptions o;
+        o.encoding = e;
+        const std::string path = test::temp_path("with_wall.vtm");
+        write_vtm(std::span<const Grid>(&grid, 1), path, o, std::span<const Surface>(&wall, 1));
+        EXPECT_TRUE(std::filesystem::exists(test::temp_path("with_wall/1_wall.vtp")));
+        std::vector<Surface> surfaces;
+        const auto grids = read_vtm(path, &surfaces);
+        ASSERT_EQ(grids.size(), 1u);
+        EXPECT_EQ(grids[0].topology.n_cells(), grid.topology.n_cells());
+        ASSERT_EQ(surfaces.size(), 1u);
+        EXPECT_EQ(surfaces[0].name, "wall");
+        EXPECT_EQ(surfaces[0].positions, wall.positions);
+        EXPECT_EQ(surfaces[0].triangles, wall.triangles);
+        // Without a place for surfaces the block is named as not read.
+        std::vector<Note> notes;
+        {
+            const ScopedNoteHandler keep([&notes](const Note& n) { notes.push_back(n); });
+            EXPECT_EQ(read_vtm(path).size(), 1u);
+        }
+        ASSERT_EQ(notes.size(), 1u);
+        EXPECT_EQ(notes[0].text, "surface block with_wall/1_wall.vtp not read (grids only here)");
+        std::filesystem::remove_all(test::temp_path("with_wall"));
+    }
 }
 
 }  // namespace

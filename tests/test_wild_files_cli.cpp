@@ -66,7 +66,7 @@ TEST(WildFilesCli, ConvertWritesTheVolumeAndSaysTheSurfaceIsNot) {
     EXPECT_EQ(j["grids"][0]["read_counts"], tets_counts);
     EXPECT_NE(r.err.find("polyvol: " + out.string() +
                          ": surface 'tets_boundary' (5 points, 6 triangles) is not written: a vtu file holds volume "
-                         "grids; write it to a surface format (.obj .ply .stl .off)\n"),
+                         "grids; write it to a surface format (.obj .ply .stl .off) or beside them in a .vtm\n"),
               std::string::npos)
         << r.err;
     ASSERT_EQ(j["surfaces_not_written"].size(), 1u);

@@ -64,10 +64,8 @@ void write_legacy(const std::string& path, std::span<const glm::dvec3> points, c
 }
 
 void write_xml(const std::string& path, std::span<const glm::dvec3> points, const RaggedArray& polygons,
-               std::span<const PointScalars> scalars) {
-    WriteOptions o;
-    o.encoding = Encoding::binary;
-    detail::VtkXmlDataWriter w(o);
+               std::span<const PointScalars> scalars, const WriteOptions& options) {
+    detail::VtkXmlDataWriter w(options);
     std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\"" + w.file_attributes() +
                       ">\n  <PolyData>\n";
     xml += "    <Piece NumberOfPoints=\"" + std::to_string(points.size()) +
@@ -97,12 +95,14 @@ void write_xml(const std::string& path, std::span<const glm::dvec3> points, cons
 }  // namespace
 
 void write_polydata(const std::string& path, std::span<const glm::dvec3> points, const RaggedArray& polygons,
-                    std::span<const PointScalars> point_scalars) {
+                    std::span<const PointScalars> point_scalars, const WriteOptions& options) {
     check_inputs(path, points, polygons, point_scalars);
-    std::string ext = std::filesystem::path(path).extension().string();
+    std::filesystem::path p(path);
+    if (p.extension() == ".part") p = p.stem();  // a block a .vtm renames once all are written
+    std::string ext = p.extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (ext == ".vtk") return write_legacy(path, points, polygons, point_scalars);
-    if (ext == ".vtp") return write_xml(path, points, polygons, point_scalars);
+    if (ext == ".vtp") return write_xml(path, points, polygons, point_scalars, options);
     throw Error("polydata is written as .vtk (legacy) or .vtp (XML); unknown extension", path);
 }
 

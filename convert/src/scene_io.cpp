@@ -256,7 +256,11 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
                 break;
             case FileFormat::vtm:
                 only_one_file(parts, "VTK multi-block");
-                for (MeshData& m : read_vtm_data(main_file)) sink_mesh(sink, std::move(m), main_file);
+            {
+                std::vector<Surface> surfaces;
+                for (MeshData& m : read_vtm_data(main_file, &surfaces)) sink_mesh(sink, std::move(m), main_file);
+                for (Surface& surface : surfaces) sink.surface(std::move(surface));
+            }
                 break;
             case FileFormat::gmsh:
                 only_one_file(parts, "Gmsh");
@@ -333,7 +337,7 @@ Scene load_scene(std::span<const std::string> specs, const LoadOptions& options)
 }
 
 std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options,
-                                  std::vector<SurfaceLeftOut>* surfaces_left_out) {
+                                  std::vector<Surface>* surfaces) {
     check_time_option(specs, options);
     std::vector<MeshData> meshes;
     auto add = [&](MeshData m) {  // names made unique as Scene::add makes them
@@ -345,9 +349,7 @@ std::vector<MeshData> load_meshes(std::span<const std::string> specs, const Load
     const SpecSink sink{[&](Grid g) { add(to_mesh_data(std::move(g))); },
                         [&](MeshData m, const std::string&) { add(std::move(m)); },
                         [&](Surface surface) {
-                            if (surfaces_left_out)
-                                surfaces_left_out->push_back(
-                                    {surface.name, surface.positions.size(), surface.triangles.size()});
+                            if (surfaces) surfaces->push_back(std::move(surface));
                         }};
     for (const std::string& spec : specs) load_spec(spec, options, sink);
     return meshes;
@@ -443,14 +445,31 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
         write_plot3d_function(std::filesystem::path(base).replace_extension(".f").string(), grids, function_fields, layout);
 }
 
+/// A volume format but .vtm holds no surface: each is named in a note and in the summary.
+void note_surfaces_not_written(std::span<const Surface> surfaces, const std::string& path, FileFormat format,
+                               WriteSummary& summary) {
+    for (const Surface& s : surfaces) {
+        note(path, "surface '" + s.name + "' (" + std::to_string(s.positions.size()) + " points, " +
+                       std::to_string(s.triangles.size()) + " triangles) is not written: a " + std::string(format_name(format)) +
+                       " file holds volume grids; write it to a surface format (.obj .ply .stl .off) or beside them in a .vtm");
+        summary.surfaces_not_written.push_back({s.name, s.positions.size(), s.triangles.size()});
+    }
+}
+
 }  // namespace
 
-void write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
-                  const WriteOptions& options) {
-    if (format == FileFormat::vtm) return write_vtm(meshes, path, options);
+WriteSummary write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
+                          const WriteOptions& options, std::span<const Surface> surfaces) {
+    WriteSummary summary;
+    if (format == FileFormat::vtm) {
+        write_vtm(meshes, path, options, surfaces);
+        return summary;
+    }
     if (format == FileFormat::cgns) {  // zones of one base
+        note_surfaces_not_written(surfaces, path, format, summary);
         detail::note_whole_grid_dropped(meshes, path, format_name(format));
-        return write_cgns(meshes, path, options);
+        write_cgns(meshes, path, options);
+        return summary;
     }
     if (meshes.size() != 1)
         throw Error("the scene has " + std::to_string(meshes.size()) + " grids; a " + std::string(format_name(format)) +
@@ -458,16 +477,17 @@ void write_meshes(std::span<const MeshView> meshes, const std::string& path, Fil
                     path);
     if (format == FileFormat::plot3d || format == FileFormat::surface)
         throw Error("writing " + std::string(format_name(format)) + " files needs the grids' faces (write_scene)", path);
+    note_surfaces_not_written(surfaces, path, format, summary);
     const MeshView& g = meshes[0];
     if (format != FileFormat::vtk_legacy && format != FileFormat::vtu && format != FileFormat::vts)
         detail::note_whole_grid_dropped(meshes, path, format_name(format));
     switch (format) {
-        case FileFormat::vtk_legacy: return write_vtk_legacy(g, path, options);
-        case FileFormat::vtu: return write_vtu(g, path, options);
-        case FileFormat::vts: return write_vts(g, path, options);
-        case FileFormat::gmsh: return write_gmsh(g, path, options);
-        case FileFormat::tetgen: return write_tetgen(g, path, options);
-        case FileFormat::medit: return write_medit(g, path, options);
+        case FileFormat::vtk_legacy: return write_vtk_legacy(g, path, options), summary;
+        case FileFormat::vtu: return write_vtu(g, path, options), summary;
+        case FileFormat::vts: return write_vts(g, path, options), summary;
+        case FileFormat::gmsh: return write_gmsh(g, path, options), summary;
+        case FileFormat::tetgen: return write_tetgen(g, path, options), summary;
+        case FileFormat::medit: return write_medit(g, path, options), summary;
         case FileFormat::vtm:
         case FileFormat::plot3d:
         case FileFormat::surface:
@@ -507,7 +527,7 @@ WriteSummary write_boundary_surface(std::span<const Grid> grids, const std::stri
     BoundaryMerge merge;
     const Surface s = boundary_surface(grids, &merge);
     write_surface(path, s.positions, s.triangles, options.encoding != Encoding::ascii);
-    const WriteSummary written{s.positions.size(), s.triangles.size()};
+    const WriteSummary written{s.positions.size(), s.triangles.size(), {}};
     if (!merge.points) return written;
     std::string text = std::to_string(merge.points) + " coincident boundary points merged";
     if (merge.faces) text += "; " + std::to_string(merge.faces) + " faces between them left out (inner walls)";
@@ -521,7 +541,7 @@ WriteSummary write_joined_surfaces(std::span<const Surface> surfaces, const std:
     const bool binary = options.encoding != Encoding::ascii;
     if (surfaces.size() == 1) {
         write_surface(path, surfaces[0].positions, surfaces[0].triangles, binary);
-        return {surfaces[0].positions.size(), surfaces[0].triangles.size()};
+        return {surfaces[0].positions.size(), surfaces[0].triangles.size(), {}};
     }
     Surface joined;
     for (const Surface& s : surfaces) {
@@ -530,7 +550,7 @@ WriteSummary write_joined_surfaces(std::span<const Surface> surfaces, const std:
         for (const auto& t : s.triangles) joined.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
     }
     write_surface(path, joined.positions, joined.triangles, binary);
-    return {joined.positions.size(), joined.triangles.size()};
+    return {joined.positions.size(), joined.triangles.size(), {}};
 }
 
 }  // namespace
@@ -554,12 +574,13 @@ WriteSummary write_scene(const Scene& scene, const std::string& path, FileFormat
     }
     if (format == FileFormat::surface && !scene.surfaces().empty()) return write_joined_surfaces(scene.surfaces(), path, options);
     if (format == FileFormat::plot3d) {
+        WriteSummary summary;
+        note_surfaces_not_written(scene.surfaces(), path, format, summary);
         write_plot3d_grids(scene.grids(), path, options);
-        return {};
+        return summary;
     }
     const std::vector<MeshView> views(scene.grids().begin(), scene.grids().end());
-    write_meshes(views, path, format, options);
-    return {};
+    return write_meshes(views, path, format, options, scene.surfaces());
 }
 
 }  // namespace polyvol

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/vtk_xml.hpp"
 #include "polyvol/convert/notes.hpp"
+#include "polyvol/convert/polydata.hpp"
 #include "polyvol/mesh/memory.hpp"
 
 #include <tbb/parallel_for.h>
@@ -971,11 +972,86 @@ MeshData read_vtk_xml_data(const std::string& path) {
 
 Grid read_vtk_xml(const std::string& path) { return to_grid(read_vtk_xml_data(path), path); }
 
+Surface read_vtp(const std::string& path) {
+    const XmlReader r(MappedFile(path), path);
+    if (r.type() != "PolyData") r.fail(r.doc().root(), "not a PolyData file (VTKFile type \"" + r.type() + "\")");
+    const XmlDoc& doc = r.doc();
+    const XmlNode* polydata = doc.child(doc.root(), "PolyData");
+    if (!polydata) r.fail(doc.root(), "no <PolyData> element");
+    Surface s;
+    s.name = std::filesystem::path(path).stem().string();
+    const bool end_offsets = [&] {  // n end offsets (file versions up to 1.0) or n + 1 from 0 (2.x)
+        const auto* v = doc.root().attr("version");
+        return !(v && !v->empty() && (*v)[0] >= '2');
+    }();
+    std::uint64_t verts = 0, lines = 0;
+    std::vector<std::string> arrays;
+    for (const XmlNode* piece : doc.children(*polydata, "Piece")) {
+        const std::uint64_t np = parse_count(*piece, "NumberOfPoints", r.file());
+        if (np >= invalid_index || s.positions.size() + np >= invalid_index) r.fail(*piece, "too many points");
+        const auto base = static_cast<Index>(s.positions.size());
+        const std::vector<glm::dvec3> p = read_points(r, *piece, static_cast<std::size_t>(np));
+        s.positions.insert(s.positions.end(), p.begin(), p.end());
+        verts += parse_count(*piece, "NumberOfVerts", r.file(), false);
+        lines += parse_count(*piece, "NumberOfLines", r.file(), false);
+        for (const char* data : {"PointData", "CellData"})
+            if (const XmlNode* d = doc.child(*piece, data))
+                for (const XmlNode* da : doc.children(*d, "DataArray"))
+                    if (const auto* name = da->attr("Name")) arrays.push_back(*name);
+        // Polygons fan out from their first corner; a strip's k-th triangle turns every other
+        // time so that all face the strip's way.
+        for (const bool strips : {false, true}) {
+            const std::uint64_t n = parse_count(*piece, strips ? "NumberOfStrips" : "NumberOfPolys", r.file(), false);
+            if (n == 0) continue;
+            const char* section = strips ? "Strips" : "Polys";
+            const XmlNode* sn = doc.child(*piece, section);
+            if (!sn) r.fail(*piece, std::string("<Piece> has no <") + section + ">");
+            const XmlNode* conn_n = named_array(doc, *sn, "connectivity");
+            const XmlNode* off_n = named_array(doc, *sn, "offsets");
+            if (!conn_n || !off_n) r.fail(*sn, std::string("<") + section + "> needs connectivity and offsets arrays");
+            if (n >= invalid_index) r.fail(*sn, "too many cells");
+            auto offsets = r.values<std::int64_t>(*off_n, static_cast<std::size_t>(end_offsets ? n : n + 1));
+            if (end_offsets) offsets.insert(offsets.begin(), 0);
+            for (std::size_t c = 0; c < n; ++c)
+                if (offsets[c + 1] < offsets[c]) r.fail(*off_n, "offsets decrease at cell " + std::to_string(c));
+            if (offsets[0] != 0) r.fail(*off_n, "bad offsets");
+            const auto conn = r.values<std::int64_t>(*conn_n, static_cast<std::size_t>(offsets.back()));
+            for (std::int64_t id : conn)
+                if (id < 0 || static_cast<std::uint64_t>(id) >= np)
+                    r.fail(*conn_n, "point index " + std::to_string(id) + " outside the piece's " + std::to_string(np) + " points");
+            for (std::size_t c = 0; c < n; ++c) {
+                const auto b = static_cast<std::size_t>(offsets[c]), count = static_cast<std::size_t>(offsets[c + 1]) - b;
+                const auto at = [&](std::size_t k) { return base + static_cast<Index>(conn[b + k]); };
+                for (std::size_t k = 2; k < count; ++k) {
+                    if (!strips) s.triangles.push_back({at(0), at(k - 1), at(k)});
+                    else if (k % 2 == 0) s.triangles.push_back({at(k - 2), at(k - 1), at(k)});
+                    else s.triangles.push_back({at(k - 1), at(k - 2), at(k)});
+                }
+            }
+        }
+    }
+    if (verts || lines) {
+        note(path, std::to_string(verts) + " vertex and " + std::to_string(lines) + " line cells dropped (a surface holds triangles)");
+        s.read_counts["points_dropped"] = verts;
+        s.read_counts["lines_dropped"] = lines;
+    }
+    if (!arrays.empty()) {
+        std::sort(arrays.begin(), arrays.end());
+        arrays.erase(std::unique(arrays.begin(), arrays.end()), arrays.end());
+        std::string list;
+        for (const std::string& a : arrays) list += (list.empty() ? "" : ", ") + a;
+        note(path, "arrays not read (a surface holds positions only): " + list);
+        s.read_counts["arrays_not_read"] = arrays.size();
+    }
+    return s;
+}
+
 namespace {
 
-/// The blocks of a .vtm, each read by `read_block(file, extension)`.
+/// The blocks of a .vtm, each grid read by `read_block(file, extension)`; PolyData blocks
+/// (.vtp) are surfaces, kept in `surfaces`, or named as not read when it is null.
 template <class Mesh, class ReadBlock>
-std::vector<Mesh> read_vtm_blocks(const std::string& path, ReadBlock&& read_block) {
+std::vector<Mesh> read_vtm_blocks(const std::string& path, std::vector<Surface>* surfaces, ReadBlock&& read_block) {
     XmlReader r(MappedFile(path), path);
     if (r.type() != "vtkMultiBlockDataSet")
         r.fail(r.doc().root(), "not a multi-block file (VTKFile type \"" + r.type() + "\")");
@@ -987,9 +1063,21 @@ std::vector<Mesh> read_vtm_blocks(const std::string& path, ReadBlock&& read_bloc
         if (!file || file->empty()) continue;  // an empty block
         const std::string sub = (dir / *file).string();
         std::string ext = std::filesystem::path(sub).extension().string();
-        if (ext != ".vtk" && ext != ".vtu" && ext != ".vts") r.fail(n, "block file " + *file + " is not .vtu, .vts or .vtk");
+        const std::string* name = n.attr("name");
+        if (ext == ".vtp") {
+            if (!surfaces) {
+                note(path, "surface block " + *file + " not read (grids only here)");
+                continue;
+            }
+            Surface s = read_vtp(sub);
+            if (name && !name->empty()) s.name = *name;
+            surfaces->push_back(std::move(s));
+            continue;
+        }
+        if (ext != ".vtk" && ext != ".vtu" && ext != ".vts")
+            r.fail(n, "block file " + *file + " is not .vtu, .vts, .vtp or .vtk");
         Mesh g = read_block(sub, ext);
-        if (const std::string* name = n.attr("name"); name && !name->empty()) g.name = *name;
+        if (name && !name->empty()) g.name = *name;
         grids.push_back(std::move(g));
     }
     return grids;
@@ -997,14 +1085,14 @@ std::vector<Mesh> read_vtm_blocks(const std::string& path, ReadBlock&& read_bloc
 
 }  // namespace
 
-std::vector<Grid> read_vtm(const std::string& path) {
-    return read_vtm_blocks<Grid>(path, [](const std::string& file, const std::string& ext) {
+std::vector<Grid> read_vtm(const std::string& path, std::vector<Surface>* surfaces) {
+    return read_vtm_blocks<Grid>(path, surfaces, [](const std::string& file, const std::string& ext) {
         return ext == ".vtk" ? read_vtk_legacy(file) : read_vtk_xml(file);
     });
 }
 
-std::vector<MeshData> read_vtm_data(const std::string& path) {
-    return read_vtm_blocks<MeshData>(path, [](const std::string& file, const std::string& ext) {
+std::vector<MeshData> read_vtm_data(const std::string& path, std::vector<Surface>* surfaces) {
+    return read_vtm_blocks<MeshData>(path, surfaces, [](const std::string& file, const std::string& ext) {
         return ext == ".vtk" ? read_vtk_legacy_data(file) : read_vtk_xml_data(file);
     });
 }
@@ -1092,12 +1180,14 @@ void write_vts(const MeshView& g, const std::string& path, const WriteOptions& o
     finish(w, xml, path);
 }
 
-void write_vtm(std::span<const Grid> grids, const std::string& path, const WriteOptions& options) {
+void write_vtm(std::span<const Grid> grids, const std::string& path, const WriteOptions& options,
+               std::span<const Surface> surfaces) {
     const std::vector<MeshView> views(grids.begin(), grids.end());
-    write_vtm(std::span<const MeshView>(views), path, options);
+    write_vtm(std::span<const MeshView>(views), path, options, surfaces);
 }
 
-void write_vtm(std::span<const MeshView> grids, const std::string& path, const WriteOptions& options) {
+void write_vtm(std::span<const MeshView> grids, const std::string& path, const WriteOptions& options,
+               std::span<const Surface> surfaces) {
     const std::filesystem::path p(path);
     const std::string stem = p.stem().string();
     const std::filesystem::path dir = p.parent_path() / stem;
@@ -1114,20 +1204,38 @@ void write_vtm(std::span<const MeshView> grids, const std::string& path, const W
         for (const auto& [part, final_path] : parts) std::filesystem::remove(part, ec);
         if (!had_dir) std::filesystem::remove(dir, ec);  // only when empty
     };
+    const auto file_name = [](std::size_t i, const std::string& name, const char* ext) {
+        std::string safe = name;
+        for (char& c : safe)
+            if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+        return std::to_string(i) + "_" + safe + ext;
+    };
+    const auto add_block = [&](std::size_t i, const std::string& name, const std::string& file) {
+        parts.emplace_back(dir / (file + ".part"), dir / file);
+        xml += "    <DataSet index=\"" + std::to_string(i) + "\" name=\"" + detail::VtkXmlDataWriter::escape(name) +
+               "\" file=\"" + detail::VtkXmlDataWriter::escape(stem + "/" + file) + "\"/>\n";
+    };
     try {
         for (std::size_t i = 0; i < grids.size(); ++i) {
             const MeshView& g = grids[i];
-            std::string safe = g.name;
-            for (char& c : safe)
-                if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
             const bool block = g.is_complete_block();
-            const std::string file = std::to_string(i) + "_" + safe + (block ? ".vts" : ".vtu");
-            const std::filesystem::path part = dir / (file + ".part");
-            if (block) write_vts(g, part.string(), options);
-            else write_vtu(g, part.string(), options);
-            parts.emplace_back(part, dir / file);
-            xml += "    <DataSet index=\"" + std::to_string(i) + "\" name=\"" + detail::VtkXmlDataWriter::escape(g.name) +
-                   "\" file=\"" + detail::VtkXmlDataWriter::escape(stem + "/" + file) + "\"/>\n";
+            const std::string file = file_name(i, g.name, block ? ".vts" : ".vtu");
+            const std::string part = (dir / (file + ".part")).string();
+            if (block) write_vts(g, part, options);
+            else write_vtu(g, part, options);
+            add_block(i, g.name, file);
+        }
+        // Surfaces (opaque walls of the scene) after the grids, as PolyData triangles.
+        for (std::size_t k = 0; k < surfaces.size(); ++k) {
+            const Surface& sf = surfaces[k];
+            const std::size_t i = grids.size() + k;
+            const std::string file = file_name(i, sf.name, ".vtp");
+            std::vector<Index> corners;
+            corners.reserve(3 * sf.triangles.size());
+            for (const auto& t : sf.triangles) corners.insert(corners.end(), t.begin(), t.end());
+            write_polydata((dir / (file + ".part")).string(), sf.positions, RaggedArray::uniform(3, std::move(corners)), {},
+                           options);
+            add_block(i, sf.name, file);
         }
         for (const auto& [part, final_path] : parts) {
             std::filesystem::rename(part, final_path, ec);

@@ -48,7 +48,7 @@ json describe(const Grid& g) {
                 // Tensors and other shapes: kept and written back whole; the range is over
                 // every component. Not a field to render or decimate by (no one scalar).
                 r = value_range(tu->values), type = "tuple";
-                for (double v : tu->values) nonfinite += !std::isfinite(v);
+                for (double c : tu->values) nonfinite += !std::isfinite(c);
             } else if (auto* l = std::get_if<std::vector<std::int32_t>>(&array)) {
                 // Integer labels (iblank, Gmsh tags, Medit refs, global ids): listed with their
                 // range, not fields to render or decimate by.

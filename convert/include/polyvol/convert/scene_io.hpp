@@ -67,34 +67,40 @@ void check_magic(const std::string& path, FileFormat format);
 Scene load_scene(std::span<const std::string> specs, const LoadOptions& options = {});
 
 /// A surface that load_meshes read and did not keep: its name and size, for the report.
+/// Reads every spec as meshes without faces (what `polyvol convert` passes through), named
+/// as load_scene names its grids; surfaces (a surface file among the specs, 2D cells beside
+/// a volume, a .vtm's PolyData blocks) go to `surfaces` when given. TetGen files are read as a Grid (their
+/// .face markers are face properties) that gives up its faces afterwards.
+std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options = {},
+                                  std::vector<Surface>* surfaces = nullptr);
+
+/// A surface of the scene that the output format has no place for.
 struct SurfaceLeftOut {
     std::string name;
     std::size_t points = 0, triangles = 0;
 };
 
-/// Reads every spec as meshes without faces (what `polyvol convert` passes through), named
-/// as load_scene names its grids; surfaces (a surface file among the specs) are left out,
-/// and listed in `surfaces_left_out` when given. TetGen files are read as a Grid (their
-/// .face markers are face properties) that gives up its faces afterwards.
-std::vector<MeshData> load_meshes(std::span<const std::string> specs, const LoadOptions& options = {},
-                                  std::vector<SurfaceLeftOut>* surfaces_left_out = nullptr);
-
-/// Writes meshes: several into one .vtm, one into any volume format but PLOT3D and surfaces
-/// (they need Grids: use write_scene); several in a one-grid format are an error.
-void write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
-                  const WriteOptions& options = {});
-
-/// What a write put in a surface file, which holds other things than the scene it was given:
-/// the grids' outer boundary, or the scene's surfaces. Zero for the other formats.
+/// What a write put in its file where that differs from the scene it was given.
 struct WriteSummary {
+    /// A surface file: the points and triangles of the grids' outer boundary, or of the
+    /// scene's surfaces joined. Zero for the other formats.
     std::size_t surface_points = 0;
     std::size_t surface_triangles = 0;
+    /// A volume format but .vtm: the scene's surfaces, each also named in a note.
+    std::vector<SurfaceLeftOut> surfaces_not_written;
 };
+
+/// Writes meshes: several into one .vtm (with `surfaces` as PolyData blocks), one into any
+/// volume format but PLOT3D and surfaces (they need Grids: use write_scene); several in a
+/// one-grid format are an error. Surfaces a format cannot hold are noted and listed.
+WriteSummary write_meshes(std::span<const MeshView> meshes, const std::string& path, FileFormat format,
+                          const WriteOptions& options = {}, std::span<const Surface> surfaces = {});
 
 /// Writes one grid in `format` (see each format's writer for what it carries).
 WriteSummary write_grid(const Grid& grid, const std::string& path, FileFormat format, const WriteOptions& options = {});
 
-/// Writes a scene: every grid into one .vtm, or a one-grid scene into any volume format;
+/// Writes a scene: every grid and surface into one .vtm, or a one-grid scene into any volume
+/// format (its surfaces noted as not written);
 /// several grids in a one-grid format are an error that suggests .vtm. A surface format
 /// takes the grids' outer boundary (boundary_surface: coincident points merged; the scene's
 /// surfaces are then left out, with a note), or the scene's surfaces joined into one when it

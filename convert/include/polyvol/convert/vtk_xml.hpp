@@ -8,6 +8,7 @@
 #include "polyvol/convert/mesh_data.hpp"
 #include "polyvol/convert/write_options.hpp"
 #include "polyvol/mesh/grid.hpp"
+#include "polyvol/mesh/surface.hpp"
 
 namespace polyvol {
 
@@ -22,11 +23,16 @@ Grid read_vtk_xml(const std::string& path);
 /// The same, without faces (see mesh_data.hpp).
 MeshData read_vtk_xml_data(const std::string& path);
 
+/// Reads a .vtp (PolyData) file as a surface: polygons fanned into triangles, triangle
+/// strips split; vertex and line cells and the point and cell arrays are not kept (noted).
+Surface read_vtp(const std::string& path);
+
 /// Reads a .vtm multi-block file: every DataSet it names (.vtu, .vts, .vtk legacy; paths
 /// relative to the .vtm), nested blocks flattened in document order; a grid is named by its
-/// DataSet's name attribute, or its file's stem.
-std::vector<Grid> read_vtm(const std::string& path);
-std::vector<MeshData> read_vtm_data(const std::string& path);
+/// DataSet's name attribute, or its file's stem. PolyData blocks (.vtp) are surfaces, put in
+/// `surfaces`; without it they are named in a note as not read.
+std::vector<Grid> read_vtm(const std::string& path, std::vector<Surface>* surfaces = nullptr);
+std::vector<MeshData> read_vtm_data(const std::string& path, std::vector<Surface>* surfaces = nullptr);
 
 /// Writes an unstructured grid as .vtu (a curvilinear block as hexahedra): Float64 points
 /// and fields, Int32 integer fields, Int32 connectivity and offsets (Int64 when the counts
@@ -37,8 +43,11 @@ void write_vtu(const MeshView& grid, const std::string& path, const WriteOptions
 void write_vts(const MeshView& grid, const std::string& path, const WriteOptions& options = {});
 
 /// Writes a .vtm naming one file per grid, written into the directory "<stem>/" beside it
-/// (.vts for complete curvilinear blocks, .vtu otherwise).
-void write_vtm(std::span<const Grid> grids, const std::string& path, const WriteOptions& options = {});
-void write_vtm(std::span<const MeshView> grids, const std::string& path, const WriteOptions& options = {});
+/// (.vts for complete curvilinear blocks, .vtu otherwise), then one .vtp (PolyData
+/// triangles) per surface.
+void write_vtm(std::span<const Grid> grids, const std::string& path, const WriteOptions& options = {},
+               std::span<const Surface> surfaces = {});
+void write_vtm(std::span<const MeshView> grids, const std::string& path, const WriteOptions& options = {},
+               std::span<const Surface> surfaces = {});
 
 }  // namespace polyvol
