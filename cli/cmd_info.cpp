@@ -28,9 +28,9 @@ void print_text(const nlohmann::json& grids) {
         for (const auto& [name, f] : g["fields"].items()) {
             if (f["min"].is_null()) std::printf("  %-20s (no finite value)", name.c_str());
             else if (f["type"] == "tuple")
-                std::printf("  %-20s [%d] %.6g .. %.6g  %d components (range of every one), not a field to render or decimate by",
+                std::printf("  %-20s [%d] %.6g .. %.6g  %d components (range of every one); a field by one: %s_0 .. %s_%d",
                             name.c_str(), f["components"].get<int>(), f["min"].get<double>(), f["max"].get<double>(),
-                            f["components"].get<int>());
+                            f["components"].get<int>(), name.c_str(), name.c_str(), f["components"].get<int>() - 1);
             else
                 std::printf("  %-20s %s %.6g .. %.6g", name.c_str(),
                             f["type"] == "vector" ? "|v|" : f["type"] == "integer" ? "int" : "   ",

@@ -136,6 +136,7 @@ endif()
 # The command line, end to end.
 polyvol_add_test(test_cli test_cli.cpp CLI)
 polyvol_add_test(test_info_labels_cli test_info_labels_cli.cpp CLI)
+target_compile_definitions(test_info_labels_cli PRIVATE POLYVOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 polyvol_add_test(test_plot3d_fields_cli test_plot3d_fields_cli.cpp LIBS ${convert} CLI)
 polyvol_add_test(test_format_convert_cli test_format_convert_cli.cpp LIBS ${convert} CLI)
 polyvol_add_test(test_format_openfoam_cli test_format_openfoam_cli.cpp LIBS ${convert} CLI)

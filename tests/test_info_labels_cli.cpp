@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Integer arrays (iblank, Gmsh tags, Medit refs, global ids) are labels: `info` lists them with
-// their range, and `render` names them apart when a field is missing (issue 19).
+// their range, and `render` names them apart when a field is missing (issue 19). A tensor's
+// component is a field by NAME_K, a vector's by NAME_x, in every command.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -61,4 +62,40 @@ TEST(InfoLabels, RenderNamesLabelsApartFromFields) {
     EXPECT_NE(r.err.find("has no field 'node_id'; it has: density; integer labels, not fields: node_id, physical (cell)"),
               std::string::npos)
         << r.err;
+}
+
+TEST(InfoLabels, ATensorComponentIsAFieldInEveryCommand) {
+    // VTK's own file (tests/data/make_vtk_fidelity.py): stress = 2 * (0..44) as 5 x 9, so
+    // stress_4 is 8, 26, 44, 62, 80 at the five points and its two uniform buckets meet at 44.
+    const std::string vtu = std::string(POLYVOL_TEST_DATA_DIR) + "/vtk91_arrays.vtu";
+    const auto d = run_cli("decimate " + vtu + " --field stress_4 --strategy uniform-range --buckets 2 --json");
+    ASSERT_EQ(d.code, 0) << d.err;
+    EXPECT_EQ(nlohmann::json::parse(d.out)["boundaries"], nlohmann::json::array({44.0}));
+    const auto v = run_cli("decimate " + vtu + " --field velocity_y --strategy uniform-range --buckets 2 --json");
+    ASSERT_EQ(v.code, 0) << v.err;  // velocity = 0.5 * (0..14) as 5 x 3: y is 0.5 .. 6.5
+    EXPECT_EQ(nlohmann::json::parse(v.out)["boundaries"], nlohmann::json::array({3.5}));
+    // render: the component, against the same values written as a scalar of that name (TetGen
+    // holds 1 and 3 components, so convert splits the tensor into stress_0 .. stress_8).
+    const fs::path dir = fs::temp_directory_path() / ("polyvol_test_tensor_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    ASSERT_EQ(run_cli("convert " + vtu + " " + (dir / "t.node").string()).code, 0);
+    const std::string view = " --xray 0,80 --size 24x24 --view 30,20";
+    const auto a = run_cli("render " + vtu + " --field stress_3" + view + " --out " + (dir / "a.pfm").string() + " --json");
+    ASSERT_EQ(a.code, 0) << a.err;
+    EXPECT_EQ(nlohmann::json::parse(a.out)["fields"][0]["association"], "vertex, component");
+    const auto b = run_cli("render " + (dir / "t.node").string() + " --field stress_3" + view + " --out " + (dir / "b.pfm").string());
+    ASSERT_EQ(b.code, 0) << b.err;
+    std::ifstream fa(dir / "a.pfm", std::ios::binary), fb(dir / "b.pfm", std::ios::binary);
+    const std::string pa{std::istreambuf_iterator<char>(fa), {}}, pb{std::istreambuf_iterator<char>(fb), {}};
+    EXPECT_GT(pa.size(), 24u * 24u * 4u);
+    EXPECT_EQ(pa, pb);
+    // The tensor by its own name is no field: named with the way to pick a component.
+    const auto t = run_cli("render " + vtu + " --field stress" + view + " --json");
+    EXPECT_EQ(t.code, 2);
+    EXPECT_NE(t.err.find("arrays of several components (tensors), one component a field as NAME_0, NAME_1, ...: strain, "
+                         "stress, uv, cell_stress (cell), pair (cell)"), std::string::npos) << t.err;
+    const auto out_of_range = run_cli("render " + vtu + " --field stress_9" + view + " --json");
+    EXPECT_NE(out_of_range.err.find("has no field 'stress_9'"), std::string::npos) << out_of_range.err;
+    EXPECT_EQ(out_of_range.code, 2);
+    fs::remove_all(dir);
 }

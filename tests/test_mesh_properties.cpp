@@ -89,3 +89,36 @@ TEST(Bounds, OverlapIsClosed) {
     EXPECT_EQ(gb.min, glm::dvec3(0, 0, -1));
     EXPECT_EQ(gb.max, glm::dvec3(2, 1, 1));
 }
+
+TEST(ScalarField, OneRuleForScalarsVectorsAndComponents) {
+    // Two vertices: a scalar, a vector (by its length, or one component by _x/_y/_z), a
+    // tensor of 6 (one component by _K), a label (never a field).
+    PropertySet set("vertex", "vertices");
+    set.set_n_entities(2);
+    set.add<double>("density", {1.5, 2.5});
+    set.add<glm::dvec3>("velocity", {{3, 4, 0}, {0, -2, 0}});
+    set.add<std::int32_t>("iblank", {1, 0});
+    set.add_tuples("stress", TupleArray{6, {0, 1, 2, 3, 4, 5, 10, 11, 12, 13, 14, 15}});
+    using From = ScalarField::From;
+    const auto f = [&](std::string_view name) { return scalar_field(set, name); };
+    ASSERT_TRUE(f("density"));
+    EXPECT_EQ(f("density")->values, (std::vector<double>{1.5, 2.5}));
+    EXPECT_EQ(f("density")->from, From::scalar);
+    EXPECT_EQ(f("velocity")->values, (std::vector<double>{5, 2}));
+    EXPECT_EQ(f("velocity")->from, From::magnitude);
+    EXPECT_EQ(f("velocity_x")->values, (std::vector<double>{3, 0}));
+    EXPECT_EQ(f("velocity_y")->values, (std::vector<double>{4, -2}));
+    EXPECT_EQ(f("velocity_z")->values, (std::vector<double>{0, 0}));
+    EXPECT_EQ(f("velocity_y")->from, From::component);
+    EXPECT_EQ(f("stress_0")->values, (std::vector<double>{0, 10}));
+    EXPECT_EQ(f("stress_3")->values, (std::vector<double>{3, 13}));
+    EXPECT_EQ(f("stress_5")->values, (std::vector<double>{5, 15}));
+    EXPECT_EQ(f("stress_5")->from, From::component);
+    for (const char* none : {"stress", "stress_6", "stress_03", "stress_", "stress_x", "velocity_w", "velocity_0",
+                             "iblank", "iblank_0", "density_x", "_x", "pressure"})
+        EXPECT_FALSE(f(none)) << none;
+    // An array of the exact name comes first: a scalar "velocity_x" is itself.
+    set.add<double>("velocity_x", {7, 8});
+    EXPECT_EQ(f("velocity_x")->values, (std::vector<double>{7, 8}));
+    EXPECT_EQ(f("velocity_x")->from, From::scalar);
+}

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <glm/geometric.hpp>
 
 namespace polyvol {
 
@@ -91,16 +90,11 @@ Histogram make_histogram(std::span<const double> values) {
 }
 
 std::vector<double> field_values(const Grid& grid, std::string_view field) {
-    if (const auto* s = grid.vertex_properties.find<double>(field)) return *s;
-    if (const auto* v = grid.vertex_properties.find<glm::dvec3>(field)) {
-        std::vector<double> out(v->size());
-        for (std::size_t i = 0; i < v->size(); ++i) out[i] = glm::length((*v)[i]);
-        return out;
-    }
+    if (std::optional<ScalarField> f = scalar_field(grid.vertex_properties, field)) return std::move(f->values);
     std::string have;
     for (const auto& [name, array] : grid.vertex_properties.all())
-        if (!std::holds_alternative<std::vector<std::int32_t>>(array) && !std::holds_alternative<TupleArray>(array))
-            have += (have.empty() ? "" : ", ") + name;
+        if (!std::holds_alternative<std::vector<std::int32_t>>(array))
+            have += (have.empty() ? "" : ", ") + name + (std::holds_alternative<TupleArray>(array) ? "_0, ..." : "");
     throw Error("grid '" + grid.name + "' has no vertex field '" + std::string(field) + "'" +
                 (have.empty() ? std::string(" (it has no fields)") : " (it has: " + have + ")"));
 }

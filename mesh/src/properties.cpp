@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/mesh/properties.hpp"
 
+#include <glm/geometric.hpp>
+
 namespace polyvol {
 
 void PropertySet::set_n_entities(std::size_t n) {
@@ -59,6 +61,34 @@ Error PropertySet::missing(std::string_view name, bool wrong_type) const {
     for (const auto& [n, _] : properties_) have += (have.empty() ? "" : ", ") + n;
     return Error("no " + entity_ + " property '" + std::string(name) + "'" +
                  (have.empty() ? std::string(" (there are none)") : " (there are: " + have + ")"));
+}
+
+std::optional<ScalarField> scalar_field(const PropertySet& set, std::string_view name) {
+    if (const auto* s = set.find<double>(name)) return ScalarField{*s, ScalarField::From::scalar};
+    if (const auto* v = set.find<glm::dvec3>(name)) {
+        ScalarField f{std::vector<double>(v->size()), ScalarField::From::magnitude};
+        for (std::size_t i = 0; i < v->size(); ++i) f.values[i] = glm::length((*v)[i]);
+        return f;
+    }
+    if (set.contains(name)) return std::nullopt;  // labels and tensors by their own name
+    const std::size_t cut = name.rfind('_');
+    if (cut == std::string_view::npos || cut == 0 || cut + 1 == name.size()) return std::nullopt;
+    const std::string_view base = name.substr(0, cut), suffix = name.substr(cut + 1);
+    if (const auto* v = set.find<glm::dvec3>(base); v && suffix.size() == 1 && suffix[0] >= 'x' && suffix[0] <= 'z') {
+        const int k = suffix[0] - 'x';
+        ScalarField f{std::vector<double>(v->size()), ScalarField::From::component};
+        for (std::size_t i = 0; i < v->size(); ++i) f.values[i] = (*v)[i][k];
+        return f;
+    }
+    const TupleArray* t = set.find_tuples(base);
+    if (!t || suffix.size() > 3 || suffix.find_first_not_of("0123456789") != std::string_view::npos ||
+        (suffix.size() > 1 && suffix[0] == '0'))
+        return std::nullopt;
+    const int k = std::stoi(std::string(suffix));
+    if (k >= t->n_components) return std::nullopt;
+    ScalarField f{std::vector<double>(t->size()), ScalarField::From::component};
+    for (std::size_t i = 0; i < t->size(); ++i) f.values[i] = t->values[i * std::size_t(t->n_components) + std::size_t(k)];
+    return f;
 }
 
 }  // namespace polyvol

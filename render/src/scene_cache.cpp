@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <limits>
 
-#include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -92,19 +91,16 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         if (g.positions.size() != g.n_vertices())
             throw Error("grid '" + g.name + "' has " + std::to_string(g.positions.size()) +
                         " positions for " + std::to_string(g.n_vertices()) + " vertices");
-        // The field: per vertex, or per cell (averaged to vertices, or kept per cell).
-        // A vector field is rendered by its magnitude, as every command uses it (README, "Options").
-        std::vector<double> vertex_magnitude, cell_magnitude;
-        const auto magnitude = [](const std::vector<glm::dvec3>* v, std::vector<double>& out) -> const std::vector<double>* {
-            if (!v) return nullptr;
-            out.resize(v->size());
-            for (std::size_t i = 0; i < v->size(); ++i) out[i] = glm::length((*v)[i]);
-            return &out;
+        // The field: per vertex, or per cell (averaged to vertices, or kept per cell), read
+        // by the rule every command follows (scalar_field: a vector by its magnitude, a
+        // component by NAME_x or NAME_K).
+        const std::optional<ScalarField> vfield = scalar_field(g.vertex_properties, s.field);
+        const std::optional<ScalarField> cfield = scalar_field(g.cell_properties, s.field);
+        const std::vector<double>* vprop = vfield ? &vfield->values : nullptr;
+        const std::vector<double>* cprop = cfield ? &cfield->values : nullptr;
+        const auto how = [](const ScalarField& f) {
+            return f.from == ScalarField::From::magnitude ? ", magnitude" : f.from == ScalarField::From::component ? ", component" : "";
         };
-        const auto* vprop = g.vertex_properties.find<double>(s.field);
-        const auto* cprop = g.cell_properties.find<double>(s.field);
-        if (!vprop) vprop = magnitude(g.vertex_properties.find<glm::dvec3>(s.field), vertex_magnitude);
-        if (!cprop) cprop = magnitude(g.cell_properties.find<glm::dvec3>(s.field), cell_magnitude);
         if (!vprop && !cprop) {
             // Integer arrays are labels (iblank, tags, ids), named apart: they are not fields;
             // nor are tensors and other tuples (no one scalar stands for them).
@@ -119,7 +115,9 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
             throw Error("grid '" + g.name + "' has no field '" + s.field + "'; it has: " +
                         (names.empty() ? std::string("none") : names) +
                         (labels.empty() ? std::string() : "; integer labels, not fields: " + labels) +
-                        (tuples.empty() ? std::string() : "; arrays of several components (tensors), not fields: " + tuples));
+                        (tuples.empty() ? std::string()
+                                        : "; arrays of several components (tensors), one component a field as NAME_0, "
+                                          "NAME_1, ...: " + tuples));
         }
         // A vertex field is used as it is; "constant per cell" applies to cell fields only.
         p.cell_constant = cell_constant && cprop;
@@ -129,7 +127,7 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         std::vector<double> vertex_values;
         if (vprop && !p.cell_constant) {
             vertex_values = *vprop;
-            c.association.push_back(vprop == &vertex_magnitude ? "vertex, magnitude" : "vertex");
+            c.association.push_back(std::string("vertex") + how(*vfield));
         } else {
             const auto& cv = *cprop;
             vertex_values.assign(g.n_vertices(), 0.0);
@@ -138,7 +136,7 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
                 for (Index v : t.cell_vertices(CellHandle(ci))) vertex_values[v] += cv[ci], ++count[v];
             for (Index v = 0; v < g.n_vertices(); ++v)
                 if (count[v]) vertex_values[v] /= count[v];
-            c.association.push_back(std::string(cprop == &cell_magnitude ? "cell, magnitude, " : "cell, ") +
+            c.association.push_back(std::string("cell") + how(*cfield) + ", " +
                                     (p.cell_constant ? "constant per cell" : "averaged to vertices"));
         }
         c.nonfinite.push_back(p.cell_constant ? check_values(g, s.field, *cprop, "cell")

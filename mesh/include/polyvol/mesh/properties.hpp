@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -125,5 +126,19 @@ private:
     std::size_t n_entities_ = 0;
     std::map<std::string, PropertyArray, std::less<>> properties_;
 };
+
+/// A field read as one scalar per entity (see scalar_field).
+struct ScalarField {
+    enum class From { scalar, magnitude, component };
+    std::vector<double> values;
+    From from = From::scalar;
+};
+
+/// One scalar per entity for a field name, by the rule every command follows (README,
+/// "Vector fields"): the array of that exact name when it holds real scalars, or vectors
+/// (by their length); otherwise "NAME_x", "NAME_y", "NAME_z" is a component of the vector
+/// NAME, and "NAME_K" (K from 0) component K of the array NAME of several components (a
+/// tensor). Null when the set has no such field; integer arrays are labels, not fields.
+std::optional<ScalarField> scalar_field(const PropertySet& set, std::string_view name);
 
 }  // namespace polyvol
