@@ -11,6 +11,7 @@
 
 #include "polyvol/convert/gmsh.hpp"
 #include "polyvol/convert/medit.hpp"
+#include "polyvol/convert/notes.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/vtk_legacy.hpp"
 #include "polyvol/convert/vtk_xml.hpp"
@@ -174,9 +175,21 @@ TEST(VtkFidelity, MeditBinaryKeepsFieldNamesAndTensorShapes) {
     // converted file. Symmetric (6) and full (9) tensors are Medit solution types 3 and 4.
     const MeshData in = quiet([] { return read_vtk_xml_data(data("vtk91_arrays.vtu")); });
     const std::string path = test::temp_path("fid.meshb");
-    quiet([&] { return (write_medit(in, path, WriteOptions{}), 0); });
+    std::vector<Note> notes;
+    {
+        const ScopedNoteHandler keep([&notes](const Note& n) { notes.push_back(n); });
+        write_medit(in, path, WriteOptions{});
+    }
     const MeshData back = read_medit_data(path);
     const PropertySet& v = back.vertex_properties;
+    // Integer labels: a .solb solution holds reals, so they come back as reals, and a note
+    // on the .solb says so (the text .sol keeps them as integers).
+    ASSERT_NE(v.find<double>("label"), nullptr);
+    EXPECT_EQ(*v.find<double>("label"), (std::vector<double>{3, -1, 4, 1, -5}));
+    ASSERT_EQ(notes.size(), 2u);
+    EXPECT_EQ(notes[1].file, test::temp_path("fid.solb"));
+    EXPECT_EQ(notes[1].text, "integer arrays written as reals (a .solb solution holds reals; the text .sol keeps the type): "
+                             "gids, label, pair_0, pair_1");
     ASSERT_NE(v.find<double>("density"), nullptr) << "names: " << ::testing::PrintToString(v.names());
     EXPECT_EQ(*v.find<double>("density"), range(0.25, 0.5, 5));
     ASSERT_NE(v.find<glm::dvec3>("velocity"), nullptr);

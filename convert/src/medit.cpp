@@ -544,6 +544,15 @@ void write_medit(const MeshView& g, const std::string& path, const WriteOptions&
             if (!long_names.empty())
                 note(sol_path, "field names cut to " + std::to_string(reference_string_bytes - 1) +
                                    " bytes (a .solb name's room): " + long_names);
+            // Medit solutions are reals, and a .solb has no comment to carry the type that
+            // the text .sol keeps (its "(i)" marks): the labels come back as reals.
+            std::string integers;
+            for (const auto* fs : {&vf, &cf})
+                for (const auto* f : *fs)
+                    if (f->integers || f->integer_tuples) integers += (integers.empty() ? "" : ", ") + f->name;
+            if (!integers.empty())
+                note(sol_path, "integer arrays written as reals (a .solb solution holds reals; the text .sol keeps the "
+                               "type): " + integers);
         }
         auto section = [&](int code, const std::vector<const detail::OutField*>& fs, const std::vector<Index>* ids, std::size_t n) {
             s->begin(code, keyword_name(code));
