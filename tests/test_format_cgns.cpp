@@ -326,6 +326,49 @@ TEST(FormatCgns, UnstructuredMixedTypesRoundTripAndPassCgnscheck) {
     }
 }
 
+TEST(FormatCgns, TensorsAsTheirSidsComponentsRoundTrip) {
+    // A full tensor is written as NAMEXX, NAMEXY, ... NAMEZZ and a symmetric one as NAMEXX,
+    // NAMEYY, NAMEZZ, NAMEXY, NAMEYZ, NAMEXZ (VTK's order), the SIDS way of naming
+    // components; they read back as one field of 9 or 6 components.
+    Grid g = test::every_cell_type_grid();
+    const std::size_t nv = g.n_vertices(), nc = g.topology.n_cells();
+    TupleArray full{9, {}}, symmetric{6, {}}, cell_full{9, {}};
+    for (std::size_t i = 0; i < nv * 9; ++i) full.values.push_back(0.5 * double(i));
+    for (std::size_t i = 0; i < nv * 6; ++i) symmetric.values.push_back(100.0 - double(i));
+    for (std::size_t i = 0; i < nc * 9; ++i) cell_full.values.push_back(-double(i));
+    g.vertex_properties.add_tuples("stress", full);
+    g.vertex_properties.add_tuples("strain", symmetric);
+    g.cell_properties.add_tuples("flux", cell_full);
+    const std::string path = test::temp_path("tensors.cgns");
+    write_grid(g, path, FileFormat::cgns);
+    int fn = 0;
+    ASSERT_EQ(cg_open(path.c_str(), CG_MODE_READ, &fn), CG_OK);
+    std::vector<std::string> names;
+    for (int S = 1; S <= 2; ++S) {
+        int nfields = 0;
+        ASSERT_EQ(cg_nfields(fn, 1, 1, S, &nfields), CG_OK);
+        for (int F = 1; F <= nfields; ++F) {
+            char name[33] = {};
+            CGNS_ENUMT(DataType_t) type;
+            ASSERT_EQ(cg_field_info(fn, 1, 1, S, F, &type, name), CG_OK);
+            names.emplace_back(name);
+        }
+    }
+    cg_close(fn);
+    for (const char* n : {"stressXX", "stressXY", "stressZY", "stressZZ", "strainXX", "strainYY", "strainXZ", "fluxYX"})
+        EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+    const Scene back = load(path);
+    ASSERT_EQ(back.size(), 1u);
+    const Grid& b = back.grids()[0];
+    ASSERT_NE(b.vertex_properties.find_tuples("stress"), nullptr);
+    EXPECT_EQ(*b.vertex_properties.find_tuples("stress"), full);
+    ASSERT_NE(b.vertex_properties.find_tuples("strain"), nullptr);
+    EXPECT_EQ(*b.vertex_properties.find_tuples("strain"), symmetric);
+    ASSERT_NE(b.cell_properties.find_tuples("flux"), nullptr);
+    EXPECT_EQ(*b.cell_properties.find_tuples("flux"), cell_full);
+    expect_cgnscheck_passes(path);
+}
+
 TEST(FormatCgns, PolyhedraRoundTripAsNgonNfaceAndPassCgnscheck) {
     // A hexahedral polyhedron, a tetrahedron on it, and a second polyhedron sharing a face.
     CellArrays cells;

@@ -218,7 +218,8 @@ private:
         return positions;
     }
 
-    /// Vertex and CellCenter fields of every FlowSolution; X/Y/Z triples as vectors.
+    /// Vertex and CellCenter fields of every FlowSolution; X/Y/Z triples as vectors, the
+    /// XX .. ZZ of a tensor as one field of 9 or 6 components.
     std::vector<detail::FileField> solutions(bool structured, const cgsize_t* size) {
         const std::size_t n_vertices = structured ? static_cast<std::size_t>(size[0]) * size[1] * size[2]
                                                   : static_cast<std::size_t>(size[0]);
@@ -273,7 +274,7 @@ private:
                          sw + " field '" + ff.name + "'");
                 sol.push_back(std::move(ff));
             }
-            group_vectors(sol);
+            group_components(sol);
             for (detail::FileField& ff : sol) {
                 ff.name = from_sids(ff.name);
                 const bool taken = std::any_of(out.begin(), out.end(), [&](const detail::FileField& o) {
@@ -286,33 +287,49 @@ private:
         return out;
     }
 
-    /// AX, AY, AZ (all three, scalars, in one solution) -> one 3-component field A.
-    static void group_vectors(std::vector<detail::FileField>& sol) {
+    /// The SIDS components of a field, one name suffix each: AXX .. AZZ (a full tensor, row
+    /// by row), AXX AYY AZZ AXY AYZ AXZ (a symmetric one, in VTK's order), AX AY AZ.
+    static void group_components(std::vector<detail::FileField>& sol) {
+        static constexpr std::string_view full[] = {"XX", "XY", "XZ", "YX", "YY", "YZ", "ZX", "ZY", "ZZ"};
+        static constexpr std::string_view symmetric[] = {"XX", "YY", "ZZ", "XY", "YZ", "XZ"};
+        static constexpr std::string_view vector[] = {"X", "Y", "Z"};
+        for (const std::span<const std::string_view> suffixes :
+             {std::span<const std::string_view>(full), std::span<const std::string_view>(symmetric),
+              std::span<const std::string_view>(vector)})
+            group(sol, suffixes);
+    }
+
+    /// Every set of scalar fields P+suffixes[0], P+suffixes[1], ... (all of them, in one
+    /// solution) -> one field P of that many components.
+    static void group(std::vector<detail::FileField>& sol, std::span<const std::string_view> suffixes) {
         std::vector<detail::FileField> out;
         std::vector<bool> used(sol.size(), false);
+        const std::string_view first = suffixes[0];
         for (std::size_t i = 0; i < sol.size(); ++i) {
             if (used[i]) continue;
             const std::string& n = sol[i].name;
-            if (n.size() > 1 && n.back() == 'X') {
-                const std::string prefix = n.substr(0, n.size() - 1);
-                auto find = [&](char c) -> std::size_t {
+            if (sol[i].n_components == 1 && n.size() > first.size() && n.ends_with(first)) {
+                const std::string prefix = n.substr(0, n.size() - first.size());
+                std::vector<std::size_t> at;
+                for (std::string_view suffix : suffixes)
                     for (std::size_t j = 0; j < sol.size(); ++j)
-                        if (!used[j] && sol[j].name == prefix + c) return j;
-                    return sol.size();
-                };
-                const std::size_t y = find('Y'), z = find('Z');
-                if (y < sol.size() && z < sol.size()) {
+                        if (!used[j] && sol[j].n_components == 1 && sol[j].on_cells == sol[i].on_cells &&
+                            sol[j].name.size() == prefix.size() + suffix.size() && sol[j].name.starts_with(prefix) &&
+                            sol[j].name.ends_with(suffix)) {
+                            at.push_back(j);
+                            break;
+                        }
+                if (at.size() == suffixes.size()) {
+                    const std::size_t nc = suffixes.size(), ne = sol[i].values.size();
                     detail::FileField v;
                     v.name = prefix;
                     v.on_cells = sol[i].on_cells;
-                    v.n_components = 3;
-                    v.values.resize(sol[i].values.size() * 3);
-                    for (std::size_t e = 0; e < sol[i].values.size(); ++e) {
-                        v.values[3 * e] = sol[i].values[e];
-                        v.values[3 * e + 1] = sol[y].values[e];
-                        v.values[3 * e + 2] = sol[z].values[e];
+                    v.n_components = static_cast<int>(nc);
+                    v.values.resize(ne * nc);
+                    for (std::size_t k = 0; k < nc; ++k) {
+                        for (std::size_t e = 0; e < ne; ++e) v.values[nc * e + k] = sol[at[k]].values[e];
+                        used[at[k]] = true;
                     }
-                    used[i] = used[y] = used[z] = true;
                     out.push_back(std::move(v));
                     continue;
                 }
@@ -614,6 +631,19 @@ std::vector<MeshData> read_cgns_meshes(const std::string& path) {
 namespace {
 
 /// CGNS names hold at most 32 characters and no '/'.
+/// The SIDS name suffix of component k of a field of n components (see group_components).
+std::string_view component_suffix(int n, int k) {
+    static constexpr std::string_view full[] = {"XX", "XY", "XZ", "YX", "YY", "YZ", "ZX", "ZY", "ZZ"};
+    static constexpr std::string_view symmetric[] = {"XX", "YY", "ZZ", "XY", "YZ", "XZ"};
+    static constexpr std::string_view vector[] = {"X", "Y", "Z"};
+    switch (n) {
+        case 3: return vector[k];
+        case 6: return symmetric[k];
+        case 9: return full[k];
+        default: return "";
+    }
+}
+
 std::string cgns_name(std::string name) {
     std::replace(name.begin(), name.end(), '/', '_');
     if (name.size() > 32) name.resize(32);
@@ -633,8 +663,9 @@ public:
         if (!structured && g.kind == GridKind::curvilinear && iblank && ni >= 2 && nj >= 2 && nk >= 2 &&
             g.positions.size() == std::size_t(ni) * nj * nk)
             structured = detail::unblanked_cells(g.dims, *iblank).size() == g.n_cells();
-        constexpr int scalars_and_vectors[] = {1, 3};  // a vector as its SIDS X, Y, Z fields
-        std::vector<detail::OutField> fields = detail::out_fields(g, selected, path_, scalars_and_vectors);
+        // A vector as its SIDS X, Y, Z fields, a tensor as XX .. ZZ (9, or 6 when symmetric).
+        constexpr int scalars_vectors_tensors[] = {1, 3, 6, 9};
+        std::vector<detail::OutField> fields = detail::out_fields(g, selected, path_, scalars_vectors_tensors);
         int Z = 0;
         if (structured) {
             const auto n = [](Index d) { return static_cast<cgsize_t>(d); };
@@ -783,7 +814,7 @@ private:
             if (f.on_cells != on_cells) continue;
             const std::string sids = to_sids(f.name);
             for (int k = 0; k < f.n_components; ++k) {
-                const std::string name = cgns_name(f.n_components == 3 ? sids + "XYZ"[k] : sids);
+                const std::string name = cgns_name(sids + std::string(component_suffix(f.n_components, k)));
                 int F = 0;
                 if (f.integers && !scatter) {
                     for (std::size_t i = 0; i < n; ++i) ints[i] = f.integers[order.empty() ? i : order[i]];
@@ -828,7 +859,9 @@ void write_cgns(std::span<const MeshView> meshes, const std::string& path, const
             std::string name = cgns_name(g.name);
             for (int k = 2; std::find(names.begin(), names.end(), name) != names.end(); ++k) {
                 const std::string suffix = "_" + std::to_string(k);
-                name = cgns_name(g.name).substr(0, 32 - suffix.size()) + suffix;
+                name = cgns_name(g.name);
+                name.resize(std::min(name.size(), 32 - suffix.size()));
+                name += suffix;
             }
             names.push_back(name);
             ZoneWriter(f, B, path).write(g, name, options.fields);
