@@ -11,10 +11,12 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <system_error>
 #include <variant>
 
 #include <libdeflate.h>
+#include <tbb/task_group.h>
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
@@ -527,6 +529,7 @@ struct PolyMesh {
     std::string faces_file;
     std::uint64_t owner_header_line = 1;
     std::string owner_file;
+    bool text = false;  ///< the faces file is ASCII
 };
 
 /// Opens a file of the case and reads its header; the cursor then stands at the body.
@@ -546,40 +549,75 @@ std::uint64_t face_position(const std::string& path, std::size_t face, Index n_p
 
 PolyMesh read_poly_mesh(const std::string& dir) {
     PolyMesh m;
-    {
+    // The four files are independent until the cells are built: each is parsed on a core of
+    // its own. What a serial read would report comes out the same: the files' errors and the
+    // checks between them in the order points, faces, owner, neighbour. The faces are read
+    // without the point count and checked against it after (read again for the error's place).
+    std::array<std::exception_ptr, 4> error;
+    std::optional<FoamInput> owner_in;  // its header's nCells bounds neighbour too
+    try {
+        owner_in.emplace(dir + "/owner");
+    } catch (...) {
+        error[2] = std::current_exception();
+    }
+    std::int64_t n_cells = owner_in ? note_value(owner_in->header.note, "nCells") : -1;
+    if (owner_in) m.owner_file = owner_in->bytes.file(), m.owner_header_line = owner_in->header.line;
+    const std::int64_t cell_limit = n_cells >= 0 ? n_cells : std::int64_t(invalid_index);
+    const char* cell_limit_what = n_cells >= 0 ? "nCells" : "at most";
+    std::string neighbour_file;
+    std::uint64_t neighbour_header_line = 1;
+    const auto guarded = [&error](std::size_t k, auto read) {
+        return [&error, k, read] {
+            try {
+                read();
+            } catch (...) {
+                error[k] = std::current_exception();
+            }
+        };
+    };
+    tbb::task_group parse;
+    parse.run(guarded(0, [&] {
         FoamInput in(dir + "/points");
         m.points = read_values<3>(in.cursor, in.header, "the point count");
         if (m.points.size() >= invalid_index) in.cursor.fail("too many points");
-    }
-    const Index n_points = static_cast<Index>(m.points.size());
-    {
+    }));
+    parse.run(guarded(1, [&] {
         FoamInput in(dir + "/faces");
         m.faces_file = in.bytes.file();
-        m.faces = read_faces(in.cursor, in.header, n_points);
+        m.text = !in.header.binary;
+        m.faces = read_faces(in.cursor, in.header, invalid_index);
+    }));
+    if (owner_in) parse.run(guarded(2, [&] {
+        m.owner = read_labels(owner_in->cursor, owner_in->header, "owner", 0, cell_limit, cell_limit_what);
+        owner_in.reset();  // its pages go as soon as it is read
+    }));
+    parse.run(guarded(3, [&] {
+        FoamInput in(dir + "/neighbour");
+        neighbour_file = in.bytes.file();
+        neighbour_header_line = in.header.line;
+        // Older files pad neighbour with -1 to the face count.
+        m.neighbour = read_labels(in.cursor, in.header, "neighbour", -1, cell_limit, cell_limit_what);
+    }));
+    parse.wait();
+    if (error[0]) std::rethrow_exception(error[0]);
+    const Index n_points = static_cast<Index>(m.points.size());
+    if (error[1]) std::rethrow_exception(error[1]);
+    if (std::any_of(m.faces.labels.begin(), m.faces.labels.end(), [n_points](Index v) { return v >= n_points; })) {
+        FoamInput again(dir + "/faces");
+        read_faces(again.cursor, again.header, n_points);  // throws where the first one stands
     }
     const std::size_t n_faces = m.faces.size();
-    std::int64_t n_cells = -1;
+    if (error[2]) std::rethrow_exception(error[2]);
+    if (m.owner.size() != n_faces)
+        throw Error::at_line("owner has " + std::to_string(m.owner.size()) + " entries for the " +
+                                 std::to_string(n_faces) + " faces of " + m.faces_file,
+                             m.owner_file, m.owner_header_line);
+    if (error[3]) std::rethrow_exception(error[3]);
     {
-        FoamInput in(dir + "/owner");
-        m.owner_file = in.bytes.file();
-        m.owner_header_line = in.header.line;
-        n_cells = note_value(in.header.note, "nCells");
-        const std::int64_t limit = n_cells >= 0 ? n_cells : std::int64_t(invalid_index);
-        m.owner = read_labels(in.cursor, in.header, "owner", 0, limit, n_cells >= 0 ? "nCells" : "at most");
-        if (m.owner.size() != n_faces)
-            throw Error::at_line("owner has " + std::to_string(m.owner.size()) + " entries for the " +
-                                     std::to_string(n_faces) + " faces of " + m.faces_file,
-                                 m.owner_file, m.owner_header_line);
-    }
-    {
-        FoamInput in(dir + "/neighbour");
-        const std::int64_t limit = n_cells >= 0 ? n_cells : std::int64_t(invalid_index);
-        // Older files pad neighbour with -1 to the face count.
-        m.neighbour = read_labels(in.cursor, in.header, "neighbour", -1, limit, n_cells >= 0 ? "nCells" : "at most");
         if (m.neighbour.size() > n_faces)
             throw Error::at_line("neighbour has " + std::to_string(m.neighbour.size()) + " entries for only " +
                                      std::to_string(n_faces) + " faces",
-                                 in.bytes.file(), in.header.line);
+                                 neighbour_file, neighbour_header_line);
         while (!m.neighbour.empty() && m.neighbour.back() == invalid_index) m.neighbour.pop_back();
         for (std::size_t f = 0; f < m.neighbour.size(); ++f) {
             if (m.neighbour[f] == invalid_index || m.neighbour[f] == m.owner[f]) {
@@ -597,8 +635,8 @@ PolyMesh read_poly_mesh(const std::string& dir) {
                 const std::string what = "neighbour of internal face " + std::to_string(f) + " is " +
                                          (m.neighbour[f] == invalid_index ? std::string("-1")
                                                                           : "its owner, cell " + std::to_string(m.owner[f]));
-                if (again.header.binary) throw Error::at_byte(what, in.bytes.file(), where);
-                throw Error::at_line(what, in.bytes.file(), where);
+                if (again.header.binary) throw Error::at_byte(what, neighbour_file, where);
+                throw Error::at_line(what, neighbour_file, where);
             }
         }
     }
@@ -697,7 +735,7 @@ private:
         const int lv = local(v);
         std::uint64_t row = (edges_small_ >> (8 * lv)) & 0xff;
         for (Index b : base) row &= ~(std::uint64_t(1) << local(b));
-        if (std::popcount(row) != 1) return invalid_index;
+        if (row == 0 || (row & (row - 1)) != 0) return invalid_index;  // not one bit (std::popcount is a call without -mpopcnt)
         return local_[std::size_t(std::countr_zero(row))];
     }
 
@@ -939,6 +977,45 @@ std::vector<std::string> openfoam_times(const std::string& case_dir) {
     return out;
 }
 
+/// The volume fields of a time directory, by file name, and the files that are none.
+struct TimeFields {
+    std::vector<std::pair<std::string, FieldValues>> values;
+    std::size_t not_read = 0;
+    std::string not_read_names;
+};
+
+TimeFields read_time_fields(const fs::path& tdir, Index n_cells) {
+    TimeFields out;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(tdir))
+        if (e.is_regular_file()) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+        std::string file = f.string();
+        if (f.extension() == ".gz") {
+            if (fs::exists(f.parent_path() / f.stem())) continue;  // both: the plain file is read
+            file = (f.parent_path() / f.stem()).string();
+        }
+        std::unique_ptr<FoamInput> in;
+        try {
+            in = std::make_unique<FoamInput>(file);
+        } catch (const Error&) {
+            ++out.not_read;  // no FoamFile header: not an OpenFOAM field
+            out.not_read_names.append(out.not_read_names.empty() ? "" : ", ").append(f.filename().string());
+            continue;
+        }
+        if (in->header.cls != "volScalarField" && in->header.cls != "volVectorField") {
+            ++out.not_read;
+            out.not_read_names.append(out.not_read_names.empty() ? "" : ", ")
+                .append(f.filename().string() + " (" + in->header.cls + ")");
+            continue;
+        }
+        // Named by the file, as OpenFOAM names its fields (a p.orig beside p has object p too).
+        out.values.emplace_back(fs::path(file).filename().string(), read_field(*in, n_cells));
+    }
+    return out;
+}
+
 MeshData read_openfoam_data(const std::string& path, const std::string& time) {
     const auto case_dir = openfoam_case_directory(path);
     if (!case_dir) throw Error("not an OpenFOAM case (a directory with constant/polyMesh, its system/controlDict, or a .foam file in it)", path);
@@ -969,11 +1046,44 @@ MeshData read_openfoam_data(const std::string& path, const std::string& time) {
     if (!time_dir.empty()) parse_time(time_dir, time_value);
 
     PolyMesh pm = read_poly_mesh(poly);
-    CellBuilder builder(pm, poly);
-    CellArrays cells = builder.build();
     const Index n_cells = pm.n_cells;
+    // A text case's fields are parsed beside the cell build (they need only the cell count):
+    // 15 % off a million ASCII cells, for the fields' memory held beside the faces' (32 MB
+    // there). A binary case's fields are read after, once the faces are gone: reading them
+    // takes no time worth their memory. What they say comes after the mesh's notes, and an
+    // error of the build comes first.
+    const fs::path tdir = time_dir.empty() ? fs::path() : fs::path(*case_dir) / time_dir;
+    TimeFields fields;
+    std::exception_ptr fields_error;
+    CellArrays cells;
+    const bool fields_beside = !time_dir.empty() && pm.text;
+    {
+        tbb::task_group parse;
+        if (fields_beside)
+            parse.run([&] {
+                try {
+                    fields = read_time_fields(tdir, n_cells);
+                } catch (...) {
+                    fields_error = std::current_exception();
+                }
+            });
+        try {
+            cells = CellBuilder(pm, poly).build();
+        } catch (...) {
+            parse.wait();
+            throw;
+        }
+        parse.wait();
+    }
     std::vector<glm::dvec3> points = std::move(pm.points);
-    pm = PolyMesh{};  // the faces' memory goes before the fields take theirs
+    pm = PolyMesh{};
+    if (!time_dir.empty() && !fields_beside) {
+        try {
+            fields = read_time_fields(tdir, n_cells);
+        } catch (...) {
+            fields_error = std::current_exception();
+        }
+    }
 
     fs::path name_path = fs::path(*case_dir);
     if (name_path.filename().empty() || name_path.filename() == ".") name_path = fs::absolute(name_path).lexically_normal();
@@ -1035,41 +1145,16 @@ MeshData read_openfoam_data(const std::string& path, const std::string& time) {
         return m;
     }
     m.attributes["time"] = time_value;
-    const fs::path tdir = fs::path(*case_dir) / time_dir;
     if (fs::exists(tdir / "polyMesh")) note(tdir.string(), "this time's polyMesh is not read; constant/polyMesh is");
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(tdir))
-        if (e.is_regular_file()) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    std::size_t not_read = 0;
-    std::string not_read_names;
-    for (const fs::path& f : files) {
-        std::string file = f.string();
-        if (f.extension() == ".gz") {
-            if (fs::exists(f.parent_path() / f.stem())) continue;  // both: the plain file is read
-            file = (f.parent_path() / f.stem()).string();
-        }
-        std::unique_ptr<FoamInput> in;
-        try {
-            in = std::make_unique<FoamInput>(file);
-        } catch (const Error&) {
-            ++not_read;  // no FoamFile header: not an OpenFOAM field
-            not_read_names.append(not_read_names.empty() ? "" : ", ").append(f.filename().string());
-            continue;
-        }
-        if (in->header.cls != "volScalarField" && in->header.cls != "volVectorField") {
-            ++not_read;
-            not_read_names.append(not_read_names.empty() ? "" : ", ").append(f.filename().string() + " (" + in->header.cls + ")");
-            continue;
-        }
-        // Named by the file, as OpenFOAM names its fields (a p.orig beside p has object p too).
-        const std::string field = fs::path(file).filename().string();
-        FieldValues v = read_field(*in, n_cells);
-        if (auto* s = std::get_if<std::vector<double>>(&v)) m.cell_properties.add<double>(field, std::move(*s));
+    if (fields_error) std::rethrow_exception(fields_error);
+    for (auto& [field, v] : fields.values) {
+        if (auto* sv = std::get_if<std::vector<double>>(&v)) m.cell_properties.add<double>(field, std::move(*sv));
         else if (auto* w = std::get_if<std::vector<glm::dvec3>>(&v)) m.cell_properties.add<glm::dvec3>(field, std::move(*w));
     }
-    m.attributes["openfoam:fields_not_read"] = double(not_read);
-    if (not_read) note(tdir.string(), std::to_string(not_read) + " files not read (only volScalarField and volVectorField are): " + not_read_names);
+    m.attributes["openfoam:fields_not_read"] = double(fields.not_read);
+    if (fields.not_read)
+        note(tdir.string(), std::to_string(fields.not_read) +
+                                " files not read (only volScalarField and volVectorField are): " + fields.not_read_names);
     return m;
 }
 
