@@ -255,6 +255,139 @@ std::string binary_split_case(const std::string& name, std::size_t cut_points_at
     return dir;
 }
 
+/// An ASCII case written here: points, faces (each a list of points), owner, neighbour.
+std::string write_ascii_case(const std::string& name, const std::vector<glm::dvec3>& points,
+                             const std::vector<std::vector<Index>>& faces, const std::vector<Index>& owner,
+                             const std::vector<Index>& neighbour) {
+    const fs::path dir = fs::path(test::temp_path("openfoam")) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir / "constant" / "polyMesh");
+    fs::create_directories(dir / "system");
+    std::ofstream(dir / "system" / "controlDict") << "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n"
+                                                       "    object controlDict;\n}\n";
+    const auto file = [&](const std::string& obj, const std::string& cls) {
+        auto out = std::make_unique<std::ofstream>(dir / "constant" / "polyMesh" / obj);
+        *out << "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class " << cls << ";\n    object " << obj << ";\n}\n";
+        return out;
+    };
+    {
+        auto o = file("points", "vectorField");
+        *o << points.size() << "\n(\n";
+        for (const auto& p : points) *o << "(" << p.x << " " << p.y << " " << p.z << ")\n";
+        *o << ")\n";
+    }
+    {
+        auto o = file("faces", "faceList");
+        *o << faces.size() << "\n(\n";
+        for (const auto& face : faces) {
+            *o << face.size() << "(";
+            for (std::size_t i = 0; i < face.size(); ++i) *o << (i ? " " : "") << face[i];
+            *o << ")\n";
+        }
+        *o << ")\n";
+    }
+    for (const auto& [obj, list] : {std::pair{"owner", &owner}, std::pair{"neighbour", &neighbour}}) {
+        auto o = file(obj, "labelList");
+        *o << list->size() << "\n(\n";
+        for (Index v : *list) *o << v << "\n";
+        *o << ")\n";
+    }
+    return dir.string();
+}
+
+TEST(OpenFoam, ADegenerateCellGetsTheVerticesItHas) {
+    // Cell 1: four triangles, two flat back-to-back pairs (closed: each edge met once each
+    // way), with 6 vertices where 4 triangles promise a tetrahedron's 4. It is a polyhedron of
+    // its 6 vertices, and the tetrahedron before it keeps its own.
+    std::vector<glm::dvec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int k = 0; k < 2; ++k)
+        for (const glm::dvec3 q : {glm::dvec3(2, 0, 0), glm::dvec3(3, 0, 0), glm::dvec3(2, 1, 0)}) p.push_back(q + glm::dvec3(0, 0, k));
+    const std::string dir = write_ascii_case("degenerate", p,
+                                             {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3},   // the tetrahedron, outward
+                                              {4, 5, 6}, {4, 6, 5}, {7, 8, 9}, {7, 9, 8}},
+                                             {0, 0, 0, 0, 1, 1, 1, 1}, {});
+    const MeshData m = read_openfoam_data(dir);
+    ASSERT_EQ(m.cells.size(), 2u);
+    EXPECT_EQ(m.cells.type[0], CellType::tetrahedron);
+    EXPECT_EQ(m.cells.type[1], CellType::polyhedron);
+    EXPECT_EQ(check_cell_volumes(m.positions, m.cells).positive, 1u);  // the tetrahedron
+    EXPECT_EQ(vertices_of(m, 1), (std::vector<Index>{4, 5, 6, 7, 8, 9}));
+    EXPECT_EQ(m.cells.polyhedron_face_count, std::vector<Index>{4});
+    EXPECT_EQ(m.cells.polyhedron_faces.size(), 4u);
+}
+
+TEST(OpenFoam, BlockOfSeveralChunksWithPolyhedraInEach) {
+    // 40 x 30 x 30 = 36,000 hexahedra: the cells are shaped in chunks of 32,768 on every core.
+    // The x faces between i = 5 and 6 where j = k are split in two triangles, so those cells
+    // are polyhedra of 7 faces, in both chunks; the rest stay hexahedra.
+    const int nx = 40, ny = 30, nz = 30;
+    const auto point = [&](int i, int j, int k) { return static_cast<Index>(i + (nx + 1) * (j + (ny + 1) * k)); };
+    const auto cell = [&](int i, int j, int k) { return static_cast<Index>(i + nx * (j + ny * k)); };
+    std::vector<glm::dvec3> p;
+    for (int k = 0; k <= nz; ++k)
+        for (int j = 0; j <= ny; ++j)
+            for (int i = 0; i <= nx; ++i) p.emplace_back(i, j, k);
+    std::vector<std::vector<Index>> faces;
+    std::vector<Index> owner, neighbour;
+    const auto add = [&](std::vector<Index> f, Index o, Index n) {
+        faces.push_back(std::move(f));
+        owner.push_back(o);
+        if (n != invalid_index) neighbour.push_back(n);
+    };
+    // Internal faces first (each with its neighbour), then the boundary.
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const Index c = cell(i, j, k);
+                if (i + 1 < nx) {
+                    const Index a = point(i + 1, j, k), b = point(i + 1, j + 1, k), q = point(i + 1, j + 1, k + 1),
+                                d = point(i + 1, j, k + 1);
+                    if (i == 5 && j == k) add({a, b, q}, c, cell(i + 1, j, k)), add({a, q, d}, c, cell(i + 1, j, k));
+                    else add({a, b, q, d}, c, cell(i + 1, j, k));
+                }
+                if (j + 1 < ny)
+                    add({point(i, j + 1, k), point(i, j + 1, k + 1), point(i + 1, j + 1, k + 1), point(i + 1, j + 1, k)}, c,
+                        cell(i, j + 1, k));
+                if (k + 1 < nz)
+                    add({point(i, j, k + 1), point(i + 1, j, k + 1), point(i + 1, j + 1, k + 1), point(i, j + 1, k + 1)}, c,
+                        cell(i, j, k + 1));
+            }
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j) {
+            add({point(0, j, k), point(0, j, k + 1), point(0, j + 1, k + 1), point(0, j + 1, k)}, cell(0, j, k), invalid_index);
+            add({point(nx, j, k), point(nx, j + 1, k), point(nx, j + 1, k + 1), point(nx, j, k + 1)}, cell(nx - 1, j, k),
+                invalid_index);
+        }
+    for (int k = 0; k < nz; ++k)
+        for (int i = 0; i < nx; ++i) {
+            add({point(i, 0, k), point(i + 1, 0, k), point(i + 1, 0, k + 1), point(i, 0, k + 1)}, cell(i, 0, k), invalid_index);
+            add({point(i, ny, k), point(i, ny, k + 1), point(i + 1, ny, k + 1), point(i + 1, ny, k)}, cell(i, ny - 1, k),
+                invalid_index);
+        }
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            add({point(i, j, 0), point(i, j + 1, 0), point(i + 1, j + 1, 0), point(i + 1, j, 0)}, cell(i, j, 0), invalid_index);
+            add({point(i, j, nz), point(i + 1, j, nz), point(i + 1, j + 1, nz), point(i, j + 1, nz)}, cell(i, j, nz - 1),
+                invalid_index);
+        }
+    const MeshData m = read_openfoam_data(write_ascii_case("chunks", p, faces, owner, neighbour));
+    ASSERT_EQ(m.cells.size(), std::size_t(nx * ny * nz));
+    std::size_t polyhedra = 0;
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const bool poly = (i == 5 || i == 6) && j == k;
+                ASSERT_EQ(m.cells.type[cell(i, j, k)], poly ? CellType::polyhedron : CellType::hexahedron) << i << " " << j << " " << k;
+                polyhedra += poly;
+            }
+    EXPECT_EQ(polyhedra, 60u);
+    EXPECT_EQ(m.cells.polyhedron_face_count, std::vector<Index>(60, 7));
+    EXPECT_EQ(m.cells.polyhedron_faces.size(), 60u * 7u);
+    const CellVolumeCheck v = check_cell_volumes(m.positions, m.cells);
+    EXPECT_EQ(v.positive, std::size_t(nx * ny * nz));
+    EXPECT_NEAR(v.total, double(nx * ny * nz), 1e-6);
+}
+
 TEST(OpenFoam, BinaryBigEndianFloatCaseBuiltByteByByte) {
     const MeshData a = read_openfoam_data(data("foam_split"));
     const MeshData b = read_openfoam_data(binary_split_case("split_binary"));

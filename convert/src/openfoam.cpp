@@ -16,6 +16,7 @@
 #include <variant>
 
 #include <libdeflate.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -660,67 +661,26 @@ void give_back_freed_memory() {
 #endif
 }
 
-/// Cells from the faces: the closed-cell check, shape recognition, VTK vertex order.
-class CellBuilder {
+/// One thread's share of the cell build: the closed-cell check, shape recognition, VTK
+/// vertex order, with scratch of its own.
+class CellShaper {
 public:
-    CellBuilder(PolyMesh& m, const std::string& poly_dir) : m_(m), dir_(poly_dir) {}
-
-    /// The cells; lets go of the owner and neighbour lists once the cells' faces are known.
-    CellArrays build() {
-        const std::size_t n_faces = m_.faces.size();
-        const std::size_t n_cells = m_.n_cells;
-        // Cell -> its faces, each as 2f (owner side, as listed) or 2f+1 (neighbour side, reversed).
-        start_.assign(n_cells + 1, 0);
-        for (std::size_t f = 0; f < n_faces; ++f) ++start_[m_.owner[f] + 1];
-        for (std::size_t f = 0; f < m_.neighbour.size(); ++f) ++start_[m_.neighbour[f] + 1];
-        for (std::size_t c = 0; c < n_cells; ++c) start_[c + 1] += start_[c];
-        sides_.resize(start_.back());
-        for (std::size_t f = 0; f < n_faces; ++f) sides_[start_[m_.owner[f]]++] = static_cast<Index>(2 * f);
-        for (std::size_t f = 0; f < m_.neighbour.size(); ++f)
-            sides_[start_[m_.neighbour[f]]++] = static_cast<Index>(2 * f + 1);
-        // start_[c] now ends cell c: shift back by one cell.
-        for (std::size_t c = n_cells; c > 0; --c) start_[c] = start_[c - 1];
-        start_[0] = 0;
-        std::vector<Index>().swap(m_.owner);  // the sides hold what is left to know
-        std::vector<Index>().swap(m_.neighbour);
-        give_back_freed_memory();
-
-        CellArrays cells;
-        cells.type.reserve(n_cells);
-        cells.vertices.values().reserve(n_cells * 8);
-        for (std::size_t c = 0; c < n_cells; ++c) {
-            const std::span<const Index> cs(sides_.data() + start_[c], start_[c + 1] - start_[c]);
-            if (cs.empty())
-                throw Error::at_line("cell " + std::to_string(c) + " of the nCells " + std::to_string(m_.n_cells) +
-                                         " in the header's note has no faces: no owner or neighbour entry names it",
-                                     m_.owner_file, m_.owner_header_line);
-            const CellType t = classify(static_cast<Index>(c), cs);
-            cells.type.push_back(t);
-            cells.vertices.push_back(row_);
-            if (t == CellType::polyhedron) {
-                for (Index side : cs) {
-                    oriented(side, face_);
-                    cells.polyhedron_faces.push_back(face_);
-                }
-                cells.polyhedron_face_count.push_back(static_cast<Index>(cs.size()));
-            }
-        }
-        std::vector<Index>().swap(start_);
-        std::vector<Index>().swap(sides_);
-        return cells;
-    }
+    CellShaper(const PolyMesh& m, const std::string& poly_dir) : m_(m), dir_(poly_dir) {}
+    const std::vector<Index>& row() const { return row_; }
 
 private:
     static std::uint64_t key(Index a, Index b) { return std::uint64_t(a) << 32 | b; }
     static Index from(std::uint64_t e) { return static_cast<Index>(e >> 32); }
     static Index to(std::uint64_t e) { return static_cast<Index>(e); }
 
+public:
     /// The face of side s, outward from the cell.
     void oriented(Index s, std::vector<Index>& out) const {
         const auto fv = m_.faces[s >> 1];
         out.assign(fv.begin(), fv.end());
         if (s & 1) std::reverse(out.begin() + 1, out.end());
     }
+private:
     /// The cell's local number of vertex v (of at most 8), added when new; -1 past 8.
     int local(Index v) {
         for (int i = 0; i < n_local_; ++i)
@@ -739,6 +699,7 @@ private:
         return local_[std::size_t(std::countr_zero(row))];
     }
 
+public:
     /// Fills row_ with the cell's vertices (VTK order, or the polyhedron's distinct vertices).
     CellType classify(Index c, std::span<const Index> cs) {
         // Cells of at most 8 vertices (every fixed shape): the directed edges as bits of an
@@ -807,6 +768,7 @@ private:
         }
         return polyhedron(cs);
     }
+private:
     /// A polyhedron: row_ gets its distinct vertices in the order its outward faces meet them.
     CellType polyhedron(std::span<const Index> cs) {
         row_.clear();
@@ -865,15 +827,167 @@ private:
         throw Error::at_line(what, m_.faces_file, where);
     }
 
-    PolyMesh& m_;
-    std::string dir_;
-    std::vector<Index> start_, sides_;
+    const PolyMesh& m_;
+    const std::string& dir_;
     std::vector<std::uint64_t> edges_;
     std::array<Index, 8> local_{};
     int n_local_ = 0;
     std::uint64_t edges_small_ = 0;
     std::vector<Index> face_;
     std::vector<Index> row_;
+};
+
+/// The row length a cell's faces promise: 4, 5, 6 or 8 for the face counts and sizes of a
+/// tetrahedron, pyramid, wedge or hexahedron (a closed cell of those faces has that many
+/// vertices), else its distinct vertices (a polyhedron). Only a degenerate cell breaks it.
+Index promised_row_length(const PolyMesh& m, std::span<const Index> cs, std::vector<Index>& seen) {
+    int tris = 0, quads = 0;
+    for (Index side : cs) {
+        const std::size_t k = m.faces[side >> 1].size();
+        tris += k == 3, quads += k == 4;
+    }
+    const std::size_t nf = cs.size();
+    if (nf == 4 && tris == 4) return 4;
+    if (nf == 5 && tris == 4 && quads == 1) return 5;
+    if (nf == 5 && tris == 2 && quads == 3) return 6;
+    if (nf == 6 && quads == 6) return 8;
+    seen.clear();
+    for (Index side : cs)
+        for (Index v : m.faces[side >> 1])
+            if (std::find(seen.begin(), seen.end(), v) == seen.end()) seen.push_back(v);
+    return static_cast<Index>(seen.size());
+}
+
+/// Cells from the faces, in chunks on every core: each cell's row is written where the row
+/// lengths its faces promise put it, so the chunks need no joining (nor the memory of a
+/// second copy). A cell that breaks its promise makes a second pass with the lengths found.
+/// The first error in cell order is thrown, as a serial build would.
+class CellBuilder {
+public:
+    CellBuilder(PolyMesh& m, const std::string& poly_dir) : m_(m), dir_(poly_dir) {}
+
+    /// The cells; lets go of the owner and neighbour lists once the cells' faces are known.
+    CellArrays build() {
+        const std::size_t n_faces = m_.faces.size();
+        const std::size_t n_cells = m_.n_cells;
+        // Cell -> its faces, each as 2f (owner side, as listed) or 2f+1 (neighbour side, reversed).
+        start_.assign(n_cells + 1, 0);
+        for (std::size_t f = 0; f < n_faces; ++f) ++start_[m_.owner[f] + 1];
+        for (std::size_t f = 0; f < m_.neighbour.size(); ++f) ++start_[m_.neighbour[f] + 1];
+        for (std::size_t c = 0; c < n_cells; ++c) start_[c + 1] += start_[c];
+        sides_.resize(start_.back());
+        for (std::size_t f = 0; f < n_faces; ++f) sides_[start_[m_.owner[f]]++] = static_cast<Index>(2 * f);
+        for (std::size_t f = 0; f < m_.neighbour.size(); ++f)
+            sides_[start_[m_.neighbour[f]]++] = static_cast<Index>(2 * f + 1);
+        // start_[c] now ends cell c: shift back by one cell.
+        for (std::size_t c = n_cells; c > 0; --c) start_[c] = start_[c - 1];
+        start_[0] = 0;
+        std::vector<Index>().swap(m_.owner);  // the sides hold what is left to know
+        std::vector<Index>().swap(m_.neighbour);
+        give_back_freed_memory();
+
+        std::vector<Index> length(n_cells);
+        for_chunks([&](std::size_t begin, std::size_t end) {
+            std::vector<Index> seen;
+            for (std::size_t c = begin; c < end; ++c) length[c] = promised_row_length(m_, sides_of(c), seen);
+        });
+        CellArrays cells;
+        while (!shape(length, cells)) {}  // a second pass only after a broken promise
+        std::vector<Index>().swap(start_);
+        std::vector<Index>().swap(sides_);
+        return cells;
+    }
+
+private:
+    static constexpr std::size_t chunk = 1 << 15;
+
+    std::span<const Index> sides_of(std::size_t c) const {
+        return {sides_.data() + start_[c], start_[c + 1] - start_[c]};
+    }
+
+    template <class Fn>
+    void for_chunks(Fn&& fn) const {
+        const std::size_t n = m_.n_cells, n_chunks = (n + chunk - 1) / chunk;
+        tbb::parallel_for(std::size_t(0), n_chunks, [&](std::size_t k) { fn(k * chunk, std::min(n, (k + 1) * chunk)); });
+    }
+
+    /// What one chunk found: its polyhedra's faces, and its first error.
+    struct Chunk {
+        std::vector<Index> face_values, face_sizes, face_count;
+        std::exception_ptr error;
+        bool broken = false;  // a row longer or shorter than promised
+    };
+
+    /// Shapes every cell into `cells` by the row lengths; false (with `length` corrected)
+    /// when a cell's row is not the length promised.
+    bool shape(std::vector<Index>& length, CellArrays& cells) {
+        const std::size_t n_cells = m_.n_cells;
+        std::vector<Index> offsets(n_cells + 1, 0);
+        bool uniform = true;
+        for (std::size_t c = 0; c < n_cells; ++c) {
+            if (std::uint64_t(offsets[c]) + length[c] >= invalid_index)
+                throw Error::at_line("the cells list more than 2^32 vertices", m_.owner_file, m_.owner_header_line);
+            offsets[c + 1] = offsets[c] + length[c];
+            uniform = uniform && length[c] == length[0];
+        }
+        std::vector<Index> values(offsets.back());
+        cells.type.assign(n_cells, CellType::polyhedron);
+        std::vector<Chunk> chunks((n_cells + chunk - 1) / chunk);
+        for_chunks([&](std::size_t begin, std::size_t end) {
+            Chunk& out = chunks[begin / chunk];
+            CellShaper shaper(m_, dir_);
+            std::vector<Index> face;
+            try {
+                for (std::size_t c = begin; c < end; ++c) {
+                    const std::span<const Index> cs = sides_of(c);
+                    if (cs.empty())
+                        throw Error::at_line("cell " + std::to_string(c) + " of the nCells " + std::to_string(m_.n_cells) +
+                                                 " in the header's note has no faces: no owner or neighbour entry names it",
+                                             m_.owner_file, m_.owner_header_line);
+                    const CellType t = shaper.classify(static_cast<Index>(c), cs);
+                    const std::vector<Index>& row = shaper.row();
+                    if (row.size() != length[c]) {
+                        length[c] = static_cast<Index>(row.size());
+                        out.broken = true;
+                        continue;
+                    }
+                    cells.type[c] = t;
+                    std::copy(row.begin(), row.end(), values.begin() + std::ptrdiff_t(offsets[c]));
+                    if (t == CellType::polyhedron) {
+                        for (Index side : cs) {
+                            shaper.oriented(side, face);
+                            out.face_values.insert(out.face_values.end(), face.begin(), face.end());
+                            out.face_sizes.push_back(static_cast<Index>(face.size()));
+                        }
+                        out.face_count.push_back(static_cast<Index>(cs.size()));
+                    }
+                }
+            } catch (...) {
+                out.error = std::current_exception();
+            }
+        });
+        for (const Chunk& k : chunks) {
+            if (k.error) std::rethrow_exception(k.error);  // the first cell in error
+            if (k.broken) return false;  // before any later error: the second pass meets it in order
+        }
+        cells.vertices = uniform && n_cells ? RaggedArray::uniform(length[0], std::move(values))
+                                            : RaggedArray::from_offsets(std::move(offsets), std::move(values));
+        cells.polyhedron_faces = RaggedArray();
+        cells.polyhedron_face_count.clear();
+        for (const Chunk& k : chunks) {
+            std::size_t at = 0;
+            for (Index size : k.face_sizes) {
+                cells.polyhedron_faces.push_back(std::span<const Index>(k.face_values.data() + at, size));
+                at += size;
+            }
+            cells.polyhedron_face_count.insert(cells.polyhedron_face_count.end(), k.face_count.begin(), k.face_count.end());
+        }
+        return true;
+    }
+
+    PolyMesh& m_;
+    std::string dir_;
+    std::vector<Index> start_, sides_;
 };
 
 /// Reads one field file's internalField, or returns std::monostate for a class not read.
