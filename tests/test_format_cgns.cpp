@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <numeric>
 
 #include <cgnslib.h>
 #include <nlohmann/json.hpp>
@@ -172,6 +173,51 @@ TEST(FormatCgns, MixedSectionWithBoundaryFacesAndCellCentredFields) {
     EXPECT_EQ(g.cell_properties.get<double>("pressure"), (std::vector<double>{0.25, -7.5}));
     EXPECT_EQ(g.vertex_properties.get<double>("Temperature"), (std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9}));
     EXPECT_EQ(g.attributes.at("cgns:skipped_boundary_elements"), 1.0);
+}
+
+TEST(FormatCgns, EveryVolumeElementTypeReadsByItsCornersWithTheLibrarysNodeCount) {
+    // One element of each volume type, its node count from the library (cg_npe), not from
+    // polyvol: the cell is read by its corners, the first 4, 5, 6 or 8 nodes.
+    const std::vector<std::pair<CGNS_ENUMT(ElementType_t), CellType>> types = {
+        {CGNS_ENUMV(TETRA_4), CellType::tetrahedron},  {CGNS_ENUMV(TETRA_10), CellType::tetrahedron},
+        {CGNS_ENUMV(TETRA_16), CellType::tetrahedron}, {CGNS_ENUMV(TETRA_20), CellType::tetrahedron},
+        {CGNS_ENUMV(PYRA_5), CellType::pyramid},       {CGNS_ENUMV(PYRA_13), CellType::pyramid},
+        {CGNS_ENUMV(PYRA_14), CellType::pyramid},      {CGNS_ENUMV(PYRA_21), CellType::pyramid},
+        {CGNS_ENUMV(PYRA_29), CellType::pyramid},      {CGNS_ENUMV(PYRA_30), CellType::pyramid},
+        {CGNS_ENUMV(PENTA_6), CellType::wedge},        {CGNS_ENUMV(PENTA_15), CellType::wedge},
+        {CGNS_ENUMV(PENTA_18), CellType::wedge},       {CGNS_ENUMV(PENTA_24), CellType::wedge},
+        {CGNS_ENUMV(PENTA_38), CellType::wedge},       {CGNS_ENUMV(PENTA_40), CellType::wedge},
+        {CGNS_ENUMV(HEXA_8), CellType::hexahedron},    {CGNS_ENUMV(HEXA_20), CellType::hexahedron},
+        {CGNS_ENUMV(HEXA_27), CellType::hexahedron},   {CGNS_ENUMV(HEXA_32), CellType::hexahedron},
+        {CGNS_ENUMV(HEXA_56), CellType::hexahedron},   {CGNS_ENUMV(HEXA_64), CellType::hexahedron}};
+    for (const auto& [type, cell_type] : types) {
+        int npe = 0;
+        ASSERT_EQ(cg_npe(type, &npe), CG_OK);
+        const std::string name = cg_ElementTypeName(type);
+        const std::string path = test::temp_path("one_" + name + ".cgns");
+        {
+            const auto n = static_cast<std::size_t>(npe);
+            std::vector<double> x(n), y(n), z(n);
+            for (int i = 0; i < npe; ++i) x[std::size_t(i)] = i, y[std::size_t(i)] = i * i, z[std::size_t(i)] = 1.0 / (1 + i);
+            RawCgns f(path, npe, 1, x, y, z);
+            std::vector<cgsize_t> conn(static_cast<std::size_t>(npe));
+            for (int i = 0; i < npe; ++i) conn[std::size_t(i)] = i + 1;
+            int S = 0;
+            ASSERT_EQ(cg_section_write(f.fn, f.B, f.Z, "Cells", type, 1, 1, 0, conn.data(), &S), CG_OK) << name;
+        }
+        const Scene sc = load(path);
+        ASSERT_EQ(sc.size(), 1u) << name;
+        const Grid& g = sc.grids()[0];
+        ASSERT_EQ(g.topology.n_cells(), 1) << name;
+        EXPECT_EQ(g.topology.cell_type(CellHandle(0)), cell_type) << name;
+        std::vector<Index> corners;
+        for (const Index v : g.topology.cell_vertices(CellHandle(0))) corners.push_back(v);
+        std::sort(corners.begin(), corners.end());
+        std::vector<Index> first(corners.size());
+        std::iota(first.begin(), first.end(), Index(0));
+        EXPECT_EQ(corners, first) << name;
+        EXPECT_EQ(corners.size(), std::size_t(descriptor(cell_type).n_vertices)) << name;
+    }
 }
 
 TEST(FormatCgns, NgonNfacePolyhedraFromTheLibrary) {

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "polyvol/convert/medit.hpp"
+#include "polyvol/convert/scene_io.hpp"
 #include "test_format_util.hpp"
 
 namespace {
@@ -210,6 +212,20 @@ TEST(Medit, RoundTripAsciiAndBinaryKeepNamesAndValues) {
     EXPECT_EQ(b.vertex_properties.get<double>("temperature"), g.vertex_properties.get<double>("temperature"));
     EXPECT_EQ(b.vertex_properties.get<glm::dvec3>("velocity"), g.vertex_properties.get<glm::dvec3>("velocity"));
     EXPECT_EQ(b.cell_properties.get<double>("pressure"), g.cell_properties.get<double>("pressure"));
+}
+
+TEST(Medit, ASpecNamesItsSolutionFile) {
+    // "mesh.mesh+other.sol": the solution named, not the one beside the mesh by its name.
+    const Grid g = test::every_cell_type_grid();
+    const std::string mesh = test::temp_path("spec.mesh"), other = test::temp_path("spec_other.sol");
+    write_medit(g, mesh, WriteOptions{});
+    std::filesystem::rename(test::temp_path("spec.sol"), other);
+    const Scene named = load_scene(std::vector<std::string>{mesh + "+" + other});
+    ASSERT_EQ(named.size(), 1u);
+    EXPECT_EQ(named.grids()[0].vertex_properties.get<double>("temperature"), g.vertex_properties.get<double>("temperature"));
+    EXPECT_EQ(named.grids()[0].cell_properties.get<double>("pressure"), g.cell_properties.get<double>("pressure"));
+    const Scene alone = load_scene(std::vector<std::string>{mesh});  // no spec.sol beside it now
+    EXPECT_FALSE(alone.grids()[0].vertex_properties.contains("temperature"));
 }
 
 }  // namespace

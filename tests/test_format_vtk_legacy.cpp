@@ -319,6 +319,22 @@ TEST(VtkLegacy, BinaryOneCellTypeAndItsErrors) {
     expect_error_at([&] { read_vtk_legacy(p3); }, p3, Error::Where::byte, type_at, "cell 1 has VTK cell type 11");
 }
 
+TEST(VtkLegacy, BinaryCellsOfNoPointsNameTheFirst) {
+    // Every cell lists 0 points: one length throughout, but no cell; the error names cell 0
+    // at its type, which wants 4.
+    test::Bytes b;
+    b.endian = Endian::big;
+    b.text("# vtk DataFile Version 3.0\nzero\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n");
+    b.put_all<float>({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1});
+    b.text("\nCELLS 2 2\n");
+    b.put_all<std::int32_t>({0, 0});
+    b.text("\nCELL_TYPES 2\n");
+    const std::size_t type_at = b.b.size();
+    b.put_all<std::int32_t>({10, 10}).text("\n");
+    const std::string p = write_file("zero_points.vtk", b.b);
+    expect_error_at([&] { read_vtk_legacy(p); }, p, Error::Where::byte, type_at, "cell 0 of VTK type 10 has 0 points, not 4");
+}
+
 TEST(VtkLegacy, Errors) {
     const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n"
                              "0 0 0 1 0 0 0 1 0 0 0 1\n";

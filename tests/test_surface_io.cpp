@@ -3,6 +3,8 @@
 // OFF, OBJ, STL, PLY), a grid's boundary surface, and point sets (CSV, TetGen .node).
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -338,6 +340,38 @@ TEST(GridPoints, DoubleAndVectorFields) {
 }
 
 // ---- cut files: errors at their line or byte (issue 19) ----
+
+TEST_F(Files, BigEndianPlyReadsAndACutOneNamesTheFace) {
+    // A tetrahedron in binary_big_endian PLY, face lists with a uchar count (the count's
+    // bytes are read most significant first): the whole file reads; cut inside its last face's count, the
+    // error names that face and the byte it starts at.
+    const std::string header = "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                               "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
+    std::string body;
+    const auto put = [&body](auto v) {
+        unsigned char b[sizeof v];
+        std::memcpy(b, &v, sizeof v);
+        for (std::size_t i = sizeof v; i-- > 0;) body.push_back(static_cast<char>(b[i]));  // big-endian on this machine
+    };
+    for (const float p : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f}) put(p);
+    for (const auto& t : {std::array<int, 3>{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}) {
+        put(std::uint8_t{3});
+        for (int v : t) put(std::int32_t{v});
+    }
+    const Surface s = read_surface(write("be.ply", header + body));
+    EXPECT_EQ(s.positions.size(), 4u);
+    EXPECT_EQ(s.triangles.size(), 4u);
+    EXPECT_EQ(s.positions[3], glm::dvec3(0, 0, 1));
+    const std::string cut = write("be_cut.ply", header + body.substr(0, body.size() - 12));  // face 3's count, no index
+    try {
+        read_surface(cut);
+        FAIL() << "a cut file read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.where(), Error::Where::byte);
+        EXPECT_EQ(e.position(), header.size() + 48u + 3u * 13u) << e.what();
+        EXPECT_NE(e.message().find("file ends inside face 3 of 4"), std::string::npos) << e.what();
+    }
+}
 
 TEST_F(Files, CutSurfaceFilesAreErrorsWhereTheyEnd) {
     const Surface cube = read_surface(write("cube.off", cube_off));

@@ -274,6 +274,29 @@ TEST(TetgenDelaunay, QualityRefinesInsideTheConvexHull) {
     }
 }
 
+TEST(TetgenDelaunay, EitherBoundAloneRefines) {
+    // A volume bound without a radius-edge bound still refines (and a radius-edge bound
+    // alone: a point near a face makes flat tetrahedra that it must split).
+    auto points = cube_corners();
+    points.push_back({0.5, 0.5, 0.5});
+    TetgenOptions volume = with_helper();
+    volume.max_volume = 0.02;
+    const Grid by_volume = delaunay_tetrahedralize(points, {}, volume);
+    EXPECT_GT(by_volume.n_vertices(), 9u);
+    double high = 0;
+    for (Index c = 0; c < by_volume.topology.n_cells(); ++c) high = std::max(high, tet_volume(by_volume, c));
+    EXPECT_LE(high, 0.02 + 1e-15);
+    EXPECT_NEAR(total_volume(by_volume), 1.0, 1e-12);
+    points.back() = {0.5, 0.5, 0.02};
+    const Grid plain = delaunay_tetrahedralize(points, {}, with_helper());
+    EXPECT_EQ(plain.n_vertices(), 9u);
+    TetgenOptions shape = with_helper();
+    shape.max_radius_edge = 1.5;
+    const Grid by_shape = delaunay_tetrahedralize(points, {}, shape);
+    EXPECT_GT(by_shape.n_vertices(), 9u);
+    EXPECT_NEAR(total_volume(by_shape), 1.0, 1e-12);
+}
+
 TEST(TetgenDelaunay, CoplanarPointsAreAnError) {
     std::vector<glm::dvec3> flat, tilted;
     for (int i = 0; i < 5; ++i)
