@@ -46,6 +46,22 @@ std::string from_sids(const std::string& name) {
         if (s == name) return std::string(p);
     return name;
 }
+/// The SIDS name suffixes of a field's components: a full tensor row by row, a symmetric
+/// one in VTK's order, a vector.
+constexpr std::string_view full_tensor_suffixes[] = {"XX", "XY", "XZ", "YX", "YY", "YZ", "ZX", "ZY", "ZZ"};
+constexpr std::string_view symmetric_tensor_suffixes[] = {"XX", "YY", "ZZ", "XY", "YZ", "XZ"};
+constexpr std::string_view vector_suffixes[] = {"X", "Y", "Z"};
+
+/// The SIDS name suffix of component k of a field of n components (one component: none).
+std::string_view component_suffix(int n, int k) {
+    switch (n) {
+        case 3: return vector_suffixes[k];
+        case 6: return symmetric_tensor_suffixes[k];
+        case 9: return full_tensor_suffixes[k];
+        default: return "";
+    }
+}
+
 std::string to_sids(const std::string& name) {
     for (const auto& [s, p] : sids_names)
         if (p == name) return std::string(s);
@@ -290,12 +306,9 @@ private:
     /// The SIDS components of a field, one name suffix each: AXX .. AZZ (a full tensor, row
     /// by row), AXX AYY AZZ AXY AYZ AXZ (a symmetric one, in VTK's order), AX AY AZ.
     static void group_components(std::vector<detail::FileField>& sol) {
-        static constexpr std::string_view full[] = {"XX", "XY", "XZ", "YX", "YY", "YZ", "ZX", "ZY", "ZZ"};
-        static constexpr std::string_view symmetric[] = {"XX", "YY", "ZZ", "XY", "YZ", "XZ"};
-        static constexpr std::string_view vector[] = {"X", "Y", "Z"};
         for (const std::span<const std::string_view> suffixes :
-             {std::span<const std::string_view>(full), std::span<const std::string_view>(symmetric),
-              std::span<const std::string_view>(vector)})
+             {std::span<const std::string_view>(full_tensor_suffixes), std::span<const std::string_view>(symmetric_tensor_suffixes),
+              std::span<const std::string_view>(vector_suffixes)})
             group(sol, suffixes);
     }
 
@@ -631,19 +644,6 @@ std::vector<MeshData> read_cgns_meshes(const std::string& path) {
 namespace {
 
 /// CGNS names hold at most 32 characters and no '/'.
-/// The SIDS name suffix of component k of a field of n components (see group_components).
-std::string_view component_suffix(int n, int k) {
-    static constexpr std::string_view full[] = {"XX", "XY", "XZ", "YX", "YY", "YZ", "ZX", "ZY", "ZZ"};
-    static constexpr std::string_view symmetric[] = {"XX", "YY", "ZZ", "XY", "YZ", "XZ"};
-    static constexpr std::string_view vector[] = {"X", "Y", "Z"};
-    switch (n) {
-        case 3: return vector[k];
-        case 6: return symmetric[k];
-        case 9: return full[k];
-        default: return "";
-    }
-}
-
 std::string cgns_name(std::string name) {
     std::replace(name.begin(), name.end(), '/', '_');
     if (name.size() > 32) name.resize(32);
