@@ -535,8 +535,11 @@ def targets_of(tests: list[dict], build: Path) -> list[str]:
     return sorted(targets)
 
 
-def ctest_args(tests: list[dict]) -> list[str]:
-    return ["-R", "^(" + "|".join(re.escape(t["name"]) for t in tests) + ")$"]
+def ctest_args(tests: list[dict], per_run: int = 150) -> list[list[str]]:
+    """ctest selections of at most `per_run` tests each: CMake's regular expressions have a
+    size limit, past which -R matches nothing (and ctest, without --no-tests=error, passes)."""
+    return [["--no-tests=error", "-R", "^(" + "|".join(re.escape(t["name"]) for t in tests[i:i + per_run]) + ")$"]
+            for i in range(0, len(tests), per_run)]
 
 
 def failed_names(output: str) -> list[str]:
@@ -701,28 +704,34 @@ def main() -> int:
     targets = targets_of(tests, build)
     if any(t["exe"].endswith("_cli") or "cli" in t["exe"] for t in tests):
         targets.append("cli/polyvol")
-    sel = ctest_args(tests)
     print(f"mutants: {len(tests)} tests from {len(set(t['exe'] for t in tests))} executables "
           f"('{tests_regex}'); baseline run", flush=True)
     t0 = time.monotonic()
-    r = run(["ctest", "-j", args.jobs, "--output-on-failure", *sel], cwd=build, nice=args.nice)
+    baseline_out = ""
+    for sel in ctest_args(tests):
+        r = run(["ctest", "-j", args.jobs, "--output-on-failure", *sel], cwd=build, nice=args.nice)
+        baseline_out += r.stdout
+        if r.returncode:
+            print(r.stdout[-5000:], file=sys.stderr)
+            print("mutants: the selected tests fail unmutated; fix that first", file=sys.stderr)
+            return 1
     baseline = time.monotonic() - t0
-    if r.returncode:
-        print(r.stdout[-5000:], file=sys.stderr)
-        print("mutants: the selected tests fail unmutated; fix that first", file=sys.stderr)
-        return 1
     times = {}
-    for line in r.stdout.splitlines():
+    for line in baseline_out.splitlines():
         m = re.match(r"^\s*\d+/\d+ Test\s+#\d+: (\S+) .*Passed\s+([\d.]+) sec", line)
         if m:
             times[m.group(1)] = float(m.group(2))
+    if len(times) != len(tests):  # every selected test must have run and passed once
+        print(f"mutants: {len(tests) - len(times)} of the {len(tests)} selected tests did not run unmutated",
+              file=sys.stderr)
+        return 1
     slowest = max(times.values(), default=0.0)
     timeout = args.timeout or round(3 * slowest + 10)
     # Two tiers, so a mutant the quick unit tests kill costs seconds: the tests faster than
     # --fast-limit first, then the others (each tier stops at its first failure).
     fast = [t for t in tests if times.get(t["name"], 0.0) < args.fast_limit]
     slow = [t for t in tests if times.get(t["name"], 0.0) >= args.fast_limit]
-    tiers = [ctest_args(x) for x in (fast, slow) if x]
+    tiers = [sel for x in (fast, slow) if x for sel in ctest_args(x)]
     print(f"mutants: {len(fast)} tests under {args.fast_limit:g} s run first "
           f"({sum(times.get(t['name'], 0.0) for t in fast):.1f} s), then {len(slow)} "
           f"({sum(times.get(t['name'], 0.0) for t in slow):.1f} s)", flush=True)
