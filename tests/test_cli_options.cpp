@@ -196,6 +196,7 @@ std::vector<Row> make_rows() {
         differs("convert", "--gmsh-version", "convert {fin} {d}/c.msh --json",
                 "convert {fin} {d}/c.msh --json --gmsh-version 22", "{d}/c.msh"),
         differs("convert", "--vtk-header", convert_vtu, convert_vtu + " --vtk-header 4", "{d}/c.vtu"),
+        differs("convert", "--vtk-header", convert_vtu + " --vtk-header 4", convert_vtu + " --vtk-header 8", "{d}/c.vtu"),
         differs("convert", "--vtk-inline", convert_vtu, convert_vtu + " --vtk-inline", "{d}/c.vtu"),
         differs("convert", "--json", "convert {fin} {d}/c.vtu", convert_vtu),
         // Accepted and ignored before issue 19:

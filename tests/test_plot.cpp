@@ -3,6 +3,8 @@
 // series, the legend, the round-number axes, SVG and PNG drawing the same layout, and a
 // clear failure for a file that is neither.
 #include <png.h>
+
+#include <sstream>
 #include <unistd.h>
 
 #include <array>
@@ -206,6 +208,25 @@ TEST_F(Plot, PngHasTheSvgsLayoutAndTheSeriesColours) {
     ASSERT_TRUE(std::isfinite(cx) && std::isfinite(cy) && std::isfinite(sx) && std::isfinite(sy));
     EXPECT_EQ(d.at(int(cx), int(cy)), (std::array<int, 3>{31, 119, 180}));
     EXPECT_EQ(d.at(int(sx), int(sy)), (std::array<int, 3>{255, 127, 14}));
+    // Series 2 (a triangle) and 3 (a diamond): the first marker's point, under its shape.
+    const auto polygon = [&](std::size_t group) {
+        const std::size_t at = s.find("points=\"", s.find("<polygon", group)) + 8;
+        std::vector<double> v;
+        std::istringstream in(s.substr(at, s.find('"', at) - at));
+        for (std::string xy; in >> xy;) {
+            v.push_back(std::stod(xy.substr(0, xy.find(','))));
+            v.push_back(std::stod(xy.substr(xy.find(',') + 1)));
+        }
+        return v;
+    };
+    const std::size_t g2 = s.find("class=\"series-markers\"", g1 + 1), g3 = s.find("class=\"series-markers\"", g2 + 1);
+    const std::vector<double> tri = polygon(g2), dia = polygon(g3);  // apex first, then clockwise
+    ASSERT_EQ(tri.size(), 6u);
+    ASSERT_EQ(dia.size(), 8u);
+    const double tr = (tri[3] - tri[1]) / 2, dr = dia[2] - dia[0];
+    // (left of the point and below it: the series' line leaves the point to the right)
+    EXPECT_EQ(d.at(int(tri[0] - 0.3 * tr), int(tri[1] + 1.8 * tr)), (std::array<int, 3>{44, 160, 44}));
+    EXPECT_EQ(d.at(int(dia[0]), int(dia[1] + dr)), (std::array<int, 3>{214, 39, 40}));
     // Every series' colour is drawn somewhere (curve, markers or legend).
     const std::array<std::array<int, 3>, 4> colours = {{{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}}};
     for (const auto& c : colours) {
@@ -213,6 +234,25 @@ TEST_F(Plot, PngHasTheSvgsLayoutAndTheSeriesColours) {
         for (int y = 0; y < d.height && !found; ++y)
             for (int x = 0; x < d.width && !found; ++x) found = d.at(x, y) == c;
         EXPECT_TRUE(found) << c[0] << "," << c[1] << "," << c[2];
+    }
+}
+
+TEST_F(Plot, TenSeriesTakeTableausTenColoursInOrder) {
+    // Tableau 10 (matplotlib's tab10), published values, then the colours repeat with the next
+    // shape.
+    LinePlot p{"t", "x", "y", {}};
+    for (int i = 0; i < 11; ++i) p.series.push_back({"s" + std::to_string(i), {{double(i), double(i)}}});
+    const std::string svg = file("ten.svg");
+    write_line_plot(svg, p);
+    const std::string s = read_text(svg);
+    const std::array<const char*, 11> tab10 = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+                                               "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#1f77b4"};
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < tab10.size(); ++i) {
+        at = s.find("class=\"series-markers\"", at + 1);
+        ASSERT_NE(at, std::string::npos) << i;
+        const std::string g = s.substr(at, s.find("</g>", at) - at);
+        EXPECT_NE(g.find(std::string("fill=\"") + tab10[i] + "\""), std::string::npos) << i << ": " << g;
     }
 }
 
