@@ -112,33 +112,35 @@ struct ElementKind {
 ElementKind element_kind(CGNS_ENUMT(ElementType_t) t) {
     using detail::FileCellType;
     ElementKind k;
-    auto cell = [&](CellType type, int n, bool quadratic) {
+    auto cell = [&](CellType type, bool quadratic) {  // the node count is the library's (cg_npe)
+        int npe = 0;
+        cg_npe(t, &npe);
         k.kind = ElementKind::volume;
-        k.cell = FileCellType{type, n, quadratic};
+        k.cell = FileCellType{type, npe, quadratic};
     };
     switch (t) {
-        case CGNS_ENUMV(TETRA_4): cell(CellType::tetrahedron, 4, false); break;
-        case CGNS_ENUMV(TETRA_10): cell(CellType::tetrahedron, 10, true); break;
-        case CGNS_ENUMV(TETRA_16): cell(CellType::tetrahedron, 16, true); break;
-        case CGNS_ENUMV(TETRA_20): cell(CellType::tetrahedron, 20, true); break;
-        case CGNS_ENUMV(PYRA_5): cell(CellType::pyramid, 5, false); break;
-        case CGNS_ENUMV(PYRA_13): cell(CellType::pyramid, 13, true); break;
-        case CGNS_ENUMV(PYRA_14): cell(CellType::pyramid, 14, true); break;
-        case CGNS_ENUMV(PYRA_21): cell(CellType::pyramid, 21, true); break;
-        case CGNS_ENUMV(PYRA_29): cell(CellType::pyramid, 29, true); break;
-        case CGNS_ENUMV(PYRA_30): cell(CellType::pyramid, 30, true); break;
-        case CGNS_ENUMV(PENTA_6): cell(CellType::wedge, 6, false); break;
-        case CGNS_ENUMV(PENTA_15): cell(CellType::wedge, 15, true); break;
-        case CGNS_ENUMV(PENTA_18): cell(CellType::wedge, 18, true); break;
-        case CGNS_ENUMV(PENTA_24): cell(CellType::wedge, 24, true); break;
-        case CGNS_ENUMV(PENTA_38): cell(CellType::wedge, 38, true); break;
-        case CGNS_ENUMV(PENTA_40): cell(CellType::wedge, 40, true); break;
-        case CGNS_ENUMV(HEXA_8): cell(CellType::hexahedron, 8, false); break;
-        case CGNS_ENUMV(HEXA_20): cell(CellType::hexahedron, 20, true); break;
-        case CGNS_ENUMV(HEXA_27): cell(CellType::hexahedron, 27, true); break;
-        case CGNS_ENUMV(HEXA_32): cell(CellType::hexahedron, 32, true); break;
-        case CGNS_ENUMV(HEXA_56): cell(CellType::hexahedron, 56, true); break;
-        case CGNS_ENUMV(HEXA_64): cell(CellType::hexahedron, 64, true); break;
+        case CGNS_ENUMV(TETRA_4): cell(CellType::tetrahedron, false); break;
+        case CGNS_ENUMV(TETRA_10): cell(CellType::tetrahedron, true); break;
+        case CGNS_ENUMV(TETRA_16): cell(CellType::tetrahedron, true); break;
+        case CGNS_ENUMV(TETRA_20): cell(CellType::tetrahedron, true); break;
+        case CGNS_ENUMV(PYRA_5): cell(CellType::pyramid, false); break;
+        case CGNS_ENUMV(PYRA_13): cell(CellType::pyramid, true); break;
+        case CGNS_ENUMV(PYRA_14): cell(CellType::pyramid, true); break;
+        case CGNS_ENUMV(PYRA_21): cell(CellType::pyramid, true); break;
+        case CGNS_ENUMV(PYRA_29): cell(CellType::pyramid, true); break;
+        case CGNS_ENUMV(PYRA_30): cell(CellType::pyramid, true); break;
+        case CGNS_ENUMV(PENTA_6): cell(CellType::wedge, false); break;
+        case CGNS_ENUMV(PENTA_15): cell(CellType::wedge, true); break;
+        case CGNS_ENUMV(PENTA_18): cell(CellType::wedge, true); break;
+        case CGNS_ENUMV(PENTA_24): cell(CellType::wedge, true); break;
+        case CGNS_ENUMV(PENTA_38): cell(CellType::wedge, true); break;
+        case CGNS_ENUMV(PENTA_40): cell(CellType::wedge, true); break;
+        case CGNS_ENUMV(HEXA_8): cell(CellType::hexahedron, false); break;
+        case CGNS_ENUMV(HEXA_20): cell(CellType::hexahedron, true); break;
+        case CGNS_ENUMV(HEXA_27): cell(CellType::hexahedron, true); break;
+        case CGNS_ENUMV(HEXA_32): cell(CellType::hexahedron, true); break;
+        case CGNS_ENUMV(HEXA_56): cell(CellType::hexahedron, true); break;
+        case CGNS_ENUMV(HEXA_64): cell(CellType::hexahedron, true); break;
         case CGNS_ENUMV(NODE):
         case CGNS_ENUMV(BAR_2):
         case CGNS_ENUMV(BAR_3):
