@@ -36,7 +36,7 @@ std::uint64_t parse_memory_size(const std::string& text) {
         throw bad();
     }
     const double bytes = number * scale;
-    if (bytes < 1 || bytes >= 1.8e19) throw bad();
+    if (bytes < 1 || bytes >= 18446744073709551616.0) throw bad();  // 2^64: a size must fit 64 bits
     return static_cast<std::uint64_t>(bytes);
 }
 

@@ -141,7 +141,7 @@ polyvol_add_test(test_plot3d_fields_cli test_plot3d_fields_cli.cpp LIBS ${conver
 polyvol_add_test(test_format_convert_cli test_format_convert_cli.cpp LIBS ${convert} CLI)
 polyvol_add_test(test_format_openfoam_cli test_format_openfoam_cli.cpp LIBS ${convert} CLI)
 target_compile_definitions(test_format_openfoam_cli PRIVATE POLYVOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-polyvol_add_test(test_decimate_cli test_decimate_cli.cpp LIBS ${decimate} CLI)
+polyvol_add_test(test_decimate_cli test_decimate_cli.cpp LIBS ${decimate} PNG::PNG CLI)
 polyvol_add_test(test_render_cli test_render_cli.cpp CLI)
 # Every command's --json on the blunt fin against committed copies (tests/golden/).
 polyvol_add_test(test_cli_json_golden test_cli_json_golden.cpp CLI)

@@ -138,6 +138,7 @@ const Case cases[] = {
     {"InfoBadRealBytes", "info --real-bytes 5 " + tiny, "--real-bytes", ""},
     {"InfoMaxMemoryOnBluntFin", "info --max-memory 1M " + fin, "memory limit of 1.0 MB", ""},
     {"InfoMaxMemoryBeforeCommand", "--max-memory 1M info " + fin, "bluntfinxyz.bin", ""},
+    {"InfoMaxMemoryPastSixtyFourBits", "info --max-memory 18446745T " + tiny, "--max-memory '18446745T'", ""},
     {"InfoBadMaxMemory", "info --max-memory lots " + tiny, "--max-memory", ""},
     // convert
     {"ConvertTruncatedInput", "convert {d}/trunc_tiny.vtu {d}/out.vtk", "{d}/trunc_tiny.vtu: ", "{d}/out.vtk"},
@@ -277,3 +278,10 @@ std::string case_name(const ::testing::TestParamInfo<Case>& param) { return para
 INSTANTIATE_TEST_SUITE_P(Table, CliError, ::testing::ValuesIn(cases), case_name);
 
 }  // namespace
+
+TEST(CliMemoryOption, AnySizeUnderTwoToTheSixtyFourIsALimit) {
+    // 18,446,744 T is just under 2^64 bytes: a limit (that nothing reaches); one T more is not
+    // a size (the table above).
+    const auto r = run_cli("info --max-memory 18446744T " + expand(tiny));
+    EXPECT_EQ(r.code, 0) << r.err;
+}

@@ -8,6 +8,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <map>
+#include <png.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
@@ -115,6 +117,20 @@ TEST(DecimateCli, WritesTheKeptFacesAndThePlots) {
     char magic[8] = {};
     p.read(magic, 8);
     EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+    // Decoded: the histogram's grey bars, the smoothed curve's blue and the 8 boundaries' red
+    // are all drawn, in the colours the SVG names (#bbbbbb, #1f4fd0, #d02020).
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    ASSERT_TRUE(png_image_begin_read_from_file(&image, png.string().c_str())) << image.message;
+    image.format = PNG_FORMAT_RGB;
+    std::vector<std::uint8_t> rgb(PNG_IMAGE_SIZE(image));
+    ASSERT_TRUE(png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) << image.message;
+    std::map<std::array<int, 3>, std::size_t> pixels;
+    for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) ++pixels[{rgb[i], rgb[i + 1], rgb[i + 2]}];
+    const auto count = [&pixels](int r, int g, int b) { return pixels[std::array<int, 3>{r, g, b}]; };
+    EXPECT_GT(count(187, 187, 187), 1000u);
+    EXPECT_GT(count(31, 79, 208), 100u);
+    EXPECT_GT(count(208, 32, 32), 100u);
     for (const auto& f : {vtk, svg, png}) std::filesystem::remove(f);
 }
 
