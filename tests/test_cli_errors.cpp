@@ -138,6 +138,8 @@ const Case cases[] = {
     {"InfoBadRealBytes", "info --real-bytes 5 " + tiny, "--real-bytes", ""},
     {"InfoMaxMemoryOnBluntFin", "info --max-memory 1M " + fin, "memory limit of 1.0 MB", ""},
     {"InfoMaxMemoryBeforeCommand", "--max-memory 1M info " + fin, "bluntfinxyz.bin", ""},
+    {"InfoMaxMemoryInKiB", "info --max-memory 1000KiB " + fin, "memory limit of 1.0 MB", ""},
+    {"InfoMaxMemoryInMiB", "info --max-memory 2MiB " + fin, "memory limit of 2.1 MB", ""},
     {"InfoMaxMemoryPastSixtyFourBits", "info --max-memory 18446745T " + tiny, "--max-memory '18446745T'", ""},
     {"InfoBadMaxMemory", "info --max-memory lots " + tiny, "--max-memory", ""},
     // convert

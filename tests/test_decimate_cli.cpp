@@ -106,6 +106,20 @@ TEST(DecimateCli, WritesTheKeptFacesAndThePlots) {
     const std::string text((std::istreambuf_iterator<char>(s)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("<svg"), std::string::npos);
     EXPECT_NE(text.find("8 boundaries"), std::string::npos);
+    // A bar for each of the 256 bins that holds a value (every one, for the blunt fin's
+    // density), 8 boundary lines, and every text inside the 800 x 400 canvas.
+    const auto occurrences = [&text](const std::string& what) {
+        std::size_t n = 0;
+        for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+        return n;
+    };
+    EXPECT_EQ(occurrences("fill=\"#bbbbbb\""), 256u);
+    EXPECT_EQ(occurrences("stroke=\"#d02020\""), 8u);
+    for (std::size_t at = text.find("<text"); at != std::string::npos; at = text.find("<text", at + 1)) {
+        const double y = std::stod(text.substr(text.find(" y=\"", at) + 4));
+        EXPECT_GT(y, 0.0) << text.substr(at, 80);
+        EXPECT_LE(y, 400.0) << text.substr(at, 80);
+    }
     ASSERT_EQ(run("decimate " + fin + " --strategy tf --tf " + data + "/bluntfin_density_tf.json --plot " +
                   svg.string()).code, 0);
     std::ifstream s2(svg);
