@@ -305,3 +305,14 @@ TEST(PlotCanvas, TextWidthAndMarkers) {
         for (int x = 20; x < 40; ++x) inked += at(x, y)[0] == 0;
     EXPECT_GT(inked, 20);
 }
+
+TEST(PlotCanvas, ALineIsItsWidthAboutItsCentre) {
+    // A horizontal line at y = 10.9 from x = 4 to 14, 4 pixels thick: the square brush spans
+    // y in [8.9, 12.9) and x in [2, 16), so rows 8 to 12 and columns 2 to 15 are inked (the
+    // pixels the span meets), none beyond.
+    Canvas c(20, 20);
+    c.line(4, 10.9, 14, 10.9, 4, {9, 8, 7});
+    const auto inked = [&](int x, int y) { return c.data()[(std::size_t(y) * 20 + x) * 3] == 9; };
+    for (int y = 0; y < 20; ++y) EXPECT_EQ(inked(10, y), y >= 8 && y <= 12) << y;
+    for (int x = 0; x < 20; ++x) EXPECT_EQ(inked(x, 10), x >= 2 && x <= 15) << x;
+}
