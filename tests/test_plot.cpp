@@ -237,6 +237,19 @@ TEST_F(Plot, PngHasTheSvgsLayoutAndTheSeriesColours) {
     }
 }
 
+TEST_F(Plot, TheLegendHoldsItsRowsWithEqualMarginsAboveAndBelow) {
+    // Four series: rows of 24 pixels and 8 above and below them, so the box is 112 high and
+    // the first entry's marker sits 20 below its top, the last 20 above its bottom.
+    const std::string svg = file("legend.svg");
+    write_line_plot(svg, bench_like());
+    const std::string s = read_text(svg);
+    const std::size_t box = s.rfind("<rect", s.find("class=\"legend\""));
+    const double top = attribute(s, box, "y"), height = attribute(s, box, "height");
+    EXPECT_EQ(height, 112.0);
+    const std::size_t first = s.find("class=\"legend-marker\"");
+    EXPECT_EQ(attribute(s, first, "cy") - top, 20.0);  // series 0: a circle
+}
+
 TEST_F(Plot, TenSeriesTakeTableausTenColoursInOrder) {
     // Tableau 10 (matplotlib's tab10), published values, then the colours repeat with the next
     // shape.
