@@ -8,6 +8,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <cstdio>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -203,6 +205,36 @@ TEST(BenchCli, SweepWritesCsvMarkdownAndPlot) {
     const std::string csv = slurp(dir / "s.csv");
     EXPECT_EQ(count_lines(csv), 8u);  // header + 7 rows
     EXPECT_EQ(csv.rfind("strategy,parameter,boundaries,decimation,faces,faces_kept,", 0), 0u);
+    // Every row's numbers are the JSON's, printed to the CSV's decimals.
+    {
+        std::istringstream lines(csv);
+        std::string line;
+        std::getline(lines, line);
+        const auto cells = [](const std::string& l) {
+            std::vector<std::string> c;
+            std::stringstream in(l);
+            for (std::string cell; std::getline(in, cell, ',');) c.push_back(cell);
+            return c;
+        };
+        const std::vector<std::string> header = cells(line);
+        const auto column = [&](const std::string& name) {
+            return std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
+        };
+        const auto fixed = [](double v, int digits) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+            return std::string(buf);
+        };
+        for (std::size_t i = 0; std::getline(lines, line); ++i) {
+            const std::vector<std::string> row = cells(line);
+            ASSERT_EQ(row.size(), header.size()) << line;
+            const auto& r = j["rows"][i];
+            EXPECT_EQ(row[column("strategy")], r["strategy"].get<std::string>()) << i;
+            EXPECT_EQ(row[column("decimation")], fixed(r["decimation"].get<double>(), 6)) << i;
+            EXPECT_EQ(row[column("faces_kept")], std::to_string(r["faces_kept"].get<long>())) << i;
+            EXPECT_EQ(row[column("error")], fixed(r["error"].get<double>(), 6)) << i;
+        }
+    }
     const std::string md = slurp(dir / "s.md");
     EXPECT_EQ(count_lines(md), 9u);  // header, rule, 7 rows
     const std::string svg = slurp(dir / "s.svg");
