@@ -120,6 +120,8 @@ TEST_F(Plot, SvgHasALinePerCurveAMarkerPerPointAndALegend) {
     ASSERT_EQ(s.rfind("<svg", 0), 0u);
     EXPECT_NE(s.find("</svg>"), std::string::npos);
     EXPECT_EQ(count(s, "<polyline"), 3u);  // not the markers-only reference
+    EXPECT_EQ(count(s, "<g "), count(s, "</g>"));  // every group closed, none closed twice
+    EXPECT_NE(s.find("<g stroke=\"#e5e5e5\""), std::string::npos);  // the grid lines, in grid grey
     EXPECT_EQ(count(s, "class=\"marker\""), 4u + 3 + 2 + 1);
     EXPECT_EQ(count(s, "class=\"legend-marker\""), 4u);
     // Each series' markers in its own group, in order, each with its own colour and shape.
