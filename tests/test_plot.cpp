@@ -214,8 +214,8 @@ TEST_F(Plot, PngHasTheSvgsLayoutAndTheSeriesColours) {
     const auto polygon = [&](std::size_t group) {
         const std::size_t at = s.find("points=\"", s.find("<polygon", group)) + 8;
         std::vector<double> v;
-        std::istringstream in(s.substr(at, s.find('"', at) - at));
-        for (std::string xy; in >> xy;) {
+        std::istringstream points(s.substr(at, s.find('"', at) - at));
+        for (std::string xy; points >> xy;) {
             v.push_back(std::stod(xy.substr(0, xy.find(','))));
             v.push_back(std::stod(xy.substr(xy.find(',') + 1)));
         }
