@@ -229,6 +229,15 @@ TEST(ConvertCli, ASurfaceAVolumeFormatCannotHoldIsNamed) {
     EXPECT_EQ(jp["surfaces_not_written"][0]["triangles"], 13438);
     EXPECT_NE(p3.err.find("surface 'cli_fin_boundary' (6721 points, 13438 triangles) is not written: a plot3d file holds "
                           "volume grids"), std::string::npos) << p3.err;
+    // A surface file written as the grids' boundary holds no other surface: named the same way.
+    const auto ply = run_cli("convert " + fin + " " + stl + " " + test::temp_path("cli_fin_and_surface.ply") + " --json");
+    ASSERT_EQ(ply.code, 0) << ply.err;
+    const auto jply = nlohmann::json::parse(ply.out);
+    ASSERT_EQ(jply["surfaces_not_written"].size(), 1u);
+    EXPECT_EQ(jply["surfaces_not_written"][0]["name"], "cli_fin_boundary");
+    EXPECT_EQ(jply["surface_written"]["triangles"], 13438);
+    EXPECT_NE(ply.err.find("surface 'cli_fin_boundary' (6721 points, 13438 triangles) is not written: the file holds the "
+                           "grids' boundary"), std::string::npos) << ply.err;
     // .vtu too, from load_meshes' path.
     const auto vtu = run_cli("convert " + fin + " " + stl + " " + test::temp_path("cli_fin_and_surface.vtu") + " --json");
     ASSERT_EQ(vtu.code, 0) << vtu.err;

@@ -101,24 +101,29 @@ TEST(ScalarField, OneRuleForScalarsVectorsAndComponents) {
     set.add_tuples("stress", TupleArray{6, {0, 1, 2, 3, 4, 5, 10, 11, 12, 13, 14, 15}});
     using From = ScalarField::From;
     const auto f = [&](std::string_view name) { return scalar_field(set, name); };
+    const auto values = [&](std::string_view name) {
+        const std::optional<ScalarField> field = f(name);
+        return std::vector<double>(field->values.begin(), field->values.end());
+    };
     ASSERT_TRUE(f("density"));
-    EXPECT_EQ(f("density")->values, (std::vector<double>{1.5, 2.5}));
+    EXPECT_EQ(values("density"), (std::vector<double>{1.5, 2.5}));
     EXPECT_EQ(f("density")->from, From::scalar);
-    EXPECT_EQ(f("velocity")->values, (std::vector<double>{5, 2}));
+    EXPECT_EQ(f("density")->values.data(), set.find<double>("density")->data());  // a view, not a copy
+    EXPECT_EQ(values("velocity"), (std::vector<double>{5, 2}));
     EXPECT_EQ(f("velocity")->from, From::magnitude);
-    EXPECT_EQ(f("velocity_x")->values, (std::vector<double>{3, 0}));
-    EXPECT_EQ(f("velocity_y")->values, (std::vector<double>{4, -2}));
-    EXPECT_EQ(f("velocity_z")->values, (std::vector<double>{0, 0}));
+    EXPECT_EQ(values("velocity_x"), (std::vector<double>{3, 0}));
+    EXPECT_EQ(values("velocity_y"), (std::vector<double>{4, -2}));
+    EXPECT_EQ(values("velocity_z"), (std::vector<double>{0, 0}));
     EXPECT_EQ(f("velocity_y")->from, From::component);
-    EXPECT_EQ(f("stress_0")->values, (std::vector<double>{0, 10}));
-    EXPECT_EQ(f("stress_3")->values, (std::vector<double>{3, 13}));
-    EXPECT_EQ(f("stress_5")->values, (std::vector<double>{5, 15}));
+    EXPECT_EQ(values("stress_0"), (std::vector<double>{0, 10}));
+    EXPECT_EQ(values("stress_3"), (std::vector<double>{3, 13}));
+    EXPECT_EQ(values("stress_5"), (std::vector<double>{5, 15}));
     EXPECT_EQ(f("stress_5")->from, From::component);
     for (const char* none : {"stress", "stress_6", "stress_03", "stress_", "stress_x", "velocity_w", "velocity_0",
                              "iblank", "iblank_0", "density_x", "_x", "pressure"})
         EXPECT_FALSE(f(none)) << none;
     // An array of the exact name comes first: a scalar "velocity_x" is itself.
     set.add<double>("velocity_x", {7, 8});
-    EXPECT_EQ(f("velocity_x")->values, (std::vector<double>{7, 8}));
+    EXPECT_EQ(values("velocity_x"), (std::vector<double>{7, 8}));
     EXPECT_EQ(f("velocity_x")->from, From::scalar);
 }

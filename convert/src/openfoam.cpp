@@ -614,31 +614,29 @@ PolyMesh read_poly_mesh(const std::string& dir) {
                                  std::to_string(n_faces) + " faces of " + m.faces_file,
                              m.owner_file, m.owner_header_line);
     if (error[3]) std::rethrow_exception(error[3]);
-    {
-        if (m.neighbour.size() > n_faces)
-            throw Error::at_line("neighbour has " + std::to_string(m.neighbour.size()) + " entries for only " +
-                                     std::to_string(n_faces) + " faces",
-                                 neighbour_file, neighbour_header_line);
-        while (!m.neighbour.empty() && m.neighbour.back() == invalid_index) m.neighbour.pop_back();
-        for (std::size_t f = 0; f < m.neighbour.size(); ++f) {
-            if (m.neighbour[f] == invalid_index || m.neighbour[f] == m.owner[f]) {
-                // Rare: find the entry's place to name it.
-                FoamInput again(dir + "/neighbour");
-                const auto [n, uniform] = list_head(again.cursor, "neighbour");
-                (void)n, (void)uniform;
-                std::uint64_t where = 0;
-                if (again.header.binary) where = again.cursor.offset() + f * std::size_t(again.header.label_bytes);
-                else {
-                    for (std::size_t i = 0; i < f; ++i) again.cursor.number<std::int64_t>("a label");
-                    again.cursor.skip();
-                    where = again.cursor.line();
-                }
-                const std::string what = "neighbour of internal face " + std::to_string(f) + " is " +
-                                         (m.neighbour[f] == invalid_index ? std::string("-1")
-                                                                          : "its owner, cell " + std::to_string(m.owner[f]));
-                if (again.header.binary) throw Error::at_byte(what, neighbour_file, where);
-                throw Error::at_line(what, neighbour_file, where);
+    if (m.neighbour.size() > n_faces)
+        throw Error::at_line("neighbour has " + std::to_string(m.neighbour.size()) + " entries for only " +
+                                 std::to_string(n_faces) + " faces",
+                             neighbour_file, neighbour_header_line);
+    while (!m.neighbour.empty() && m.neighbour.back() == invalid_index) m.neighbour.pop_back();
+    for (std::size_t f = 0; f < m.neighbour.size(); ++f) {
+        if (m.neighbour[f] == invalid_index || m.neighbour[f] == m.owner[f]) {
+            // Rare: find the entry's place to name it.
+            FoamInput again(dir + "/neighbour");
+            const auto [n, uniform] = list_head(again.cursor, "neighbour");
+            (void)n, (void)uniform;
+            std::uint64_t where = 0;
+            if (again.header.binary) where = again.cursor.offset() + f * std::size_t(again.header.label_bytes);
+            else {
+                for (std::size_t i = 0; i < f; ++i) again.cursor.number<std::int64_t>("a label");
+                again.cursor.skip();
+                where = again.cursor.line();
             }
+            const std::string what = "neighbour of internal face " + std::to_string(f) + " is " +
+                                     (m.neighbour[f] == invalid_index ? std::string("-1")
+                                                                      : "its owner, cell " + std::to_string(m.owner[f]));
+            if (again.header.binary) throw Error::at_byte(what, neighbour_file, where);
+            throw Error::at_line(what, neighbour_file, where);
         }
     }
     if (n_cells < 0) {
@@ -659,6 +657,17 @@ void give_back_freed_memory() {
 #ifdef __GLIBC__
     malloc_trim(0);
 #endif
+}
+
+/// The fixed shape whose face count and sizes a cell has (4 triangles; 4 triangles and a
+/// quad; 2 triangles and 3 quads; 6 quads), or none. A closed cell of those faces has the
+/// shape's vertex count, which the shaper checks and the row layout counts on.
+std::optional<CellType> shape_by_faces(std::size_t n_faces, int tris, int quads) {
+    if (n_faces == 4 && tris == 4) return CellType::tetrahedron;
+    if (n_faces == 5 && tris == 4 && quads == 1) return CellType::pyramid;
+    if (n_faces == 5 && tris == 2 && quads == 3) return CellType::wedge;
+    if (n_faces == 6 && quads == 6) return CellType::hexahedron;
+    return std::nullopt;
 }
 
 /// One thread's share of the cell build: the closed-cell check, shape recognition, VTK
@@ -743,28 +752,34 @@ public:
                 if (m_.faces[side >> 1].size() == size) return oriented(side, face_);
         };
         row_.clear();
-        if (nf == 4 && tris == 4 && nv == 4) {
-            base_face(3);
-            const Index apex = partner(face_[0], face_);
-            if (apex != invalid_index) {
+        const std::optional<CellType> shape = shape_by_faces(nf, tris, quads);
+        if (!shape || nv != std::size_t(descriptor(*shape).n_vertices)) return polyhedron(cs);
+        switch (*shape) {
+            case CellType::tetrahedron: {
+                base_face(3);
+                const Index apex = partner(face_[0], face_);
+                if (apex == invalid_index) break;
                 row_ = {face_[0], face_[2], face_[1], apex};
                 return CellType::tetrahedron;
             }
-        } else if (nf == 5 && tris == 4 && quads == 1 && nv == 5) {
-            base_face(4);
-            const Index apex = partner(face_[0], face_);
-            if (apex != invalid_index) {
+            case CellType::pyramid: {
+                base_face(4);
+                const Index apex = partner(face_[0], face_);
+                if (apex == invalid_index) break;
                 row_ = {face_[0], face_[3], face_[2], face_[1], apex};
                 return CellType::pyramid;
             }
-        } else if (nf == 5 && tris == 2 && quads == 3 && nv == 6) {
-            base_face(3);
-            row_ = {face_[0], face_[1], face_[2]};
-            if (fill_partners(3)) return CellType::wedge;
-        } else if (nf == 6 && quads == 6 && nv == 8) {
-            base_face(4);
-            row_ = {face_[0], face_[3], face_[2], face_[1]};
-            if (fill_partners(4)) return CellType::hexahedron;
+            case CellType::wedge:
+                base_face(3);
+                row_ = {face_[0], face_[1], face_[2]};
+                if (fill_partners(3)) return CellType::wedge;
+                break;
+            case CellType::hexahedron:
+                base_face(4);
+                row_ = {face_[0], face_[3], face_[2], face_[1]};
+                if (fill_partners(4)) return CellType::hexahedron;
+                break;
+            case CellType::polyhedron: break;
         }
         return polyhedron(cs);
     }
@@ -837,20 +852,17 @@ private:
     std::vector<Index> row_;
 };
 
-/// The row length a cell's faces promise: 4, 5, 6 or 8 for the face counts and sizes of a
-/// tetrahedron, pyramid, wedge or hexahedron (a closed cell of those faces has that many
-/// vertices), else its distinct vertices (a polyhedron). Only a degenerate cell breaks it.
+/// The row length a cell's faces promise: the vertex count of the shape they match
+/// (shape_by_faces), else its distinct vertices (a polyhedron). Only a degenerate cell
+/// breaks it.
 Index promised_row_length(const PolyMesh& m, std::span<const Index> cs, std::vector<Index>& seen) {
     int tris = 0, quads = 0;
     for (Index side : cs) {
         const std::size_t k = m.faces[side >> 1].size();
         tris += k == 3, quads += k == 4;
     }
-    const std::size_t nf = cs.size();
-    if (nf == 4 && tris == 4) return 4;
-    if (nf == 5 && tris == 4 && quads == 1) return 5;
-    if (nf == 5 && tris == 2 && quads == 3) return 6;
-    if (nf == 6 && quads == 6) return 8;
+    if (const std::optional<CellType> shape = shape_by_faces(cs.size(), tris, quads))
+        return static_cast<Index>(descriptor(*shape).n_vertices);
     seen.clear();
     for (Index side : cs)
         for (Index v : m.faces[side >> 1])

@@ -254,14 +254,13 @@ void load_spec(const std::string& spec, const LoadOptions& options, const SpecSi
                 only_one_file(parts, "VTK XML");
                 sink_mesh(sink, read_vtk_xml_data(main_file), main_file);
                 break;
-            case FileFormat::vtm:
+            case FileFormat::vtm: {
                 only_one_file(parts, "VTK multi-block");
-            {
                 std::vector<Surface> surfaces;
                 for (MeshData& m : read_vtm_data(main_file, &surfaces)) sink_mesh(sink, std::move(m), main_file);
                 for (Surface& surface : surfaces) sink.surface(std::move(surface));
-            }
                 break;
+            }
             case FileFormat::gmsh:
                 only_one_file(parts, "Gmsh");
                 sink_mesh(sink, read_gmsh_data(main_file), main_file);
@@ -445,15 +444,20 @@ void write_plot3d_grids(std::span<const Grid> grids, const std::string& path, co
         write_plot3d_function(std::filesystem::path(base).replace_extension(".f").string(), grids, function_fields, layout);
 }
 
-/// A volume format but .vtm holds no surface: each is named in a note and in the summary.
-void note_surfaces_not_written(std::span<const Surface> surfaces, const std::string& path, FileFormat format,
+/// Surfaces the file has no place for: each named in a note, with `why`, and in the summary.
+void note_surfaces_not_written(std::span<const Surface> surfaces, const std::string& path, const std::string& why,
                                WriteSummary& summary) {
     for (const Surface& s : surfaces) {
         note(path, "surface '" + s.name + "' (" + std::to_string(s.positions.size()) + " points, " +
-                       std::to_string(s.triangles.size()) + " triangles) is not written: a " + std::string(format_name(format)) +
-                       " file holds volume grids; write it to a surface format (.obj .ply .stl .off) or beside them in a .vtm");
+                       std::to_string(s.triangles.size()) + " triangles) is not written: " + why);
         summary.surfaces_not_written.push_back({s.name, s.positions.size(), s.triangles.size()});
     }
+}
+
+/// Why a volume format but .vtm leaves a scene's surfaces out.
+std::string volume_format_holds_no_surface(FileFormat format) {
+    return "a " + std::string(format_name(format)) +
+           " file holds volume grids; write it to a surface format (.obj .ply .stl .off) or beside them in a .vtm";
 }
 
 }  // namespace
@@ -466,7 +470,7 @@ WriteSummary write_meshes(std::span<const MeshView> meshes, const std::string& p
         return summary;
     }
     if (format == FileFormat::cgns) {  // zones of one base
-        note_surfaces_not_written(surfaces, path, format, summary);
+        note_surfaces_not_written(surfaces, path, volume_format_holds_no_surface(format), summary);
         detail::note_whole_grid_dropped(meshes, path, format_name(format));
         write_cgns(meshes, path, options);
         return summary;
@@ -477,7 +481,7 @@ WriteSummary write_meshes(std::span<const MeshView> meshes, const std::string& p
                     path);
     if (format == FileFormat::plot3d || format == FileFormat::surface)
         throw Error("writing " + std::string(format_name(format)) + " files needs the grids' faces (write_scene)", path);
-    note_surfaces_not_written(surfaces, path, format, summary);
+    note_surfaces_not_written(surfaces, path, volume_format_holds_no_surface(format), summary);
     const MeshView& g = meshes[0];
     if (format != FileFormat::vtk_legacy && format != FileFormat::vtu && format != FileFormat::vts)
         detail::note_whole_grid_dropped(meshes, path, format_name(format));
@@ -567,15 +571,16 @@ WriteSummary write_grid(const Grid& grid, const std::string& path, FileFormat fo
 
 WriteSummary write_scene(const Scene& scene, const std::string& path, FileFormat format, const WriteOptions& options) {
     if (format == FileFormat::surface && scene.size() >= 1) {
-        for (const Surface& s : scene.surfaces())
-            note(path, "surface '" + s.name + "' (" + std::to_string(s.positions.size()) + " points, " +
-                           std::to_string(s.triangles.size()) + " triangles) is not written: the file holds the grids' boundary");
-        return write_boundary_surface(scene.grids(), path, options);
+        WriteSummary summary;
+        note_surfaces_not_written(scene.surfaces(), path, "the file holds the grids' boundary", summary);
+        WriteSummary boundary = write_boundary_surface(scene.grids(), path, options);
+        boundary.surfaces_not_written = std::move(summary.surfaces_not_written);
+        return boundary;
     }
     if (format == FileFormat::surface && !scene.surfaces().empty()) return write_joined_surfaces(scene.surfaces(), path, options);
     if (format == FileFormat::plot3d) {
         WriteSummary summary;
-        note_surfaces_not_written(scene.surfaces(), path, format, summary);
+        note_surfaces_not_written(scene.surfaces(), path, volume_format_holds_no_surface(format), summary);
         write_plot3d_grids(scene.grids(), path, options);
         return summary;
     }

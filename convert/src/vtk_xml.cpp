@@ -1210,32 +1210,30 @@ void write_vtm(std::span<const MeshView> grids, const std::string& path, const W
             if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
         return std::to_string(i) + "_" + safe + ext;
     };
+    // Lists block i and returns the path its ".part" file is written at.
     const auto add_block = [&](std::size_t i, const std::string& name, const std::string& file) {
         parts.emplace_back(dir / (file + ".part"), dir / file);
         xml += "    <DataSet index=\"" + std::to_string(i) + "\" name=\"" + detail::VtkXmlDataWriter::escape(name) +
                "\" file=\"" + detail::VtkXmlDataWriter::escape(stem + "/" + file) + "\"/>\n";
+        return parts.back().first.string();
     };
     try {
         for (std::size_t i = 0; i < grids.size(); ++i) {
             const MeshView& g = grids[i];
             const bool block = g.is_complete_block();
-            const std::string file = file_name(i, g.name, block ? ".vts" : ".vtu");
-            const std::string part = (dir / (file + ".part")).string();
+            const std::string part = add_block(i, g.name, file_name(i, g.name, block ? ".vts" : ".vtu"));
             if (block) write_vts(g, part, options);
             else write_vtu(g, part, options);
-            add_block(i, g.name, file);
         }
         // Surfaces (opaque walls of the scene) after the grids, as PolyData triangles.
         for (std::size_t k = 0; k < surfaces.size(); ++k) {
             const Surface& sf = surfaces[k];
             const std::size_t i = grids.size() + k;
-            const std::string file = file_name(i, sf.name, ".vtp");
+            const std::string part = add_block(i, sf.name, file_name(i, sf.name, ".vtp"));
             std::vector<Index> corners;
             corners.reserve(3 * sf.triangles.size());
             for (const auto& t : sf.triangles) corners.insert(corners.end(), t.begin(), t.end());
-            write_polydata((dir / (file + ".part")).string(), sf.positions, RaggedArray::uniform(3, std::move(corners)), {},
-                           options);
-            add_block(i, sf.name, file);
+            write_polydata(part, sf.positions, RaggedArray::uniform(3, std::move(corners)), {}, options);
         }
         for (const auto& [part, final_path] : parts) {
             std::filesystem::rename(part, final_path, ec);

@@ -90,7 +90,9 @@ Histogram make_histogram(std::span<const double> values) {
 }
 
 std::vector<double> field_values(const Grid& grid, std::string_view field) {
-    if (std::optional<ScalarField> f = scalar_field(grid.vertex_properties, field)) return std::move(f->values);
+    if (std::optional<ScalarField> f = scalar_field(grid.vertex_properties, field))
+        return f->from == ScalarField::From::scalar ? std::vector<double>(f->values.begin(), f->values.end())
+                                                    : std::move(f->derived);
     std::string have;
     for (const auto& [name, array] : grid.vertex_properties.all())
         if (!std::holds_alternative<std::vector<std::int32_t>>(array))

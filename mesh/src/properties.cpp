@@ -64,21 +64,23 @@ Error PropertySet::missing(std::string_view name, bool wrong_type) const {
 }
 
 std::optional<ScalarField> scalar_field(const PropertySet& set, std::string_view name) {
-    if (const auto* s = set.find<double>(name)) return ScalarField{*s, ScalarField::From::scalar};
-    if (const auto* v = set.find<glm::dvec3>(name)) {
-        ScalarField f{std::vector<double>(v->size()), ScalarField::From::magnitude};
-        for (std::size_t i = 0; i < v->size(); ++i) f.values[i] = glm::length((*v)[i]);
+    if (const auto* s = set.find<double>(name)) return ScalarField{*s, {}, ScalarField::From::scalar};
+    // The one computed case left: values[i] = value(i) over n entities.
+    const auto computed = [](std::size_t n, ScalarField::From from, auto&& value) {
+        ScalarField f{{}, std::vector<double>(n), from};
+        for (std::size_t i = 0; i < n; ++i) f.derived[i] = value(i);
+        f.values = f.derived;
         return f;
-    }
+    };
+    if (const auto* v = set.find<glm::dvec3>(name))
+        return computed(v->size(), ScalarField::From::magnitude, [v](std::size_t i) { return glm::length((*v)[i]); });
     if (set.contains(name)) return std::nullopt;  // labels and tensors by their own name
     const std::size_t cut = name.rfind('_');
     if (cut == std::string_view::npos || cut == 0 || cut + 1 == name.size()) return std::nullopt;
     const std::string_view base = name.substr(0, cut), suffix = name.substr(cut + 1);
     if (const auto* v = set.find<glm::dvec3>(base); v && suffix.size() == 1 && suffix[0] >= 'x' && suffix[0] <= 'z') {
         const int k = suffix[0] - 'x';
-        ScalarField f{std::vector<double>(v->size()), ScalarField::From::component};
-        for (std::size_t i = 0; i < v->size(); ++i) f.values[i] = (*v)[i][k];
-        return f;
+        return computed(v->size(), ScalarField::From::component, [v, k](std::size_t i) { return (*v)[i][k]; });
     }
     const TupleArray* t = set.find_tuples(base);
     if (!t || suffix.size() > 3 || suffix.find_first_not_of("0123456789") != std::string_view::npos ||
@@ -86,9 +88,9 @@ std::optional<ScalarField> scalar_field(const PropertySet& set, std::string_view
         return std::nullopt;
     const int k = std::stoi(std::string(suffix));
     if (k >= t->n_components) return std::nullopt;
-    ScalarField f{std::vector<double>(t->size()), ScalarField::From::component};
-    for (std::size_t i = 0; i < t->size(); ++i) f.values[i] = t->values[i * std::size_t(t->n_components) + std::size_t(k)];
-    return f;
+    const auto stride = std::size_t(t->n_components);
+    return computed(t->size(), ScalarField::From::component,
+                    [t, k, stride](std::size_t i) { return t->values[i * stride + std::size_t(k)]; });
 }
 
 }  // namespace polyvol

@@ -46,7 +46,7 @@ json describe(const Grid& g) {
                 for (const glm::dvec3& x : *v) nonfinite += !(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z));
             } else if (auto* tu = std::get_if<TupleArray>(&array)) {
                 // Tensors and other shapes: kept and written back whole; the range is over
-                // every component. Not a field to render or decimate by (no one scalar).
+                // every component. A field by one component only (NAME_0, ...: scalar_field).
                 r = value_range(tu->values), type = "tuple";
                 for (double c : tu->values) nonfinite += !std::isfinite(c);
             } else if (auto* l = std::get_if<std::vector<std::int32_t>>(&array)) {

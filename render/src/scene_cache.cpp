@@ -96,14 +96,12 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         // component by NAME_x or NAME_K).
         const std::optional<ScalarField> vfield = scalar_field(g.vertex_properties, s.field);
         const std::optional<ScalarField> cfield = scalar_field(g.cell_properties, s.field);
-        const std::vector<double>* vprop = vfield ? &vfield->values : nullptr;
-        const std::vector<double>* cprop = cfield ? &cfield->values : nullptr;
         const auto how = [](const ScalarField& f) {
             return f.from == ScalarField::From::magnitude ? ", magnitude" : f.from == ScalarField::From::component ? ", component" : "";
         };
-        if (!vprop && !cprop) {
+        if (!vfield && !cfield) {
             // Integer arrays are labels (iblank, tags, ids), named apart: they are not fields;
-            // nor are tensors and other tuples (no one scalar stands for them).
+            // nor are tensors and other tuples by their own name (no one scalar stands for them).
             std::string names, labels, tuples;
             for (const auto* set : {&g.vertex_properties, &g.cell_properties})
                 for (const auto& [n, array] : set->all()) {
@@ -120,26 +118,28 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
                                           "NAME_1, ...: " + tuples));
         }
         // A vertex field is used as it is; "constant per cell" applies to cell fields only.
-        p.cell_constant = cell_constant && cprop;
+        p.cell_constant = cell_constant && cfield;
         c.cell_value.emplace_back();
         if (p.cell_constant)
-            for (double v : *cprop) c.cell_value.back().push_back(static_cast<float>(v));
-        std::vector<double> vertex_values;
-        if (vprop && !p.cell_constant) {
-            vertex_values = *vprop;
+            for (double v : cfield->values) c.cell_value.back().push_back(static_cast<float>(v));
+        std::vector<double> averaged;  // a cell field averaged to the vertices
+        std::span<const double> vertex_values;
+        if (vfield && !p.cell_constant) {
+            vertex_values = vfield->values;
             c.association.push_back(std::string("vertex") + how(*vfield));
         } else {
-            const auto& cv = *cprop;
-            vertex_values.assign(g.n_vertices(), 0.0);
+            const std::span<const double> cv = cfield->values;
+            averaged.assign(g.n_vertices(), 0.0);
             std::vector<Index> count(g.n_vertices(), 0);
             for (Index ci = 0; ci < t.n_cells(); ++ci)
-                for (Index v : t.cell_vertices(CellHandle(ci))) vertex_values[v] += cv[ci], ++count[v];
+                for (Index v : t.cell_vertices(CellHandle(ci))) averaged[v] += cv[ci], ++count[v];
             for (Index v = 0; v < g.n_vertices(); ++v)
-                if (count[v]) vertex_values[v] /= count[v];
+                if (count[v]) averaged[v] /= count[v];
+            vertex_values = averaged;
             c.association.push_back(std::string("cell") + how(*cfield) + ", " +
                                     (p.cell_constant ? "constant per cell" : "averaged to vertices"));
         }
-        c.nonfinite.push_back(p.cell_constant ? check_values(g, s.field, *cprop, "cell")
+        c.nonfinite.push_back(p.cell_constant ? check_values(g, s.field, cfield->values, "cell")
                                               : check_values(g, s.field, vertex_values, "vertex"));
         for (double v : vertex_values) c.vertex_value.push_back(static_cast<float>(v));
 
@@ -167,7 +167,7 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
             if (cell_constant && !p.cell_constant) {
                 c.face_side_value.push_back({0.0f, 0.0f});
             } else if (cell_constant) {
-                const auto& cv = *cprop;
+                const std::span<const double> cv = cfield->values;
                 const CellHandle c0 = t.incident_cell(halfface(FaceHandle(f), 0));
                 const CellHandle c1 = t.incident_cell(halfface(FaceHandle(f), 1));
                 const double v0 = c0.is_valid() ? cv[c0.idx()] : (c1.is_valid() ? cv[c1.idx()] : 0.0);

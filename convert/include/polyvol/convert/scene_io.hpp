@@ -66,7 +66,6 @@ void check_magic(const std::string& path, FileFormat format);
 /// Reads every spec into one scene. Throws polyvol::Error naming the file at fault.
 Scene load_scene(std::span<const std::string> specs, const LoadOptions& options = {});
 
-/// A surface that load_meshes read and did not keep: its name and size, for the report.
 /// Reads every spec as meshes without faces (what `polyvol convert` passes through), named
 /// as load_scene names its grids; surfaces (a surface file among the specs, 2D cells beside
 /// a volume, a .vtm's PolyData blocks) go to `surfaces` when given. TetGen files are read as a Grid (their
@@ -86,7 +85,8 @@ struct WriteSummary {
     /// scene's surfaces joined. Zero for the other formats.
     std::size_t surface_points = 0;
     std::size_t surface_triangles = 0;
-    /// A volume format but .vtm: the scene's surfaces, each also named in a note.
+    /// The scene's surfaces the file does not hold, each also named in a note: every one
+    /// for a volume format but .vtm, and for a surface file written as the grids' boundary.
     std::vector<SurfaceLeftOut> surfaces_not_written;
 };
 

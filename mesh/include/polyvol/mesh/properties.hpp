@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -127,10 +128,13 @@ private:
     std::map<std::string, PropertyArray, std::less<>> properties_;
 };
 
-/// A field read as one scalar per entity (see scalar_field).
+/// A field read as one scalar per entity (see scalar_field): a view of the property itself
+/// when it is one (no copy), or of the magnitudes or components computed into `derived`
+/// (a vector keeps its buffer when moved, so the view survives a move).
 struct ScalarField {
     enum class From { scalar, magnitude, component };
-    std::vector<double> values;
+    std::span<const double> values;
+    std::vector<double> derived;
     From from = From::scalar;
 };
 
