@@ -295,13 +295,18 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
     for (std::size_t i = 0; i < n; ++i) ++s.pixel_start[s.raw[i].pixel + 1u];
     for (std::size_t i = 0; i < tile_pixels; ++i) s.pixel_start[i + 1] += s.pixel_start[i];
     s.keys.resize(n);
-    // keys[pixel_start[p] ..] = (depth, index into raw) for the fragments of pixel p.
+    if (s.by_pixel.size() < n) s.by_pixel.resize(n);  // pooled: only grows
+    // by_pixel[pixel_start[p] ..] = the fragments of pixel p in arrival order, and
+    // keys[pixel_start[p] ..] = (depth, index among them): a pixel's walk then reads a few
+    // kilobytes in cache, not the tile's fragments at random.
     const float near = std::max(0.0f, static_cast<float>(frame.camera.near));
     std::uint32_t cursor[tile_pixels];
     std::copy(s.pixel_start.begin(), s.pixel_start.end() - 1, cursor);
     for (std::uint32_t i = 0; i < n; ++i) {
         const Fragment& f = s.raw[i];
-        s.keys[cursor[f.pixel]++] = sort_key(f.depth, near, i);
+        const std::uint32_t at = cursor[f.pixel]++;
+        s.by_pixel[at] = f;
+        s.keys[at] = sort_key(f.depth, near, at - s.pixel_start[f.pixel]);
     }
     const CameraFrame& cam = frame.camera;
     const bool one_grid = cache.parts.size() <= 1;
@@ -319,7 +324,7 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
                     const double v = (0.5 * cam.height - (y + 0.5)) / cam.scale_y;
                     scale = std::sqrt(1.0 + u * u + v * v);
                 }
-                const Fragment* frag = s.raw.data();
+                const Fragment* frag = s.by_pixel.data() + b;
                 const std::uint64_t* order = s.keys.data() + b;
                 const std::size_t count = e - b;
                 if (!one_grid) r = walk(cache, P, frag, order, count, scale, s);

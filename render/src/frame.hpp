@@ -104,6 +104,7 @@ struct Fragment {
 /// Per-thread pooled buffers for tile work.
 struct TileScratch {
     std::vector<Fragment> raw;      // pooled: only the first raw_count are this tile's
+    std::vector<Fragment> by_pixel; // pooled: the tile's fragments grouped by pixel (composite_tile)
     std::vector<TriSetup> face_tris;  // the current face's triangles
     std::size_t raw_count = 0;
     std::vector<std::uint32_t> pixel_start;

@@ -137,18 +137,26 @@ struct TriangleKind {
 
 enum class SetupResult { drawn, outside, no_pixel };
 
-/// One screen triangle to `out`. `orientation` (+1 / -1) is the sign its screen area must
-/// have (a clipped piece keeps its face's; snapping may flip a sliver, which is dropped); 0
-/// takes either.
-SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
-                           const CameraFrame& cam, TriSink& out) {
+/// The pixel centres a screen triangle's bounding box holds (clamped to the image), and
+/// whether it draws: `orientation` (+1 / -1) is the sign its screen area must have (a clipped
+/// piece keeps its face's; snapping may flip a sliver, which is dropped); 0 takes either.
+/// The cull pass of a face set up again per tile needs only this; setup_triangle builds on it,
+/// so both decide alike.
+struct TriangleCover {
+    SetupResult result = SetupResult::outside;
+    std::int64_t area = 0;  // twice the screen area, subpixels squared
+    std::int16_t px0 = 0, px1 = 0, py0 = 0, py1 = 0;
+};
+
+inline TriangleCover triangle_cover(const ScreenVertex* v[3], int orientation, const CameraFrame& cam) {
+    TriangleCover c;
     const std::int64_t W = cam.width, H = cam.height;
     const std::int64_t half = subpixel / 2;
     const std::int64_t minx = std::min({v[0]->x, v[1]->x, v[2]->x});
     const std::int64_t maxx = std::max({v[0]->x, v[1]->x, v[2]->x});
     const std::int64_t miny = std::min({v[0]->y, v[1]->y, v[2]->y});
     const std::int64_t maxy = std::max({v[0]->y, v[1]->y, v[2]->y});
-    if (maxx < 0 || maxy < 0 || minx >= W * subpixel || miny >= H * subpixel) return SetupResult::outside;
+    if (maxx < 0 || maxy < 0 || minx >= W * subpixel || miny >= H * subpixel) return c;
     // Pixel centres (p + 1/2) inside the bounding box.
     auto ceil_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); };
     auto floor_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
@@ -156,15 +164,28 @@ SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const Tria
     const std::int64_t px1 = std::min<std::int64_t>(W - 1, floor_div(maxx - half, subpixel));
     const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - half, subpixel));
     const std::int64_t py1 = std::min<std::int64_t>(H - 1, floor_div(maxy - half, subpixel));
-    if (px0 > px1 || py0 > py1) return SetupResult::no_pixel;
-    const std::int64_t area = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
-                              (std::int64_t(v[1]->y) - v[0]->y) * (std::int64_t(v[2]->x) - v[0]->x);
-    if (area == 0 || (orientation > 0 && area < 0) || (orientation < 0 && area > 0)) return SetupResult::no_pixel;
+    c.result = SetupResult::no_pixel;
+    if (px0 > px1 || py0 > py1) return c;
+    c.area = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
+             (std::int64_t(v[1]->y) - v[0]->y) * (std::int64_t(v[2]->x) - v[0]->x);
+    if (c.area == 0 || (orientation > 0 && c.area < 0) || (orientation < 0 && c.area > 0)) return c;
+    c.result = SetupResult::drawn;
+    c.px0 = static_cast<std::int16_t>(px0);
+    c.px1 = static_cast<std::int16_t>(px1);
+    c.py0 = static_cast<std::int16_t>(py0);
+    c.py1 = static_cast<std::int16_t>(py1);
+    return c;
+}
+
+/// One screen triangle set up into `s` (see triangle_cover); `s` is written only when drawn.
+SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
+                           const CameraFrame& cam, TriSetup& s) {
+    const TriangleCover cover = triangle_cover(v, orientation, cam);
+    if (cover.result != SetupResult::drawn) return cover.result;
     // With y down, a negative area is counter-clockwise as the viewer sees it: the viewer
     // sees the outside of the face's side-0 cell, so the ray goes from side 1 into side 0.
-    const bool into_side0 = area < 0;
+    const bool into_side0 = cover.area < 0;
     const bool persp = cam.perspective;
-    TriSetup s;
     const int order[3] = {0, into_side0 ? 2 : 1, into_side0 ? 1 : 2};  // make area > 0
     for (int k = 0; k < 3; ++k) {
         const ScreenVertex& pv = *v[order[k]];
@@ -196,12 +217,20 @@ SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const Tria
         if (!(kind.face_flags & face_opaque) && ((kind.clear_sides >> (into_side0 ? 0 : 1)) & 1))
             s.flags |= frag_clear_behind;
     }
-    s.px0 = static_cast<std::int16_t>(px0);
-    s.px1 = static_cast<std::int16_t>(px1);
-    s.py0 = static_cast<std::int16_t>(py0);
-    s.py1 = static_cast<std::int16_t>(py1);
-    out.push_back(s);
+    s.px0 = cover.px0;
+    s.px1 = cover.px1;
+    s.py0 = cover.py0;
+    s.py1 = cover.py1;
     return SetupResult::drawn;
+}
+
+/// setup_triangle appending to `out`.
+SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
+                           const CameraFrame& cam, TriSink& out) {
+    TriSetup s;
+    const SetupResult r = setup_triangle(v, orientation, kind, cam, s);
+    if (r == SetupResult::drawn) out.push_back(s);
+    return r;
 }
 
 /// Clips the polygon (camera space) by `plane_mask` and sets up its fan. Returns whether a
@@ -355,21 +384,44 @@ struct FaceOutcome {
     bool all_behind = false;    // every triangle behind the near plane
     bool outside = true;        // no piece overlaps the image
     bool clipped = false;       // drawn through the clipper
-    bool used_clipper = false;  // some triangle went through it (drawn or not)
 };
+
+/// The face-level attributes of face f's triangles (the shade of an opaque face is per
+/// triangle: opaque_shade).
+TriangleKind face_kind(const SceneCache& cache, const std::uint8_t* face_clear, Index f) {
+    TriangleKind kind;
+    kind.part = cache.face_part[f];
+    kind.face_flags = cache.face_flags[f];
+    if (face_clear) kind.clear_sides = face_clear[f];
+    kind.cell_constant = !cache.face_side_value.empty() && cache.parts[kind.part].cell_constant;
+    if (kind.cell_constant) kind.side_value = cache.face_side_value[f];
+    return kind;
+}
+
+/// The shade of an opaque triangle: by the angle between its normal and the view.
+float opaque_shade(const Part& P, const std::array<Index, 3>& tri, const CameraFrame& cam) {
+    const glm::dvec3 a = P.positions[tri[0] - P.vertex_begin];
+    const glm::dvec3 b = P.positions[tri[1] - P.vertex_begin];
+    const glm::dvec3 c = P.positions[tri[2] - P.vertex_begin];
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    const double len = glm::length(n);
+    glm::dvec3 view = cam.forward;
+    if (cam.perspective) view = glm::normalize((a + b + c) / 3.0 - cam.eye);
+    const double cosang = len > 0.0 ? std::abs(glm::dot(n, view)) / len : 1.0;
+    return static_cast<float>(0.25 + 0.75 * cosang);
+}
+
+inline ScreenVertex projected_screen_vertex(const ProjectedVertex& v, float value) {
+    return {v.x, v.y, v.depth, v.inv_depth, value};
+}
 
 /// The triangles of active face f (not culled as empty) set up into `out`.
 FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes,
                        const std::uint8_t* face_clear, Index f, TriSink& out) {
     const CameraFrame& cam = frame.camera;
     const bool persp = cam.perspective;
-    TriangleKind kind;
-    kind.part = cache.face_part[f];
+    TriangleKind kind = face_kind(cache, face_clear, f);
     const Part& P = cache.parts[kind.part];
-    kind.face_flags = cache.face_flags[f];
-    if (face_clear) kind.clear_sides = face_clear[f];
-    kind.cell_constant = !cache.face_side_value.empty() && P.cell_constant;
-    if (kind.cell_constant) kind.side_value = cache.face_side_value[f];
     FaceOutcome r;
     r.all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
     for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
@@ -380,21 +432,11 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
             v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind;
         r.all_behind &= tri_behind;
         if (tri_behind) continue;
-        if (kind.face_flags & face_opaque) {
-            const glm::dvec3 a = P.positions[tri[0] - P.vertex_begin];
-            const glm::dvec3 b = P.positions[tri[1] - P.vertex_begin];
-            const glm::dvec3 c = P.positions[tri[2] - P.vertex_begin];
-            const glm::dvec3 n = glm::cross(b - a, c - a);
-            const double len = glm::length(n);
-            glm::dvec3 view = cam.forward;
-            if (persp) view = glm::normalize((a + b + c) / 3.0 - cam.eye);
-            const double cosang = len > 0.0 ? std::abs(glm::dot(n, view)) / len : 1.0;
-            kind.shade = static_cast<float>(0.25 + 0.75 * cosang);
-        }
+        if (kind.face_flags & face_opaque) kind.shade = opaque_shade(P, tri, cam);
         if (states == vertex_ok) {
-            const ScreenVertex sv[3] = {{v[0]->x, v[0]->y, v[0]->depth, v[0]->inv_depth, cache.vertex_value[tri[0]]},
-                                        {v[1]->x, v[1]->y, v[1]->depth, v[1]->inv_depth, cache.vertex_value[tri[1]]},
-                                        {v[2]->x, v[2]->y, v[2]->depth, v[2]->inv_depth, cache.vertex_value[tri[2]]}};
+            const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], cache.vertex_value[tri[0]]),
+                                        projected_screen_vertex(*v[1], cache.vertex_value[tri[1]]),
+                                        projected_screen_vertex(*v[2], cache.vertex_value[tri[2]])};
             const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
             const SetupResult res = setup_triangle(svp, 0, kind, cam, out);
             if (res != SetupResult::outside) r.outside = false;
@@ -402,7 +444,6 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
             continue;
         }
         // Behind the near plane or beyond the guard band: clip in camera space.
-        r.used_clipper = true;
         CameraPoint poly[max_clip_vertices];
         for (int k = 0; k < 3; ++k)
             poly[k] = camera_point(cam, P.positions[tri[k] - P.vertex_begin], cache.vertex_value[tri[k]], tri[k]);
@@ -412,6 +453,41 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
         if (setup_clipped(cache, frame, planes, mask, poly, 3, orientation, kind, r.outside, out)) r.drawn = r.clipped = true;
     }
     return r;
+}
+
+/// setup_face's decision for face f and the tiles its drawn triangles cover, without setting
+/// them up (a face set up again in each tile it covers needs no more from the cull pass).
+/// Returns false, deciding nothing, when a triangle needs the clipper: setup_face then.
+bool cover_face(const SceneCache& cache, const Frame& frame, Index f, FaceOutcome& r, std::size_t& triangles,
+                BinItem& item) {
+    r = FaceOutcome{};
+    triangles = 0;
+    item = BinItem{static_cast<std::uint32_t>(f), UINT16_MAX, 0, UINT16_MAX, 0};
+    r.all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
+    for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
+        const auto& tri = cache.tris[t];
+        const ProjectedVertex* v[3] = {&frame.vertices[tri[0]], &frame.vertices[tri[1]], &frame.vertices[tri[2]]};
+        const unsigned states = v[0]->state | v[1]->state | v[2]->state;
+        const bool tri_behind =
+            v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind;
+        r.all_behind &= tri_behind;
+        if (tri_behind) continue;
+        if (states != vertex_ok) return false;
+        // The value does not decide coverage: not read.
+        const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], 0.0f), projected_screen_vertex(*v[1], 0.0f),
+                                    projected_screen_vertex(*v[2], 0.0f)};
+        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
+        const TriangleCover c = triangle_cover(svp, 0, frame.camera);
+        if (c.result != SetupResult::outside) r.outside = false;
+        if (c.result != SetupResult::drawn) continue;
+        r.drawn = true;
+        ++triangles;
+        item.tx0 = std::min<std::uint16_t>(item.tx0, static_cast<std::uint16_t>(c.px0 / tile_size));
+        item.tx1 = std::max<std::uint16_t>(item.tx1, static_cast<std::uint16_t>(c.px1 / tile_size));
+        item.ty0 = std::min<std::uint16_t>(item.ty0, static_cast<std::uint16_t>(c.py0 / tile_size));
+        item.ty1 = std::max<std::uint16_t>(item.ty1, static_cast<std::uint16_t>(c.py1 / tile_size));
+    }
+    return true;
 }
 
 /// The tiles the triangles [t, end) cover.
@@ -430,7 +506,27 @@ BinItem bin_item(std::uint32_t ref, const TriSetup* t, const TriSetup* end) {
 
 void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out) {
     out.clear();
-    setup_face(cache, frame, ClipPlanes(frame.camera), frame.face_clear_used, face, out);
+    // A face item never needs the clipper (cull_and_setup keeps the set-ups of those), so
+    // this is setup_face's unclipped branch, without its clip planes.
+    const CameraFrame& cam = frame.camera;
+    TriangleKind kind = face_kind(cache, frame.face_clear_used, face);
+    const Part& P = cache.parts[kind.part];
+    for (Index t = cache.tri_begin[face]; t < cache.tri_begin[face + 1]; ++t) {
+        const auto& tri = cache.tris[t];
+        const ProjectedVertex* v[3] = {&frame.vertices[tri[0]], &frame.vertices[tri[1]], &frame.vertices[tri[2]]};
+        if (v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind) continue;
+        if ((v[0]->state | v[1]->state | v[2]->state) != vertex_ok) {  // not reached; kept exact all the same
+            out.clear();
+            setup_face(cache, frame, ClipPlanes(cam), frame.face_clear_used, face, out);
+            return;
+        }
+        if (kind.face_flags & face_opaque) kind.shade = opaque_shade(P, tri, cam);
+        const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], cache.vertex_value[tri[0]]),
+                                    projected_screen_vertex(*v[1], cache.vertex_value[tri[1]]),
+                                    projected_screen_vertex(*v[2], cache.vertex_value[tri[2]])};
+        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
+        setup_triangle(svp, 0, kind, cam, out);
+    }
 }
 
 CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear,
@@ -470,14 +566,23 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
                     ++cc.empty;
                     continue;
                 }
-                tris.clear();
-                const FaceOutcome o = setup_face(cache, frame, planes, face_clear, f, tris);
+                // A face set up again per tile needs only its tiles here (cover_face); one
+                // the clipper cuts, or every face while store_setups, is set up now.
+                FaceOutcome o;
+                std::size_t n_tris = 0;
+                BinItem face_item;
+                const bool covered = !frame.store_setups && cover_face(cache, frame, f, o, n_tris, face_item);
+                if (!covered) {
+                    tris.clear();
+                    o = setup_face(cache, frame, planes, face_clear, f, tris);
+                    n_tris = tris.size();
+                }
                 if (o.drawn) {
                     ++cc.drawn;
                     cc.clipped += o.clipped;
-                    cc.triangles += tris.size();
-                    if (!o.used_clipper && !frame.store_setups) {
-                        items.push_back(bin_item(f, tris.data(), tris.data() + tris.size()));
+                    cc.triangles += n_tris;
+                    if (covered) {
+                        items.push_back(face_item);
                     } else {
                         for (const TriSetup& t : tris) {
                             items.push_back(bin_item(extra_bit | static_cast<std::uint32_t>(extra.size()), &t, &t + 1));
