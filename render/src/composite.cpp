@@ -296,17 +296,15 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
     for (std::size_t i = 0; i < tile_pixels; ++i) s.pixel_start[i + 1] += s.pixel_start[i];
     s.keys.resize(n);
     if (s.by_pixel.size() < n) s.by_pixel.resize(n);  // pooled: only grows
-    // by_pixel[pixel_start[p] ..] = the fragments of pixel p in arrival order, and
-    // keys[pixel_start[p] ..] = (depth, index among them): a pixel's walk then reads a few
-    // kilobytes in cache, not the tile's fragments at random.
+    // by_pixel[pixel_start[p] ..] = the fragments of pixel p in arrival order, and per pixel
+    // below keys[pixel_start[p] ..] = (depth, index among them): a pixel's sort and walk then
+    // read a few kilobytes in cache, not the tile's fragments at random.
     const float near = std::max(0.0f, static_cast<float>(frame.camera.near));
     std::uint32_t cursor[tile_pixels];
     std::copy(s.pixel_start.begin(), s.pixel_start.end() - 1, cursor);
     for (std::uint32_t i = 0; i < n; ++i) {
         const Fragment& f = s.raw[i];
-        const std::uint32_t at = cursor[f.pixel]++;
-        s.by_pixel[at] = f;
-        s.keys[at] = sort_key(f.depth, near, at - s.pixel_start[f.pixel]);
+        s.by_pixel[cursor[f.pixel]++] = f;
     }
     const CameraFrame& cam = frame.camera;
     const bool one_grid = cache.parts.size() <= 1;
@@ -317,6 +315,7 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
             s.max_pixel_fragments = std::max<std::size_t>(s.max_pixel_fragments, e - b);
             PixelResult r;
             if (e > b) {
+                for (std::uint32_t i = b; i < e; ++i) s.keys[i] = sort_key(s.by_pixel[i].depth, near, i - b);
                 sort_keys(s.keys.data() + b, e - b);
                 double scale = 1.0;
                 if (cam.perspective) {
