@@ -724,23 +724,27 @@ public:
             const std::size_t k = fv.size();
             tris += k == 3;
             quads += k == 4;
+            // Each vertex's local number once, then the face's edges from them.
+            int lv[8];
+            if (k > 8) small = false;
+            for (std::size_t i = 0; small && i < k; ++i) small = (lv[i] = local(fv[i])) >= 0;
             for (std::size_t i = 0; small && i < k; ++i) {
-                Index a = fv[i], b = fv[(i + 1) % k];
-                if (side & 1) std::swap(a, b);  // the neighbour sees the face reversed
-                const int la = local(a), lb = local(b);
-                if (la < 0 || lb < 0) small = false;
-                else {
-                    const std::uint64_t bit = std::uint64_t(1) << (8 * la + lb);
-                    if (mask & bit) small = false;
-                    mask |= bit;
-                }
+                int la = lv[i], lb = lv[i + 1 == k ? 0 : i + 1];
+                if (side & 1) std::swap(la, lb);  // the neighbour sees the face reversed
+                const std::uint64_t bit = std::uint64_t(1) << (8 * la + lb);
+                if (mask & bit) small = false;
+                mask |= bit;
             }
         }
-        std::uint64_t transposed = 0;
-        for (std::uint64_t m = mask; m; m &= m - 1) {
-            const int b = std::countr_zero(m);
-            transposed |= std::uint64_t(1) << (8 * (b & 7) + (b >> 3));
-        }
+        // The 8 x 8 bit matrix transposed by three exchanges of its off-diagonal blocks
+        // (bit 8 r + c to 8 c + r; Hacker's Delight, 7-3).
+        std::uint64_t transposed = mask, t;
+        t = (transposed ^ (transposed >> 7)) & 0x00AA00AA00AA00AAull;
+        transposed ^= t ^ (t << 7);
+        t = (transposed ^ (transposed >> 14)) & 0x0000CCCC0000CCCCull;
+        transposed ^= t ^ (t << 14);
+        t = (transposed ^ (transposed >> 28)) & 0x00000000F0F0F0F0ull;
+        transposed ^= t ^ (t << 28);
         if (!small || transposed != mask) {
             check_closed(c, cs);  // throws unless the cell is closed (then it has over 8 vertices)
             return polyhedron(cs);
@@ -801,7 +805,7 @@ private:
             const auto fv = m_.faces[side >> 1];
             const std::size_t k = fv.size();
             for (std::size_t i = 0; i < k; ++i) {
-                const Index a = fv[i], b = fv[(i + 1) % k];
+                const Index a = fv[i], b = fv[i + 1 == k ? 0 : i + 1];
                 edges_.push_back(side & 1 ? key(b, a) : key(a, b));
             }
         }

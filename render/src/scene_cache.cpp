@@ -28,8 +28,10 @@ void split_face(std::span<const Index> fv, Index vertex_begin, bool reversed,
     std::size_t k = 0;
     for (std::size_t i = 1; i < n; ++i)
         if (fv[i] < fv[k]) k = i;
+    // (k + i) mod n without a division per vertex (a set-up splits millions of faces).
+    auto at = [&](std::size_t i) { return fv[k + i < n ? k + i : k + i - n]; };
     for (std::size_t i = 1; i + 1 < n; ++i) {
-        const Index b = vertex_begin + fv[(k + i) % n], c = vertex_begin + fv[(k + i + 1) % n];
+        const Index b = vertex_begin + at(i), c = vertex_begin + at(i + 1);
         tris.push_back({vertex_begin + fv[k], reversed ? c : b, reversed ? b : c});
     }
 }
