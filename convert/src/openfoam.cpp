@@ -16,7 +16,9 @@
 #include <variant>
 
 #include <libdeflate.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -463,7 +465,17 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
         if (fl.labels.size() != fl.offsets.back())
             c.fail("a faceCompactList's last offset is " + std::to_string(fl.offsets.back()) + " but it lists " +
                    std::to_string(fl.labels.size()) + " labels");
-        for (std::size_t f = 0; f + 1 < fl.offsets.size(); ++f)
+        // The first face listing a point twice, on every core (3 million faces a million cells).
+        const std::size_t n_faces = fl.offsets.size() - 1;
+        const std::size_t bad = tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, n_faces, 1 << 16), n_faces,
+            [&](const tbb::blocked_range<std::size_t>& r, std::size_t first) {
+                for (std::size_t f = r.begin(); f < r.end() && f < first; ++f)
+                    if (repeated_vertex(fl[f]) != invalid_index) return f;
+                return first;
+            },
+            [](std::size_t a, std::size_t b) { return std::min(a, b); });
+        for (std::size_t f = bad; f < n_faces; ++f)
             if (const Index v = repeated_vertex(fl[f]); v != invalid_index) {
                 const std::string what = "face " + std::to_string(f) + " lists point " + std::to_string(v) + " twice";
                 if (!h.binary) c.fail(what);  // (the line of the list's end: ASCII compact lists are rare)
@@ -582,12 +594,6 @@ PolyMesh read_poly_mesh(const std::string& dir) {
         m.points = read_values<3>(in.cursor, in.header, "the point count");
         if (m.points.size() >= invalid_index) in.cursor.fail("too many points");
     }));
-    parse.run(guarded(1, [&] {
-        FoamInput in(dir + "/faces");
-        m.faces_file = in.bytes.file();
-        m.text = !in.header.binary;
-        m.faces = read_faces(in.cursor, in.header, invalid_index);
-    }));
     if (owner_in) parse.run(guarded(2, [&] {
         m.owner = read_labels(owner_in->cursor, owner_in->header, "owner", 0, cell_limit, cell_limit_what);
         owner_in.reset();  // its pages go as soon as it is read
@@ -598,6 +604,14 @@ PolyMesh read_poly_mesh(const std::string& dir) {
         neighbour_header_line = in.header.line;
         // Older files pad neighbour with -1 to the face count.
         m.neighbour = read_labels(in.cursor, in.header, "neighbour", -1, cell_limit, cell_limit_what);
+    }));
+    // The faces, the longest, last: the calling thread takes the last task first at wait()
+    // (the others go to the worker in the order given), so it starts at once.
+    parse.run(guarded(1, [&] {
+        FoamInput in(dir + "/faces");
+        m.faces_file = in.bytes.file();
+        m.text = !in.header.binary;
+        m.faces = read_faces(in.cursor, in.header, invalid_index);
     }));
     parse.wait();
     if (error[0]) std::rethrow_exception(error[0]);
