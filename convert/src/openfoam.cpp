@@ -151,6 +151,57 @@ public:
         while (pos_ < n_ && !is_space(p_[pos_]) && !is_punct(p_[pos_])) ++pos_;
         return {p_ + b, pos_ - b};
     }
+    /// The common form of a label in a list: 1 to 9 digits after white space, then white
+    /// space or ')'. Anything else returns false with nothing moved, for number() to read.
+    bool plain_label(std::uint64_t& v) {
+        std::size_t p = pos_;
+        std::uint64_t line = line_;
+        while (p < n_ && (p_[p] == ' ' || p_[p] == '\n' || p_[p] == '\r' || p_[p] == '\t')) line += p_[p++] == '\n';
+        const std::size_t b = p;
+        v = 0;
+        while (p < n_ && p - b < 10 && unsigned(p_[p] - '0') < 10) v = 10 * v + unsigned(p_[p++] - '0');
+        if (p == b || p - b >= 10 || p >= n_ || !(is_space(p_[p]) || p_[p] == ')')) return false;
+        pos_ = p;
+        line_ = line;
+        return true;
+    }
+
+    /// The common form of a face, `k(a b ...)`: its labels appended to `out` (k of them), the
+    /// cursor past it; text files are mostly this. Anything else (a comment, a sign, a line
+    /// break inside, a label of 10 digits or more, one past n_points, k < 3) returns false
+    /// with nothing moved or kept, for the general parser to read or name the fault.
+    bool plain_face(std::vector<Index>& out, Index n_points) {
+        std::size_t p = pos_;
+        std::uint64_t line = line_;
+        while (p < n_ && (p_[p] == ' ' || p_[p] == '\n' || p_[p] == '\r' || p_[p] == '\t')) line += p_[p++] == '\n';
+        const auto digits = [&](std::uint64_t& v) {  // 1 to 9 digits at p
+            const std::size_t b = p;
+            v = 0;
+            while (p < n_ && p - b < 10 && unsigned(p_[p] - '0') < 10) v = 10 * v + unsigned(p_[p++] - '0');
+            return p > b && p - b < 10;
+        };
+        std::uint64_t k = 0;
+        if (!digits(k) || k < 3 || p >= n_ || p_[p] != '(') return false;
+        ++p;
+        const std::size_t base = out.size();
+        for (std::uint64_t i = 0; i < k; ++i) {
+            if (i > 0) {
+                if (p >= n_ || p_[p] != ' ') break;
+                while (p < n_ && p_[p] == ' ') ++p;
+            }
+            std::uint64_t v = 0;
+            if (!digits(v) || v >= n_points) break;
+            out.push_back(static_cast<Index>(v));
+        }
+        if (out.size() - base != k || p >= n_ || p_[p] != ')') {
+            out.resize(base);
+            return false;
+        }
+        pos_ = p + 1;
+        line_ = line;
+        return true;
+    }
+
     template <class T>
     T number(const char* what) {
         skip();
@@ -353,9 +404,15 @@ std::vector<Index> read_labels(FoamCursor& c, const FoamHeader& h, const char* w
     }
     out.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
-        if (c.peek() == ')') fail_short(c, n, i, "labels");
-        out.push_back(check(c.number<std::int64_t>("a label"), [&](const std::string& m) { c.fail(m); }));
         if ((i & 0xffff) == 0xffff) c.release();
+        std::int64_t v = 0;
+        if (std::uint64_t u = 0; c.plain_label(u)) {
+            v = static_cast<std::int64_t>(u);
+        } else {
+            if (c.peek() == ')') fail_short(c, n, i, "labels");
+            v = c.number<std::int64_t>("a label");
+        }
+        out.push_back(check(v, [&](const std::string& m) { c.fail(m); }));
     }
     list_end(c, n, "labels", false);
     return out;
@@ -492,6 +549,14 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
     fl.offsets.push_back(0);
     fl.labels.reserve(4 * n);
     for (std::size_t f = 0; f < n; ++f) {
+        if ((f & 0xffff) == 0xffff) c.release();
+        if (f != stop_at && c.plain_face(fl.labels, n_points)) {
+            const Index k = static_cast<Index>(fl.labels.size() - fl.offsets.back());
+            if (const Index v = repeated_vertex({fl.labels.data() + fl.offsets.back(), k}); v != invalid_index)
+                c.fail("face " + std::to_string(f) + " lists point " + std::to_string(v) + " twice");
+            fl.offsets.push_back(static_cast<Index>(fl.labels.size()));
+            continue;
+        }
         if (c.peek() == ')') fail_short(c, n, f, "faces");
         if (f == stop_at) {
             c.skip();
@@ -517,7 +582,6 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
         if (const Index v = repeated_vertex(face); v != invalid_index)
             c.fail("face " + std::to_string(f) + " lists point " + std::to_string(v) + " twice");
         fl.offsets.push_back(static_cast<Index>(fl.labels.size()));
-        if ((f & 0xffff) == 0xffff) c.release();
     }
     list_end(c, n, "faces", false);
     fl.compact();
