@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/convert/openfoam.hpp"
 #include "polyvol/convert/notes.hpp"
+#include "polyvol/mesh/huge_pages.hpp"
 
 #include <algorithm>
 #include <array>
@@ -369,7 +370,9 @@ std::vector<Index> read_labels(FoamCursor& c, const FoamHeader& h, const char* w
                                std::int64_t limit, const char* limit_what, std::size_t* data_at = nullptr) {
     const auto [n, uniform] = list_head(c, what);
     if (data_at) *data_at = c.offset();  // where a binary list's values start
-    std::vector<Index> out(uniform ? n : 0);
+    std::vector<Index> out;
+    reserve_huge(out, n);
+    if (uniform) out.resize(n);
     auto check = [&](std::int64_t v, auto&& fail) {
         if (v < min || v >= limit)
             fail(std::string(what) + " value " + std::to_string(v) + " is out of range (" + limit_what + " " +
@@ -402,7 +405,6 @@ std::vector<Index> read_labels(FoamCursor& c, const FoamHeader& h, const char* w
         c.expect(')', "");
         return out;
     }
-    out.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
         if ((i & 0xffff) == 0xffff) c.release();
         std::int64_t v = 0;
@@ -440,6 +442,7 @@ std::vector<std::conditional_t<K == 1, double, glm::dvec3>> read_values(FoamCurs
         list_end(c, n, "values", true);
         return out;
     }
+    reserve_huge(out, n);  // (huge pages: a page fault per 4 KiB costs a tenth of the read)
     out.resize(n);
     if (h.binary) {
         double* d = reinterpret_cast<double*>(out.data());
@@ -545,9 +548,9 @@ FaceList read_faces(FoamCursor& c, const FoamHeader& h, Index n_points, std::siz
     if (h.binary) c.fail("a binary faces file is a faceCompactList (class faceList cannot be binary)");
     const auto [n, uniform] = list_head(c, "the face count");
     if (uniform) c.fail("a face list of one repeated face cannot be a mesh");
-    fl.offsets.reserve(n + 1);
+    reserve_huge(fl.offsets, n + 1);
     fl.offsets.push_back(0);
-    fl.labels.reserve(4 * n);
+    reserve_huge(fl.labels, 4 * n);
     for (std::size_t f = 0; f < n; ++f) {
         if ((f & 0xffff) == 0xffff) c.release();
         if (f != stop_at && c.plain_face(fl.labels, n_points)) {
@@ -965,10 +968,12 @@ public:
         const std::size_t n_faces = m_.faces.size();
         const std::size_t n_cells = m_.n_cells;
         // Cell -> its faces, each as 2f (owner side, as listed) or 2f+1 (neighbour side, reversed).
+        reserve_huge(start_, n_cells + 1);
         start_.assign(n_cells + 1, 0);
         for (std::size_t f = 0; f < n_faces; ++f) ++start_[m_.owner[f] + 1];
         for (std::size_t f = 0; f < m_.neighbour.size(); ++f) ++start_[m_.neighbour[f] + 1];
         for (std::size_t c = 0; c < n_cells; ++c) start_[c + 1] += start_[c];
+        reserve_huge(sides_, start_.back());
         sides_.resize(start_.back());
         for (std::size_t f = 0; f < n_faces; ++f) sides_[start_[m_.owner[f]]++] = static_cast<Index>(2 * f);
         for (std::size_t f = 0; f < m_.neighbour.size(); ++f)
@@ -1024,7 +1029,9 @@ private:
             offsets[c + 1] = offsets[c] + length[c];
             uniform = uniform && length[c] == length[0];
         }
-        std::vector<Index> values(offsets.back());
+        std::vector<Index> values;
+        reserve_huge(values, offsets.back());
+        values.resize(offsets.back());
         cells.type.assign(n_cells, CellType::polyhedron);
         std::vector<Chunk> chunks((n_cells + chunk - 1) / chunk);
         for_chunks([&](std::size_t begin, std::size_t end) {
