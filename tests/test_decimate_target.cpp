@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Target rate: the bucket count whose decimation comes closest to a wanted one.
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +99,73 @@ TEST(Target, AllTheWayTriesOneBucket) {
         EXPECT_DOUBLE_EQ(r.reached, rate({}));
         EXPECT_GT(r.reached, rate(strategy_boundaries(s, h, 2)));
     }
+}
+
+TEST(Target, VariantsSearchedTogetherFindWhatEachFindsAlone) {
+    // Three rates of N, one dipping between rungs (found only by its own refinement), one
+    // flat (ties to the smallest N), one monotone: each variant's result and evaluation count
+    // is the one-variant search's, and a boundary set is evaluated once for all three.
+    auto dip = [](double n) { return n == 37 ? 0.05 : 0.1 + std::abs(n - 38) / 100.0; };
+    auto flat = [](double) { return 0.3; };
+    auto falling = [](double n) { return 1.0 - n / 100.0; };
+    int calls = 0;
+    const auto all = find_targets(0.0, 2, 256, 3, tag, [&](std::span<const double> b) {
+        ++calls;
+        return V{dip(b[0]), flat(b[0]), falling(b[0])};
+    });
+    ASSERT_EQ(all.size(), 3u);
+    const std::function<double(double)> rates[3] = {dip, flat, falling};
+    int distinct = 0;
+    for (int v = 0; v < 3; ++v) {
+        const auto alone = find_target(0.0, 2, 256, tag, [&](std::span<const double> b) { return rates[v](b[0]); });
+        EXPECT_EQ(all[v].n, alone.n) << v;
+        EXPECT_EQ(all[v].reached, alone.reached) << v;
+        EXPECT_EQ(all[v].boundaries, alone.boundaries) << v;
+        EXPECT_EQ(all[v].evaluations, alone.evaluations) << v;
+        distinct = std::max(distinct, alone.evaluations);
+    }
+    EXPECT_EQ(all[0].n, 37);
+    EXPECT_EQ(all[1].n, 2);
+    EXPECT_EQ(all[2].n, 100);
+    // The ladder from 2 to 256 has 21 rungs (2 3 4 5 7 9 12 15 19 24 30 38 48 60 75 94 118
+    // 148 185 232 256); the dip's refinement adds 31..47 but 38 (16), the flat rate's none (2
+    // is the first rung, 3 the next), the falling rate's 76..117 but 94 (41): 78 sets.
+    EXPECT_EQ(calls, 78);
+    EXPECT_LT(calls, all[0].evaluations + all[1].evaluations + all[2].evaluations);
+    EXPECT_THROW(find_targets(0.5, 1, 10, 0, tag, [](std::span<const double>) { return V{}; }), Error);
+    EXPECT_THROW(find_targets(0.5, 1, 10, 2, tag, [](std::span<const double>) { return V{0.5}; }), Error);
+}
+
+TEST(Target, TheFaceRuleOfEightMasksInOnePassCountsAsEachAlone) {
+    Grid g = test::tet_block({6, 5, 4});
+    const std::size_t nv = g.n_vertices();
+    std::vector<std::uint8_t> bits(nv);
+    std::vector<Mask> masks(8);
+    for (std::size_t v = 0; v < nv; ++v) bits[v] = static_cast<std::uint8_t>((v * 2654435761u) >> 7);
+    for (int j = 0; j < 8; ++j) {
+        masks[j].vertex_active.resize(nv);
+        for (std::size_t v = 0; v < nv; ++v) masks[j].vertex_active[v] = bits[v] >> j & 1;
+        apply_face_rule(g.topology, masks[j]);
+    }
+    const auto counts = faces_kept_by_bits(g.topology, bits);
+    for (int j = 0; j < 8; ++j) EXPECT_EQ(counts[j], masks[j].faces_kept) << j;
+    EXPECT_GT(masks[0].faces_kept, 0u);
+    EXPECT_LT(masks[0].faces_kept, g.topology.n_faces());
+    bits.pop_back();
+    EXPECT_THROW(faces_kept_by_bits(g.topology, bits), Error);
+}
+
+TEST(Target, BucketOfCountsTheBoundariesAtOrBelowTheValue) {
+    // The select-based search against std::upper_bound, for 0 to 9 boundaries and values on,
+    // between and beyond them.
+    for (std::size_t n = 0; n < 10; ++n) {
+        V b;
+        for (std::size_t i = 0; i < n; ++i) b.push_back(double(2 * i));
+        for (double x = -1.5; x <= double(2 * n) + 1.0; x += 0.5)
+            EXPECT_EQ(bucket_of(x, b), static_cast<Bucket>(std::upper_bound(b.begin(), b.end(), x) - b.begin()))
+                << n << " " << x;
+    }
+    EXPECT_EQ(bucket_of(std::nan(""), V{1.0}), nonfinite_bucket);
 }
 
 }  // namespace

@@ -58,8 +58,12 @@ TEST(AutoStrategy, JudgesEveryCandidateNearTheTargetAndTakesTheLeastError) {
     std::size_t eligible = 0;
     for (std::size_t i = 0; i < report.candidates.size(); ++i) {
         const AutoCandidate& c = report.candidates[i];
-        // Each candidate is its strategy searched to the target: its level says the same.
-        EXPECT_DOUBLE_EQ(c.decimation, s.decimation().level(c.request).decimation());
+        // Each candidate is its strategy searched to the target (all five variants of a
+        // strategy searched together): its own level says the same, N and decimation.
+        const Level alone = s.decimation().level(c.request);
+        EXPECT_EQ(c.decimation, alone.decimation()) << i;
+        EXPECT_EQ(std::optional<int>(c.buckets), alone.n) << i;
+        EXPECT_EQ(c.decimation, alone.target->reached) << i;
         EXPECT_EQ(c.eligible, std::abs(c.decimation - 0.6) <= report.window) << i;
         if (!c.eligible) continue;
         ++eligible;

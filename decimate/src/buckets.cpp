@@ -41,8 +41,18 @@ void check_boundaries(std::span<const double> b, std::string_view what) {
 
 Bucket bucket_of(double value, std::span<const double> boundaries) {
     if (!std::isfinite(value)) return nonfinite_bucket;
-    return static_cast<Bucket>(std::upper_bound(boundaries.begin(), boundaries.end(), value) -
-                               boundaries.begin());
+    // std::upper_bound's answer (how many boundaries are <= value) by a binary search whose
+    // steps are selects, not branches: a target search buckets every vertex a hundred times,
+    // and the branches of a search over a field mispredict half the time.
+    const double* b = boundaries.data();
+    std::size_t pos = 0, len = boundaries.size();
+    while (len > 0) {
+        const std::size_t half = len / 2;
+        const bool right = b[pos + half] <= value;
+        pos = right ? pos + half + 1 : pos;
+        len = right ? len - half - 1 : half;
+    }
+    return static_cast<Bucket>(pos);
 }
 
 std::vector<Bucket> bucket_of(std::span<const double> values, std::span<const double> boundaries) {

@@ -155,7 +155,45 @@ void apply_face_rule(const Topology& t, Mask& mask) {
     mask.faces_kept = count_active(mask.face_active);
 }
 
+std::array<std::size_t, 8> faces_kept_by_bits(const Topology& t, std::span<const std::uint8_t> vertex_bits) {
+    if (vertex_bits.size() != t.n_vertices())
+        throw Error("faces_kept_by_bits: " + std::to_string(vertex_bits.size()) + " vertex flags for " +
+                    std::to_string(t.n_vertices()) + " vertices");
+    const RaggedArray& fv = t.face_vertex_array();
+    const std::uint8_t* bits = vertex_bits.data();
+    using Counts = std::array<std::size_t, 8>;
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, t.n_faces(), grain), Counts{},
+        [&](const tbb::blocked_range<std::size_t>& r, Counts c) {
+            // Per face the AND of its vertices' bits; a histogram of the 256 values, then the
+            // counts per bit (no branch per face and mask).
+            std::array<std::size_t, 256> of_value{};
+            for (std::size_t f = r.begin(); f < r.end(); ++f) {
+                std::uint8_t keep = 0xff;
+                for (Index v : fv[f]) keep &= bits[v];
+                ++of_value[keep];
+            }
+            for (std::size_t value = 1; value < 256; ++value)
+                for (int j = 0; j < 8; ++j)
+                    if (value >> j & 1) c[std::size_t(j)] += of_value[value];
+            return c;
+        },
+        [](Counts a, const Counts& b) {
+            for (std::size_t j = 0; j < 8; ++j) a[j] += b[j];
+            return a;
+        });
+}
+
 Mask decimate_buckets(const Topology& t, std::span<const Bucket> buckets, const DecimateOptions& o) {
+    Mask mask;
+    mask.vertex_active = vertices_kept_by_buckets(t, buckets, o);
+    mask.vertices_kept = count_active(mask.vertex_active);
+    apply_face_rule(t, mask);
+    return mask;
+}
+
+std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& t, std::span<const Bucket> buckets,
+                                                   const DecimateOptions& o) {
     const std::size_t nv = t.n_vertices();
     if (buckets.size() != nv)
         throw Error("decimate: " + std::to_string(buckets.size()) + " bucket values for " + std::to_string(nv) +
@@ -169,8 +207,7 @@ Mask decimate_buckets(const Topology& t, std::span<const Bucket> buckets, const 
     if (!implicit && !t.has_vertex_neighbours())
         throw Error("decimate: the vertex neighbours are not built (call Topology::build_vertex_neighbours())");
 
-    Mask mask;
-    mask.vertex_active.assign(nv, 0);
+    std::vector<std::uint8_t> kept(nv, 0);
     const std::uint8_t* exterior = t.vertex_exterior().data();
     const Bucket* b = buckets.data();
     const std::span<const ImportanceRegion> regions(o.keep);
@@ -193,7 +230,7 @@ Mask decimate_buckets(const Topology& t, std::span<const Bucket> buckets, const 
                                 }
                         }
                         if (!keep && !regions.empty()) keep = in_any(regions, o.positions[v]);
-                        mask.vertex_active[v] = keep;
+                        kept[v] = keep;
                     }
         });
     } else {
@@ -207,13 +244,11 @@ Mask decimate_buckets(const Topology& t, std::span<const Bucket> buckets, const 
                     for (Index k = offsets[v]; k < offsets[v + 1]; ++k) keep |= b[nbr[k]] != bv;
                 }
                 if (!keep && !regions.empty()) keep = in_any(regions, o.positions[v]);
-                mask.vertex_active[v] = keep;
+                kept[v] = keep;
             }
         });
     }
-    mask.vertices_kept = count_active(mask.vertex_active);
-    apply_face_rule(t, mask);
-    return mask;
+    return kept;
 }
 
 Mask decimate(const Topology& t, std::span<const double> values, std::span<const double> boundaries,

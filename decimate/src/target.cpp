@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace polyvol {
 
@@ -25,45 +26,67 @@ std::pair<int, int> target_range(Strategy s) {
                 "' takes no bucket count, so a target rate cannot be searched for");
 }
 
-TargetResult find_target(double wanted, int n_min, int n_max,
-                         const std::function<std::vector<double>(int)>& boundaries,
-                         const std::function<double(std::span<const double>)>& evaluate) {
+std::vector<TargetResult> find_targets(double wanted, int n_min, int n_max, std::size_t n_variants,
+                                       const std::function<std::vector<double>(int)>& boundaries,
+                                       const std::function<std::vector<double>(std::span<const double>)>& evaluate) {
     check_target(wanted);
     if (n_min < 1 || n_max < n_min)
         throw Error("target search: the range " + std::to_string(n_min) + ".." + std::to_string(n_max) +
                     " of bucket counts is empty or below 1");
-    TargetResult best;
-    bool have = false;
-    std::map<std::vector<double>, double> seen;
-    auto try_n = [&](int n) {
+    if (n_variants == 0) throw Error("target search: no variant to search for");
+    // Each boundary set's decimations, evaluated once whichever variants ask for it.
+    std::map<std::vector<double>, std::vector<double>> seen;
+    std::vector<TargetResult> best(n_variants);
+    std::vector<bool> have(n_variants, false);
+    std::vector<std::set<std::vector<double>>> considered(n_variants);
+    auto try_n = [&](int n, std::size_t variant_begin, std::size_t variant_end) {
         auto b = boundaries(n);
-        double reached;
-        if (auto it = seen.find(b); it != seen.end()) {
-            reached = it->second;
-        } else {
-            reached = evaluate(b);
-            ++best.evaluations;
-            seen.emplace(b, reached);
+        auto it = seen.find(b);
+        if (it == seen.end()) {
+            std::vector<double> reached = evaluate(b);
+            if (reached.size() != n_variants)
+                throw Error("target search: " + std::to_string(reached.size()) + " decimations for " +
+                            std::to_string(n_variants) + " variants");
+            it = seen.emplace(b, std::move(reached)).first;
         }
-        const double err = std::abs(reached - wanted);
-        const double best_err = std::abs(best.reached - wanted);
-        if (!have || err < best_err || (err == best_err && n < best.n)) {
-            best.n = n;
-            best.reached = reached;
-            best.boundaries = std::move(b);
-            have = true;
+        for (std::size_t v = variant_begin; v < variant_end; ++v) {
+            considered[v].insert(b);
+            const double reached = it->second[v];
+            const double err = std::abs(reached - wanted);
+            const double best_err = std::abs(best[v].reached - wanted);
+            if (!have[v] || err < best_err || (err == best_err && n < best[v].n)) {
+                best[v].n = n;
+                best[v].reached = reached;
+                best[v].boundaries = b;
+                have[v] = true;
+            }
         }
     };
     std::vector<int> ladder{n_min};
     while (ladder.back() < n_max)
         ladder.push_back(std::min(n_max, std::max(ladder.back() + 1, int(std::ceil(ladder.back() * 1.25)))));
-    for (int n : ladder) try_n(n);
-    const auto at = std::find(ladder.begin(), ladder.end(), best.n) - ladder.begin();
-    const int lo = at > 0 ? ladder[at - 1] : ladder[0];
-    const int hi = std::size_t(at) + 1 < ladder.size() ? ladder[at + 1] : ladder.back();
-    for (int n = lo + 1; n < hi; ++n)
-        if (n != best.n) try_n(n);
+    for (int n : ladder) try_n(n, 0, n_variants);
+    // Then, per variant, every N strictly between its best rung's neighbours (in N order, as
+    // a search of its own would take them: ties go to the smaller N).
+    std::vector<std::pair<int, int>> between(n_variants);
+    for (std::size_t v = 0; v < n_variants; ++v) {
+        const auto at = std::find(ladder.begin(), ladder.end(), best[v].n) - ladder.begin();
+        between[v] = {at > 0 ? ladder[at - 1] : ladder[0], std::size_t(at) + 1 < ladder.size() ? ladder[at + 1] : ladder.back()};
+    }
+    const std::vector<TargetResult> after_ladder = best;
+    for (std::size_t v = 0; v < n_variants; ++v)
+        for (int n = between[v].first + 1; n < between[v].second; ++n)
+            if (n != after_ladder[v].n) try_n(n, v, v + 1);
+    for (std::size_t v = 0; v < n_variants; ++v) best[v].evaluations = static_cast<int>(considered[v].size());
     return best;
+}
+
+TargetResult find_target(double wanted, int n_min, int n_max,
+                         const std::function<std::vector<double>(int)>& boundaries,
+                         const std::function<double(std::span<const double>)>& evaluate) {
+    return find_targets(wanted, n_min, n_max, 1, boundaries,
+                        [&](std::span<const double> b) { return std::vector<double>{evaluate(b)}; })
+        .front();
 }
 
 }  // namespace polyvol

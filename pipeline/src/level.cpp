@@ -3,6 +3,7 @@
 // function, user list, thinning), and the rule, its linear relaxation or the local baseline
 // over every grid of a prepared scene.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -185,6 +186,48 @@ std::vector<Mask> PreparedDecimation::linear_relaxed(std::span<const double> bou
     return masks;
 }
 
+std::vector<TargetResult> PreparedDecimation::find_targets(const LevelRequest& r,
+                                                           std::span<const std::optional<double>> linears) {
+    if (!r.target) throw Error("a target search needs --target FRACTION");
+    if (linears.empty() || linears.size() > 8) throw Error("a target search takes 1 to 8 variants");
+    const Strategy s = parse_strategy(r.strategy);
+    const std::vector<DecimateOptions> options = options_for(r.keep);
+    // Per grid and vertex, bit i: kept by variant i's own rule beside the buckets' (its plane
+    // fits thresholded once; always, without relaxation). A variant keeps a vertex when both
+    // keep it, as remove_either does.
+    std::vector<std::vector<std::uint8_t>> own(grids_.size());
+    for (std::size_t g = 0; g < grids_.size(); ++g) own[g].assign(grids_[g].values.size(), 0);
+    for (std::size_t i = 0; i < linears.size(); ++i) {
+        const auto bit = static_cast<std::uint8_t>(1u << i);
+        if (!linears[i]) {
+            for (auto& o : own) for (std::uint8_t& b : o) b |= bit;
+            continue;
+        }
+        const std::vector<Mask> fitted = local(*linears[i], options);
+        for (std::size_t g = 0; g < grids_.size(); ++g)
+            for (std::size_t v = 0; v < own[g].size(); ++v) own[g][v] |= fitted[g].vertex_active[v] ? bit : 0;
+    }
+    std::vector<std::uint8_t> kept;
+    auto decimations_of = [&](std::span<const double> b) {
+        std::array<std::size_t, 8> faces_kept{};
+        std::size_t faces = 0;
+        for (std::size_t g = 0; g < grids_.size(); ++g) {
+            const Topology& t = grids_[g].grid->topology;
+            kept = vertices_kept_by_buckets(t, bucket_of(grids_[g].values, b), options[g]);
+            for (std::size_t v = 0; v < kept.size(); ++v) kept[v] = kept[v] ? own[g][v] : 0;
+            const std::array<std::size_t, 8> k = faces_kept_by_bits(t, kept);
+            for (std::size_t i = 0; i < 8; ++i) faces_kept[i] += k[i];
+            faces += t.n_faces();
+        }
+        std::vector<double> d(linears.size());  // as decimation(masks) counts
+        for (std::size_t i = 0; i < d.size(); ++i) d[i] = faces ? 1.0 - double(faces_kept[i]) / double(faces) : 0.0;
+        return d;
+    };
+    const auto [lo, hi] = target_range(s);
+    return polyvol::find_targets(
+        *r.target, lo, hi, linears.size(), [&](int n) { return strategy_boundaries(s, histogram_, n); }, decimations_of);
+}
+
 Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> tf_points, bool time_warm_run) {
     if (r.uses_local_fits()) need_neighbour_lists();
     const std::vector<DecimateOptions> options = options_for(r.keep);
@@ -197,20 +240,9 @@ Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> t
     if (!r.is_local()) {
         const Strategy s = parse_strategy(r.strategy);
         if (r.target) {
-            // A target search evaluates many boundary sets: with linear, threshold the fits once.
-            std::vector<Mask> fitted;
-            if (r.linear) fitted = local(*r.linear, options);
-            auto decimation_of = [&](std::span<const double> b) {
-                if (fitted.empty()) return decimation(rule_of(b));
-                std::vector<Mask> masks = rule(b, options);
-                for (std::size_t g = 0; g < masks.size(); ++g)
-                    masks[g] = remove_either(grids_[g].grid->topology, std::move(masks[g]), fitted[g]);
-                return decimation(masks);
-            };
             const auto t0 = std::chrono::steady_clock::now();
-            const auto [lo, hi] = target_range(s);
-            out.target = find_target(
-                *r.target, lo, hi, [&](int n) { return strategy_boundaries(s, histogram_, n); }, decimation_of);
+            const std::optional<double> linear[1] = {r.linear};
+            out.target = find_targets(r, linear).front();
             out.boundaries = out.target->boundaries;
             out.n = out.target->n;
             out.search_seconds = seconds_since(t0);

@@ -140,6 +140,7 @@ json auto_json(const AutoReport& r) {
     for (const AutoCandidate& c : r.candidates) {
         json cj = {{"strategy", c.request.strategy},
                    {"linear", c.request.linear ? json(*c.request.linear) : json(nullptr)},
+                   {"buckets", c.buckets},
                    {"decimation", c.decimation},
                    {"eligible", c.eligible}};
         if (c.eligible) cj["judged_error"] = c.judged_error;

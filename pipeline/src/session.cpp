@@ -39,16 +39,23 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
     if (!request.is_auto() || !request.target) throw Error("the automatic strategy needs --target FRACTION");
     AutoReport r;
     const auto t0 = std::chrono::steady_clock::now();
-    for (const char* s : {"uniform-range", "uniform-histogram", "curvature", "features"})
-        for (const double linear : {0.0, 0.002, 0.005, 0.01, 0.02}) {
+    // Each strategy's five variants searched together (one bucket rule per boundary set).
+    const std::optional<double> linears[] = {std::nullopt, 0.002, 0.005, 0.01, 0.02};
+    for (const char* s : {"uniform-range", "uniform-histogram", "curvature", "features"}) {
+        LevelRequest base;
+        base.strategy = s;
+        base.target = request.target;
+        base.keep = request.keep;
+        const std::vector<TargetResult> found = decimation().find_targets(base, linears);
+        for (std::size_t i = 0; i < found.size(); ++i) {
             AutoCandidate c;
-            c.request.strategy = s;
-            c.request.target = request.target;
-            c.request.keep = request.keep;
-            if (linear > 0.0) c.request.linear = linear;
-            c.decimation = decimation().level(c.request).decimation();
+            c.request = base;
+            c.request.linear = linears[i];
+            c.buckets = found[i].n;
+            c.decimation = found[i].reached;
             r.candidates.push_back(std::move(c));
         }
+    }
     // Only candidates near the target compete: a level that removes less errs less.
     double nearest = 1.0;
     for (const AutoCandidate& c : r.candidates) nearest = std::min(nearest, std::abs(c.decimation - *request.target));
@@ -76,7 +83,11 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
     for (std::size_t i = 0; i < r.candidates.size(); ++i) {
         AutoCandidate& c = r.candidates[i];
         if (!c.eligible) continue;
-        show(decimation().level(c.request));
+        // Its level at the N found: the same masks as the target request's, without its search.
+        LevelRequest at_n = c.request;
+        at_n.target.reset();
+        at_n.buckets = c.buckets;
+        show(decimation().level(at_n));
         c.judged_error = judge_->measure(renderer()).error;
         if (!have || c.judged_error < r.candidates[r.chosen].judged_error) r.chosen = i, have = true;
     }

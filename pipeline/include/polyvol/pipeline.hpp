@@ -120,6 +120,7 @@ std::span<const std::string_view> level_strategy_names();
 /// One candidate of the automatic strategy: a paper strategy at the target, relaxed or not.
 struct AutoCandidate {
     LevelRequest request;
+    int buckets = 0;            ///< the N its target search found
     double decimation = 0.0;
     double judged_error = 0.0;  ///< the paper's metric at the judge's size and views
     bool eligible = false;      ///< its decimation within AutoReport::window of the target
@@ -171,6 +172,11 @@ public:
     /// control-point values, for the tf strategy. `time_warm_run` runs the rule a second time
     /// to time it warm (as the commands report), at twice the cost.
     Level level(const LevelRequest& request, std::span<const double> tf_points = {}, bool time_warm_run = false);
+    /// The target searches of `request` (a counted strategy with a target) plain or relaxed
+    /// as each entry of `linears` says (nullopt, or a tolerance), run together: a boundary
+    /// set's bucket rule runs once for all of them, and one face pass counts them all.
+    /// Element i is what level() finds for the request with linear = linears[i] (at most 8).
+    std::vector<TargetResult> find_targets(const LevelRequest& request, std::span<const std::optional<double>> linears);
     /// How many grid neighbour lists this object has built (each at most once).
     std::size_t neighbour_builds() const { return neighbour_builds_; }
 

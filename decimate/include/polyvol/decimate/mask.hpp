@@ -10,6 +10,7 @@
 /// neighbour at all (in no cell) is decimated unless exterior or kept by a region.
 /// A face is inactive when any of its vertices is decimated. Nothing is copied or
 /// re-gridded: another level is another Mask.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -72,6 +73,11 @@ struct DecimateOptions {
     std::array<Index, 3> block_dims{0, 0, 0};
 };
 
+/// The rule's vertex flags alone (1 = kept), without the face rule: what decimate_buckets
+/// keeps, for searches that combine several vertex rules before counting faces.
+std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& topology, std::span<const Bucket> buckets,
+                                                   const DecimateOptions& options = {});
+
 /// The rule over per-vertex buckets (bucket_of). Throws polyvol::Error when the sizes
 /// disagree or neighbours are needed and not built (Topology::build_vertex_neighbours).
 Mask decimate_buckets(const Topology& topology, std::span<const Bucket> buckets,
@@ -108,6 +114,12 @@ std::vector<Mask> decimate(const Scene& scene, std::string_view field,
 
 /// Fraction of faces removed over several masks together.
 double decimation(std::span<const Mask> masks);
+
+/// The face rule for up to 8 vertex masks in one pass: bit j of vertex_bits[v] says whether
+/// mask j keeps vertex v; element j of the result counts the faces mask j keeps (all of
+/// their vertices kept), as apply_face_rule would. Throws polyvol::Error when the sizes
+/// disagree.
+std::array<std::size_t, 8> faces_kept_by_bits(const Topology& topology, std::span<const std::uint8_t> vertex_bits);
 
 /// Keeps the faces whose vertices are all active (the face rule), counting them; shared
 /// by every method that decides vertices (the bucket rule and the local baseline).
