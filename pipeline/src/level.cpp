@@ -6,6 +6,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
+
+#include <tbb/parallel_for.h>
 
 #include "polyvol/convert/polydata.hpp"
 #include "polyvol/pipeline.hpp"
@@ -186,11 +189,15 @@ std::vector<Mask> PreparedDecimation::linear_relaxed(std::span<const double> bou
     return masks;
 }
 
-std::vector<TargetResult> PreparedDecimation::find_targets(const LevelRequest& r,
-                                                           std::span<const std::optional<double>> linears) {
+std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
+    const LevelRequest& r, std::span<const std::string> strategies, std::span<const std::optional<double>> linears) {
     if (!r.target) throw Error("a target search needs --target FRACTION");
     if (linears.empty() || linears.size() > 8) throw Error("a target search takes 1 to 8 variants");
-    const Strategy s = parse_strategy(r.strategy);
+    std::vector<Strategy> parsed;
+    for (const std::string& name : strategies) {
+        parsed.push_back(parse_strategy(name));
+        target_range(parsed.back());  // throws for a strategy without a count
+    }
     const std::vector<DecimateOptions> options = options_for(r.keep);
     // Per grid and vertex, bit i: kept by variant i's own rule beside the buckets' (its plane
     // fits thresholded once; always, without relaxation). A variant keeps a vertex when both
@@ -207,25 +214,40 @@ std::vector<TargetResult> PreparedDecimation::find_targets(const LevelRequest& r
         for (std::size_t g = 0; g < grids_.size(); ++g)
             for (std::size_t v = 0; v < own[g].size(); ++v) own[g][v] |= fitted[g].vertex_active[v] ? bit : 0;
     }
-    std::vector<std::uint8_t> kept;
-    auto decimations_of = [&](std::span<const double> b) {
-        std::array<std::size_t, 8> faces_kept{};
-        std::size_t faces = 0;
-        for (std::size_t g = 0; g < grids_.size(); ++g) {
-            const Topology& t = grids_[g].grid->topology;
-            kept = vertices_kept_by_buckets(t, bucket_of(grids_[g].values, b), options[g]);
-            for (std::size_t v = 0; v < kept.size(); ++v) kept[v] = kept[v] ? own[g][v] : 0;
-            const std::array<std::size_t, 8> k = faces_kept_by_bits(t, kept);
-            for (std::size_t i = 0; i < 8; ++i) faces_kept[i] += k[i];
-            faces += t.n_faces();
+    // From here on nothing of this object changes: the strategies search side by side.
+    std::vector<std::vector<TargetResult>> out(parsed.size());
+    std::vector<std::exception_ptr> error(parsed.size());
+    tbb::parallel_for(std::size_t{0}, parsed.size(), [&](std::size_t k) {
+        try {
+            const Strategy s = parsed[k];
+            std::vector<std::uint8_t> kept;
+            auto decimations_of = [&](std::span<const double> b) {
+                std::array<std::size_t, 8> faces_kept{};
+                std::size_t faces = 0;
+                for (std::size_t g = 0; g < grids_.size(); ++g) {
+                    const Topology& t = grids_[g].grid->topology;
+                    kept = vertices_kept_by_buckets(t, bucket_of(grids_[g].values, b), options[g]);
+                    for (std::size_t v = 0; v < kept.size(); ++v) kept[v] = kept[v] ? own[g][v] : 0;
+                    const std::array<std::size_t, 8> c = faces_kept_by_bits(t, kept);
+                    for (std::size_t i = 0; i < 8; ++i) faces_kept[i] += c[i];
+                    faces += t.n_faces();
+                }
+                std::vector<double> d(linears.size());  // as decimation(masks) counts
+                for (std::size_t i = 0; i < d.size(); ++i)
+                    d[i] = faces ? 1.0 - double(faces_kept[i]) / double(faces) : 0.0;
+                return d;
+            };
+            const auto [lo, hi] = target_range(s);
+            out[k] = polyvol::find_targets(
+                *r.target, lo, hi, linears.size(), [&](int n) { return strategy_boundaries(s, histogram_, n); },
+                decimations_of);
+        } catch (...) {
+            error[k] = std::current_exception();
         }
-        std::vector<double> d(linears.size());  // as decimation(masks) counts
-        for (std::size_t i = 0; i < d.size(); ++i) d[i] = faces ? 1.0 - double(faces_kept[i]) / double(faces) : 0.0;
-        return d;
-    };
-    const auto [lo, hi] = target_range(s);
-    return polyvol::find_targets(
-        *r.target, lo, hi, linears.size(), [&](int n) { return strategy_boundaries(s, histogram_, n); }, decimations_of);
+    });
+    for (const auto& e : error)
+        if (e) std::rethrow_exception(e);
+    return out;
 }
 
 Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> tf_points, bool time_warm_run) {
@@ -241,8 +263,9 @@ Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> t
         const Strategy s = parse_strategy(r.strategy);
         if (r.target) {
             const auto t0 = std::chrono::steady_clock::now();
+            const std::string strategy[1] = {r.strategy};
             const std::optional<double> linear[1] = {r.linear};
-            out.target = find_targets(r, linear).front();
+            out.target = find_targets(r, strategy, linear).front().front();
             out.boundaries = out.target->boundaries;
             out.n = out.target->n;
             out.search_seconds = seconds_since(t0);

@@ -39,23 +39,23 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
     if (!request.is_auto() || !request.target) throw Error("the automatic strategy needs --target FRACTION");
     AutoReport r;
     const auto t0 = std::chrono::steady_clock::now();
-    // Each strategy's five variants searched together (one bucket rule per boundary set).
+    // Every strategy's five variants searched together (one bucket rule per boundary set).
+    const std::string strategies[] = {"uniform-range", "uniform-histogram", "curvature", "features"};
     const std::optional<double> linears[] = {std::nullopt, 0.002, 0.005, 0.01, 0.02};
-    for (const char* s : {"uniform-range", "uniform-histogram", "curvature", "features"}) {
-        LevelRequest base;
-        base.strategy = s;
-        base.target = request.target;
-        base.keep = request.keep;
-        const std::vector<TargetResult> found = decimation().find_targets(base, linears);
-        for (std::size_t i = 0; i < found.size(); ++i) {
+    LevelRequest base;
+    base.target = request.target;
+    base.keep = request.keep;
+    const std::vector<std::vector<TargetResult>> found = decimation().find_targets(base, strategies, linears);
+    for (std::size_t k = 0; k < found.size(); ++k)
+        for (std::size_t i = 0; i < found[k].size(); ++i) {
             AutoCandidate c;
             c.request = base;
+            c.request.strategy = strategies[k];
             c.request.linear = linears[i];
-            c.buckets = found[i].n;
-            c.decimation = found[i].reached;
+            c.buckets = found[k][i].n;
+            c.decimation = found[k][i].reached;
             r.candidates.push_back(std::move(c));
         }
-    }
     // Only candidates near the target compete: a level that removes less errs less.
     double nearest = 1.0;
     for (const AutoCandidate& c : r.candidates) nearest = std::min(nearest, std::abs(c.decimation - *request.target));

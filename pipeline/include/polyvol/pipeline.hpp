@@ -172,11 +172,15 @@ public:
     /// control-point values, for the tf strategy. `time_warm_run` runs the rule a second time
     /// to time it warm (as the commands report), at twice the cost.
     Level level(const LevelRequest& request, std::span<const double> tf_points = {}, bool time_warm_run = false);
-    /// The target searches of `request` (a counted strategy with a target) plain or relaxed
-    /// as each entry of `linears` says (nullopt, or a tolerance), run together: a boundary
-    /// set's bucket rule runs once for all of them, and one face pass counts them all.
-    /// Element i is what level() finds for the request with linear = linears[i] (at most 8).
-    std::vector<TargetResult> find_targets(const LevelRequest& request, std::span<const std::optional<double>> linears);
+    /// The target searches of `request` (its target and regions kept) for each counted
+    /// strategy named in `strategies`, plain or relaxed as each entry of `linears` says
+    /// (nullopt, or a tolerance; at most 8), run together: the plane fits thresholded once per
+    /// tolerance, the strategies on both cores, and for each boundary set the bucket rule once
+    /// and one face pass counting every variant. Element [k][i] is what level() finds for the
+    /// request with strategy strategies[k] and linear linears[i].
+    std::vector<std::vector<TargetResult>> find_targets(const LevelRequest& request,
+                                                        std::span<const std::string> strategies,
+                                                        std::span<const std::optional<double>> linears);
     /// How many grid neighbour lists this object has built (each at most once).
     std::size_t neighbour_builds() const { return neighbour_builds_; }
 
