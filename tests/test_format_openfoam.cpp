@@ -172,6 +172,34 @@ TEST(OpenFoam, PyramidTetrahedronPrismInVtkOrder) {
     EXPECT_FALSE(m.cell_properties.contains("cellZone"));
 }
 
+TEST(OpenFoam, TextInEveryValidSpacingReadsAsThePlainForm) {
+    // Faces and labels in their plain form go through a fast scanner; any other valid text
+    // (line breaks and comments inside a face, tabs, CR LF, '+' signs, a space before '(')
+    // through the general parser. Both give the same mesh, and a fault after such text is
+    // still named at its line.
+    const MeshData plain = read_openfoam_data(data("foam_mix"));
+    const std::string dir = copy_case("foam_mix", "mix_spacing");
+    const std::string faces = dir + "/constant/polyMesh/faces";
+    const std::string owner = dir + "/constant/polyMesh/owner";
+    replace_in(faces, "3(1 2 4)", "3\n(\n1 /* c */ 2\t4\n)");
+    replace_in(faces, "4(0 3 2 1)", "4 (0  3 +2 1)\r");
+    replace_in(faces, "3(0 1 4)", "3(0 1 4) // the third");
+    const std::string o = slurp(owner);
+    std::string crlf;
+    for (char c : o) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    std::ofstream(owner, std::ios::binary) << crlf;
+    const MeshData odd = read_openfoam_data(dir);
+    ASSERT_EQ(odd.cells.size(), plain.cells.size());
+    for (std::size_t c = 0; c < plain.cells.size(); ++c) {
+        EXPECT_EQ(odd.cells.type[c], plain.cells.type[c]) << c;
+        EXPECT_EQ(vertices_of(odd, c), vertices_of(plain, c)) << c;
+    }
+    // Line numbers stay right past the odd faces: a point out of range further down.
+    replace_in(faces, "4(1 6 7 2)", "4(1 6 7 9)");
+    expect_error_at([&] { read_openfoam_data(dir); }, faces, Error::Where::line, line_of(faces, "4(1 6 7 9)"),
+                    "face 10 uses point 9 of only 8");
+}
+
 TEST(OpenFoam, HexahedraWithASplitFaceArePolyhedra) {
     const MeshData m = read_openfoam_data(data("foam_split"));
     ASSERT_EQ(m.cells.size(), 2u);
