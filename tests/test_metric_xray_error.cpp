@@ -3,6 +3,7 @@
 // pixels not black in both, PSNR, SSIM), and whole-scene errors against closed forms.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include <glm/geometric.hpp>
@@ -183,6 +184,50 @@ TEST(ErrorMetric, OneVertexAlteredGivesTheClosedFormError) {
         EXPECT_EQ(e.views[0].pair.observed, inside) << scale;
         EXPECT_NEAR(e.views[0].pair.mse, sum / double(inside), 1e-6) << scale;
         EXPECT_NEAR(e.error, std::sqrt(sum / double(inside)), 1e-6) << scale;
+    }
+}
+
+TEST(ErrorMetric, GivesUpOnceTheViewsSoFarShowTheErrorReachesTheBound) {
+    // The one-cube scene above, one vertex altered, seen from three sides. The error is
+    // sqrt(mean of the pairs' MSE): after view k the partial sum gives a lower bound, and
+    // measure() stops as soon as that bound reaches give_up_at (not after the last view).
+    auto make = [](double corner) {
+        Grid g = test::make_block({2, 2, 2}, {0, 0, 0}, {1, 1, 1}, 0.0, [](const glm::dvec3&) { return 0.5; });
+        (*g.vertex_properties.find<double>("density"))[7] = corner;
+        Scene s;
+        s.add(std::move(g));
+        return s;
+    };
+    Scene ref = make(0.5), alt = make(0.9);
+    Renderer rr(ref, {}), ra(alt, {});
+    XrayErrorOptions o;
+    o.ramps = {{0.0, 1.0}};
+    o.size = 40;
+    o.directions = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}};
+    XrayErrorMetric metric(rr, ref.grids()[0].bounds(), o);
+    const XrayError whole = metric.measure(ra);
+    ASSERT_TRUE(whole.complete);
+    ASSERT_EQ(whole.views.size(), 3u);
+    const double m0 = whole.views[0].pair.mse, m1 = whole.views[1].pair.mse;
+    ASSERT_GT(m0, 0.0);
+    ASSERT_GT(m1, 0.0);
+    const double after0 = std::sqrt(m0 / 3.0), after1 = std::sqrt((m0 + m1) / 3.0);
+    ASSERT_LT(after1, whole.error);  // the third view adds to it too
+
+    const XrayError at0 = metric.measure(ra, nullptr, after0);
+    EXPECT_FALSE(at0.complete);
+    EXPECT_EQ(at0.views.size(), 1u);
+    EXPECT_EQ(at0.error, after0);
+    const XrayError at1 = metric.measure(ra, nullptr, std::nextafter(after0, 1.0));
+    EXPECT_FALSE(at1.complete);
+    EXPECT_EQ(at1.views.size(), 2u);
+    EXPECT_EQ(at1.error, after1);
+    // A bound the last view reaches stops nothing: the error is whole, the same bits.
+    for (double bound : {whole.error, std::nextafter(after1, 1.0), std::numeric_limits<double>::infinity()}) {
+        const XrayError e = metric.measure(ra, nullptr, bound);
+        EXPECT_TRUE(e.complete);
+        EXPECT_EQ(e.views.size(), 3u);
+        EXPECT_EQ(e.error, whole.error);
     }
 }
 

@@ -72,6 +72,9 @@ TEST(AutoStrategy, JudgesEveryCandidateNearTheTargetAndTakesTheLeastError) {
     }
     EXPECT_EQ(eligible, 9u);
     EXPECT_TRUE(report.candidates[report.chosen].eligible);
+    // The winner is judged over every view; a candidate the judge gave up on had a bound at
+    // least the best error so far (checked above against the winner's).
+    EXPECT_TRUE(report.candidates[report.chosen].judged_whole);
     EXPECT_EQ(chosen.strategy, report.candidates[report.chosen].request.strategy);
     EXPECT_EQ(chosen.linear, report.candidates[report.chosen].request.linear);
     EXPECT_EQ(chosen.target, std::optional<double>(0.6));

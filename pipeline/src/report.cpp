@@ -143,7 +143,10 @@ json auto_json(const AutoReport& r) {
                    {"buckets", c.buckets},
                    {"decimation", c.decimation},
                    {"eligible", c.eligible}};
-        if (c.eligible) cj["judged_error"] = c.judged_error;
+        if (c.eligible) {
+            cj["judged_error"] = c.judged_error;  // a lower bound when not judged whole
+            cj["judged_whole"] = c.judged_whole;
+        }
         candidates.push_back(cj);
     }
     const AutoCandidate& won = r.candidates.at(r.chosen);

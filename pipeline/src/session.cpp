@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "polyvol/pipeline.hpp"
 
@@ -88,8 +89,13 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         at_n.target.reset();
         at_n.buckets = c.buckets;
         show(decimation().level(at_n));
-        c.judged_error = judge_->measure(renderer()).error;
-        if (!have || c.judged_error < r.candidates[r.chosen].judged_error) r.chosen = i, have = true;
+        // A candidate stops being rendered once it cannot beat the best so far.
+        const XrayError judged = judge_->measure(renderer(), nullptr,
+                                                 have ? r.candidates[r.chosen].judged_error
+                                                      : std::numeric_limits<double>::infinity());
+        c.judged_error = judged.error;
+        c.judged_whole = judged.complete;
+        if (judged.complete && (!have || c.judged_error < r.candidates[r.chosen].judged_error)) r.chosen = i, have = true;
     }
     show_all();
     r.judge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -234,14 +234,21 @@ double XrayErrorMetric::render_all(Renderer& renderer, std::vector<XrayImage>& o
     return seconds_since(t0);
 }
 
-XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* images) {
+XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* images, double give_up_at) {
     std::vector<XrayImage>& decimated = images ? *images : scratch_;
     XrayError e;
-    e.render_seconds = render_all(test, decimated);
-    const auto t0 = std::chrono::steady_clock::now();
     const std::size_t nr = options_.ramps.size();
+    const double n_pairs = double(directions_.size() * nr);
+    decimated.resize(directions_.size() * nr);
     double sum = 0.0;
-    for (std::size_t v = 0; v < directions_.size(); ++v)
+    // View by view, each compared once rendered (the same sum, in the same order, as
+    // rendering all first): the sum so far is a lower bound of the whole.
+    for (std::size_t v = 0; v < directions_.size(); ++v) {
+        const auto t0 = std::chrono::steady_clock::now();
+        test.render_xray(error_view_camera(bounds_, directions_[v], options_.size), options_.ramps, options_.render,
+                         std::span<XrayImage>(decimated.data() + v * nr, nr));
+        e.render_seconds += seconds_since(t0);
+        const auto t1 = std::chrono::steady_clock::now();
         for (std::size_t r = 0; r < nr; ++r) {
             const std::size_t i = v * nr + r;
             ViewError ve{directions_[v], r, compare_xray(reference_[i], decimated[i], normalisation_[i])};
@@ -249,8 +256,13 @@ XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* image
             e.max_view_error = std::max(e.max_view_error, ve.pair.error());
             e.views.push_back(ve);
         }
-    e.error = std::sqrt(sum / double(e.views.size()));
-    e.compare_seconds = seconds_since(t0);
+        e.compare_seconds += seconds_since(t1);
+        e.error = std::sqrt(sum / n_pairs);
+        if (e.error >= give_up_at && v + 1 < directions_.size()) {
+            e.complete = false;
+            return e;
+        }
+    }
     return e;
 }
 

@@ -123,6 +123,9 @@ struct AutoCandidate {
     int buckets = 0;            ///< the N its target search found
     double decimation = 0.0;
     double judged_error = 0.0;  ///< the paper's metric at the judge's size and views
+    /// false: the judge stopped once this candidate could not win, and judged_error is the
+    /// lower bound it had reached (at least the winner's error)
+    bool judged_whole = true;
     bool eligible = false;      ///< its decimation within AutoReport::window of the target
 };
 

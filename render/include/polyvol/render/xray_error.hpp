@@ -25,6 +25,7 @@
 ///   ramps that is 32 pairs.
 #include <span>
 #include <string>
+#include <limits>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -86,6 +87,10 @@ struct XrayError {
     std::vector<ViewError> views; ///< view-major: view 0 ramp 0, view 0 ramp 1, ...
     double render_seconds = 0.0;  ///< the decimated images
     double compare_seconds = 0.0;
+    /// false: measure() stopped once the error was known to be at least its `give_up_at`;
+    /// `error` is then the bound the views rendered so far give (below the whole error), and
+    /// `views` holds those views only.
+    bool complete = true;
 };
 
 /// The metric against one reference. The constructor renders the reference images with the
@@ -101,7 +106,12 @@ public:
     /// `images`, when given, receives the test images (view-major, as XrayError::views);
     /// otherwise they go to a buffer of this object's, reused from call to call (new image
     /// memory each time would cost a fifth of the rendering in page faults).
-    XrayError measure(Renderer& test, std::vector<XrayImage>* images = nullptr);
+    /// `give_up_at`: once the views rendered show the error is at least this, stop there
+    /// (XrayError::complete false). The error is sqrt(mean MSE) of non-negative terms, so the
+    /// sum so far bounds it from below: a search for the least error gives up on a candidate
+    /// that cannot win without changing what wins.
+    XrayError measure(Renderer& test, std::vector<XrayImage>* images = nullptr,
+                      double give_up_at = std::numeric_limits<double>::infinity());
 
     const XrayErrorOptions& options() const { return options_; }
     const std::vector<glm::dvec3>& directions() const { return directions_; }
