@@ -20,6 +20,7 @@ packages=(
   pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib python3-vtk9
   libboost1.81-dev libturbojpeg0-dev chromium chromium-driver python3-selenium python3-pil
   libcgns-dev cgns-convert libexodusii-dev netcdf-bin
+  xvfb  # bench/vtk_compare.py and render_scale.py: VTK's ray caster needs an X server
 )
 
 missing=()
