@@ -453,6 +453,36 @@ TEST(OpenFoam, FaceCountThatDoesNotMatchItsList) {
                     "the list says 12 faces but holds 11");
 }
 
+TEST(OpenFoam, ACountBeyondTheFileIsAnErrorNotAnAllocation) {
+    // A count of a million million entries in a file of a few hundred bytes: named at its
+    // line before anything is allocated for it (it used to end as "out of memory").
+    {
+        const std::string dir = copy_case("foam_mix", "mix_huge_face_count");
+        const std::string faces = dir + "/constant/polyMesh/faces";
+        replace_in(faces, "\n12\n(", "\n1000000000000\n(");
+        expect_error_at([&] { read_openfoam_data(dir); }, faces, Error::Where::line, line_of(faces, "1000000000000") + 1,
+                        "the face count says 1000000000000 entries, but only 117 bytes follow");
+    }
+    {
+        const std::string dir = copy_case("foam_hex_binary", "hex_binary_huge_points");
+        const std::string points = dir + "/constant/polyMesh/points";
+        const std::string text = slurp(points);
+        const std::size_t at = text.find("\n\n27(");  // the count, then the raw points
+        ASSERT_NE(at, std::string::npos);
+        std::string broken = text;
+        broken.replace(at + 2, 2, "99999999999");
+        std::ofstream(points, std::ios::binary) << broken;
+        EXPECT_THROW(read_openfoam_data(dir), Error);
+        try {
+            read_openfoam_data(dir);
+        } catch (const Error& e) {
+            EXPECT_EQ(e.file(), points);
+            EXPECT_NE(std::string(e.what()).find("the point count says 99999999999 entries, but only"), std::string::npos)
+                << e.what();
+        }
+    }
+}
+
 TEST(OpenFoam, OwnerAndNeighbourOutOfRange) {
     {
         const std::string dir = copy_case("foam_split", "split_owner_range");

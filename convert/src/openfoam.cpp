@@ -104,6 +104,7 @@ public:
 
     const std::string& file() const { return file_; }
     std::size_t offset() const { return pos_; }
+    std::size_t bytes_left() const { return n_ - pos_; }
     std::uint64_t line() const { return line_; }
 
     void skip() {
@@ -341,6 +342,12 @@ std::pair<std::size_t, bool> list_head(FoamCursor& c, const char* what) {
     const char open = c.peek();
     if (open != '(' && open != '{') c.expect('(', std::string("after ") + what);
     c.expect(open, "");
+    // Each entry of a listed (not uniform) list takes a byte of the file at least: a count
+    // beyond what is left is a wrong count or a truncated file, said here rather than as the
+    // allocation of that many entries failing.
+    if (open == '(' && static_cast<std::uint64_t>(n) > c.bytes_left())
+        c.fail(std::string(what) + " says " + std::to_string(n) + " entries, but only " +
+               std::to_string(c.bytes_left()) + " bytes follow");
     return {static_cast<std::size_t>(n), open == '{'};
 }
 
