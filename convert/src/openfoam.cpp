@@ -153,16 +153,25 @@ public:
         while (pos_ < n_ && !is_space(p_[pos_]) && !is_punct(p_[pos_])) ++pos_;
         return {p_ + b, pos_ - b};
     }
+    /// The plain scanners' pieces: spaces, tabs and line ends from p (counting lines), and
+    /// 1 to 9 digits at p (false, p anywhere, for none or more).
+    void plain_space(std::size_t& p, std::uint64_t& line) const {
+        while (p < n_ && (p_[p] == ' ' || p_[p] == '\n' || p_[p] == '\r' || p_[p] == '\t')) line += p_[p++] == '\n';
+    }
+    bool plain_digits(std::size_t& p, std::uint64_t& v) const {
+        const std::size_t b = p;
+        v = 0;
+        while (p < n_ && p - b < 10 && unsigned(p_[p] - '0') < 10) v = 10 * v + unsigned(p_[p++] - '0');
+        return p > b && p - b < 10;
+    }
+
     /// The common form of a label in a list: 1 to 9 digits after white space, then white
     /// space or ')'. Anything else returns false with nothing moved, for number() to read.
     bool plain_label(std::uint64_t& v) {
         std::size_t p = pos_;
         std::uint64_t line = line_;
-        while (p < n_ && (p_[p] == ' ' || p_[p] == '\n' || p_[p] == '\r' || p_[p] == '\t')) line += p_[p++] == '\n';
-        const std::size_t b = p;
-        v = 0;
-        while (p < n_ && p - b < 10 && unsigned(p_[p] - '0') < 10) v = 10 * v + unsigned(p_[p++] - '0');
-        if (p == b || p - b >= 10 || p >= n_ || !(is_space(p_[p]) || p_[p] == ')')) return false;
+        plain_space(p, line);
+        if (!plain_digits(p, v) || p >= n_ || !(is_space(p_[p]) || p_[p] == ')')) return false;
         pos_ = p;
         line_ = line;
         return true;
@@ -175,15 +184,9 @@ public:
     bool plain_face(std::vector<Index>& out, Index n_points) {
         std::size_t p = pos_;
         std::uint64_t line = line_;
-        while (p < n_ && (p_[p] == ' ' || p_[p] == '\n' || p_[p] == '\r' || p_[p] == '\t')) line += p_[p++] == '\n';
-        const auto digits = [&](std::uint64_t& v) {  // 1 to 9 digits at p
-            const std::size_t b = p;
-            v = 0;
-            while (p < n_ && p - b < 10 && unsigned(p_[p] - '0') < 10) v = 10 * v + unsigned(p_[p++] - '0');
-            return p > b && p - b < 10;
-        };
+        plain_space(p, line);
         std::uint64_t k = 0;
-        if (!digits(k) || k < 3 || p >= n_ || p_[p] != '(') return false;
+        if (!plain_digits(p, k) || k < 3 || p >= n_ || p_[p] != '(') return false;
         ++p;
         const std::size_t base = out.size();
         for (std::uint64_t i = 0; i < k; ++i) {
@@ -192,7 +195,7 @@ public:
                 while (p < n_ && p_[p] == ' ') ++p;
             }
             std::uint64_t v = 0;
-            if (!digits(v) || v >= n_points) break;
+            if (!plain_digits(p, v) || v >= n_points) break;
             out.push_back(static_cast<Index>(v));
         }
         if (out.size() - base != k || p >= n_ || p_[p] != ')') {

@@ -68,15 +68,14 @@ std::vector<TargetResult> find_targets(double wanted, int n_min, int n_max, std:
     for (int n : ladder) try_n(n, 0, n_variants);
     // Then, per variant, every N strictly between its best rung's neighbours (in N order, as
     // a search of its own would take them: ties go to the smaller N).
-    std::vector<std::pair<int, int>> between(n_variants);
     for (std::size_t v = 0; v < n_variants; ++v) {
-        const auto at = std::find(ladder.begin(), ladder.end(), best[v].n) - ladder.begin();
-        between[v] = {at > 0 ? ladder[at - 1] : ladder[0], std::size_t(at) + 1 < ladder.size() ? ladder[at + 1] : ladder.back()};
+        const int rung = best[v].n;
+        const auto at = std::find(ladder.begin(), ladder.end(), rung) - ladder.begin();
+        const int lo = at > 0 ? ladder[at - 1] : ladder[0];
+        const int hi = std::size_t(at) + 1 < ladder.size() ? ladder[at + 1] : ladder.back();
+        for (int n = lo + 1; n < hi; ++n)
+            if (n != rung) try_n(n, v, v + 1);
     }
-    const std::vector<TargetResult> after_ladder = best;
-    for (std::size_t v = 0; v < n_variants; ++v)
-        for (int n = between[v].first + 1; n < between[v].second; ++n)
-            if (n != after_ladder[v].n) try_n(n, v, v + 1);
     for (std::size_t v = 0; v < n_variants; ++v) best[v].evaluations = static_cast<int>(considered[v].size());
     return best;
 }

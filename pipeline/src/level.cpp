@@ -220,13 +220,13 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
     tbb::parallel_for(std::size_t{0}, parsed.size(), [&](std::size_t k) {
         try {
             const Strategy s = parsed[k];
-            std::vector<std::uint8_t> kept;
             auto decimations_of = [&](std::span<const double> b) {
                 std::array<std::size_t, 8> faces_kept{};
                 std::size_t faces = 0;
                 for (std::size_t g = 0; g < grids_.size(); ++g) {
                     const Topology& t = grids_[g].grid->topology;
-                    kept = vertices_kept_by_buckets(t, bucket_of(grids_[g].values, b), options[g]);
+                    std::vector<std::uint8_t> kept =
+                        vertices_kept_by_buckets(t, bucket_of(grids_[g].values, b), options[g]);
                     for (std::size_t v = 0; v < kept.size(); ++v) kept[v] = kept[v] ? own[g][v] : 0;
                     const std::array<std::size_t, 8> c = faces_kept_by_bits(t, kept);
                     for (std::size_t i = 0; i < 8; ++i) faces_kept[i] += c[i];

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <span>
 
 #include <glm/geometric.hpp>
@@ -415,8 +416,31 @@ inline ScreenVertex projected_screen_vertex(const ProjectedVertex& v, float valu
     return {v.x, v.y, v.depth, v.inv_depth, value};
 }
 
-/// The triangles of active face f (not culled as empty) set up into `out`.
-FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes,
+/// A triangle's projected vertices and what their states say.
+struct ProjectedTriangle {
+    const ProjectedVertex* v[3];
+    unsigned states;  // VertexState bits of the three
+    bool behind;      // all three behind the near plane
+};
+
+inline ProjectedTriangle projected_triangle(const Frame& frame, const std::array<Index, 3>& tri) {
+    ProjectedTriangle p{{&frame.vertices[tri[0]], &frame.vertices[tri[1]], &frame.vertices[tri[2]]}, 0, false};
+    p.states = p.v[0]->state | p.v[1]->state | p.v[2]->state;
+    p.behind = p.v[0]->state == vertex_behind && p.v[1]->state == vertex_behind && p.v[2]->state == vertex_behind;
+    return p;
+}
+
+/// Widens `item` to the tiles of the pixel range [px0, px1] x [py0, py1].
+inline void cover_tiles(BinItem& item, int px0, int px1, int py0, int py1) {
+    item.tx0 = std::min<std::uint16_t>(item.tx0, static_cast<std::uint16_t>(px0 / tile_size));
+    item.tx1 = std::max<std::uint16_t>(item.tx1, static_cast<std::uint16_t>(px1 / tile_size));
+    item.ty0 = std::min<std::uint16_t>(item.ty0, static_cast<std::uint16_t>(py0 / tile_size));
+    item.ty1 = std::max<std::uint16_t>(item.ty1, static_cast<std::uint16_t>(py1 / tile_size));
+}
+
+/// The triangles of active face f (not culled as empty) set up into `out`. `planes` may be
+/// null (the tile pass, whose faces need no clipping): made here if a triangle needs them.
+FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPlanes* planes,
                        const std::uint8_t* face_clear, Index f, TriSink& out) {
     const CameraFrame& cam = frame.camera;
     const bool persp = cam.perspective;
@@ -424,16 +448,15 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
     const Part& P = cache.parts[kind.part];
     FaceOutcome r;
     r.all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
+    std::optional<ClipPlanes> own_planes;
     for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
         const auto& tri = cache.tris[t];
-        const ProjectedVertex* v[3] = {&frame.vertices[tri[0]], &frame.vertices[tri[1]], &frame.vertices[tri[2]]};
-        const unsigned states = v[0]->state | v[1]->state | v[2]->state;
-        const bool tri_behind =
-            v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind;
-        r.all_behind &= tri_behind;
-        if (tri_behind) continue;
+        const ProjectedTriangle pt = projected_triangle(frame, tri);
+        const auto& v = pt.v;
+        r.all_behind &= pt.behind;
+        if (pt.behind) continue;
         if (kind.face_flags & face_opaque) kind.shade = opaque_shade(P, tri, cam);
-        if (states == vertex_ok) {
+        if (pt.states == vertex_ok) {
             const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], cache.vertex_value[tri[0]]),
                                         projected_screen_vertex(*v[1], cache.vertex_value[tri[1]]),
                                         projected_screen_vertex(*v[2], cache.vertex_value[tri[2]])};
@@ -449,8 +472,9 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
             poly[k] = camera_point(cam, P.positions[tri[k] - P.vertex_begin], cache.vertex_value[tri[k]], tri[k]);
         const int orientation = screen_orientation(poly, persp);
         if (orientation == 0) continue;  // seen edge-on
-        const unsigned mask = (states & vertex_behind) ? 0x1fu : 0x1eu;
-        if (setup_clipped(cache, frame, planes, mask, poly, 3, orientation, kind, r.outside, out)) r.drawn = r.clipped = true;
+        const unsigned mask = (pt.states & vertex_behind) ? 0x1fu : 0x1eu;
+        if (!planes) planes = &own_planes.emplace(cam);
+        if (setup_clipped(cache, frame, *planes, mask, poly, 3, orientation, kind, r.outside, out)) r.drawn = r.clipped = true;
     }
     return r;
 }
@@ -465,27 +489,20 @@ bool cover_face(const SceneCache& cache, const Frame& frame, Index f, FaceOutcom
     item = BinItem{static_cast<std::uint32_t>(f), UINT16_MAX, 0, UINT16_MAX, 0};
     r.all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
     for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
-        const auto& tri = cache.tris[t];
-        const ProjectedVertex* v[3] = {&frame.vertices[tri[0]], &frame.vertices[tri[1]], &frame.vertices[tri[2]]};
-        const unsigned states = v[0]->state | v[1]->state | v[2]->state;
-        const bool tri_behind =
-            v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind;
-        r.all_behind &= tri_behind;
-        if (tri_behind) continue;
-        if (states != vertex_ok) return false;
+        const ProjectedTriangle pt = projected_triangle(frame, cache.tris[t]);
+        r.all_behind &= pt.behind;
+        if (pt.behind) continue;
+        if (pt.states != vertex_ok) return false;
         // The value does not decide coverage: not read.
-        const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], 0.0f), projected_screen_vertex(*v[1], 0.0f),
-                                    projected_screen_vertex(*v[2], 0.0f)};
+        const ScreenVertex sv[3] = {projected_screen_vertex(*pt.v[0], 0.0f), projected_screen_vertex(*pt.v[1], 0.0f),
+                                    projected_screen_vertex(*pt.v[2], 0.0f)};
         const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
         const TriangleCover c = triangle_cover(svp, 0, frame.camera);
         if (c.result != SetupResult::outside) r.outside = false;
         if (c.result != SetupResult::drawn) continue;
         r.drawn = true;
         ++triangles;
-        item.tx0 = std::min<std::uint16_t>(item.tx0, static_cast<std::uint16_t>(c.px0 / tile_size));
-        item.tx1 = std::max<std::uint16_t>(item.tx1, static_cast<std::uint16_t>(c.px1 / tile_size));
-        item.ty0 = std::min<std::uint16_t>(item.ty0, static_cast<std::uint16_t>(c.py0 / tile_size));
-        item.ty1 = std::max<std::uint16_t>(item.ty1, static_cast<std::uint16_t>(c.py1 / tile_size));
+        cover_tiles(item, c.px0, c.px1, c.py0, c.py1);
     }
     return true;
 }
@@ -493,12 +510,7 @@ bool cover_face(const SceneCache& cache, const Frame& frame, Index f, FaceOutcom
 /// The tiles the triangles [t, end) cover.
 BinItem bin_item(std::uint32_t ref, const TriSetup* t, const TriSetup* end) {
     BinItem item{ref, UINT16_MAX, 0, UINT16_MAX, 0};
-    for (; t != end; ++t) {
-        item.tx0 = std::min<std::uint16_t>(item.tx0, static_cast<std::uint16_t>(t->px0 / tile_size));
-        item.tx1 = std::max<std::uint16_t>(item.tx1, static_cast<std::uint16_t>(t->px1 / tile_size));
-        item.ty0 = std::min<std::uint16_t>(item.ty0, static_cast<std::uint16_t>(t->py0 / tile_size));
-        item.ty1 = std::max<std::uint16_t>(item.ty1, static_cast<std::uint16_t>(t->py1 / tile_size));
-    }
+    for (; t != end; ++t) cover_tiles(item, t->px0, t->px1, t->py0, t->py1);
     return item;
 }
 
@@ -506,27 +518,8 @@ BinItem bin_item(std::uint32_t ref, const TriSetup* t, const TriSetup* end) {
 
 void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out) {
     out.clear();
-    // A face item never needs the clipper (cull_and_setup keeps the set-ups of those), so
-    // this is setup_face's unclipped branch, without its clip planes.
-    const CameraFrame& cam = frame.camera;
-    TriangleKind kind = face_kind(cache, frame.face_clear_used, face);
-    const Part& P = cache.parts[kind.part];
-    for (Index t = cache.tri_begin[face]; t < cache.tri_begin[face + 1]; ++t) {
-        const auto& tri = cache.tris[t];
-        const ProjectedVertex* v[3] = {&frame.vertices[tri[0]], &frame.vertices[tri[1]], &frame.vertices[tri[2]]};
-        if (v[0]->state == vertex_behind && v[1]->state == vertex_behind && v[2]->state == vertex_behind) continue;
-        if ((v[0]->state | v[1]->state | v[2]->state) != vertex_ok) {  // not reached; kept exact all the same
-            out.clear();
-            setup_face(cache, frame, ClipPlanes(cam), frame.face_clear_used, face, out);
-            return;
-        }
-        if (kind.face_flags & face_opaque) kind.shade = opaque_shade(P, tri, cam);
-        const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], cache.vertex_value[tri[0]]),
-                                    projected_screen_vertex(*v[1], cache.vertex_value[tri[1]]),
-                                    projected_screen_vertex(*v[2], cache.vertex_value[tri[2]])};
-        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
-        setup_triangle(svp, 0, kind, cam, out);
-    }
+    // A face item needs no clipping (cull_and_setup keeps the set-ups of those): no planes.
+    setup_face(cache, frame, nullptr, frame.face_clear_used, face, out);
 }
 
 CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear,
@@ -574,7 +567,7 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
                 const bool covered = !frame.store_setups && cover_face(cache, frame, f, o, n_tris, face_item);
                 if (!covered) {
                     tris.clear();
-                    o = setup_face(cache, frame, planes, face_clear, f, tris);
+                    o = setup_face(cache, frame, &planes, face_clear, f, tris);
                     n_tris = tris.size();
                 }
                 if (o.drawn) {

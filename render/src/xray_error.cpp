@@ -224,14 +224,24 @@ XrayErrorMetric::XrayErrorMetric(Renderer& reference, const Bounds& bounds, Xray
     scratch_ = reference_;  // the first measure() then finds its image memory faulted in
 }
 
-double XrayErrorMetric::render_all(Renderer& renderer, std::vector<XrayImage>& out) const {
+namespace {
+/// View v's images, one a ramp, into out[v * ramps ..]; returns the seconds it took.
+double render_view(Renderer& renderer, const Bounds& bounds, const glm::dvec3& direction, const XrayErrorOptions& o,
+                   std::size_t v, std::vector<XrayImage>& out) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::size_t nr = options_.ramps.size();
-    out.resize(directions_.size() * nr);
-    for (std::size_t v = 0; v < directions_.size(); ++v)
-        renderer.render_xray(error_view_camera(bounds_, directions_[v], options_.size), options_.ramps,
-                              options_.render, std::span<XrayImage>(out.data() + v * nr, nr));
+    const std::size_t nr = o.ramps.size();
+    renderer.render_xray(error_view_camera(bounds, direction, o.size), o.ramps, o.render,
+                         std::span<XrayImage>(out.data() + v * nr, nr));
     return seconds_since(t0);
+}
+}  // namespace
+
+double XrayErrorMetric::render_all(Renderer& renderer, std::vector<XrayImage>& out) const {
+    out.resize(directions_.size() * options_.ramps.size());
+    double seconds = 0.0;
+    for (std::size_t v = 0; v < directions_.size(); ++v)
+        seconds += render_view(renderer, bounds_, directions_[v], options_, v, out);
+    return seconds;
 }
 
 XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* images, double give_up_at) {
@@ -244,10 +254,7 @@ XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* image
     // View by view, each compared once rendered (the same sum, in the same order, as
     // rendering all first): the sum so far is a lower bound of the whole.
     for (std::size_t v = 0; v < directions_.size(); ++v) {
-        const auto t0 = std::chrono::steady_clock::now();
-        test.render_xray(error_view_camera(bounds_, directions_[v], options_.size), options_.ramps, options_.render,
-                         std::span<XrayImage>(decimated.data() + v * nr, nr));
-        e.render_seconds += seconds_since(t0);
+        e.render_seconds += render_view(test, bounds_, directions_[v], options_, v, decimated);
         const auto t1 = std::chrono::steady_clock::now();
         for (std::size_t r = 0; r < nr; ++r) {
             const std::size_t i = v * nr + r;
