@@ -62,6 +62,15 @@ if(NOT CGNS_INCLUDE_DIR OR NOT CGNS_LIBRARY OR NOT EXODUSII_INCLUDE_DIR OR NOT E
   message(FATAL_ERROR "CGNS or Exodus II not found (cgnslib.h, libcgns.so, exodusII.h, libexoIIv2c.so): "
                       "install libcgns-dev and libexodusii-dev")
 endif()
+# libexoIIv2c is opened by its soname when the first Exodus file is read (src/exodus.cpp says
+# why), so it is found here for its header and soname but not linked.
+get_filename_component(_exodus_real "${EXODUSII_LIBRARY}" REALPATH)
+get_filename_component(_exodus_name "${_exodus_real}" NAME)
+string(REGEX MATCH "^lib[^.]+\\.so\\.[0-9]+" EXODUSII_SONAME "${_exodus_name}")
+if(NOT EXODUSII_SONAME)
+  message(FATAL_ERROR "cannot tell the soname of ${_exodus_real} (expected libNAME.so.MAJOR...)")
+endif()
 target_sources(polyvol_convert PRIVATE src/cgns.cpp src/exodus.cpp)
+set_source_files_properties(src/exodus.cpp PROPERTIES COMPILE_DEFINITIONS POLYVOL_EXODUS_SONAME="${EXODUSII_SONAME}")
 target_include_directories(polyvol_convert SYSTEM PRIVATE ${CGNS_INCLUDE_DIR} ${EXODUSII_INCLUDE_DIR})
-target_link_libraries(polyvol_convert PRIVATE ${CGNS_LIBRARY} ${EXODUSII_LIBRARY})
+target_link_libraries(polyvol_convert PRIVATE ${CGNS_LIBRARY} ${CMAKE_DL_LIBS})

@@ -176,4 +176,26 @@ TEST(FormatExodus, CliInfoAndConvertToVtu) {
     EXPECT_EQ(back.grids()[0].vertex_properties.get<double>("temp")[22], 230.0);
 }
 
+
+/// Whether this process has mapped a shared object whose path contains `name`.
+bool mapped(const std::string& name) {
+    std::ifstream maps("/proc/self/maps");
+    for (std::string line; std::getline(maps, line);)
+        if (line.find(name) != std::string::npos) return true;
+    return false;
+}
+
+// libexoIIv2c (and netCDF, MPI, curl behind it) is opened when the first Exodus file is read,
+// not at start-up; once opened it serves every later file. (CTest runs each test in a process
+// of its own; run alone, as `--gtest_filter=*TheLibraryLoads*`, outside it.)
+TEST(FormatExodus, TheLibraryLoadsWhenTheFirstExodusFileIsRead) {
+    REQUIRE_NCGEN();
+    const std::string path = compile("lazy");
+    EXPECT_FALSE(mapped("libexoIIv2c")) << "linked, or an earlier test of this process read an Exodus file";
+    EXPECT_FALSE(mapped("libnetcdf"));
+    EXPECT_EQ(read_exodus_meshes(path).at(0).cells.size(), 4u);
+    EXPECT_TRUE(mapped("libexoIIv2c"));
+    EXPECT_EQ(read_exodus_meshes(path).at(0).cells.size(), 4u);
+}
+
 }  // namespace

@@ -11,7 +11,10 @@
 #include <filesystem>
 #include <cstring>
 #include <limits>
+#include <mutex>
+#include <type_traits>
 
+#include <dlfcn.h>
 #include <exodusII.h>
 
 #include "byte_buffer.hpp"
@@ -22,17 +25,74 @@ namespace polyvol {
 
 namespace {
 
+/// libexoIIv2c is opened when the first Exodus file is read, not linked: it brings netCDF
+/// with MPI, a second HDF5, curl and GnuTLS (45 shared libraries), and loading them took
+/// about half of every polyvol command's start-up (measured in BENCHMARKS.md) for a format
+/// most runs never read. The header still types every entry point, so a call through the
+/// table is checked as a direct call would be.
+struct ExodusApi {
+    decltype(&::ex_opts) opts = nullptr;
+    decltype(&::ex_open_int) open_int = nullptr;
+    decltype(&::ex_close) close = nullptr;
+    decltype(&::ex_get_init) get_init = nullptr;
+    decltype(&::ex_get_coord) get_coord = nullptr;
+    decltype(&::ex_get_ids) get_ids = nullptr;
+    decltype(&::ex_inquire_int) inquire_int = nullptr;
+    decltype(&::ex_get_all_times) get_all_times = nullptr;
+    decltype(&::ex_get_variable_param) get_variable_param = nullptr;
+    decltype(&::ex_get_variable_names) get_variable_names = nullptr;
+    decltype(&::ex_get_truth_table) get_truth_table = nullptr;
+    decltype(&::ex_get_block) get_block = nullptr;
+    decltype(&::ex_get_conn) get_conn = nullptr;
+    decltype(&::ex_get_var) get_var = nullptr;
+    std::string error;  // why the library could not be used; empty when it can
+};
+
+const ExodusApi& exodus_api(const std::string& path) {
+    static ExodusApi api;
+    static std::once_flag loaded;
+    std::call_once(loaded, [] {
+        void* lib = ::dlopen(POLYVOL_EXODUS_SONAME, RTLD_NOW | RTLD_LOCAL);  // never closed: it lives as long as the process
+        if (!lib) {
+            const char* why = ::dlerror();
+            api.error = std::string("reading Exodus II needs " POLYVOL_EXODUS_SONAME " (Debian package libexodusii5): ") +
+                        (why ? why : "it cannot be loaded");
+            return;
+        }
+        auto bind = [&](auto& fn, const char* name) {
+            fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(::dlsym(lib, name));
+            if (!fn && api.error.empty()) api.error = std::string(POLYVOL_EXODUS_SONAME " has no function ") + name;
+        };
+        bind(api.opts, "ex_opts");
+        bind(api.open_int, "ex_open_int");
+        bind(api.close, "ex_close");
+        bind(api.get_init, "ex_get_init");
+        bind(api.get_coord, "ex_get_coord");
+        bind(api.get_ids, "ex_get_ids");
+        bind(api.inquire_int, "ex_inquire_int");
+        bind(api.get_all_times, "ex_get_all_times");
+        bind(api.get_variable_param, "ex_get_variable_param");
+        bind(api.get_variable_names, "ex_get_variable_names");
+        bind(api.get_truth_table, "ex_get_truth_table");
+        bind(api.get_block, "ex_get_block");
+        bind(api.get_conn, "ex_get_conn");
+        bind(api.get_var, "ex_get_var");
+        if (api.error.empty()) api.opts(0);  // no messages of its own, and never exit(): errors come back as codes
+    });
+    if (!api.error.empty()) throw Error(api.error, path);
+    return api;
+}
+
 class ExodusFile {
 public:
-    explicit ExodusFile(const std::string& path) : file_(path) {
-        ex_opts(0);  // no messages of its own, and never exit(): errors come back as codes
+    explicit ExodusFile(const std::string& path) : ex(exodus_api(path)), file_(path) {
         int comp_ws = 8, io_ws = 0;
         float version = 0;
-        id_ = ex_open(path.c_str(), EX_READ, &comp_ws, &io_ws, &version);
+        id_ = ex.open_int(path.c_str(), EX_READ, &comp_ws, &io_ws, &version, EX_API_VERS_NODOT);
         if (id_ < 0) throw Error("cannot open as Exodus II (netCDF error " + std::to_string(id_) + ")", path);
     }
     ~ExodusFile() {
-        if (id_ >= 0) ex_close(id_);
+        if (id_ >= 0) ex.close(id_);
     }
     ExodusFile(const ExodusFile&) = delete;
     ExodusFile& operator=(const ExodusFile&) = delete;
@@ -41,6 +101,8 @@ public:
         if (ier < 0) throw Error(where + ": cannot be read (Exodus error " + std::to_string(ier) + ")", file_);
     }
     [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw Error(where + ": " + what, file_); }
+
+    const ExodusApi& ex;
 
 private:
     std::string file_;
@@ -154,10 +216,10 @@ std::string shortest(double v) {
 
 /// The 1-based step `time` names, 0 when the file has none.
 int pick_step(const ExodusFile& f, const std::string& time, const std::string& path, double* step_time) {
-    const int n = static_cast<int>(ex_inquire_int(f.id(), EX_INQ_TIME));
+    const int n = static_cast<int>(f.ex.inquire_int(f.id(), EX_INQ_TIME));
     if (n < 0) f.check(n, "time steps");
     std::vector<double> times(static_cast<std::size_t>(n));
-    if (n > 0) f.check(ex_get_all_times(f.id(), times.data()), "time values");
+    if (n > 0) f.check(f.ex.get_all_times(f.id(), times.data()), "time values");
     if (time.empty() || time == "latest") {
         if (n > 0) *step_time = times.back();
         return n;
@@ -185,7 +247,7 @@ std::vector<std::string> variable_names(const ExodusFile& f, ex_entity_type type
         b.fill('\0');
         ptrs.push_back(b.data());
     }
-    if (n > 0) f.check(ex_get_variable_names(f.id(), type, n, ptrs.data()), what);
+    if (n > 0) f.check(f.ex.get_variable_names(f.id(), type, n, ptrs.data()), what);
     std::vector<std::string> names;
     for (auto& b : buf) names.emplace_back(b.data());
     return names;
@@ -199,27 +261,27 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
     ExodusFile f(path);
     char title[MAX_LINE_LENGTH + 1] = {};
     int n_dim = 0, n_nodes = 0, n_elem = 0, n_blocks = 0, n_node_sets = 0, n_side_sets = 0;
-    f.check(ex_get_init(f.id(), title, &n_dim, &n_nodes, &n_elem, &n_blocks, &n_node_sets, &n_side_sets), "the header");
+    f.check(f.ex.get_init(f.id(), title, &n_dim, &n_nodes, &n_elem, &n_blocks, &n_node_sets, &n_side_sets), "the header");
     if (n_dim != 3) f.fail("the header", std::to_string(n_dim) + "-D coordinates; polyvol reads 3-D volumes");
     if (n_nodes < 0 || n_elem < 0 || n_blocks < 0) f.fail("the header", "negative counts");
 
     std::vector<double> x(static_cast<std::size_t>(n_nodes)), y(x.size()), z(x.size());
-    f.check(ex_get_coord(f.id(), x.data(), y.data(), z.data()), "coordinates");
+    f.check(f.ex.get_coord(f.id(), x.data(), y.data(), z.data()), "coordinates");
     std::vector<glm::dvec3> positions(x.size());
     for (std::size_t i = 0; i < x.size(); ++i) positions[i] = {x[i], y[i], z[i]};
 
     std::vector<int> ids(static_cast<std::size_t>(n_blocks));
-    if (n_blocks) f.check(ex_get_ids(f.id(), EX_ELEM_BLOCK, ids.data()), "element block ids");
+    if (n_blocks) f.check(f.ex.get_ids(f.id(), EX_ELEM_BLOCK, ids.data()), "element block ids");
 
     double step_time = 0;
     const int step = pick_step(f, time, path, &step_time);
     int n_elem_vars = 0, n_nod_vars = 0;
-    f.check(ex_get_variable_param(f.id(), EX_ELEM_BLOCK, &n_elem_vars), "element variables");
-    f.check(ex_get_variable_param(f.id(), EX_NODAL, &n_nod_vars), "nodal variables");
+    f.check(f.ex.get_variable_param(f.id(), EX_ELEM_BLOCK, &n_elem_vars), "element variables");
+    f.check(f.ex.get_variable_param(f.id(), EX_NODAL, &n_nod_vars), "nodal variables");
     const std::vector<std::string> elem_names = variable_names(f, EX_ELEM_BLOCK, n_elem_vars, "element variable names");
     const std::vector<std::string> nod_names = variable_names(f, EX_NODAL, n_nod_vars, "nodal variable names");
     std::vector<int> truth(static_cast<std::size_t>(n_blocks) * n_elem_vars, 1);
-    if (n_blocks && n_elem_vars) f.check(ex_get_truth_table(f.id(), EX_ELEM_BLOCK, n_blocks, n_elem_vars, truth.data()), "element variable truth table");
+    if (n_blocks && n_elem_vars) f.check(f.ex.get_truth_table(f.id(), EX_ELEM_BLOCK, n_blocks, n_elem_vars, truth.data()), "element variable truth table");
 
     CellArrays cells;
     std::vector<std::int32_t> block_of_cell;
@@ -232,7 +294,7 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
         const std::string bw = "element block " + std::to_string(ids[b]);
         char type_name[MAX_STR_LENGTH + 1] = {};
         int n_in_block = 0, n_per = 0, n_edges = 0, n_faces = 0, n_attr = 0;
-        f.check(ex_get_block(f.id(), EX_ELEM_BLOCK, ids[b], type_name, &n_in_block, &n_per, &n_edges, &n_faces, &n_attr), bw);
+        f.check(f.ex.get_block(f.id(), EX_ELEM_BLOCK, ids[b], type_name, &n_in_block, &n_per, &n_edges, &n_faces, &n_attr), bw);
         if (n_in_block < 0 || n_per < 0) f.fail(bw, "negative counts");
         const BlockType bt = block_type(type_name, n_per);
         if (bt.lower) {
@@ -244,7 +306,7 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
                            " nodes is not read by polyvol");
         const std::size_t n = static_cast<std::size_t>(n_in_block);
         conn.resize(n * static_cast<std::size_t>(n_per));
-        if (n) f.check(ex_get_conn(f.id(), EX_ELEM_BLOCK, ids[b], conn.data(), nullptr, nullptr), bw + " connectivity");
+        if (n) f.check(f.ex.get_conn(f.id(), EX_ELEM_BLOCK, ids[b], conn.data(), nullptr, nullptr), bw + " connectivity");
         const int nc = descriptor(bt.cell.type).n_vertices;
         values.resize(n * static_cast<std::size_t>(nc));
         std::array<Index, 8> file_corners{};
@@ -269,7 +331,7 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
                 continue;
             }
             vals.resize(n);
-            f.check(ex_get_var(f.id(), step, EX_ELEM_BLOCK, v + 1, ids[b], static_cast<std::int64_t>(n), vals.data()),
+            f.check(f.ex.get_var(f.id(), step, EX_ELEM_BLOCK, v + 1, ids[b], static_cast<std::int64_t>(n), vals.data()),
                     bw + " variable '" + elem_names[v] + "'");
             out.insert(out.end(), vals.begin(), vals.end());
         }
@@ -283,7 +345,7 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
             detail::FileField ff;
             ff.name = nod_names[v];
             ff.values.resize(static_cast<std::size_t>(n_nodes));
-            f.check(ex_get_var(f.id(), step, EX_NODAL, v + 1, 1, n_nodes, ff.values.data()), "nodal variable '" + ff.name + "'");
+            f.check(f.ex.get_var(f.id(), step, EX_NODAL, v + 1, 1, n_nodes, ff.values.data()), "nodal variable '" + ff.name + "'");
             fields.push_back(std::move(ff));
         }
         for (int v = 0; v < n_elem_vars; ++v) {
