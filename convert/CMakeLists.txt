@@ -62,15 +62,22 @@ if(NOT CGNS_INCLUDE_DIR OR NOT CGNS_LIBRARY OR NOT EXODUSII_INCLUDE_DIR OR NOT E
   message(FATAL_ERROR "CGNS or Exodus II not found (cgnslib.h, libcgns.so, exodusII.h, libexoIIv2c.so): "
                       "install libcgns-dev and libexodusii-dev")
 endif()
-# libexoIIv2c is opened by its soname when the first Exodus file is read (src/exodus.cpp says
-# why), so it is found here for its header and soname but not linked.
-get_filename_component(_exodus_real "${EXODUSII_LIBRARY}" REALPATH)
-get_filename_component(_exodus_name "${_exodus_real}" NAME)
-string(REGEX MATCH "^lib[^.]+\\.so\\.[0-9]+" EXODUSII_SONAME "${_exodus_name}")
-if(NOT EXODUSII_SONAME)
-  message(FATAL_ERROR "cannot tell the soname of ${_exodus_real} (expected libNAME.so.MAJOR...)")
-endif()
+# libcgns and libexoIIv2c are opened by their sonames when the first such file is read
+# (src/shared_library.hpp says why), so they are found here for their headers and sonames
+# but not linked.
+function(polyvol_soname var library)
+  execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${library} OUTPUT_VARIABLE dump RESULT_VARIABLE rc)
+  string(REGEX MATCH "SONAME +([^ \n]+)" found "${dump}")
+  if(NOT rc EQUAL 0 OR NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "cannot read the soname of ${library} with ${CMAKE_OBJDUMP}")
+  endif()
+  set(${var} ${CMAKE_MATCH_1} PARENT_SCOPE)
+endfunction()
+polyvol_soname(CGNS_SONAME ${CGNS_LIBRARY})
+polyvol_soname(EXODUSII_SONAME ${EXODUSII_LIBRARY})
+message(STATUS "CGNS: ${CGNS_SONAME}, Exodus II: ${EXODUSII_SONAME} (opened when first used)")
 target_sources(polyvol_convert PRIVATE src/cgns.cpp src/exodus.cpp)
+set_source_files_properties(src/cgns.cpp PROPERTIES COMPILE_DEFINITIONS POLYVOL_CGNS_SONAME="${CGNS_SONAME}")
 set_source_files_properties(src/exodus.cpp PROPERTIES COMPILE_DEFINITIONS POLYVOL_EXODUS_SONAME="${EXODUSII_SONAME}")
 target_include_directories(polyvol_convert SYSTEM PRIVATE ${CGNS_INCLUDE_DIR} ${EXODUSII_INCLUDE_DIR})
-target_link_libraries(polyvol_convert PRIVATE ${CGNS_LIBRARY} ${CMAKE_DL_LIBS})
+target_link_libraries(polyvol_convert PRIVATE ${CMAKE_DL_LIBS})

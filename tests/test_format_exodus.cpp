@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "polyvol/convert/cgns.hpp"
 #include "polyvol/convert/exodus.hpp"
 #include "polyvol/convert/scene_io.hpp"
 #include "test_format_util.hpp"
@@ -185,17 +186,28 @@ bool mapped(const std::string& name) {
     return false;
 }
 
-// libexoIIv2c (and netCDF, MPI, curl behind it) is opened when the first Exodus file is read,
-// not at start-up; once opened it serves every later file. (CTest runs each test in a process
-// of its own; run alone, as `--gtest_filter=*TheLibraryLoads*`, outside it.)
-TEST(FormatExodus, TheLibraryLoadsWhenTheFirstExodusFileIsRead) {
+// libexoIIv2c and libcgns (with netCDF, MPI, HDF5, curl behind them) are opened when the
+// first file of their format is read or written, not at start-up; once opened they serve
+// every later file. (CTest runs each test in a process of its own; run it alone, as
+// `--gtest_filter=*FormatLibraries*`, outside CTest.)
+TEST(FormatExodus, FormatLibrariesLoadWhenTheirFirstFileIsRead) {
     REQUIRE_NCGEN();
     const std::string path = compile("lazy");
     EXPECT_FALSE(mapped("libexoIIv2c")) << "linked, or an earlier test of this process read an Exodus file";
+    EXPECT_FALSE(mapped("libcgns")) << "linked, or an earlier test of this process read a CGNS file";
     EXPECT_FALSE(mapped("libnetcdf"));
-    EXPECT_EQ(read_exodus_meshes(path).at(0).cells.size(), 4u);
+    EXPECT_FALSE(mapped("libhdf5"));
+    const std::vector<MeshData> read = read_exodus_meshes(path);
+    EXPECT_EQ(read.at(0).cells.size(), 4u);
     EXPECT_TRUE(mapped("libexoIIv2c"));
+    EXPECT_FALSE(mapped("libcgns"));
     EXPECT_EQ(read_exodus_meshes(path).at(0).cells.size(), 4u);
+
+    const std::string cgns = test::temp_path("lazy.cgns");
+    const MeshView view(read[0]);
+    write_cgns(std::span(&view, 1), cgns);
+    EXPECT_TRUE(mapped("libcgns"));
+    EXPECT_EQ(read_cgns_meshes(cgns).at(0).cells.size(), 4u);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "byte_buffer.hpp"
 #include "cell_codes.hpp"
 #include "fields.hpp"
+#include "shared_library.hpp"
 
 #if CGNS_VERSION < 3400
 #error "polyvol needs CGNS 3.4 or later (cg_poly_elements_read)"
@@ -68,13 +69,112 @@ std::string to_sids(const std::string& name) {
     return name;
 }
 
+/// libcgns's entry points that polyvol calls, bound when the first CGNS file is read or
+/// written (shared_library.hpp says why).
+struct CgnsApi {
+    decltype(&::cg_ElementDataSize) element_data_size;
+    decltype(&::cg_ElementTypeName) element_type_name;
+    decltype(&::cg_GridLocationName) grid_location_name;
+    decltype(&::cg_array_info) array_info;
+    decltype(&::cg_array_read_as) array_read_as;
+    decltype(&::cg_base_read) base_read;
+    decltype(&::cg_base_write) base_write;
+    decltype(&::cg_close) close;
+    decltype(&::cg_coord_read) coord_read;
+    decltype(&::cg_coord_write) coord_write;
+    decltype(&::cg_dataclass_write) dataclass_write;
+    decltype(&::cg_elements_partial_read) elements_partial_read;
+    decltype(&::cg_field_info) field_info;
+    decltype(&::cg_field_read) field_read;
+    decltype(&::cg_field_write) field_write;
+    decltype(&::cg_get_error) get_error;
+    decltype(&::cg_goto) go_to;
+    decltype(&::cg_narrays) narrays;
+    decltype(&::cg_nbases) nbases;
+    decltype(&::cg_nfields) nfields;
+    decltype(&::cg_nholes) nholes;
+    decltype(&::cg_npe) npe;
+    decltype(&::cg_nsections) nsections;
+    decltype(&::cg_nsols) nsols;
+    decltype(&::cg_nsubregs) nsubregs;
+    decltype(&::cg_nzones) nzones;
+    decltype(&::cg_open) open;
+    decltype(&::cg_poly_elements_read) poly_elements_read;
+    decltype(&::cg_poly_section_write) poly_section_write;
+    decltype(&::cg_section_read) section_read;
+    decltype(&::cg_section_write) section_write;
+    decltype(&::cg_set_file_type) set_file_type;
+    decltype(&::cg_sol_info) sol_info;
+    decltype(&::cg_sol_ptset_info) sol_ptset_info;
+    decltype(&::cg_sol_size) sol_size;
+    decltype(&::cg_sol_write) sol_write;
+    decltype(&::cg_subreg_info) subreg_info;
+    decltype(&::cg_subreg_ptset_read) subreg_ptset_read;
+    decltype(&::cg_zone_read) zone_read;
+    decltype(&::cg_zone_type) zone_type;
+    decltype(&::cg_zone_write) zone_write;
+    std::string error;  // why the library cannot be used; empty when it can
+};
+
+const CgnsApi& cgns_api(const std::string& path) {
+    static const CgnsApi api = [] {
+        detail::SharedLibrary lib(POLYVOL_CGNS_SONAME, "libcgns3.4");
+        CgnsApi a;
+        lib.bind(a.element_data_size, "cg_ElementDataSize");
+        lib.bind(a.element_type_name, "cg_ElementTypeName");
+        lib.bind(a.grid_location_name, "cg_GridLocationName");
+        lib.bind(a.array_info, "cg_array_info");
+        lib.bind(a.array_read_as, "cg_array_read_as");
+        lib.bind(a.base_read, "cg_base_read");
+        lib.bind(a.base_write, "cg_base_write");
+        lib.bind(a.close, "cg_close");
+        lib.bind(a.coord_read, "cg_coord_read");
+        lib.bind(a.coord_write, "cg_coord_write");
+        lib.bind(a.dataclass_write, "cg_dataclass_write");
+        lib.bind(a.elements_partial_read, "cg_elements_partial_read");
+        lib.bind(a.field_info, "cg_field_info");
+        lib.bind(a.field_read, "cg_field_read");
+        lib.bind(a.field_write, "cg_field_write");
+        lib.bind(a.get_error, "cg_get_error");
+        lib.bind(a.go_to, "cg_goto");
+        lib.bind(a.narrays, "cg_narrays");
+        lib.bind(a.nbases, "cg_nbases");
+        lib.bind(a.nfields, "cg_nfields");
+        lib.bind(a.nholes, "cg_nholes");
+        lib.bind(a.npe, "cg_npe");
+        lib.bind(a.nsections, "cg_nsections");
+        lib.bind(a.nsols, "cg_nsols");
+        lib.bind(a.nsubregs, "cg_nsubregs");
+        lib.bind(a.nzones, "cg_nzones");
+        lib.bind(a.open, "cg_open");
+        lib.bind(a.poly_elements_read, "cg_poly_elements_read");
+        lib.bind(a.poly_section_write, "cg_poly_section_write");
+        lib.bind(a.section_read, "cg_section_read");
+        lib.bind(a.section_write, "cg_section_write");
+        lib.bind(a.set_file_type, "cg_set_file_type");
+        lib.bind(a.sol_info, "cg_sol_info");
+        lib.bind(a.sol_ptset_info, "cg_sol_ptset_info");
+        lib.bind(a.sol_size, "cg_sol_size");
+        lib.bind(a.sol_write, "cg_sol_write");
+        lib.bind(a.subreg_info, "cg_subreg_info");
+        lib.bind(a.subreg_ptset_read, "cg_subreg_ptset_read");
+        lib.bind(a.zone_read, "cg_zone_read");
+        lib.bind(a.zone_type, "cg_zone_type");
+        lib.bind(a.zone_write, "cg_zone_write");
+        a.error = lib.error();
+        return a;
+    }();
+    if (!api.error.empty()) throw Error("CGNS " + api.error, path);
+    return api;
+}
+
 /// An open CGNS file, closed on every path out.
 class CgnsFile {
 public:
-    CgnsFile(const std::string& path, int mode, const std::string& error_file) : file_(error_file) {
-        if (cg_open(path.c_str(), mode, &fn_) != CG_OK) {
+    CgnsFile(const std::string& path, int mode, const std::string& error_file) : cg(cgns_api(error_file)), file_(error_file) {
+        if (cg.open(path.c_str(), mode, &fn_) != CG_OK) {
             fn_ = -1;
-            throw Error(std::string("cannot open as CGNS: ") + cg_get_error(), file_);
+            throw Error(std::string("cannot open as CGNS: ") + cg.get_error(), file_);
         }
     }
     ~CgnsFile() { close(); }
@@ -85,18 +185,20 @@ public:
     void close_checked() {
         const int fn = fn_;
         fn_ = -1;
-        if (fn >= 0 && cg_close(fn) != CG_OK) throw Error(std::string("closing: ") + cg_get_error(), file_);
+        if (fn >= 0 && cg.close(fn) != CG_OK) throw Error(std::string("closing: ") + cg.get_error(), file_);
     }
     /// Throws naming the file and `where` when a CGNS call failed.
     void check(int ier, const std::string& where) const {
-        if (ier != CG_OK) throw Error(where + ": " + cg_get_error(), file_);
+        if (ier != CG_OK) throw Error(where + ": " + cg.get_error(), file_);
     }
     [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw Error(where + ": " + what, file_); }
     const std::string& file() const { return file_; }
 
+    const CgnsApi& cg;
+
 private:
     void close() {
-        if (fn_ >= 0) cg_close(fn_);
+        if (fn_ >= 0) cg.close(fn_);
         fn_ = -1;
     }
     int fn_ = -1;
@@ -109,12 +211,12 @@ struct ElementKind {
     enum Kind { volume, lower, mixed, ngon, nface, unknown } kind = unknown;
     detail::FileCellType cell{};
 };
-ElementKind element_kind(CGNS_ENUMT(ElementType_t) t) {
+ElementKind element_kind(const CgnsApi& cg, CGNS_ENUMT(ElementType_t) t) {
     using detail::FileCellType;
     ElementKind k;
     auto cell = [&](CellType type, bool quadratic) {  // the node count is the library's (cg_npe)
         int npe = 0;
-        cg_npe(t, &npe);
+        cg.npe(t, &npe);
         k.kind = ElementKind::volume;
         k.cell = FileCellType{type, npe, quadratic};
     };
@@ -229,7 +331,7 @@ private:
         std::vector<double> c(n);
         static constexpr const char* names[] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
         for (int k = 0; k < 3; ++k) {
-            f_.check(cg_coord_read(f_.fn(), B_, Z_, names[k], CGNS_ENUMV(RealDouble), rmin, rmax, c.data()),
+            f_.check(f_.cg.coord_read(f_.fn(), B_, Z_, names[k], CGNS_ENUMV(RealDouble), rmin, rmax, c.data()),
                      where_ + " " + names[k]);
             for (std::size_t i = 0; i < n; ++i) positions[i][k] = c[i];
         }
@@ -244,18 +346,18 @@ private:
         const std::size_t n_cells = structured ? static_cast<std::size_t>(size[3]) * size[4] * size[5]
                                                : static_cast<std::size_t>(size[1]);
         int nsols = 0;
-        f_.check(cg_nsols(f_.fn(), B_, Z_, &nsols), where_);
+        f_.check(f_.cg.nsols(f_.fn(), B_, Z_, &nsols), where_);
         std::vector<detail::FileField> out;
         for (int S = 1; S <= nsols; ++S) {
             char sol_name[33] = {};
             CGNS_ENUMT(GridLocation_t) loc;
-            f_.check(cg_sol_info(f_.fn(), B_, Z_, S, sol_name, &loc), where_ + " FlowSolution " + std::to_string(S));
+            f_.check(f_.cg.sol_info(f_.fn(), B_, Z_, S, sol_name, &loc), where_ + " FlowSolution " + std::to_string(S));
             const std::string sw = where_ + " FlowSolution '" + sol_name + "'";
             CGNS_ENUMT(PointSetType_t) ptset;
             cgsize_t npnts = 0;
-            f_.check(cg_sol_ptset_info(f_.fn(), B_, Z_, S, &ptset, &npnts), sw);
+            f_.check(f_.cg.sol_ptset_info(f_.fn(), B_, Z_, S, &ptset, &npnts), sw);
             if (loc != CGNS_ENUMV(Vertex) && loc != CGNS_ENUMV(CellCenter)) {
-                note(f_.file(), sw + ": at " + cg_GridLocationName(loc) + ", neither Vertex nor CellCenter; not read");
+                note(f_.file(), sw + ": at " + f_.cg.grid_location_name(loc) + ", neither Vertex nor CellCenter; not read");
                 continue;
             }
             if (ptset != CGNS_ENUMV(PointSetTypeNull)) {
@@ -266,7 +368,7 @@ private:
             const std::size_t n = on_cells ? n_cells : n_vertices;
             int data_dim = 0;
             cgsize_t dim_vals[3] = {0, 0, 0};
-            f_.check(cg_sol_size(f_.fn(), B_, Z_, S, &data_dim, dim_vals), sw);
+            f_.check(f_.cg.sol_size(f_.fn(), B_, Z_, S, &data_dim, dim_vals), sw);
             std::size_t stored = 1;
             for (int d = 0; d < data_dim; ++d) stored *= static_cast<std::size_t>(dim_vals[d]);
             if (stored != n) {  // rind planes
@@ -277,18 +379,18 @@ private:
             cgsize_t rmin[3] = {1, 1, 1}, rmax[3] = {1, 1, 1};
             for (int d = 0; d < data_dim && d < 3; ++d) rmax[d] = dim_vals[d];
             int nfields = 0;
-            f_.check(cg_nfields(f_.fn(), B_, Z_, S, &nfields), sw);
+            f_.check(f_.cg.nfields(f_.fn(), B_, Z_, S, &nfields), sw);
             std::vector<detail::FileField> sol;
             for (int F = 1; F <= nfields; ++F) {
                 char field_name[33] = {};
                 CGNS_ENUMT(DataType_t) type;
-                f_.check(cg_field_info(f_.fn(), B_, Z_, S, F, &type, field_name), sw + " field " + std::to_string(F));
+                f_.check(f_.cg.field_info(f_.fn(), B_, Z_, S, F, &type, field_name), sw + " field " + std::to_string(F));
                 detail::FileField ff;
                 ff.name = field_name;
                 ff.on_cells = on_cells;
                 ff.integer = type == CGNS_ENUMV(Integer) || type == CGNS_ENUMV(LongInteger);
                 ff.values.resize(n);
-                f_.check(cg_field_read(f_.fn(), B_, Z_, S, field_name, CGNS_ENUMV(RealDouble), rmin, rmax, ff.values.data()),
+                f_.check(f_.cg.field_read(f_.fn(), B_, Z_, S, field_name, CGNS_ENUMV(RealDouble), rmin, rmax, ff.values.data()),
                          sw + " field '" + ff.name + "'");
                 sol.push_back(std::move(ff));
             }
@@ -357,7 +459,7 @@ private:
 
     void note_subregions(int read) const {
         int nsub = 0;
-        f_.check(cg_nsubregs(f_.fn(), B_, Z_, &nsub), where_);
+        f_.check(f_.cg.nsubregs(f_.fn(), B_, Z_, &nsub), where_);
         if (nsub > read)
             note(f_.file(), where_ + ": " + std::to_string(nsub - read) + " ZoneSubRegion nodes not read");
     }
@@ -366,7 +468,7 @@ private:
     /// vertices given by a PointRange or PointList overrides `iblank` there (all 1 before).
     void subregion_iblank(const cgsize_t* size, std::vector<std::int32_t>& iblank) {
         int nsub = 0, read = 0;
-        f_.check(cg_nsubregs(f_.fn(), B_, Z_, &nsub), where_);
+        f_.check(f_.cg.nsubregs(f_.fn(), B_, Z_, &nsub), where_);
         const std::size_t ni = static_cast<std::size_t>(size[0]), nj = static_cast<std::size_t>(size[1]),
                           nk = static_cast<std::size_t>(size[2]);
         for (int S = 1; S <= nsub; ++S) {
@@ -375,14 +477,14 @@ private:
             CGNS_ENUMT(GridLocation_t) loc;
             CGNS_ENUMT(PointSetType_t) ptset;
             cgsize_t npnts = 0;
-            f_.check(cg_subreg_info(f_.fn(), B_, Z_, S, name, &dimension, &loc, &ptset, &npnts, &bc_len, &gc_len),
+            f_.check(f_.cg.subreg_info(f_.fn(), B_, Z_, S, name, &dimension, &loc, &ptset, &npnts, &bc_len, &gc_len),
                      where_ + " ZoneSubRegion " + std::to_string(S));
             const std::string rw = where_ + " ZoneSubRegion '" + name + "'";
             if (loc != CGNS_ENUMV(Vertex) || bc_len || gc_len ||
                 (ptset != CGNS_ENUMV(PointRange) && ptset != CGNS_ENUMV(PointList)))
                 continue;
             std::vector<cgsize_t> pts(static_cast<std::size_t>(npnts) * 3);
-            f_.check(cg_subreg_ptset_read(f_.fn(), B_, Z_, S, pts.data()), rw + " points");
+            f_.check(f_.cg.subreg_ptset_read(f_.fn(), B_, Z_, S, pts.data()), rw + " points");
             std::vector<std::size_t> at;  // vertex index of each region value, in file order
             auto index = [&](cgsize_t i, cgsize_t j, cgsize_t k) {
                 if (i < 1 || j < 1 || k < 1 || std::size_t(i) > ni || std::size_t(j) > nj || std::size_t(k) > nk)
@@ -399,15 +501,15 @@ private:
                 for (std::size_t p = 0; p < static_cast<std::size_t>(npnts); ++p)
                     at.push_back(index(pts[3 * p], pts[3 * p + 1], pts[3 * p + 2]));
             }
-            f_.check(cg_goto(f_.fn(), B_, "Zone_t", Z_, "ZoneSubRegion_t", S, "end"), rw);
+            f_.check(f_.cg.go_to(f_.fn(), B_, "Zone_t", Z_, "ZoneSubRegion_t", S, "end"), rw);
             int narrays = 0;
-            f_.check(cg_narrays(&narrays), rw);
+            f_.check(f_.cg.narrays(&narrays), rw);
             for (int A = 1; A <= narrays; ++A) {
                 char aname[33] = {};
                 CGNS_ENUMT(DataType_t) type;
                 int rank = 0;
                 cgsize_t dims[12] = {};
-                f_.check(cg_array_info(A, aname, &type, &rank, dims), rw + " array " + std::to_string(A));
+                f_.check(f_.cg.array_info(A, aname, &type, &rank, dims), rw + " array " + std::to_string(A));
                 std::string lower = aname;
                 std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
                 if (lower != "iblank") continue;
@@ -417,7 +519,7 @@ private:
                     f_.fail(rw, "array '" + std::string(aname) + "' has " + std::to_string(n) + " values for " +
                                     std::to_string(at.size()) + " points");
                 std::vector<int> v(n);
-                f_.check(cg_array_read_as(A, CGNS_ENUMV(Integer), v.data()), rw + " array '" + aname + "'");
+                f_.check(f_.cg.array_read_as(A, CGNS_ENUMV(Integer), v.data()), rw + " array '" + aname + "'");
                 if (iblank.empty()) iblank.assign(ni * nj * nk, 1);
                 for (std::size_t q = 0; q < n; ++q) iblank[at[q]] = v[q];
                 ++read;
@@ -442,30 +544,30 @@ private:
 
     CellArrays elements(std::size_t n_vertices) {
         int nsections = 0;
-        f_.check(cg_nsections(f_.fn(), B_, Z_, &nsections), where_);
+        f_.check(f_.cg.nsections(f_.fn(), B_, Z_, &nsections), where_);
         std::vector<Section> sections;
         for (int S = 1; S <= nsections; ++S) {
             Section s;
             char sname[33] = {};
             CGNS_ENUMT(ElementType_t) type;
             int nbndry = 0, parent_flag = 0;
-            f_.check(cg_section_read(f_.fn(), B_, Z_, S, sname, &type, &s.start, &s.end, &nbndry, &parent_flag),
+            f_.check(f_.cg.section_read(f_.fn(), B_, Z_, S, sname, &type, &s.start, &s.end, &nbndry, &parent_flag),
                      where_ + " section " + std::to_string(S));
             s.name = sname;
             const std::string sw = where_ + " section '" + s.name + "'";
-            s.kind = element_kind(type);
+            s.kind = element_kind(f_.cg, type);
             if (s.kind.kind == ElementKind::unknown)
-                f_.fail(sw, std::string("element type ") + cg_ElementTypeName(type) + " is not read by polyvol");
+                f_.fail(sw, std::string("element type ") + f_.cg.element_type_name(type) + " is not read by polyvol");
             if (s.end < s.start) f_.fail(sw, "element range " + std::to_string(s.start) + ".." + std::to_string(s.end));
             cgsize_t data_size = 0;
-            f_.check(cg_ElementDataSize(f_.fn(), B_, Z_, S, &data_size), sw);
+            f_.check(f_.cg.element_data_size(f_.fn(), B_, Z_, S, &data_size), sw);
             const std::size_t n = static_cast<std::size_t>(s.end - s.start + 1);
             if (s.kind.kind == ElementKind::volume || s.kind.kind == ElementKind::lower) {
                 int npe = 0;
-                f_.check(cg_npe(type, &npe), sw);
+                f_.check(f_.cg.npe(type, &npe), sw);
                 if (static_cast<std::size_t>(data_size) != n * static_cast<std::size_t>(npe))
                     f_.fail(sw, "holds " + std::to_string(data_size) + " vertex indices for " + std::to_string(n) + " " +
-                                    cg_ElementTypeName(type) + " elements of " + std::to_string(npe));
+                                    f_.cg.element_type_name(type) + " elements of " + std::to_string(npe));
                 if (s.kind.kind == ElementKind::lower) {
                     skipped_ += n;
                     continue;
@@ -474,7 +576,7 @@ private:
             } else {
                 s.conn.resize(static_cast<std::size_t>(data_size));
                 s.offsets.resize(n + 1);
-                f_.check(cg_poly_elements_read(f_.fn(), B_, Z_, S, s.conn.data(), s.offsets.data(), nullptr), sw);
+                f_.check(f_.cg.poly_elements_read(f_.fn(), B_, Z_, S, s.conn.data(), s.offsets.data(), nullptr), sw);
                 if (s.offsets[0] != 0 || s.offsets[n] != data_size)
                     f_.fail(sw, "element offsets do not span its " + std::to_string(data_size) + " values");
                 for (std::size_t e = 0; e < n; ++e)
@@ -507,7 +609,7 @@ private:
                 for (std::size_t e0 = 0; e0 < n; e0 += chunk) {
                     const std::size_t m = std::min(chunk, n - e0);
                     const cgsize_t first = s.start + static_cast<cgsize_t>(e0);
-                    f_.check(cg_elements_partial_read(f_.fn(), B_, Z_, s.index, first, first + static_cast<cgsize_t>(m) - 1,
+                    f_.check(f_.cg.elements_partial_read(f_.fn(), B_, Z_, s.index, first, first + static_cast<cgsize_t>(m) - 1,
                                                       buf.data(), nullptr),
                              where_ + " section '" + s.name + "'");
                     for (std::size_t e = 0; e < m; ++e) {
@@ -526,10 +628,10 @@ private:
                     const cgsize_t* p = s.conn.data() + s.offsets[e];
                     const std::size_t len = static_cast<std::size_t>(s.offsets[e + 1] - s.offsets[e]);
                     const auto type = static_cast<CGNS_ENUMT(ElementType_t)>(len ? p[0] : 0);
-                    const ElementKind k = element_kind(type);
+                    const ElementKind k = element_kind(f_.cg, type);
                     int npe = 0;
                     if (len == 0 || (k.kind != ElementKind::volume && k.kind != ElementKind::lower) ||
-                        cg_npe(type, &npe) != CG_OK || len != static_cast<std::size_t>(npe) + 1)
+                        f_.cg.npe(type, &npe) != CG_OK || len != static_cast<std::size_t>(npe) + 1)
                         f_.fail(where_ + " section '" + s.name + "'",
                                 "MIXED element " + std::to_string(s.start + static_cast<cgsize_t>(e)) +
                                     " has a bad type code or vertex count");
@@ -605,12 +707,12 @@ std::vector<MeshData> read_cgns_meshes(const std::string& path) {
     if (!std::filesystem::is_regular_file(path)) throw Error("cannot open: no such file", path);
     CgnsFile f(path, CG_MODE_READ, path);
     int nbases = 0;
-    f.check(cg_nbases(f.fn(), &nbases), "the file");
+    f.check(f.cg.nbases(f.fn(), &nbases), "the file");
     std::vector<MeshData> out;
     for (int B = 1; B <= nbases; ++B) {
         char base_name[33] = {};
         int cell_dim = 0, phys_dim = 0;
-        f.check(cg_base_read(f.fn(), B, base_name, &cell_dim, &phys_dim), "base " + std::to_string(B));
+        f.check(f.cg.base_read(f.fn(), B, base_name, &cell_dim, &phys_dim), "base " + std::to_string(B));
         const std::string bw = std::string("base '") + base_name + "'";
         if (cell_dim != 3 || phys_dim != 3) {
             note(path, bw + ": cells of dimension " + std::to_string(cell_dim) + " in " + std::to_string(phys_dim) +
@@ -618,17 +720,17 @@ std::vector<MeshData> read_cgns_meshes(const std::string& path) {
             continue;
         }
         int nzones = 0;
-        f.check(cg_nzones(f.fn(), B, &nzones), bw);
+        f.check(f.cg.nzones(f.fn(), B, &nzones), bw);
         for (int Z = 1; Z <= nzones; ++Z) {
             char zone_name[33] = {};
             cgsize_t size[9] = {};
-            f.check(cg_zone_read(f.fn(), B, Z, zone_name, size), bw + " zone " + std::to_string(Z));
+            f.check(f.cg.zone_read(f.fn(), B, Z, zone_name, size), bw + " zone " + std::to_string(Z));
             const std::string zw = bw + " zone '" + zone_name + "'";
             CGNS_ENUMT(ZoneType_t) type;
-            f.check(cg_zone_type(f.fn(), B, Z, &type), zw);
+            f.check(f.cg.zone_type(f.fn(), B, Z, &type), zw);
             if (type != CGNS_ENUMV(Structured) && type != CGNS_ENUMV(Unstructured)) f.fail(zw, "zone type is neither Structured nor Unstructured");
             int nholes = 0;
-            f.check(cg_nholes(f.fn(), B, Z, &nholes), zw);
+            f.check(f.cg.nholes(f.fn(), B, Z, &nholes), zw);
             if (nholes)
                 note(path, zw + ": " + std::to_string(nholes) + " OversetHoles not read (blanking comes from an Iblank field only)");
             const std::string name = nbases > 1 ? std::string(base_name) + "/" + zone_name : std::string(zone_name);
@@ -672,10 +774,10 @@ public:
         if (structured) {
             const auto n = [](Index d) { return static_cast<cgsize_t>(d); };
             const cgsize_t size[9] = {n(ni), n(nj), n(nk), n(ni) - 1, n(nj) - 1, n(nk) - 1, 0, 0, 0};
-            f_.check(cg_zone_write(f_.fn(), B_, zone_name.c_str(), size, CGNS_ENUMV(Structured), &Z), zw);
+            f_.check(f_.cg.zone_write(f_.fn(), B_, zone_name.c_str(), size, CGNS_ENUMV(Structured), &Z), zw);
         } else {
             const cgsize_t size[3] = {static_cast<cgsize_t>(g.positions.size()), static_cast<cgsize_t>(g.n_cells()), 0};
-            f_.check(cg_zone_write(f_.fn(), B_, zone_name.c_str(), size, CGNS_ENUMV(Unstructured), &Z), zw);
+            f_.check(f_.cg.zone_write(f_.fn(), B_, zone_name.c_str(), size, CGNS_ENUMV(Unstructured), &Z), zw);
         }
         coordinates(g, Z, zw);
         std::vector<std::size_t> cell_order;  // file cell -> grid cell; empty: the same
@@ -696,7 +798,7 @@ private:
         for (int k = 0; k < 3; ++k) {
             for (std::size_t i = 0; i < c.size(); ++i) c[i] = g.positions[i][k];
             int C = 0;
-            f_.check(cg_coord_write(f_.fn(), B_, Z, CGNS_ENUMV(RealDouble), names[k], c.data(), &C), zw + " " + names[k]);
+            f_.check(f_.cg.coord_write(f_.fn(), B_, Z, CGNS_ENUMV(RealDouble), names[k], c.data(), &C), zw + " " + names[k]);
         }
     }
 
@@ -736,11 +838,11 @@ private:
             const cgsize_t end = next + static_cast<cgsize_t>(n_std) - 1;
             int S = 0;
             if (n_types > 1)
-                f_.check(cg_poly_section_write(f_.fn(), B_, Z, "Elements", CGNS_ENUMV(MIXED), next, end, 0, conn.data(),
+                f_.check(f_.cg.poly_section_write(f_.fn(), B_, Z, "Elements", CGNS_ENUMV(MIXED), next, end, 0, conn.data(),
                                                offsets.data(), &S),
                          zw + " section 'Elements'");
             else
-                f_.check(cg_section_write(f_.fn(), B_, Z, "Elements", cgns_type(only), next, end, 0, conn.data(), &S),
+                f_.check(f_.cg.section_write(f_.fn(), B_, Z, "Elements", cgns_type(only), next, end, 0, conn.data(), &S),
                          zw + " section 'Elements'");
             next = end + 1;
         }
@@ -791,10 +893,10 @@ private:
         const cgsize_t n_faces = static_cast<cgsize_t>(face_offsets.size() - 1);
         const cgsize_t n_cells = static_cast<cgsize_t>(cell_offsets.size() - 1);
         int S = 0;
-        f_.check(cg_poly_section_write(f_.fn(), B_, Z, "Faces", CGNS_ENUMV(NGON_n), first, first + n_faces - 1, 0,
+        f_.check(f_.cg.poly_section_write(f_.fn(), B_, Z, "Faces", CGNS_ENUMV(NGON_n), first, first + n_faces - 1, 0,
                                        face_conn.data(), face_offsets.data(), &S),
                  zw + " section 'Faces'");
-        f_.check(cg_poly_section_write(f_.fn(), B_, Z, "Polyhedra", CGNS_ENUMV(NFACE_n), first + n_faces,
+        f_.check(f_.cg.poly_section_write(f_.fn(), B_, Z, "Polyhedra", CGNS_ENUMV(NFACE_n), first + n_faces,
                                        first + n_faces + n_cells - 1, 0, cell_conn.data(), cell_offsets.data(), &S),
                  zw + " section 'Polyhedra'");
     }
@@ -806,7 +908,7 @@ private:
         const char* sol_name = on_cells ? "FlowSolutionCell" : "FlowSolution";
         const std::string sw = zw + " FlowSolution '" + sol_name + "'";
         int S = 0;
-        f_.check(cg_sol_write(f_.fn(), B_, Z, sol_name, on_cells ? CGNS_ENUMV(CellCenter) : CGNS_ENUMV(Vertex), &S), sw);
+        f_.check(f_.cg.sol_write(f_.fn(), B_, Z, sol_name, on_cells ? CGNS_ENUMV(CellCenter) : CGNS_ENUMV(Vertex), &S), sw);
         // A blanked block's cells: `order` lists the kept ones among the block's; the others
         // get NaN. An unstructured zone's: `order` is the file's order of the grid's cells.
         const bool scatter = structured && !order.empty();
@@ -820,7 +922,7 @@ private:
                 int F = 0;
                 if (f.integers && !scatter) {
                     for (std::size_t i = 0; i < n; ++i) ints[i] = f.integers[order.empty() ? i : order[i]];
-                    f_.check(cg_field_write(f_.fn(), B_, Z, S, CGNS_ENUMV(Integer), name.c_str(), ints.data(), &F),
+                    f_.check(f_.cg.field_write(f_.fn(), B_, Z, S, CGNS_ENUMV(Integer), name.c_str(), ints.data(), &F),
                              sw + " field '" + name + "'");
                     continue;
                 }
@@ -830,7 +932,7 @@ private:
                 } else {
                     for (std::size_t i = 0; i < n; ++i) values[i] = f.component(order.empty() ? i : order[i], k);
                 }
-                f_.check(cg_field_write(f_.fn(), B_, Z, S, CGNS_ENUMV(RealDouble), name.c_str(), values.data(), &F),
+                f_.check(f_.cg.field_write(f_.fn(), B_, Z, S, CGNS_ENUMV(RealDouble), name.c_str(), values.data(), &F),
                          sw + " field '" + name + "'");
             }
         }
@@ -849,13 +951,14 @@ void write_cgns(std::span<const MeshView> meshes, const std::string& path, const
     std::random_device rd;
     const std::string tmp = path + ".tmp-" + std::to_string(rd() % 1000000);
     try {
-        if (cg_set_file_type(CG_FILE_HDF5) != CG_OK) throw Error(std::string("CGNS: ") + cg_get_error(), path);
+        const CgnsApi& cg = cgns_api(path);
+        if (cg.set_file_type(CG_FILE_HDF5) != CG_OK) throw Error(std::string("CGNS: ") + cg.get_error(), path);
         CgnsFile f(tmp, CG_MODE_WRITE, path);
         int B = 0;
-        f.check(cg_base_write(f.fn(), "Base", 3, 3, &B), "base 'Base'");
+        f.check(f.cg.base_write(f.fn(), "Base", 3, 3, &B), "base 'Base'");
         // polyvol does not know the units: say so (cgnscheck warns on every array otherwise).
-        f.check(cg_goto(f.fn(), B, "end"), "base 'Base'");
-        f.check(cg_dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), "base 'Base' DataClass");
+        f.check(f.cg.go_to(f.fn(), B, "end"), "base 'Base'");
+        f.check(f.cg.dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), "base 'Base' DataClass");
         std::vector<std::string> names;
         for (const MeshView& g : meshes) {
             std::string name = cgns_name(g.name);

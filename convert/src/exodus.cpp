@@ -11,75 +11,61 @@
 #include <filesystem>
 #include <cstring>
 #include <limits>
-#include <mutex>
-#include <type_traits>
 
-#include <dlfcn.h>
 #include <exodusII.h>
 
 #include "byte_buffer.hpp"
 #include "cell_codes.hpp"
 #include "fields.hpp"
+#include "shared_library.hpp"
 
 namespace polyvol {
 
 namespace {
 
-/// libexoIIv2c is opened when the first Exodus file is read, not linked: it brings netCDF
-/// with MPI, a second HDF5, curl and GnuTLS (45 shared libraries), and loading them took
-/// about half of every polyvol command's start-up (measured in BENCHMARKS.md) for a format
-/// most runs never read. The header still types every entry point, so a call through the
-/// table is checked as a direct call would be.
+/// libexoIIv2c's entry points that the reader calls, bound when the first Exodus file is read
+/// (shared_library.hpp says why).
 struct ExodusApi {
-    decltype(&::ex_opts) opts = nullptr;
-    decltype(&::ex_open_int) open_int = nullptr;
-    decltype(&::ex_close) close = nullptr;
-    decltype(&::ex_get_init) get_init = nullptr;
-    decltype(&::ex_get_coord) get_coord = nullptr;
-    decltype(&::ex_get_ids) get_ids = nullptr;
-    decltype(&::ex_inquire_int) inquire_int = nullptr;
-    decltype(&::ex_get_all_times) get_all_times = nullptr;
-    decltype(&::ex_get_variable_param) get_variable_param = nullptr;
-    decltype(&::ex_get_variable_names) get_variable_names = nullptr;
-    decltype(&::ex_get_truth_table) get_truth_table = nullptr;
-    decltype(&::ex_get_block) get_block = nullptr;
-    decltype(&::ex_get_conn) get_conn = nullptr;
-    decltype(&::ex_get_var) get_var = nullptr;
-    std::string error;  // why the library could not be used; empty when it can
+    decltype(&::ex_opts) opts;
+    decltype(&::ex_open_int) open_int;
+    decltype(&::ex_close) close;
+    decltype(&::ex_get_init) get_init;
+    decltype(&::ex_get_coord) get_coord;
+    decltype(&::ex_get_ids) get_ids;
+    decltype(&::ex_inquire_int) inquire_int;
+    decltype(&::ex_get_all_times) get_all_times;
+    decltype(&::ex_get_variable_param) get_variable_param;
+    decltype(&::ex_get_variable_names) get_variable_names;
+    decltype(&::ex_get_truth_table) get_truth_table;
+    decltype(&::ex_get_block) get_block;
+    decltype(&::ex_get_conn) get_conn;
+    decltype(&::ex_get_var) get_var;
+    std::string error;  // why the library cannot be used; empty when it can
 };
 
 const ExodusApi& exodus_api(const std::string& path) {
-    static ExodusApi api;
-    static std::once_flag loaded;
-    std::call_once(loaded, [] {
-        void* lib = ::dlopen(POLYVOL_EXODUS_SONAME, RTLD_NOW | RTLD_LOCAL);  // never closed: it lives as long as the process
-        if (!lib) {
-            const char* why = ::dlerror();
-            api.error = std::string("reading Exodus II needs " POLYVOL_EXODUS_SONAME " (Debian package libexodusii5): ") +
-                        (why ? why : "it cannot be loaded");
-            return;
-        }
-        auto bind = [&](auto& fn, const char* name) {
-            fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(::dlsym(lib, name));
-            if (!fn && api.error.empty()) api.error = std::string(POLYVOL_EXODUS_SONAME " has no function ") + name;
-        };
-        bind(api.opts, "ex_opts");
-        bind(api.open_int, "ex_open_int");
-        bind(api.close, "ex_close");
-        bind(api.get_init, "ex_get_init");
-        bind(api.get_coord, "ex_get_coord");
-        bind(api.get_ids, "ex_get_ids");
-        bind(api.inquire_int, "ex_inquire_int");
-        bind(api.get_all_times, "ex_get_all_times");
-        bind(api.get_variable_param, "ex_get_variable_param");
-        bind(api.get_variable_names, "ex_get_variable_names");
-        bind(api.get_truth_table, "ex_get_truth_table");
-        bind(api.get_block, "ex_get_block");
-        bind(api.get_conn, "ex_get_conn");
-        bind(api.get_var, "ex_get_var");
-        if (api.error.empty()) api.opts(0);  // no messages of its own, and never exit(): errors come back as codes
-    });
-    if (!api.error.empty()) throw Error(api.error, path);
+    static const ExodusApi api = [] {
+        detail::SharedLibrary lib(POLYVOL_EXODUS_SONAME, "libexodusii5");
+        ExodusApi a;
+        lib.bind(a.opts, "ex_opts");
+        lib.bind(a.open_int, "ex_open_int");
+        lib.bind(a.close, "ex_close");
+        lib.bind(a.get_init, "ex_get_init");
+        lib.bind(a.get_coord, "ex_get_coord");
+        lib.bind(a.get_ids, "ex_get_ids");
+        lib.bind(a.inquire_int, "ex_inquire_int");
+        lib.bind(a.get_all_times, "ex_get_all_times");
+        lib.bind(a.get_variable_param, "ex_get_variable_param");
+        lib.bind(a.get_variable_names, "ex_get_variable_names");
+        lib.bind(a.get_truth_table, "ex_get_truth_table");
+        lib.bind(a.get_block, "ex_get_block");
+        lib.bind(a.get_conn, "ex_get_conn");
+        lib.bind(a.get_var, "ex_get_var");
+        a.error = lib.error();
+        if (a.error.empty()) a.opts(0);  // no messages of its own, and never exit(): errors come back as codes
+        return a;
+    }();
+    if (!api.error.empty()) throw Error("reading Exodus II " + api.error, path);
     return api;
 }
 
