@@ -43,10 +43,14 @@ $PY "$HERE/make_block_vtk.py" block.vtk "$N"
 sync
 
 measure() {  # measure OUTFILE CMD...: append "seconds peak_kB" of one run to OUTFILE
+  # (wall time from bash's microsecond clock: /usr/bin/time's %e has 10 ms steps, a seventh
+  # of polyvol's run; peak RSS from /usr/bin/time)
   local out=$1; shift
-  /usr/bin/time -f "%e %M" -o "$WORK/time.tmp" "$@" >/dev/null 2>"$WORK/err.tmp" || {
+  local t0=$EPOCHREALTIME
+  /usr/bin/time -f "%M" -o "$WORK/time.tmp" "$@" >/dev/null 2>"$WORK/err.tmp" || {
     echo "failed: $*" >&2; cat "$WORK/err.tmp" >&2; exit 1; }
-  tail -n 1 "$WORK/time.tmp" >>"$out"
+  local t1=$EPOCHREALTIME
+  echo "$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.4f", b - a }') $(tail -n 1 "$WORK/time.tmp")" >>"$out"
 }
 median() {  # median of column $2 of file $1
   sort -g -k"$2","$2" "$1" | awk -v c="$2" '{v[NR]=$c} END {
@@ -82,5 +86,5 @@ for row in "VTU (appended raw)|p.txt|out.vtu" "VTK legacy binary|l.txt|out.vtk";
   check=ok
   [[ $pc == "$cc" ]] || check="MISMATCH polyvol $pc, cgns_to_vtk $cc"
   awk -v n="$name" -v pt="$pt" -v pm="$pm" -v ct="$ct" -v cm="$cm" -v ck="$check" -v pc="$pc" 'BEGIN {
-    printf "| %s | %.2f s | %.2f s | %.2fx | %.0f MB | %.0f MB | %.2f | %s (%s) |\n", n, pt, ct, ct / pt, pm / 1024, cm / 1024, pm / cm, ck, pc }'
+    printf "| %s | %.3f s | %.3f s | %.2fx | %.0f MB | %.0f MB | %.2f | %s (%s) |\n", n, pt, ct, ct / pt, pm / 1024, cm / 1024, pm / cm, ck, pc }'
 done

@@ -127,23 +127,31 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
 
     // Meshes pass through without faces, which only PLOT3D and surface output need.
     // Degenerate and inverted cells pass through a conversion unchanged: said, not refused.
-    // The volume check runs on a second thread beside the writer: on two cores it adds no
-    // wall time to a million tetrahedra (bench/convert_ab.sh, BENCHMARKS.md).
+    // The cell checks (volumes, repeated vertices) run on a second thread beside the writer:
+    // on two cores they add no wall time to a million tetrahedra (bench/convert_ab.sh,
+    // BENCHMARKS.md).
     Scene scene;
     std::vector<MeshData> meshes;
     std::vector<MeshView> views;
-    const auto check_volumes = [&views] {
-        std::vector<CellVolumeCheck> r;
-        for (const MeshView& g : views) r.push_back(check_cell_volumes(g.positions, g.cells));
+    struct CellChecks {
+        std::vector<CellVolumeCheck> volumes;
+        std::vector<RepeatedVertexCheck> repeated;
+    };
+    const auto check_cells = [&views] {
+        CellChecks r;
+        for (const MeshView& g : views) {
+            r.volumes.push_back(check_cell_volumes(g.positions, g.cells));
+            r.repeated.push_back(check_repeated_vertices(g.cells));
+        }
         return r;
     };
-    std::future<std::vector<CellVolumeCheck>> volumes_future;
+    std::future<CellChecks> checks_future;
     std::vector<Surface> surfaces;  // surface files among the inputs, 2D cells beside a volume
     WriteSummary written;
     if (*format == FileFormat::plot3d || *format == FileFormat::surface) {
         scene = pipeline::load(o.input.request());
         views = std::vector<MeshView>(scene.grids().begin(), scene.grids().end());
-        volumes_future = std::async(std::launch::async, check_volumes);
+        checks_future = std::async(std::launch::async, check_cells);
         written = write_scene(scene, out, *format, w);
     } else {
         meshes = load_meshes(o.input.inputs, o.input.load_options(), &surfaces);
@@ -152,17 +160,15 @@ void run(ConvertOptions& o, const CLI::App& cmd) {
         // A .vtm holds the surfaces as PolyData blocks; the other volume formats name them
         // as not written.
         views = std::vector<MeshView>(meshes.begin(), meshes.end());
-        volumes_future = std::async(std::launch::async, check_volumes);
+        checks_future = std::async(std::launch::async, check_cells);
         written = write_meshes(views, out, *format, w, surfaces);
     }
-    const std::vector<CellVolumeCheck> volumes = volumes_future.get();
-    std::vector<RepeatedVertexCheck> repeated;
+    const auto [volumes, repeated] = checks_future.get();
     for (std::size_t i = 0; i < views.size(); ++i) {
         const MeshView& g = views[i];
-        repeated.push_back(check_repeated_vertices(g.cells));
-        if (repeated.back().count)
-            note(out, "warning: grid '" + g.name + "' has " + std::to_string(repeated.back().count) +
-                          " cells that list a vertex twice (the first: cell " + std::to_string(repeated.back().first) + ")");
+        if (repeated[i].count)
+            note(out, "warning: grid '" + g.name + "' has " + std::to_string(repeated[i].count) +
+                          " cells that list a vertex twice (the first: cell " + std::to_string(repeated[i].first) + ")");
         if (volumes[i].inverted)
             note(out, "warning: grid '" + g.name + "' has " + std::to_string(volumes[i].inverted) +
                           " inverted cells, of negative volume (the first: cell " + std::to_string(volumes[i].first_inverted) + ")");
