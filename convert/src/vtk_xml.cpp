@@ -920,8 +920,8 @@ void write_arrays(detail::VtkXmlDataWriter& w, std::string& xml, const std::vect
         if (f.integers) w.data_array<std::int32_t>(xml, "        ", f.name, 1, std::span(f.integers, f.n));
         else if (f.scalars) w.data_array<double>(xml, "        ", f.name, 1, std::span(f.scalars, f.n));
         else if (f.tuples && f.integer_tuples) {
-            const std::vector<std::int32_t> v(f.tuples, f.tuples + f.n * f.tuple_stride);
-            w.data_array<std::int32_t>(xml, "        ", f.name, f.n_components, std::span<const std::int32_t>(v));
+            w.data_array<std::int32_t>(xml, "        ", f.name, f.n_components,
+                                       w.keep(std::vector<std::int32_t>(f.tuples, f.tuples + f.n * f.tuple_stride)));
         } else if (f.tuples) w.data_array<double>(xml, "        ", f.name, f.n_components, std::span(f.tuples, f.n * f.tuple_stride));
         else w.data_array<double>(xml, "        ", f.name, 3, std::span(f.n ? &f.vectors[0].x : nullptr, f.n * 3));
     }
@@ -940,8 +940,8 @@ void write_field_data(detail::VtkXmlDataWriter& w, std::string& xml, const MeshV
         } else if (a.integer && std::all_of(a.values.begin(), a.values.end(), [](double v) {
                        return v >= std::numeric_limits<std::int32_t>::min() && v <= std::numeric_limits<std::int32_t>::max();
                    })) {
-            const std::vector<std::int32_t> v(a.values.begin(), a.values.end());
-            w.data_array<std::int32_t>(xml, "      ", a.name, a.n_components, std::span<const std::int32_t>(v), tuples);
+            w.data_array<std::int32_t>(xml, "      ", a.name, a.n_components,
+                                       w.keep(std::vector<std::int32_t>(a.values.begin(), a.values.end())), tuples);
         } else {
             w.data_array<double>(xml, "      ", a.name, a.n_components, std::span<const double>(a.values), tuples);
         }
@@ -1143,10 +1143,9 @@ void write_vtu(const MeshView& g, const std::string& path, const WriteOptions& o
             w.data_array<std::int32_t>(xml, "        ", "connectivity", 1,
                                        std::span(reinterpret_cast<const std::int32_t*>(ids.data()), ids.size()));
         } else {
-            const std::vector<std::int64_t> conn(ids.begin(), ids.end());
-            w.data_array<std::int64_t>(xml, "        ", "connectivity", 1, conn);
+            w.data_array<std::int64_t>(xml, "        ", "connectivity", 1, w.keep(std::vector<std::int64_t>(ids.begin(), ids.end())));
         }
-        w.data_array<I>(xml, "        ", "offsets", 1, offsets);
+        w.data_array<I>(xml, "        ", "offsets", 1, w.keep(std::move(offsets)));
     };
     const bool int32 = ids.size() <= std::size_t(std::numeric_limits<std::int32_t>::max()) &&
                        g.positions.size() <= std::size_t(std::numeric_limits<std::int32_t>::max());

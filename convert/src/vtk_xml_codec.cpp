@@ -242,11 +242,12 @@ void VtkXmlDataWriter::binary_data(std::string& xml, std::string_view indent, st
 
 void VtkXmlDataWriter::string_array(std::string& xml, std::string_view indent, std::string_view name, int n_components,
                                     std::span<const std::string> strings) {
-    std::vector<std::uint8_t> raw;
+    std::vector<std::uint8_t> bytes;
     for (const std::string& s : strings) {
-        raw.insert(raw.end(), s.begin(), s.end());
-        raw.push_back(0);
+        bytes.insert(bytes.end(), s.begin(), s.end());
+        bytes.push_back(0);
     }
+    const std::span<const std::uint8_t> raw = keep(std::move(bytes));
     const std::string tuples =
         " NumberOfTuples=\"" + std::to_string(n_components > 0 ? strings.size() / std::size_t(n_components) : 0) + '"';
     open_element(xml, indent, "Array", "String", name, n_components, tuples);
@@ -276,13 +277,14 @@ void VtkXmlDataWriter::put_header_word(std::uint64_t v, std::vector<std::uint8_t
 }
 
 std::size_t VtkXmlDataWriter::Encoded::size() const {
-    std::size_t n = header.size();
+    std::size_t n = header.size() + raw.size();
     for (const auto& b : blocks) n += b.size();
     return n;
 }
 
 std::vector<std::span<const std::uint8_t>> VtkXmlDataWriter::Encoded::parts() const {
     std::vector<std::span<const std::uint8_t>> p{header};
+    if (!raw.empty()) p.push_back(raw);
     p.insert(p.end(), blocks.begin(), blocks.end());
     return p;
 }
@@ -291,7 +293,7 @@ VtkXmlDataWriter::Encoded VtkXmlDataWriter::encode(std::span<const std::uint8_t>
     Encoded e;
     if (encoding_ != Encoding::compressed) {
         put_header_word(raw.size(), e.header);
-        e.blocks.emplace_back(raw.begin(), raw.end());
+        e.raw = raw;
         return e;
     }
     const std::size_t nb = (raw.size() + zlib_block - 1) / zlib_block;

@@ -3,9 +3,11 @@
 /// Internal to convert/: the data encodings of VTK's XML files (base64, zlib blocks with a
 /// UInt32 or UInt64 header) and a writer of <DataArray> elements shared by .vtu, .vts, .vtp.
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "byte_buffer.hpp"
@@ -36,7 +38,10 @@ bool zlib_uncompress(std::span<const std::uint8_t> in, std::span<std::uint8_t> o
 /// Writes the <DataArray> elements of one VTK XML file. The XML text goes into a string the
 /// caller builds; binary data is kept apart, encoded (header words, then the raw array or its
 /// zlib blocks, never joined into one buffer), and streamed by finish(): inline base64 where
-/// the element stands, appended raw after the XML.
+/// the element stands, appended raw after the XML. Uncompressed data is not copied: an array
+/// handed to data_array() is read again by finish(), so it must live until then; one made
+/// for the file alone is handed over with keep(). (Copying every array cost a million
+/// tetrahedra 27 MB of peak memory, a third of a CGNS to VTU conversion's, BENCHMARKS.md.)
 class VtkXmlDataWriter {
 public:
     VtkXmlDataWriter(const WriteOptions& options);
@@ -44,8 +49,17 @@ public:
     /// Attributes of <VTKFile> for this encoding: byte order, header type, compressor.
     std::string file_attributes() const;
 
+    /// Keeps `values` (a vector made for this file) until finish(), and returns a view of
+    /// them for data_array().
+    template <class Vector>
+    std::span<const typename Vector::value_type> keep(Vector&& values) {
+        auto owned = std::make_shared<std::decay_t<Vector>>(std::forward<Vector>(values));
+        kept_.push_back(owned);
+        return std::span<const typename Vector::value_type>(owned->data(), owned->size());
+    }
+
     /// Appends one <DataArray> element (a line of its own) to `xml`; `attributes` (each with
-    /// a leading space) go before NumberOfComponents. Inline binary data is kept for finish(),
+    /// a leading space) go before NumberOfComponents. `values` must live until finish(). Inline binary data is kept for finish(),
     /// which is why `xml` may be handed on (and left empty) here: only append to it.
     template <class T>
     void data_array(std::string& xml, std::string_view indent, std::string_view name, int n_components,
@@ -71,9 +85,11 @@ public:
     static std::string escape(std::string_view s);
 
 private:
-    /// One array as stored: header words, then the raw bytes or the zlib blocks.
+    /// One array as stored: header words, then the raw bytes (the caller's) or the zlib
+    /// blocks.
     struct Encoded {
         std::vector<std::uint8_t> header;
+        std::span<const std::uint8_t> raw;
         std::vector<std::vector<std::uint8_t>> blocks;
         std::size_t size() const;
         std::vector<std::span<const std::uint8_t>> parts() const;
@@ -103,6 +119,7 @@ private:
     std::vector<Encoded> appended_;
     std::size_t appended_bytes_ = 0;
     std::vector<InlineArray> inline_;
+    std::vector<std::shared_ptr<const void>> kept_;  // the arrays keep() took
 };
 
 }  // namespace polyvol::detail
