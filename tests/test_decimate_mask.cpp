@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -147,6 +148,50 @@ TEST(DecimateRule, ImplicitBlockNeighboursEqualTheCsrOnARandomField) {
     EXPECT_EQ(implicit.vertex_active, csr.vertex_active);
     EXPECT_EQ(implicit.face_active, csr.face_active);
     EXPECT_EQ(counts(csr), test::reference_decimate(g, values, b));
+}
+
+// The ranges a search prepares once give the bucket rule's flags for any boundaries: on the
+// implicit block and the CSR, with values on the boundaries themselves (ties), NaN and
+// infinities, an importance region, and boundary sets of 1 to 40 values.
+TEST(DecimateRule, NeighbourhoodRangesGiveTheBucketRulesFlags) {
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> level(0, 9);
+    for (const bool tets : {false, true}) {
+        Grid g = tets ? test::tet_block({8, 7, 6}) : test::curvilinear_block({8, 7, 6});
+        // Terraces of 0.25 along x + y / 2 (ties with the boundaries below), a few vertices
+        // off their terrace.
+        V values = test::field_of(g, [](const glm::dvec3& p) { return 0.25 * std::floor(p.x + 0.5 * p.y); });
+        for (int k = 0; k < 20; ++k) values[std::size_t(level(rng)) * 31 % values.size()] += 0.25 * level(rng);
+        values[17] = std::numeric_limits<double>::quiet_NaN();
+        values[101] = std::numeric_limits<double>::infinity();
+        values[150] = -std::numeric_limits<double>::infinity();
+        DecimateOptions o;
+        if (!tets) o.block_dims = g.dims;
+        else g.topology.build_vertex_neighbours();
+        o.keep = {ImportanceRegion::box({1.5, 1.5, 1.5}, {3.5, 2.5, 2.5})};
+        o.positions = g.positions;
+        const BucketRuleRanges ranges = bucket_rule_ranges(g.topology, values, o);
+        std::vector<std::uint8_t> kept;
+        std::size_t differing_sets = 0;
+        std::set<std::vector<std::uint8_t>> distinct;
+        for (int n = 1; n <= 40; ++n) {
+            V b;
+            for (int k = 0; k < n; ++k) b.push_back(0.25 * std::uniform_int_distribution<int>(-1, 12)(rng));
+            std::sort(b.begin(), b.end());
+            b.erase(std::unique(b.begin(), b.end()), b.end());
+            const std::vector<std::uint8_t> want = vertices_kept_by_buckets(g.topology, bucket_of(values, b), o);
+            vertices_kept_by_ranges(ranges, b, kept);
+            EXPECT_EQ(kept, want) << (tets ? "tetrahedra" : "block") << ", " << b.size() << " boundaries";
+            differing_sets += kept != want;
+            distinct.insert(want);
+        }
+        EXPECT_EQ(differing_sets, 0u);
+        EXPECT_GE(distinct.size(), 5u);  // the boundary sets did give different flags
+        // The exterior, the non-finite vertices' neighbourhoods and the region: kept whatever.
+        EXPECT_TRUE(ranges.always_kept[17]);
+        vertices_kept_by_ranges(ranges, V{}, kept);  // no boundary: one bucket
+        EXPECT_EQ(kept, ranges.always_kept);
+    }
 }
 
 TEST(DecimateCurvilinear, IblankHolesUseTheNeighbourLists) {

@@ -136,8 +136,16 @@ TEST(Target, VariantsSearchedTogetherFindWhatEachFindsAlone) {
     EXPECT_THROW(find_targets(0.5, 1, 10, 2, tag, [](std::span<const double>) { return V{0.5}; }), Error);
 }
 
+void face_rule_of_eight_masks_counts_as_each_alone(const Grid& g);
+
 TEST(Target, TheFaceRuleOfEightMasksInOnePassCountsAsEachAlone) {
-    Grid g = test::tet_block({6, 5, 4});
+    // Triangles only, quadrilaterals only, and both (the three paths of the face pass).
+    for (const Grid& g : {test::tet_block({6, 5, 4}), test::hex_block({6, 5, 4}), test::mixed_block()})
+        face_rule_of_eight_masks_counts_as_each_alone(g);
+}
+
+void face_rule_of_eight_masks_counts_as_each_alone(const Grid& g) {
+    SCOPED_TRACE(g.name);
     const std::size_t nv = g.n_vertices();
     std::vector<std::uint8_t> bits(nv);
     std::vector<Mask> masks(8);

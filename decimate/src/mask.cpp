@@ -161,6 +161,7 @@ std::array<std::size_t, 8> faces_kept_by_bits(const Topology& t, std::span<const
                     std::to_string(t.n_vertices()) + " vertices");
     const RaggedArray& fv = t.face_vertex_array();
     const std::uint8_t* bits = vertex_bits.data();
+    const std::size_t stride = fv.is_uniform() && t.n_faces() ? fv.values().size() / t.n_faces() : 0;  // 0: ragged
     using Counts = std::array<std::size_t, 8>;
     return tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, t.n_faces(), grain), Counts{},
@@ -168,10 +169,22 @@ std::array<std::size_t, 8> faces_kept_by_bits(const Topology& t, std::span<const
             // Per face the AND of its vertices' bits; a histogram of the 256 values, then the
             // counts per bit (no branch per face and mask).
             std::array<std::size_t, 256> of_value{};
-            for (std::size_t f = r.begin(); f < r.end(); ++f) {
-                std::uint8_t keep = 0xff;
-                for (Index v : fv[f]) keep &= bits[v];
-                ++of_value[keep];
+            if (stride == 3) {  // triangles (every face of a tetrahedral mesh): no offsets to read
+                const Index* v = fv.values().data() + r.begin() * 3;
+                for (std::size_t f = r.begin(); f < r.end(); ++f, v += 3) ++of_value[bits[v[0]] & bits[v[1]] & bits[v[2]]];
+            } else if (stride) {
+                const Index* v = fv.values().data() + r.begin() * stride;
+                for (std::size_t f = r.begin(); f < r.end(); ++f, v += stride) {
+                    std::uint8_t keep = 0xff;
+                    for (std::size_t k = 0; k < stride; ++k) keep &= bits[v[k]];
+                    ++of_value[keep];
+                }
+            } else {
+                for (std::size_t f = r.begin(); f < r.end(); ++f) {
+                    std::uint8_t keep = 0xff;
+                    for (Index v : fv[f]) keep &= bits[v];
+                    ++of_value[keep];
+                }
             }
             for (std::size_t value = 1; value < 256; ++value)
                 for (int j = 0; j < 8; ++j)
@@ -249,6 +262,100 @@ std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& t, std::span<
         });
     }
     return kept;
+}
+
+BucketRuleRanges bucket_rule_ranges(const Topology& t, std::span<const double> values, const DecimateOptions& o) {
+    const std::size_t nv = t.n_vertices();
+    if (values.size() != nv)
+        throw Error("decimate: " + std::to_string(values.size()) + " field values for " + std::to_string(nv) +
+                    " vertices");
+    if (!o.keep.empty() && o.positions.size() != nv)
+        throw Error("decimate: importance regions need the " + std::to_string(nv) + " vertex positions, got " +
+                    std::to_string(o.positions.size()));
+    const auto [ni, nj, nk] = o.block_dims;
+    const bool implicit = ni > 0 && nj > 0 && nk > 0 && std::size_t(ni) * nj * nk == nv &&
+                          std::size_t(t.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
+    if (!implicit && !t.has_vertex_neighbours())
+        throw Error("decimate: the vertex neighbours are not built (call Topology::build_vertex_neighbours())");
+    BucketRuleRanges r;
+    r.least.resize(nv);
+    r.greatest.resize(nv);
+    r.always_kept.resize(nv);
+    const std::uint8_t* exterior = t.vertex_exterior().data();
+    const double* s = values.data();
+    const std::span<const ImportanceRegion> regions(o.keep);
+    // As vertices_kept_by_buckets: the vertex itself, then its neighbours; a non-finite value
+    // among them (nonfinite_bucket) keeps it.
+    auto finish = [&](std::size_t v, double lo, double hi, bool finite) {
+        r.least[v] = lo;
+        r.greatest[v] = hi;
+        r.always_kept[v] = exterior[v] || !finite || (!regions.empty() && in_any(regions, o.positions[v]));
+    };
+    if (implicit) {
+        const std::size_t sj = ni, sk = std::size_t(ni) * nj;
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nk), [&](const tbb::blocked_range<std::size_t>& rk) {
+            for (std::size_t k = rk.begin(); k < rk.end(); ++k)
+                for (std::size_t j = 0; j < nj; ++j)
+                    for (std::size_t i = 0; i < ni; ++i) {
+                        const std::size_t v = i + sj * j + sk * k;
+                        double lo = s[v], hi = s[v];
+                        bool finite = std::isfinite(s[v]);
+                        // Not exterior on a complete block means strictly inside: 26 neighbours
+                        // (the rule looks at no others).
+                        if (!exterior[v] && i > 0 && j > 0 && k > 0 && i + 1 < ni && j + 1 < nj && k + 1 < nk)
+                            for (int dk = -1; dk <= 1; ++dk)
+                                for (int dj = -1; dj <= 1; ++dj)
+                                    for (int di = -1; di <= 1; ++di) {
+                                        const double x = s[v + dk * std::ptrdiff_t(sk) + dj * std::ptrdiff_t(sj) + di];
+                                        finite = finite && std::isfinite(x);
+                                        lo = std::min(lo, x);
+                                        hi = std::max(hi, x);
+                                    }
+                        finish(v, lo, hi, finite);
+                    }
+        });
+    } else {
+        const Index* offsets = t.neighbour_offsets().data();
+        const Index* nbr = t.neighbour_indices().data();
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, grain), [&](const tbb::blocked_range<std::size_t>& rv) {
+            for (std::size_t v = rv.begin(); v < rv.end(); ++v) {
+                double lo = s[v], hi = s[v];
+                bool finite = std::isfinite(s[v]);
+                for (Index k = offsets[v]; k < offsets[v + 1]; ++k) {
+                    const double x = s[nbr[k]];
+                    finite = finite && std::isfinite(x);
+                    lo = std::min(lo, x);
+                    hi = std::max(hi, x);
+                }
+                finish(v, lo, hi, finite);
+            }
+        });
+    }
+    return r;
+}
+
+void vertices_kept_by_ranges(const BucketRuleRanges& r, std::span<const double> boundaries,
+                             std::vector<std::uint8_t>& kept) {
+    check_boundaries(boundaries);
+    const std::size_t nv = r.least.size();
+    kept.resize(nv);
+    const double* b = boundaries.data();
+    const std::size_t nb = boundaries.size();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, grain), [&](const tbb::blocked_range<std::size_t>& rv) {
+        for (std::size_t v = rv.begin(); v < rv.end(); ++v) {
+            // The first boundary above `least` (std::upper_bound, branch-free as bucket_of):
+            // the neighbourhood spans two buckets iff it is at most `greatest`.
+            const double lo = r.least[v];
+            std::size_t pos = 0, len = nb;
+            while (len > 0) {
+                const std::size_t half = len / 2;
+                const bool right = b[pos + half] <= lo;
+                pos = right ? pos + half + 1 : pos;
+                len = right ? len - half - 1 : half;
+            }
+            kept[v] = r.always_kept[v] | static_cast<std::uint8_t>(pos < nb && b[pos] <= r.greatest[v]);
+        }
+    });
 }
 
 Mask decimate(const Topology& t, std::span<const double> values, std::span<const double> boundaries,

@@ -214,19 +214,23 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
         for (std::size_t g = 0; g < grids_.size(); ++g)
             for (std::size_t v = 0; v < own[g].size(); ++v) own[g][v] |= fitted[g].vertex_active[v] ? bit : 0;
     }
+    // The bucket rule as neighbourhood ranges, once for every boundary set of the search.
+    std::vector<BucketRuleRanges> ranges(grids_.size());
+    for (std::size_t g = 0; g < grids_.size(); ++g)
+        ranges[g] = bucket_rule_ranges(grids_[g].grid->topology, grids_[g].values, options[g]);
     // From here on nothing of this object changes: the strategies search side by side.
     std::vector<std::vector<TargetResult>> out(parsed.size());
     std::vector<std::exception_ptr> error(parsed.size());
     tbb::parallel_for(std::size_t{0}, parsed.size(), [&](std::size_t k) {
         try {
             const Strategy s = parsed[k];
+            std::vector<std::uint8_t> kept;  // this strategy's, reused by every boundary set
             auto decimations_of = [&](std::span<const double> b) {
                 std::array<std::size_t, 8> faces_kept{};
                 std::size_t faces = 0;
                 for (std::size_t g = 0; g < grids_.size(); ++g) {
                     const Topology& t = grids_[g].grid->topology;
-                    std::vector<std::uint8_t> kept =
-                        vertices_kept_by_buckets(t, bucket_of(grids_[g].values, b), options[g]);
+                    vertices_kept_by_ranges(ranges[g], b, kept);
                     for (std::size_t v = 0; v < kept.size(); ++v) kept[v] = kept[v] ? own[g][v] : 0;
                     const std::array<std::size_t, 8> c = faces_kept_by_bits(t, kept);
                     for (std::size_t i = 0; i < 8; ++i) faces_kept[i] += c[i];

@@ -78,6 +78,28 @@ struct DecimateOptions {
 std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& topology, std::span<const Bucket> buckets,
                                                    const DecimateOptions& options = {});
 
+/// The bucket rule prepared for many boundary sets (a target search tries a hundred): per
+/// vertex the least and greatest value of it and its neighbours, and whether the rule keeps
+/// it whatever the boundaries (exterior, a non-finite value among them, an importance
+/// region). The neighbours share the vertex's bucket exactly when no boundary lies in
+/// (least, greatest], since bucket_of is monotone: one binary search per vertex then does the
+/// work of bucketing the field and scanning every neighbour list.
+struct BucketRuleRanges {
+    std::vector<double> least, greatest;
+    std::vector<std::uint8_t> always_kept;
+};
+
+/// The ranges of `values` under the neighbourhoods vertices_kept_by_buckets uses (the
+/// implicit 26-neighbourhood or the CSR). Throws polyvol::Error as vertices_kept_by_buckets.
+BucketRuleRanges bucket_rule_ranges(const Topology& topology, std::span<const double> values,
+                                    const DecimateOptions& options = {});
+
+/// vertices_kept_by_buckets(topology, bucket_of(values, boundaries), options), the same flags,
+/// from the ranges, into `kept` (resized; a buffer reused across calls). Throws
+/// polyvol::Error when the boundaries are not valid (check_boundaries).
+void vertices_kept_by_ranges(const BucketRuleRanges& ranges, std::span<const double> boundaries,
+                             std::vector<std::uint8_t>& kept);
+
 /// The rule over per-vertex buckets (bucket_of). Throws polyvol::Error when the sizes
 /// disagree or neighbours are needed and not built (Topology::build_vertex_neighbours).
 Mask decimate_buckets(const Topology& topology, std::span<const Bucket> buckets,
