@@ -343,16 +343,19 @@ void vertices_kept_by_ranges(const BucketRuleRanges& r, std::span<const double> 
     const std::size_t nb = boundaries.size();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, grain), [&](const tbb::blocked_range<std::size_t>& rv) {
         for (std::size_t v = rv.begin(); v < rv.end(); ++v) {
-            // The first boundary above `least` (std::upper_bound, branch-free as bucket_of):
-            // the neighbourhood spans two buckets iff it is at most `greatest`.
+            // The first boundary above `least` (std::upper_bound): the neighbourhood spans two
+            // buckets iff it is at most `greatest`. The search halves a fixed length whatever
+            // the comparisons say, so its steps compile to conditional moves: the comparisons
+            // of a field's values mispredict half the time, and branches on them took most
+            // of a target search (perf annotate).
             const double lo = r.least[v];
-            std::size_t pos = 0, len = nb;
-            while (len > 0) {
+            std::size_t first = 0, len = nb;
+            while (len > 1) {
                 const std::size_t half = len / 2;
-                const bool right = b[pos + half] <= lo;
-                pos = right ? pos + half + 1 : pos;
-                len = right ? len - half - 1 : half;
+                first = b[first + half] <= lo ? first + half : first;
+                len -= half;
             }
+            const std::size_t pos = first + (len == 1 && b[first] <= lo);
             kept[v] = r.always_kept[v] | static_cast<std::uint8_t>(pos < nb && b[pos] <= r.greatest[v]);
         }
     });
