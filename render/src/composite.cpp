@@ -1,9 +1,16 @@
 // SPDX-License-Identifier: MIT
 // Per tile: sort each pixel's fragments by depth and walk them front to back.
+// The kernels (integration_kernels.hpp) take vectors by value only inside always_inline
+// functions: no vector crosses a call, so GCC's note on the AVX calling convention does not
+// apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 
 #include "frame.hpp"
 
@@ -159,6 +166,216 @@ PixelResult walk_one_grid(const ShadeParams& P, const Fragment* frag, const std:
     return out;
 }
 
+// ---- walk_one_grid for several pixels at once
+
+// Lanes of doubles and of 64-bit masks (GCC vector extensions): 4 under AVX2, 2 in SSE2,
+// which every x86-64 processor has.
+typedef double d2 __attribute__((vector_size(16)));
+typedef std::int64_t i2 __attribute__((vector_size(16)));
+typedef double d4 __attribute__((vector_size(32)));
+typedef std::int64_t i4 __attribute__((vector_size(32)));
+
+/// One pixel's sorted fragments, as walk_one_grid takes them.
+struct PixelWalk {
+    const Fragment* frag = nullptr;
+    const std::uint64_t* order = nullptr;
+    std::size_t n = 0;
+    double length_scale = 1.0;
+};
+
+/// Lane l of the result: the double at byte `at[l]` from `base`.
+template <class D, class I>
+[[gnu::always_inline]] inline D gather(const char* base, I at) {
+    D out;
+    for (int l = 0; l < int(sizeof(D) / sizeof(double)); ++l) {
+        double v;
+        std::memcpy(&v, base + at[l], sizeof v);
+        out[l] = v;
+    }
+    return out;
+}
+
+/// sample_tf in lanes: the transfer function's piece at s (TransferFunction::interval_of:
+/// how many knots are <= s, NaN below them all) and the extinction and colour there.
+template <class D, class I>
+struct LaneSample {
+    I interval;
+    D sigma, r, g, b;
+};
+template <class D, class I>
+[[gnu::always_inline]] inline LaneSample<D, I> sample_tf_lanes(const TransferFunction& tf, const TfPieces& pieces, D s) {
+    constexpr int W = sizeof(D) / sizeof(double);
+    const D zero = D{} * 0.0;
+    LaneSample<D, I> out;
+    const std::vector<double>& knots = tf.knots();
+    if (knots.size() <= 16) {
+        I n = I{};
+        for (double k : knots) n -= (zero + k) <= s;  // a true lane is -1
+        out.interval = n;
+    } else {
+        for (int l = 0; l < W; ++l) out.interval[l] = static_cast<std::int64_t>(tf.interval_of(s[l]));
+    }
+    using Piece = TfPieces::Piece;
+    const char* base = reinterpret_cast<const char*>(pieces.piece.data());
+    const I at = out.interval * static_cast<std::int64_t>(sizeof(Piece));
+    constexpr std::size_t lo = offsetof(Piece, lo), sigma = offsetof(Piece, sigma), dsigma = offsetof(Piece, dsigma);
+    constexpr std::size_t rgb = offsetof(Piece, rgb), drgb = offsetof(Piece, drgb), next = sizeof(double);
+    const D u = s - gather<D, I>(base + lo, at);
+    out.sigma = gather<D, I>(base + sigma, at) + gather<D, I>(base + dsigma, at) * u;
+    out.r = gather<D, I>(base + rgb, at) + gather<D, I>(base + drgb, at) * u;
+    out.g = gather<D, I>(base + rgb + next, at) + gather<D, I>(base + drgb + next, at) * u;
+    out.b = gather<D, I>(base + rgb + 2 * next, at) + gather<D, I>(base + drgb + 2 * next, at) * u;
+    return out;
+}
+
+/// walk_one_grid for the W pixels `px` at once, their fragments in lockstep: lane l does
+/// what walk_one_grid does for px[l], operation for operation (the same bits). The common
+/// segment -- both ends in one transfer-function piece, optical depth at most sub_depth --
+/// is integrated in the lanes; the others (a piece boundary crossed, a deeper segment, a
+/// wall) by the scalar code for their lane alone.
+template <class D, class I>
+[[gnu::always_inline]] inline void walk_one_grid_lanes(const ShadeParams& P, const PixelWalk* px, PixelResult* out,
+                                                       TileScratch& s) {
+    constexpr int W = sizeof(D) / sizeof(double);
+    const TransferFunction& tf = *P.tf;
+    const TfPieces& pieces = P.tf_pieces;
+    const D zero = D{} * 0.0, one = zero + 1.0;
+    D T = one, cr = zero, cg = zero, cb = zero;  // the accumulators
+    D z_prev = zero, scale = zero;
+    // The sample behind the previous fragment (start.value always; the rest when sampled).
+    D start_value = zero, start_sigma = zero, start_r = zero, start_g = zero, start_b = zero;
+    I start_interval = I{}, start_sampled = I{}, clear = I{}, inside = I{}, done = I{};
+    std::size_t n_max = 0;
+    for (int l = 0; l < W; ++l) {
+        scale[l] = px[l].length_scale;
+        done[l] = px[l].n == 0 ? -1 : 0;
+        n_max = std::max(n_max, px[l].n);
+    }
+    std::size_t segments = 0, transparent = 0, terminated = 0;
+    auto count = [](I m) {
+        std::size_t c = 0;
+        for (int l = 0; l < W; ++l) c += m[l] != 0;
+        return c;
+    };
+    for (std::size_t j = 0; j < n_max; ++j) {
+        D z = z_prev, front = zero, back = zero;
+        I flags = I{}, active = I{};
+        bool any = false;
+        for (int l = 0; l < W; ++l) {
+            if (done[l] || j >= px[l].n) continue;
+            const Fragment& f = px[l].frag[static_cast<std::uint32_t>(px[l].order[j])];
+            z[l] = f.depth, front[l] = f.front, back[l] = f.back;
+            flags[l] = f.flags;
+            active[l] = -1;
+            any = true;
+        }
+        if (!any) break;
+        const I seg = active & (inside > 0) & (z > z_prev);
+        const I finite_start = (start_value - start_value) == zero, finite_front = (front - front) == zero;
+        const I trans = seg & (clear | ~finite_start | ~finite_front);
+        const I integ = seg & ~trans;  // end_sampled, in walk_one_grid's words
+        segments += count(seg);
+        transparent += count(trans);
+        // The samples: behind the previous fragment where not yet taken, in front of this one.
+        const I resample = integ & ~start_sampled;
+        if (count(resample)) {
+            const LaneSample<D, I> a = sample_tf_lanes<D, I>(tf, pieces, start_value);
+            start_interval = resample ? a.interval : start_interval;
+            start_sigma = resample ? a.sigma : start_sigma;
+            start_r = resample ? a.r : start_r;
+            start_g = resample ? a.g : start_g;
+            start_b = resample ? a.b : start_b;
+        }
+        const LaneSample<D, I> e = sample_tf_lanes<D, I>(tf, pieces, integ ? front : zero);
+        const I end_interval = e.interval;
+        const D end_sigma = e.sigma, end_r = e.r, end_g = e.g, end_b = e.b;
+        I clear_piece = I{};
+        for (int l = 0; l < W; ++l) clear_piece[l] = pieces.piece[static_cast<std::size_t>(end_interval[l])].clear ? -1 : 0;
+        // integrate_sampled_segment, lane by lane.
+        const D length = (z - z_prev) * scale;
+        const I positive = integ & (length > zero);
+        const I same = positive & (start_interval == end_interval);
+        const I split = positive & ~same;
+        const I none = same & (clear_piece | ((start_sigma <= zero) & (end_sigma <= zero)));
+        const I piece = same & ~none;
+        transparent += count(integ & ~positive) + count(none);
+        // integrate_shallow_piece
+        const D alpha = start_sigma * length, eta = 0.5 * (end_sigma - start_sigma) * length;
+        const D tau = alpha + eta;
+        const I tiny = tau <= small_depth, small = ~tiny & (tau <= sub_depth);
+        const I shallow = piece & (tiny | small);
+        const I slow = split | (piece & ~shallow);
+        if (count(shallow)) {
+            const D em1 = tiny ? expm1_tiny(-tau) : expm1_small(-tau);
+            const D mean = tiny ? mean_expm1_series(alpha, eta) : mean_expm1_lobatto(alpha, eta, em1);
+            const D w1 = mean - em1, w0 = -mean;
+            cr = shallow ? cr + T * (end_r * w1 + start_r * w0) : cr;
+            cg = shallow ? cg + T * (end_g * w1 + start_g * w0) : cg;
+            cb = shallow ? cb + T * (end_b * w1 + start_b * w0) : cb;
+            T = shallow ? T + T * em1 : T;
+        }
+        for (int l = 0; l < W; ++l) {
+            if (!slow[l]) continue;
+            RayAccumulator acc;
+            acc.color = {cr[l], cg[l], cb[l]};
+            acc.transmittance = T[l];
+            TfSample a, b;
+            a.value = start_value[l], a.interval = static_cast<std::size_t>(start_interval[l]), a.sigma = start_sigma[l];
+            a.rgb = {start_r[l], start_g[l], start_b[l]};
+            b.value = front[l], b.interval = static_cast<std::size_t>(end_interval[l]), b.sigma = end_sigma[l];
+            b.rgb = {end_r[l], end_g[l], end_b[l]};
+            if (integrate_sampled_segment(pieces, a, b, length[l], acc) == 0) ++transparent;
+            cr[l] = acc.color.r, cg[l] = acc.color.g, cb[l] = acc.color.b, T[l] = acc.transmittance;
+        }
+        // A wall ends its lane's ray.
+        const I opaque = active & ((flags & std::int64_t{frag_opaque}) != 0);
+        for (int l = 0; l < W; ++l) {
+            if (!opaque[l]) continue;
+            const Fragment& f = px[l].frag[static_cast<std::uint32_t>(px[l].order[j])];
+            const glm::dvec3 c = T[l] * static_cast<double>(f.back) * P.opaque_rgb[f.part];
+            cr[l] += c.r, cg[l] += c.g, cb[l] += c.b;
+            T[l] = 0.0;
+            ++terminated;
+        }
+        done |= opaque;
+        const I go = active & ~opaque;
+        const I enter = go & ((flags & std::int64_t{frag_enter}) != 0);
+        const I leave = go & ~enter & ((flags & std::int64_t{frag_exit}) != 0) & (inside > 0);
+        inside = inside + (enter & 1) - (leave & 1);
+        z_prev = go ? z : z_prev;
+        const I not_exit = go & ((flags & std::int64_t{frag_exit}) == 0);
+        clear = not_exit ? (flags & std::int64_t{frag_clear_behind}) != 0 : clear;
+        const I keep_end = go & integ & (back == front);
+        const I restart = go & ~keep_end;
+        start_value = keep_end ? front : restart ? back : start_value;
+        start_interval = keep_end ? end_interval : start_interval;
+        start_sigma = keep_end ? end_sigma : start_sigma;
+        start_r = keep_end ? end_r : start_r;
+        start_g = keep_end ? end_g : start_g;
+        start_b = keep_end ? end_b : start_b;
+        start_sampled = keep_end ? keep_end : restart ? I{} : start_sampled;
+        const I stop = go & (T <= zero + P.termination_transmittance);
+        terminated += count(stop);
+        done |= stop;
+    }
+    s.segments += segments;
+    s.segments_transparent += transparent;
+    s.rays_terminated += terminated;
+    for (int l = 0; l < W; ++l) {
+        out[l] = PixelResult{};
+        out[l].color = {cr[l], cg[l], cb[l]};
+        out[l].transmittance = T[l];
+    }
+}
+
+[[gnu::target("avx2")]] void walk_one_grid_4(const ShadeParams& P, const PixelWalk* px, PixelResult* out,
+                                             TileScratch& s) {
+    walk_one_grid_lanes<d4, i4>(P, px, out, s);
+}
+void walk_one_grid_2(const ShadeParams& P, const PixelWalk* px, PixelResult* out, TileScratch& s) {
+    walk_one_grid_lanes<d2, i2>(P, px, out, s);
+}
+
 /// Walks the sorted fragments `frag[order[i]]` of one pixel. `length_scale` turns depth
 /// differences into distances along the ray.
 PixelResult walk(const SceneCache& cache, const ShadeParams& P, const Fragment* frag,
@@ -308,41 +525,66 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
     }
     const CameraFrame& cam = frame.camera;
     const bool one_grid = cache.parts.size() <= 1;
+    // Sorts pixel (x, y)'s fragments; its walk's input.
+    auto prepare = [&](int x, int y) {
+        const std::size_t p = static_cast<std::size_t>((y - y0) * tile_size + (x - x0));
+        const std::uint32_t b = s.pixel_start[p], e = s.pixel_start[p + 1];
+        s.max_pixel_fragments = std::max<std::size_t>(s.max_pixel_fragments, e - b);
+        PixelWalk w;
+        if (e == b) return w;
+        for (std::uint32_t i = b; i < e; ++i) s.keys[i] = sort_key(s.by_pixel[i].depth, near, i - b);
+        sort_keys(s.keys.data() + b, e - b);
+        if (cam.perspective) {
+            const double u = (x + 0.5 - 0.5 * cam.width) / cam.scale_x;
+            const double v = (0.5 * cam.height - (y + 0.5)) / cam.scale_y;
+            w.length_scale = std::sqrt(1.0 + u * u + v * v);
+        }
+        w.frag = s.by_pixel.data() + b;
+        w.order = s.keys.data() + b;
+        w.n = e - b;
+        return w;
+    };
+    auto write = [&](int x, int y, const PixelResult& r) {
+        if (image) {
+            float* px = image->pixel(x, y);
+            const glm::dvec3 c = r.color + r.transmittance * P.background;
+            px[0] = static_cast<float>(c.x);
+            px[1] = static_cast<float>(c.y);
+            px[2] = static_cast<float>(c.z);
+            px[3] = static_cast<float>(1.0 - r.transmittance);
+        }
+        for (std::size_t k = 0; xrays && k < P.n_ramps; ++k)
+            xrays[k].value[static_cast<std::size_t>(y) * xrays[k].width + x] = static_cast<float>(r.xray[k]);
+    };
+    if (one_grid && !P.xray && P.pixel_lanes > 1) {
+        // Pixel lanes: a row's pixels W at a time (past the image's edge, empty lanes).
+        static const bool have_avx2 = __builtin_cpu_supports("avx2");
+        const bool avx2 = P.pixel_lanes == 4 && have_avx2;
+        const int W = avx2 ? 4 : 2;
+        PixelWalk walks[4];
+        PixelResult results[4];
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; x += W) {
+                for (int l = 0; l < W; ++l) walks[l] = x + l < x1 ? prepare(x + l, y) : PixelWalk{};
+                if (avx2) walk_one_grid_4(P, walks, results, s);
+                else walk_one_grid_2(P, walks, results, s);
+                for (int l = 0; l < W && x + l < x1; ++l) write(x + l, y, results[l]);
+            }
+        return;
+    }
     for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
-            const std::size_t p = static_cast<std::size_t>((y - y0) * tile_size + (x - x0));
-            const std::uint32_t b = s.pixel_start[p], e = s.pixel_start[p + 1];
-            s.max_pixel_fragments = std::max<std::size_t>(s.max_pixel_fragments, e - b);
+            const PixelWalk w = prepare(x, y);
             PixelResult r;
-            if (e > b) {
-                for (std::uint32_t i = b; i < e; ++i) s.keys[i] = sort_key(s.by_pixel[i].depth, near, i - b);
-                sort_keys(s.keys.data() + b, e - b);
-                double scale = 1.0;
-                if (cam.perspective) {
-                    const double u = (x + 0.5 - 0.5 * cam.width) / cam.scale_x;
-                    const double v = (0.5 * cam.height - (y + 0.5)) / cam.scale_y;
-                    scale = std::sqrt(1.0 + u * u + v * v);
-                }
-                const Fragment* frag = s.by_pixel.data() + b;
-                const std::uint64_t* order = s.keys.data() + b;
-                const std::size_t count = e - b;
-                if (!one_grid) r = walk(cache, P, frag, order, count, scale, s);
-                else if (!P.xray) r = walk_one_grid(P, frag, order, count, scale, s);
-                else if (P.n_ramps == 1) r = walk_one_grid_xray<1>(P, frag, order, count, scale, s);
-                else if (P.n_ramps == 2) r = walk_one_grid_xray<2>(P, frag, order, count, scale, s);
-                else if (P.n_ramps == 3) r = walk_one_grid_xray<3>(P, frag, order, count, scale, s);
-                else r = walk_one_grid_xray<4>(P, frag, order, count, scale, s);
+            if (w.n) {
+                if (!one_grid) r = walk(cache, P, w.frag, w.order, w.n, w.length_scale, s);
+                else if (!P.xray) r = walk_one_grid(P, w.frag, w.order, w.n, w.length_scale, s);
+                else if (P.n_ramps == 1) r = walk_one_grid_xray<1>(P, w.frag, w.order, w.n, w.length_scale, s);
+                else if (P.n_ramps == 2) r = walk_one_grid_xray<2>(P, w.frag, w.order, w.n, w.length_scale, s);
+                else if (P.n_ramps == 3) r = walk_one_grid_xray<3>(P, w.frag, w.order, w.n, w.length_scale, s);
+                else r = walk_one_grid_xray<4>(P, w.frag, w.order, w.n, w.length_scale, s);
             }
-            if (image) {
-                float* px = image->pixel(x, y);
-                const glm::dvec3 c = r.color + r.transmittance * P.background;
-                px[0] = static_cast<float>(c.x);
-                px[1] = static_cast<float>(c.y);
-                px[2] = static_cast<float>(c.z);
-                px[3] = static_cast<float>(1.0 - r.transmittance);
-            }
-            for (std::size_t k = 0; xrays && k < P.n_ramps; ++k)
-                xrays[k].value[static_cast<std::size_t>(y) * xrays[k].width + x] = static_cast<float>(r.xray[k]);
+            write(x, y, r);
         }
     }
 }

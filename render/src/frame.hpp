@@ -279,6 +279,7 @@ struct ShadeParams {
     glm::dvec3 background{0.0};
     std::vector<glm::dvec3> opaque_rgb;  // per part
     std::size_t max_stored_setup_bytes = 0;
+    int pixel_lanes = 4;  // RenderOptions::pixel_lanes
 };
 
 // projection.cpp

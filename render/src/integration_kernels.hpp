@@ -19,42 +19,51 @@ namespace polyvol::render_detail {
 inline constexpr double small_depth = 0.01;  // cubic Taylor series up to this optical depth
 inline constexpr double sub_depth = 0.5;     // 5-point Gauss-Lobatto up to this; sub-pieces beyond
 
+// The kernels below take a double or a vector of doubles (GCC vector extensions, the
+// compositor's pixel lanes): one text, so a lane computes what the scalar path does, to the
+// bit. always_inline: a vector never crosses a call (whose ABI would depend on the target).
+
 /// e^x - 1 for x in [-0.5, 0.5] by its Taylor series to x^11, evaluated by Estrin's scheme
 /// (four dependent multiply-adds instead of Horner's eleven): truncation below
 /// 0.5^11 / 12! < 3e-12 relative, no library call in the hot loop.
-inline double expm1_small(double x) {
-    const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-    const double a0 = 1.0 + x * (1.0 / 2.0), a1 = 1.0 / 6.0 + x * (1.0 / 24.0);
-    const double a2 = 1.0 / 120.0 + x * (1.0 / 720.0), a3 = 1.0 / 5040.0 + x * (1.0 / 40320.0);
-    const double a4 = 1.0 / 362880.0 + x * (1.0 / 3628800.0), a5 = 1.0 / 39916800.0;
-    const double b0 = a0 + a1 * x2, b1 = a2 + a3 * x2, b2 = a4 + a5 * x2;
+template <class V>
+[[gnu::always_inline]] inline V expm1_small(V x) {
+    const V x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    const V a0 = 1.0 + x * (1.0 / 2.0), a1 = 1.0 / 6.0 + x * (1.0 / 24.0);
+    const V a2 = 1.0 / 120.0 + x * (1.0 / 720.0), a3 = 1.0 / 5040.0 + x * (1.0 / 40320.0);
+    const V a4 = 1.0 / 362880.0 + x * (1.0 / 3628800.0);
+    constexpr double a5 = 1.0 / 39916800.0;
+    const V b0 = a0 + a1 * x2, b1 = a2 + a3 * x2, b2 = a4 + a5 * x2;
     return x * ((b0 + b1 * x4) + b2 * x8);
 }
 
 /// e^x - 1 for x in [-0.01, 0.01] to x^6: truncation below 0.01^6 / 7! < 2e-16 relative.
-inline double expm1_tiny(double x) {
-    const double x2 = x * x;
-    const double a0 = 1.0 + x * (1.0 / 2.0), a1 = 1.0 / 6.0 + x * (1.0 / 24.0);
-    const double a2 = 1.0 / 120.0 + x * (1.0 / 720.0);
+template <class V>
+[[gnu::always_inline]] inline V expm1_tiny(V x) {
+    const V x2 = x * x;
+    const V a0 = 1.0 + x * (1.0 / 2.0), a1 = 1.0 / 6.0 + x * (1.0 / 24.0);
+    const V a2 = 1.0 / 120.0 + x * (1.0 / 720.0);
     return x * (a0 + x2 * (a1 + x2 * a2));
 }
 
 /// mean_expm1 for alpha + eta <= small_depth: e^-tau - 1 = -tau + tau^2/2 - tau^3/6 + O(tau^4),
 /// each power of the quadratic tau(u) integrated exactly; the rest is below tau^4 / 24.
-inline double mean_expm1_series(double alpha, double eta) {
-    const double j1 = alpha * 0.5 + eta * (1.0 / 3.0);
-    const double j2 = alpha * alpha * (1.0 / 3.0) + alpha * eta * 0.5 + eta * eta * 0.2;
-    const double j3 = alpha * alpha * (alpha * 0.25 + eta * 0.6) + eta * eta * (alpha * 0.5 + eta * (1.0 / 7.0));
+template <class V>
+[[gnu::always_inline]] inline V mean_expm1_series(V alpha, V eta) {
+    const V j1 = alpha * 0.5 + eta * (1.0 / 3.0);
+    const V j2 = alpha * alpha * (1.0 / 3.0) + alpha * eta * 0.5 + eta * eta * 0.2;
+    const V j3 = alpha * alpha * (alpha * 0.25 + eta * 0.6) + eta * eta * (alpha * 0.5 + eta * (1.0 / 7.0));
     return -j1 + j2 * 0.5 - j3 * (1.0 / 6.0);
 }
 
 /// mean_expm1 for alpha + eta <= sub_depth by 5-point Gauss-Lobatto (nodes 0, 1/2 -+ sqrt(3/7)/2,
 /// 1/2, 1; weights 1/20, 49/180, 16/45): the end values are known (0 and em1_total), so three
 /// new exponentials.
-inline double mean_expm1_lobatto(double alpha, double eta, double em1_total) {
+template <class V>
+[[gnu::always_inline]] inline V mean_expm1_lobatto(V alpha, V eta, V em1_total) {
     constexpr double x = 0.65465367070797714;  // sqrt(3/7)
-    auto minus_tau = [&](double u) { return -u * (alpha + eta * u); };
-    const double inner = expm1_small(minus_tau(0.5 - 0.5 * x)) + expm1_small(minus_tau(0.5 + 0.5 * x));
+    auto minus_tau = [&](double u) -> V { return -u * (alpha + eta * u); };
+    const V inner = expm1_small(minus_tau(0.5 - 0.5 * x)) + expm1_small(minus_tau(0.5 + 0.5 * x));
     return 0.5 * ((1.0 / 10.0) * em1_total + (32.0 / 45.0) * expm1_small(minus_tau(0.5)) + (49.0 / 90.0) * inner);
 }
 

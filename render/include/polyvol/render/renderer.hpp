@@ -106,6 +106,10 @@ struct RenderOptions {
     /// in each tile it covers, a little slower and a few bytes a face. The image is the same
     /// either way.
     std::size_t max_stored_setup_bytes = std::size_t{256} << 20;
+    /// Colour, one grid: how many pixels the compositor walks at once, in SIMD lanes: 4
+    /// (AVX2, where the processor has it, chosen at run time; else 2), 2 (SSE2) or 1. The
+    /// image is the same to the bit whichever.
+    int pixel_lanes = 4;
 };
 
 /// What one frame did. Face counts add up: drawn + all culled = faces of the scene.
