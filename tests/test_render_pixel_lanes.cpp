@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The compositor's pixel lanes (render/src/composite.cpp, RenderOptions::pixel_lanes): 4
-// pixels at once (AVX2), 2 (SSE2) or one at a time must give the same bits and the same
-// counts, on scenes that take every path of the walk: walls, a decimation mask, empty-space
+// pixels at once (AVX2) or one at a time must give the same bits and the same counts, on scenes that take every path of the walk: walls, a decimation mask, empty-space
 // skipping on and off, early termination, perspective from inside the grid (clipping and
 // caps), missing data (NaN), a transfer function of more than 16 knots, and image widths that
 // leave lanes empty at the edge.
@@ -49,13 +48,13 @@ TransferFunction knots_on_values(std::vector<double> values, std::size_t n) {
     return TransferFunction("density", colour, opacity);
 }
 
-/// Renders colour with 1, 2 and 4 lanes; expects the same bits and counts.
+/// Renders colour with 1 and 4 lanes; expects the same bits and counts.
 void expect_same_every_width(Renderer& r, const Camera& cam, const TransferFunction& tf, RenderOptions o = {}) {
     Image one;
     o.pixel_lanes = 1;
     const FrameStats s1 = r.render(cam, tf, o, one);
     EXPECT_GT(s1.segments, 1000u);
-    for (int lanes : {2, 4}) {
+    for (int lanes : {4}) {
         SCOPED_TRACE(lanes);
         Image img;
         o.pixel_lanes = lanes;
@@ -164,7 +163,7 @@ TEST(RenderPixelLanes, AnImpossibleWidthIsRefused) {
     Renderer r(scene, RenderSetup{});
     const Camera cam = orbit_camera(scene.grid_bounds(), 60.0, 15.0, 1.0, 16, 16);
     RenderOptions o;
-    o.pixel_lanes = 3;
+    o.pixel_lanes = 2;
     Image img;
     EXPECT_THROW(r.render(cam, fin_tf(), o, img), Error);
 }

@@ -212,7 +212,7 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
         }
         const std::vector<Mask> fitted = local(*linears[i], options);
         for (std::size_t g = 0; g < grids_.size(); ++g)
-            for (std::size_t v = 0; v < own[g].size(); ++v) own[g][v] |= fitted[g].vertex_active[v] ? bit : 0;
+            for (std::size_t v = 0; v < own[g].size(); ++v) own[g][v] |= fitted[g].vertex_active[v] ? bit : std::uint8_t{0};
     }
     // The bucket rule as neighbourhood ranges, once for every boundary set of the search.
     std::vector<BucketRuleRanges> ranges(grids_.size());

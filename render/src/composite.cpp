@@ -168,10 +168,8 @@ PixelResult walk_one_grid(const ShadeParams& P, const Fragment* frag, const std:
 
 // ---- walk_one_grid for several pixels at once
 
-// Lanes of doubles and of 64-bit masks (GCC vector extensions): 4 under AVX2, 2 in SSE2,
-// which every x86-64 processor has.
-typedef double d2 __attribute__((vector_size(16)));
-typedef std::int64_t i2 __attribute__((vector_size(16)));
+// Four lanes of doubles and of 64-bit masks (GCC vector extensions), under AVX2. (Two lanes
+// in SSE2 were slower than one pixel at a time: measured, BENCHMARKS.md.)
 typedef double d4 __attribute__((vector_size(32)));
 typedef std::int64_t i4 __attribute__((vector_size(32)));
 
@@ -237,6 +235,7 @@ template <class D, class I>
 [[gnu::always_inline]] inline void walk_one_grid_lanes(const ShadeParams& P, const PixelWalk* px, PixelResult* out,
                                                        TileScratch& s) {
     constexpr int W = sizeof(D) / sizeof(double);
+    static_assert(W == 4, "the fragment load below transposes 4 x 4");
     const TransferFunction& tf = *P.tf;
     const TfPieces& pieces = P.tf_pieces;
     const D zero = D{} * 0.0, one = zero + 1.0;
@@ -246,39 +245,48 @@ template <class D, class I>
     D start_value = zero, start_sigma = zero, start_r = zero, start_g = zero, start_b = zero;
     I start_interval = I{}, start_sampled = I{}, clear = I{}, inside = I{}, done = I{};
     std::size_t n_max = 0;
+    I n = I{};
     for (int l = 0; l < W; ++l) {
         scale[l] = px[l].length_scale;
-        done[l] = px[l].n == 0 ? -1 : 0;
+        n[l] = static_cast<std::int64_t>(px[l].n);
         n_max = std::max(n_max, px[l].n);
     }
-    std::size_t segments = 0, transparent = 0, terminated = 0;
-    auto count = [](I m) {
-        std::size_t c = 0;
-        for (int l = 0; l < W; ++l) c += m[l] != 0;
-        return c;
+    // Per lane, counted as -1 a time (a true mask lane is -1).
+    I segments = I{}, transparent = I{}, terminated = I{};
+    auto any = [](I m) {
+        std::int64_t a = 0;
+        for (int l = 0; l < W; ++l) a |= m[l];
+        return a != 0;
     };
+    static constexpr Fragment none_left{};  // what a lane whose walk has ended reads
     for (std::size_t j = 0; j < n_max; ++j) {
-        D z = z_prev, front = zero, back = zero;
-        I flags = I{}, active = I{};
-        bool any = false;
-        for (int l = 0; l < W; ++l) {
-            if (done[l] || j >= px[l].n) continue;
-            const Fragment& f = px[l].frag[static_cast<std::uint32_t>(px[l].order[j])];
-            z[l] = f.depth, front[l] = f.front, back[l] = f.back;
-            flags[l] = f.flags;
-            active[l] = -1;
-            any = true;
-        }
-        if (!any) break;
+        const I active = ~done & (static_cast<std::int64_t>(j) < n);
+        if (!any(active)) break;
+        const Fragment* at[W];
+        for (int l = 0; l < W; ++l)
+            at[l] = active[l] ? px[l].frag + static_cast<std::uint32_t>(px[l].order[j]) : &none_left;
+        // The four fragments as rows of 4 floats, transposed: depth, front, back, and the
+        // part | flags << 16 | pixel << 24 word (Fragment's layout, little-endian).
+        typedef float f4 __attribute__((vector_size(16)));
+        typedef std::uint32_t u4 __attribute__((vector_size(16)));
+        f4 r[4];
+        for (int l = 0; l < 4; ++l) std::memcpy(&r[l], at[l], sizeof(f4));
+        const f4 t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 1, 5), t1 = __builtin_shufflevector(r[2], r[3], 0, 4, 1, 5);
+        const f4 t2 = __builtin_shufflevector(r[0], r[1], 2, 6, 3, 7), t3 = __builtin_shufflevector(r[2], r[3], 2, 6, 3, 7);
+        const D z = __builtin_convertvector(__builtin_shufflevector(t0, t1, 0, 1, 4, 5), D);
+        const D front = __builtin_convertvector(__builtin_shufflevector(t0, t1, 2, 3, 6, 7), D);
+        const D back = __builtin_convertvector(__builtin_shufflevector(t2, t3, 0, 1, 4, 5), D);
+        const u4 tail = reinterpret_cast<u4>(__builtin_shufflevector(t2, t3, 2, 3, 6, 7));
+        const I flags = __builtin_convertvector((tail >> 16) & 0xffu, I);
         const I seg = active & (inside > 0) & (z > z_prev);
         const I finite_start = (start_value - start_value) == zero, finite_front = (front - front) == zero;
         const I trans = seg & (clear | ~finite_start | ~finite_front);
         const I integ = seg & ~trans;  // end_sampled, in walk_one_grid's words
-        segments += count(seg);
-        transparent += count(trans);
+        segments += seg;
+        transparent += trans;
         // The samples: behind the previous fragment where not yet taken, in front of this one.
         const I resample = integ & ~start_sampled;
-        if (count(resample)) {
+        if (any(resample)) {
             const LaneSample<D, I> a = sample_tf_lanes<D, I>(tf, pieces, start_value);
             start_interval = resample ? a.interval : start_interval;
             start_sigma = resample ? a.sigma : start_sigma;
@@ -298,14 +306,14 @@ template <class D, class I>
         const I split = positive & ~same;
         const I none = same & (clear_piece | ((start_sigma <= zero) & (end_sigma <= zero)));
         const I piece = same & ~none;
-        transparent += count(integ & ~positive) + count(none);
+        transparent += (integ & ~positive) + none;
         // integrate_shallow_piece
         const D alpha = start_sigma * length, eta = 0.5 * (end_sigma - start_sigma) * length;
         const D tau = alpha + eta;
         const I tiny = tau <= small_depth, small = ~tiny & (tau <= sub_depth);
         const I shallow = piece & (tiny | small);
         const I slow = split | (piece & ~shallow);
-        if (count(shallow)) {
+        if (any(shallow)) {
             const D em1 = tiny ? expm1_tiny(-tau) : expm1_small(-tau);
             const D mean = tiny ? mean_expm1_series(alpha, eta) : mean_expm1_lobatto(alpha, eta, em1);
             const D w1 = mean - em1, w0 = -mean;
@@ -324,18 +332,17 @@ template <class D, class I>
             a.rgb = {start_r[l], start_g[l], start_b[l]};
             b.value = front[l], b.interval = static_cast<std::size_t>(end_interval[l]), b.sigma = end_sigma[l];
             b.rgb = {end_r[l], end_g[l], end_b[l]};
-            if (integrate_sampled_segment(pieces, a, b, length[l], acc) == 0) ++transparent;
+            if (integrate_sampled_segment(pieces, a, b, length[l], acc) == 0) --transparent[l];
             cr[l] = acc.color.r, cg[l] = acc.color.g, cb[l] = acc.color.b, T[l] = acc.transmittance;
         }
         // A wall ends its lane's ray.
         const I opaque = active & ((flags & std::int64_t{frag_opaque}) != 0);
         for (int l = 0; l < W; ++l) {
             if (!opaque[l]) continue;
-            const Fragment& f = px[l].frag[static_cast<std::uint32_t>(px[l].order[j])];
-            const glm::dvec3 c = T[l] * static_cast<double>(f.back) * P.opaque_rgb[f.part];
+            const glm::dvec3 c = T[l] * static_cast<double>(at[l]->back) * P.opaque_rgb[at[l]->part];
             cr[l] += c.r, cg[l] += c.g, cb[l] += c.b;
             T[l] = 0.0;
-            ++terminated;
+            --terminated[l];
         }
         done |= opaque;
         const I go = active & ~opaque;
@@ -355,12 +362,14 @@ template <class D, class I>
         start_b = keep_end ? end_b : start_b;
         start_sampled = keep_end ? keep_end : restart ? I{} : start_sampled;
         const I stop = go & (T <= zero + P.termination_transmittance);
-        terminated += count(stop);
+        terminated += stop;
         done |= stop;
     }
-    s.segments += segments;
-    s.segments_transparent += transparent;
-    s.rays_terminated += terminated;
+    for (int l = 0; l < W; ++l) {
+        s.segments += static_cast<std::size_t>(-segments[l]);
+        s.segments_transparent += static_cast<std::size_t>(-transparent[l]);
+        s.rays_terminated += static_cast<std::size_t>(-terminated[l]);
+    }
     for (int l = 0; l < W; ++l) {
         out[l] = PixelResult{};
         out[l].color = {cr[l], cg[l], cb[l]};
@@ -371,9 +380,6 @@ template <class D, class I>
 [[gnu::target("avx2")]] void walk_one_grid_4(const ShadeParams& P, const PixelWalk* px, PixelResult* out,
                                              TileScratch& s) {
     walk_one_grid_lanes<d4, i4>(P, px, out, s);
-}
-void walk_one_grid_2(const ShadeParams& P, const PixelWalk* px, PixelResult* out, TileScratch& s) {
-    walk_one_grid_lanes<d2, i2>(P, px, out, s);
 }
 
 /// Walks the sorted fragments `frag[order[i]]` of one pixel. `length_scale` turns depth
@@ -556,19 +562,16 @@ void composite_tile(const SceneCache& cache, const Frame& frame, const ShadePara
         for (std::size_t k = 0; xrays && k < P.n_ramps; ++k)
             xrays[k].value[static_cast<std::size_t>(y) * xrays[k].width + x] = static_cast<float>(r.xray[k]);
     };
-    if (one_grid && !P.xray && P.pixel_lanes > 1) {
-        // Pixel lanes: a row's pixels W at a time (past the image's edge, empty lanes).
-        static const bool have_avx2 = __builtin_cpu_supports("avx2");
-        const bool avx2 = P.pixel_lanes == 4 && have_avx2;
-        const int W = avx2 ? 4 : 2;
+    static const bool have_avx2 = __builtin_cpu_supports("avx2");
+    if (one_grid && !P.xray && P.pixel_lanes == 4 && have_avx2) {
+        // A row's pixels 4 at a time (past the image's edge, empty lanes).
         PixelWalk walks[4];
         PixelResult results[4];
         for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; x += W) {
-                for (int l = 0; l < W; ++l) walks[l] = x + l < x1 ? prepare(x + l, y) : PixelWalk{};
-                if (avx2) walk_one_grid_4(P, walks, results, s);
-                else walk_one_grid_2(P, walks, results, s);
-                for (int l = 0; l < W && x + l < x1; ++l) write(x + l, y, results[l]);
+            for (int x = x0; x < x1; x += 4) {
+                for (int l = 0; l < 4; ++l) walks[l] = x + l < x1 ? prepare(x + l, y) : PixelWalk{};
+                walk_one_grid_4(P, walks, results, s);
+                for (int l = 0; l < 4 && x + l < x1; ++l) write(x + l, y, results[l]);
             }
         return;
     }

@@ -90,8 +90,8 @@ ShadeParams base_params(const Renderer::Impl& R, const RenderOptions& o) {
     P.termination_transmittance = o.termination_opacity >= 1.0 ? -1.0 : 1.0 - o.termination_opacity;
     P.background = o.background;
     P.max_stored_setup_bytes = o.max_stored_setup_bytes;
-    if (o.pixel_lanes != 1 && o.pixel_lanes != 2 && o.pixel_lanes != 4)
-        throw Error("pixel lanes must be 1, 2 or 4, got " + std::to_string(o.pixel_lanes));
+    if (o.pixel_lanes != 1 && o.pixel_lanes != 4)
+        throw Error("pixel lanes must be 1 or 4, got " + std::to_string(o.pixel_lanes));
     P.pixel_lanes = o.pixel_lanes;
     for (const Part& p : R.cache.parts) P.opaque_rgb.push_back(p.surface ? p.rgb : o.wall_rgb);
     return P;

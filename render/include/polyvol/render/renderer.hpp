@@ -107,8 +107,8 @@ struct RenderOptions {
     /// either way.
     std::size_t max_stored_setup_bytes = std::size_t{256} << 20;
     /// Colour, one grid: how many pixels the compositor walks at once, in SIMD lanes: 4
-    /// (AVX2, where the processor has it, chosen at run time; else 2), 2 (SSE2) or 1. The
-    /// image is the same to the bit whichever.
+    /// (where the processor has AVX2, chosen at run time; one at a time elsewhere) or 1. The
+    /// image is the same to the bit either way.
     int pixel_lanes = 4;
 };
 
