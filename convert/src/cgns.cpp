@@ -327,6 +327,11 @@ private:
         const std::size_t n = structured ? static_cast<std::size_t>(size[0]) * size[1] * size[2]
                                          : static_cast<std::size_t>(size[0]);
         cgsize_t rmin[3] = {1, 1, 1}, rmax[3] = {size[0], structured ? size[1] : 1, structured ? size[2] : 1};
+        // Before anything is allocated for the zone's size: libcgns checks the coordinate
+        // arrays' sizes against it when it opens the file, but not that there are any.
+        if (f_.cg.go_to(f_.fn(), B_, "Zone_t", Z_, "GridCoordinates_t", 1, "end") != CG_OK)
+            f_.fail(where_ + " GridCoordinates",
+                    "missing: the zone declares " + std::to_string(n) + " vertices and stores no coordinates");
         std::vector<glm::dvec3> positions(n);
         std::vector<double> c(n);
         static constexpr const char* names[] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
