@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // A shared library opened by its soname when a reader first needs it, not linked: CGNS and
-// Exodus II bring HDF5, netCDF, MPI, curl and GnuTLS (46 of the 63 shared libraries the
+// Exodus II bring HDF5, netCDF, MPI, curl and GnuTLS (50 of the 63 shared libraries the
 // command loaded), and mapping them took most of every command's start-up for formats most
-// runs never read (BENCHMARKS.md, "Start-up").
+// runs never read (BENCHMARKS.md, CGNS to VTK: the start-up table).
 
 #include <dlfcn.h>
 
