@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "polyvol/decimate/mask.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
 
 namespace polyvol {
 
@@ -278,8 +280,7 @@ BucketRuleRanges bucket_rule_ranges(const Topology& t, std::span<const double> v
     if (!implicit && !t.has_vertex_neighbours())
         throw Error("decimate: the vertex neighbours are not built (call Topology::build_vertex_neighbours())");
     BucketRuleRanges r;
-    r.least.resize(nv);
-    r.greatest.resize(nv);
+    std::vector<double> least(nv), greatest(nv);
     r.always_kept.resize(nv);
     const std::uint8_t* exterior = t.vertex_exterior().data();
     const double* s = values.data();
@@ -287,8 +288,8 @@ BucketRuleRanges bucket_rule_ranges(const Topology& t, std::span<const double> v
     // As vertices_kept_by_buckets: the vertex itself, then its neighbours; a non-finite value
     // among them (nonfinite_bucket) keeps it.
     auto finish = [&](std::size_t v, double lo, double hi, bool finite) {
-        r.least[v] = lo;
-        r.greatest[v] = hi;
+        least[v] = lo;
+        greatest[v] = hi;
         r.always_kept[v] = exterior[v] || !finite || (!regions.empty() && in_any(regions, o.positions[v]));
     };
     if (implicit) {
@@ -331,32 +332,35 @@ BucketRuleRanges bucket_rule_ranges(const Topology& t, std::span<const double> v
             }
         });
     }
+    // The vertices the boundaries decide (all their values finite), by least value.
+    for (std::size_t v = 0; v < nv; ++v)
+        if (!r.always_kept[v]) r.by_least.push_back(static_cast<Index>(v));
+    tbb::parallel_sort(r.by_least.begin(), r.by_least.end(), [&](Index a, Index b) {
+        return least[a] < least[b] || (least[a] == least[b] && a < b);
+    });
+    r.least.resize(r.by_least.size());
+    r.greatest.resize(r.by_least.size());
+    for (std::size_t i = 0; i < r.by_least.size(); ++i) {
+        r.least[i] = least[r.by_least[i]];
+        r.greatest[i] = greatest[r.by_least[i]];
+    }
     return r;
 }
 
 void vertices_kept_by_ranges(const BucketRuleRanges& r, std::span<const double> boundaries,
                              std::vector<std::uint8_t>& kept) {
     check_boundaries(boundaries);
-    const std::size_t nv = r.least.size();
-    kept.resize(nv);
+    kept.assign(r.always_kept.begin(), r.always_kept.end());
     const double* b = boundaries.data();
     const std::size_t nb = boundaries.size();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, grain), [&](const tbb::blocked_range<std::size_t>& rv) {
-        for (std::size_t v = rv.begin(); v < rv.end(); ++v) {
-            // The first boundary above `least` (std::upper_bound): the neighbourhood spans two
-            // buckets iff it is at most `greatest`. The search halves a fixed length whatever
-            // the comparisons say, so its steps compile to conditional moves: the comparisons
-            // of a field's values mispredict half the time, and branches on them took most
-            // of a target search (perf annotate).
-            const double lo = r.least[v];
-            std::size_t first = 0, len = nb;
-            while (len > 1) {
-                const std::size_t half = len / 2;
-                first = b[first + half] <= lo ? first + half : first;
-                len -= half;
-            }
-            const std::size_t pos = first + (len == 1 && b[first] <= lo);
-            kept[v] = r.always_kept[v] | static_cast<std::uint8_t>(pos < nb && b[pos] <= r.greatest[v]);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, r.by_least.size(), grain), [&](const tbb::blocked_range<std::size_t>& ri) {
+        // In order of least value the first boundary above it only moves forward: one sweep
+        // through the boundaries, from where this chunk starts (std::upper_bound).
+        std::size_t pos = static_cast<std::size_t>(std::upper_bound(b, b + nb, r.least[ri.begin()]) - b);
+        for (std::size_t i = ri.begin(); i < ri.end(); ++i) {
+            while (pos < nb && b[pos] <= r.least[i]) ++pos;
+            // The neighbourhood spans two buckets iff that boundary is at most its greatest value.
+            kept[r.by_least[i]] = static_cast<std::uint8_t>(pos < nb && b[pos] <= r.greatest[i]);
         }
     });
 }

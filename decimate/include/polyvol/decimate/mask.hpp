@@ -79,14 +79,16 @@ std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& topology, std
                                                    const DecimateOptions& options = {});
 
 /// The bucket rule prepared for many boundary sets (a target search tries a hundred): per
-/// vertex the least and greatest value of it and its neighbours, and whether the rule keeps
-/// it whatever the boundaries (exterior, a non-finite value among them, an importance
-/// region). The neighbours share the vertex's bucket exactly when no boundary lies in
-/// (least, greatest], since bucket_of is monotone: one binary search per vertex then does the
-/// work of bucketing the field and scanning every neighbour list.
+/// vertex whether the rule keeps it whatever the boundaries (exterior, a non-finite value in
+/// reach, an importance region), and for the others the least and greatest value of the
+/// vertex and its neighbours. The neighbours share the vertex's bucket exactly when no
+/// boundary lies in (least, greatest], since bucket_of is monotone; with the vertices in
+/// order of their least value, one sweep through the boundaries then does the work of
+/// bucketing the field and scanning every neighbour list.
 struct BucketRuleRanges {
-    std::vector<double> least, greatest;
-    std::vector<std::uint8_t> always_kept;
+    std::vector<std::uint8_t> always_kept;  ///< per vertex
+    std::vector<Index> by_least;            ///< the other vertices, by least value (then index)
+    std::vector<double> least, greatest;    ///< of vertex by_least[i]
 };
 
 /// The ranges of `values` under the neighbourhoods vertices_kept_by_buckets uses (the
