@@ -276,8 +276,9 @@ TEST(FormatCgns, BadCountsAndIndicesNameTheZoneAndSection) {
 }
 
 TEST(FormatCgns, AZoneSizeItsArraysDoNotHoldIsAnErrorNotAnAllocation) {
-    // Two thousand million vertices declared (48 GB of positions), no coordinates stored: the reader looks at what
-    // the file holds before it allocates what the header says.
+    // Two thousand million vertices declared (48 GB of positions), no coordinates stored: the
+    // reader looks at what the file holds before it allocates what the header says. (Coordinate
+    // arrays shorter than the zone libcgns refuses itself, at cg_open.)
     const std::string path = test::temp_path("raw_huge_zone.cgns");
     {
         int fn = -1, B = 0, Z = 0;
@@ -297,25 +298,6 @@ TEST(FormatCgns, AZoneSizeItsArraysDoNotHoldIsAnErrorNotAnAllocation) {
                   std::string::npos)
             << e.message();
     }
-    // Coordinates shorter than the zone (written as plain arrays, past cg_coord_write's check):
-    // refused when the file is opened.
-    const std::string short_path = test::temp_path("raw_short_coordinates.cgns");
-    {
-        int fn = -1, B = 0, Z = 0, G = 0;
-        ASSERT_EQ(cg_open(short_path.c_str(), CG_MODE_WRITE, &fn), CG_OK) << cg_get_error();
-        ASSERT_EQ(cg_base_write(fn, "Base", 3, 3, &B), CG_OK);
-        const cgsize_t size[3] = {9, 1, 0};
-        ASSERT_EQ(cg_zone_write(fn, B, "Short", size, CGNS_ENUMV(Unstructured), &Z), CG_OK);
-        ASSERT_EQ(cg_grid_write(fn, B, Z, "GridCoordinates", &G), CG_OK);
-        ASSERT_EQ(cg_goto(fn, B, "Zone_t", Z, "GridCoordinates_t", G, "end"), CG_OK);
-        const cgsize_t five = 5, nine = 9;
-        ASSERT_EQ(cg_array_write("CoordinateX", CGNS_ENUMV(RealDouble), 1, &five, cx.data()), CG_OK);
-        ASSERT_EQ(cg_array_write("CoordinateY", CGNS_ENUMV(RealDouble), 1, &nine, cy.data()), CG_OK);
-        ASSERT_EQ(cg_array_write("CoordinateZ", CGNS_ENUMV(RealDouble), 1, &nine, cz.data()), CG_OK);
-        cg_close(fn);
-    }
-    test::expect_error_at([&] { load(short_path); }, short_path, Error::Where::none, 0,
-                          "cannot open as CGNS: Invalid coordinates array dimension");  // libcgns's own check
 }
 
 TEST(FormatCgns, OversetIblankFromAZoneSubRegion) {
