@@ -46,6 +46,7 @@ struct RenderArgs {
     std::vector<std::string> walls;
     double termination = 0.998;
     bool no_skip_empty = false;
+    int pixel_lanes = 4;
     int frames = 1;
     double orbit = 360.0;
     bool tetrahedra = false;
@@ -202,6 +203,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     request.options.priority = a.priority;
     request.options.termination_opacity = a.termination;
     request.options.skip_empty = !a.no_skip_empty;
+    request.options.pixel_lanes = a.pixel_lanes;
     if (!a.background.empty()) request.options.background = vec3_of(a.background, "--background");
     request.frames = a.frames;
     request.orbit = a.orbit;
@@ -235,6 +237,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
             for (int f = 0; f < a.frames; ++f) j["out"].push_back(frame_path(a.out, f, a.frames));
         }
         if (a.threads > 0) j["threads"] = a.threads;
+        j["pixel_lanes"] = a.pixel_lanes;
         if (budgeted) j["budget"] = pipeline::budget_report(*budgeted, ladder.levels, *budget);
         j["notes"] = notes_json();
         std::cout << j.dump(2) << "\n";
@@ -308,6 +311,10 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--termination", a->termination, "Stop a ray at this opacity (>= 1: never)")->check(CLI::Range(0.0, 2.0));
     cmd->add_flag("--no-skip-empty", a->no_skip_empty,
                   "Draw the faces between cells of zero extinction too (same image, slower; for checking)");
+    cmd->add_option("--pixel-lanes", a->pixel_lanes,
+                    "Pixels the compositor walks at once: 4 (in AVX2 lanes, where the processor has them) or 1 "
+                    "(the same image; for checking and timing)")
+        ->check(CLI::IsMember({1, 4}));
     cmd->add_option("--frames", a->frames, "Render N frames of a turntable; reports the median frame time");
     cmd->add_option("--orbit", a->orbit, "Degrees of azimuth the turntable covers");
     cmd->add_flag("--tetrahedra", a->tetrahedra, "Split curvilinear blocks into 5 tetrahedra a hexahedron first");

@@ -290,6 +290,8 @@ std::vector<Row> make_rows() {
         differs("render", "--wall", render_colour, render_colour + " --wall k=1", "{d}/r.png"),
         differs("render", "--termination", render_colour, render_colour + " --termination 0.3"),
         differs("render", "--no-skip-empty", render_colour, render_colour + " --no-skip-empty"),
+        differs("render", "--pixel-lanes", render_colour, render_colour + " --pixel-lanes 1"),
+        refused("render", "--pixel-lanes", render_colour + " --pixel-lanes 2"),
         differs("render", "--frames", render_colour, render_colour + " --frames 2"),
         differs("render", "--orbit", render_colour + " --frames 2", render_colour + " --frames 2 --orbit 90",
                 "{d}/r_001.png"),
