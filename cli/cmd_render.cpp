@@ -237,7 +237,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
             for (int f = 0; f < a.frames; ++f) j["out"].push_back(frame_path(a.out, f, a.frames));
         }
         if (a.threads > 0) j["threads"] = a.threads;
-        j["pixel_lanes"] = a.pixel_lanes;
+        if (a.pixel_lanes != 4) j["pixel_lanes"] = a.pixel_lanes;  // like --threads: said when chosen
         if (budgeted) j["budget"] = pipeline::budget_report(*budgeted, ladder.levels, *budget);
         j["notes"] = notes_json();
         std::cout << j.dump(2) << "\n";
