@@ -207,12 +207,14 @@ Mask decimate_buckets(const Topology& t, std::span<const Bucket> buckets, const 
     return mask;
 }
 
-std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& t, std::span<const Bucket> buckets,
-                                                   const DecimateOptions& o) {
+namespace {
+
+/// The bucket rule's inputs checked (`n` per-vertex `what`, the regions' positions, the
+/// neighbourhood); true when it uses the implicit 26-neighbourhood of a complete block.
+bool check_rule_inputs(const Topology& t, std::size_t n, const char* what, const DecimateOptions& o) {
     const std::size_t nv = t.n_vertices();
-    if (buckets.size() != nv)
-        throw Error("decimate: " + std::to_string(buckets.size()) + " bucket values for " + std::to_string(nv) +
-                    " vertices");
+    if (n != nv)
+        throw Error("decimate: " + std::to_string(n) + " " + what + " for " + std::to_string(nv) + " vertices");
     if (!o.keep.empty() && o.positions.size() != nv)
         throw Error("decimate: importance regions need the " + std::to_string(nv) + " vertex positions, got " +
                     std::to_string(o.positions.size()));
@@ -221,6 +223,16 @@ std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& t, std::span<
                           std::size_t(t.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
     if (!implicit && !t.has_vertex_neighbours())
         throw Error("decimate: the vertex neighbours are not built (call Topology::build_vertex_neighbours())");
+    return implicit;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& t, std::span<const Bucket> buckets,
+                                                   const DecimateOptions& o) {
+    const std::size_t nv = t.n_vertices();
+    const bool implicit = check_rule_inputs(t, buckets.size(), "bucket values", o);
+    const auto [ni, nj, nk] = o.block_dims;
 
     std::vector<std::uint8_t> kept(nv, 0);
     const std::uint8_t* exterior = t.vertex_exterior().data();
@@ -268,17 +280,8 @@ std::vector<std::uint8_t> vertices_kept_by_buckets(const Topology& t, std::span<
 
 BucketRuleRanges bucket_rule_ranges(const Topology& t, std::span<const double> values, const DecimateOptions& o) {
     const std::size_t nv = t.n_vertices();
-    if (values.size() != nv)
-        throw Error("decimate: " + std::to_string(values.size()) + " field values for " + std::to_string(nv) +
-                    " vertices");
-    if (!o.keep.empty() && o.positions.size() != nv)
-        throw Error("decimate: importance regions need the " + std::to_string(nv) + " vertex positions, got " +
-                    std::to_string(o.positions.size()));
+    const bool implicit = check_rule_inputs(t, values.size(), "field values", o);
     const auto [ni, nj, nk] = o.block_dims;
-    const bool implicit = ni > 0 && nj > 0 && nk > 0 && std::size_t(ni) * nj * nk == nv &&
-                          std::size_t(t.n_cells()) == std::size_t(ni - 1) * (nj - 1) * (nk - 1);
-    if (!implicit && !t.has_vertex_neighbours())
-        throw Error("decimate: the vertex neighbours are not built (call Topology::build_vertex_neighbours())");
     BucketRuleRanges r;
     std::vector<double> least(nv), greatest(nv);
     r.always_kept.resize(nv);
