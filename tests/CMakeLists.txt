@@ -96,6 +96,7 @@ polyvol_add_test(test_render_xray test_render_xray.cpp render_reference.cpp LIBS
 # Triangle set-ups kept for the frame, or made again tile by tile: the same bits.
 polyvol_add_test(test_render_tile_setup test_render_tile_setup.cpp LIBS ${render} polyvol::decimate)
 polyvol_add_test(test_render_pixel_lanes test_render_pixel_lanes.cpp LIBS ${render} polyvol::decimate)
+polyvol_add_test(test_render_kept_views test_render_kept_views.cpp LIBS ${render} polyvol::decimate)
 # The paper's image-based error metric (section 4).
 polyvol_add_test(test_metric_xray_error test_metric_xray_error.cpp render_reference.cpp LIBS ${render} polyvol::decimate)
 # The CLI's line plots (for `polyvol bench`), from their sources; PNG::PNG reads the PNG back.

@@ -153,7 +153,7 @@ json auto_json(const AutoReport& r) {
     return {{"chosen", won.request.label()},
             {"linear", won.request.linear ? json(*won.request.linear) : json(nullptr)},
             {"window", r.window},
-            {"judge", {{"size", r.judge_size}, {"views", r.judge_views}}},
+            {"judge", {{"size", r.judge_size}, {"views", r.judge_views}, {"kept_view_bytes", r.kept_view_bytes}}},
             {"seconds", r.judge_seconds},
             {"candidates", candidates}};
 }

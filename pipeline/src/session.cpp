@@ -76,10 +76,19 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         o.ramp_names = ramps.names;
         o.views = judge.views;
         o.size = judge.size;
+        o.ssim = false;  // the judge ranks by the error alone
         show_all();
         judge_ = std::make_unique<XrayErrorMetric>(renderer(), scene_->grid_bounds(), std::move(o));
         judge_request_ = judge;
     }
+    // The judge's views rasterised once for all the candidates, each of which then walks the
+    // fragments of the faces it keeps (the same images as rendering it afresh).
+    // They are let go once judged, so a session holds no more than it did.
+    struct DropKeptViews {
+        Renderer& renderer;
+        ~DropKeptViews() { renderer.keep_views({}, 0); }
+    } drop{renderer()};
+    if (judge_->keep_views(renderer(), r.max_kept_view_bytes) > 0) r.kept_view_bytes = renderer().kept_view_bytes();
     bool have = false;
     for (std::size_t i = 0; i < r.candidates.size(); ++i) {
         AutoCandidate& c = r.candidates[i];

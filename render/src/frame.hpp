@@ -296,12 +296,47 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
 void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out);
 // binning.cpp: the items to screen tiles, each tile keeping the items' order.
 void bin_items(Frame& frame);
+/// The triangles of face f that cull_and_setup draws, for a frame that needs no clipping.
+std::size_t drawn_triangles(const SceneCache& cache, const Frame& frame, Index f);
 // rasterize.cpp: the fragments of one tile into scratch.raw[0, raw_count); returns raw_count.
-std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile, TileScratch& scratch);
+// `item_ends`, when given, receives after each of the tile's items the fragment count so far.
+std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile, TileScratch& scratch,
+                           std::vector<std::uint32_t>* item_ends = nullptr);
 // composite.cpp: sorts scratch.raw[0, raw_count) per pixel and writes the tile's pixels.
 void composite_tile(const SceneCache& cache, const Frame& frame, const ShadeParams& params,
                     int tile, TileScratch& scratch, Image* image, XrayImage* xrays);
 
+}  // namespace polyvol::render_detail
+
+namespace polyvol::render_detail {
+/// One view of Renderer::keep_views: its frame rasterised with every face drawn and no
+/// empty-space culling. Fragments carry frag_clear_behind where the ray goes on into the
+/// face's side 0 (render_kept_xray sets the bit from the current empty cells); per tile,
+/// its items (faces, in bin order) and each item's fragments.
+struct KeptView {
+    Camera camera;
+    bool kept = false;  // false: rendered afresh
+    CameraFrame frame;
+    int tiles_x = 0, tiles_y = 0;
+    std::vector<std::uint32_t> tile_item_start;  // tiles + 1, into item_face
+    std::vector<Index> item_face;
+    std::vector<std::uint32_t> item_fragment_start;  // items + 1, into fragments
+    std::vector<Fragment> fragments;
+    std::vector<Index> drawn_face;  // the faces the frame draws with every face active
+    std::vector<std::uint32_t> drawn_face_triangles;
+    std::size_t bytes() const {
+        return fragments.size() * sizeof(Fragment) + item_face.size() * 8 + drawn_face.size() * 8;
+    }
+};
+
+struct KeptViews {
+    std::vector<KeptView> views;
+    std::uint64_t id = 0;
+    /// Faces culled as empty under the current masks and empty cells (FrameStats::culled_empty),
+    /// and the Frame::face_clear_for key they were counted for.
+    std::size_t empty_faces = 0;
+    std::vector<double> empty_faces_for;
+};
 }  // namespace polyvol::render_detail
 
 namespace polyvol {
@@ -310,5 +345,6 @@ struct Renderer::Impl {
     RenderSetup setup;
     render_detail::SceneCache cache;
     render_detail::Frame frame;
+    render_detail::KeptViews kept;
 };
 }  // namespace polyvol

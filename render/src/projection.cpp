@@ -516,6 +516,13 @@ BinItem bin_item(std::uint32_t ref, const TriSetup* t, const TriSetup* end) {
 
 }  // namespace
 
+std::size_t drawn_triangles(const SceneCache& cache, const Frame& frame, Index f) {
+    FaceOutcome o;
+    std::size_t n = 0;
+    BinItem item;
+    return cover_face(cache, frame, f, o, n, item) ? n : 0;
+}
+
 void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out) {
     out.clear();
     // A face item needs no clipping (cull_and_setup keeps the set-ups of those): no planes.

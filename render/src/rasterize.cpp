@@ -118,7 +118,8 @@ Fragment* raster_triangle(const TriSetup& t, int x0, int x1, int y0, int y1, int
 
 }  // namespace
 
-std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile, TileScratch& s) {
+std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile, TileScratch& s,
+                           std::vector<std::uint32_t>* item_ends) {
     const int tx = tile % frame.tiles_x, ty = tile / frame.tiles_x;
     const int tile_x0 = tx * tile_size, tile_y0 = ty * tile_size;
     const int tile_x1 = std::min(frame.camera.width, tile_x0 + tile_size) - 1;
@@ -169,11 +170,12 @@ std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile
         const std::uint32_t ref = frame.tile_items[k];
         if (ref & extra_bit) {
             draw(frame.extra[ref & ~extra_bit]);
-            continue;
+        } else {
+            // A face: its triangles set up again here (the same arithmetic as the cull pass).
+            setup_face_triangles(cache, frame, static_cast<Index>(ref), s.face_tris);
+            for (const TriSetup& t : s.face_tris) draw(t);
         }
-        // A face: its triangles set up again here (the same arithmetic as the cull pass).
-        setup_face_triangles(cache, frame, static_cast<Index>(ref), s.face_tris);
-        for (const TriSetup& t : s.face_tris) draw(t);
+        if (item_ends) item_ends->push_back(static_cast<std::uint32_t>(n));
     }
     s.raw_count = n;
     return n;

@@ -206,17 +206,21 @@ FrameStats Renderer::render_xray(const Camera& camera, const XrayRamp& ramp,
     return render_xray(camera, std::span<const XrayRamp>(&ramp, 1), options, std::span<XrayImage>(&out, 1));
 }
 
-FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp> ramps,
-                                 const RenderOptions& options, std::span<XrayImage> out) {
-    if (ramps.empty() || ramps.size() > max_xray_ramps)
-        throw Error("x-ray needs 1 to " + std::to_string(max_xray_ramps) + " ramps, not " + std::to_string(ramps.size()));
-    if (out.size() != ramps.size())
-        throw Error(std::to_string(ramps.size()) + " x-ray ramps for " + std::to_string(out.size()) + " images");
+namespace {
+
+/// The x-ray frame's parameters, after checking the ramps, with Frame::face_clear built
+/// for them and the current masks where empty space is skipped.
+ShadeParams xray_params(Renderer::Impl& R, std::span<const XrayRamp> ramps, const RenderOptions& options,
+                        std::size_t n_images) {
+    if (ramps.empty() || ramps.size() > Renderer::max_xray_ramps)
+        throw Error("x-ray needs 1 to " + std::to_string(Renderer::max_xray_ramps) + " ramps, not " +
+                    std::to_string(ramps.size()));
+    if (n_images != ramps.size())
+        throw Error(std::to_string(ramps.size()) + " x-ray ramps for " + std::to_string(n_images) + " images");
     for (const XrayRamp& ramp : ramps)
         if (!std::isfinite(ramp.lo) || !std::isfinite(ramp.hi) || ramp.hi == ramp.lo)
             throw Error("x-ray ramp needs finite LO and HI, LO != HI");
-    const auto t_start = Clock::now();
-    ShadeParams P = base_params(*impl_, options);
+    ShadeParams P = base_params(R, options);
     P.xray = true;
     std::copy(ramps.begin(), ramps.end(), P.ramps.begin());
     P.n_ramps = ramps.size();
@@ -224,20 +228,218 @@ FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp>
     // Empty-space skipping as in colour: a cell range on which every ramp is 0 adds exactly
     // 0 to every image, whether its faces are drawn or not (the CFD free stream, both ramps'
     // zero, is most of the blunt fin's faces).
-    P.skip_empty = skips_empty(impl_->cache, options);
+    P.skip_empty = skips_empty(R.cache, options);
     if (P.skip_empty) {
         std::vector<double> key{1.0};  // x-ray, then the ramps
         for (const XrayRamp& r : ramps) key.insert(key.end(), {r.lo, r.hi});
-        update_face_clear(impl_->cache, impl_->frame, std::move(key), [&](double lo, double hi) {
+        update_face_clear(R.cache, R.frame, std::move(key), [&](double lo, double hi) {
             for (const XrayRamp& r : ramps)
                 if (r.hi > r.lo ? hi > r.lo : lo < r.lo) return false;  // rising: 0 up to lo; falling: 0 from lo
             return true;
         });
     }
+    return P;
+}
+
+/// The cull pass's empty-space test (cull_and_setup): interior faces between two empty cells.
+inline bool culled_as_empty(const SceneCache& c, const std::uint8_t* face_clear, Index f) {
+    return face_clear && face_clear[f] == 3 && !(c.face_flags[f] & (face_boundary | face_opaque));
+}
+
+/// View v of keep_views: its frame with every face active and no empty space culled.
+KeptView keep_view(Renderer::Impl& R, const Camera& camera) {
+    SceneCache& c = R.cache;
+    Frame& F = R.frame;
+    KeptView K;
+    K.camera = camera;
+    K.frame = camera_frame(camera);
+    K.tiles_x = (camera.width + tile_size - 1) / tile_size;
+    K.tiles_y = (camera.height + tile_size - 1) / tile_size;
+    F.camera = K.frame;
+    F.tiles_x = K.tiles_x;
+    F.tiles_y = K.tiles_y;
+    // Every face drawn: the masks set aside for the pass.
+    std::vector<std::uint8_t> all_active(c.face_active.size(), 1);
+    std::swap(c.face_active, all_active);
+    // Side 0 "empty" on every face: no face is culled, and frag_clear_behind marks the
+    // fragments whose ray goes on into side 0.
+    const std::vector<std::uint8_t> side0(c.face_active.size(), 1);
+    CullCounts cc;
+    bool behind = false;
+    try {
+        project_vertices(c, F);
+        // A vertex behind the near plane: faces clipped or culled as behind, caps (which
+        // read the frame's own empty cells). Not kept.
+        for (const std::size_t n : F.part_behind) behind |= n > 0;
+        if (!behind) cc = cull_and_setup(c, F, side0.data(), 0);
+    } catch (...) {
+        std::swap(c.face_active, all_active);
+        throw;
+    }
+    std::swap(c.face_active, all_active);
+    if (behind) return K;
+    struct ForgetSide0 {  // side0 dies with this call; the pointer must not outlive it
+        Frame& F;
+        ~ForgetSide0() { F.face_clear_used = nullptr; }
+    } forget{F};
+    if (cc.clipped || cc.cap_triangles || cc.behind || cc.outside || !F.extra.empty()) return K;
+    for (const auto& items : F.chunk_items)
+        for (const BinItem& item : items) K.drawn_face.push_back(static_cast<Index>(item.ref));
+    K.drawn_face_triangles.resize(K.drawn_face.size());
+    tbb::parallel_for(std::size_t(0), K.drawn_face.size(), [&](std::size_t i) {
+        K.drawn_face_triangles[i] = static_cast<std::uint32_t>(drawn_triangles(c, F, K.drawn_face[i]));
+    });
+    bin_items(F);
+    const int n_tiles = K.tiles_x * K.tiles_y;
+    std::vector<std::vector<Fragment>> tile_fragments(static_cast<std::size_t>(n_tiles));
+    std::vector<std::vector<std::uint32_t>> tile_ends(static_cast<std::size_t>(n_tiles));
+    tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
+        TileScratch& s = F.scratch.local();
+        for (int tile = r.begin(); tile != r.end(); ++tile) {
+            const std::size_t t = static_cast<std::size_t>(tile);
+            s.raw_count = 0;
+            if (F.tile_start[t] != F.tile_start[t + 1]) rasterize_tile(c, F, tile, s, &tile_ends[t]);
+            tile_fragments[t].assign(s.raw.begin(), s.raw.begin() + static_cast<std::ptrdiff_t>(s.raw_count));
+        }
+    });
+    K.tile_item_start.assign(1, 0);
+    K.item_fragment_start.assign(1, 0);
+    for (std::size_t t = 0; t < tile_fragments.size(); ++t) {
+        const std::uint32_t base = static_cast<std::uint32_t>(K.fragments.size());
+        for (std::uint32_t k = F.tile_start[t]; k < F.tile_start[t + 1]; ++k)
+            K.item_face.push_back(static_cast<Index>(F.tile_items[k]));
+        for (std::uint32_t end : tile_ends[t]) K.item_fragment_start.push_back(base + end);
+        K.fragments.insert(K.fragments.end(), tile_fragments[t].begin(), tile_fragments[t].end());
+        K.tile_item_start.push_back(static_cast<std::uint32_t>(K.item_face.size()));
+    }
+    if (K.item_fragment_start.size() != K.item_face.size() + 1) throw Error("kept view: items and their fragments disagree");
+    K.kept = true;
+    return K;
+}
+
+}  // namespace
+
+FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp> ramps,
+                                 const RenderOptions& options, std::span<XrayImage> out) {
+    const auto t_start = Clock::now();
+    const ShadeParams P = xray_params(*impl_, ramps, options, out.size());
     const double empty_space_seconds = seconds_since(t_start);
     FrameStats st = run_frame(*impl_, camera, P, nullptr, out.data());
     st.empty_space_seconds = empty_space_seconds;
     st.total_seconds += empty_space_seconds;
+    return st;
+}
+
+std::size_t Renderer::keep_views(std::span<const Camera> cameras, std::size_t max_bytes) {
+    KeptViews& kv = impl_->kept;
+    kv.views.clear();
+    kv.views.shrink_to_fit();
+    ++kv.id;
+    std::size_t bytes = 0, kept = 0;
+    for (const Camera& camera : cameras) {
+        KeptView K = keep_view(*impl_, camera);
+        if (K.kept && bytes + K.bytes() > max_bytes) {
+            K = KeptView{};
+            K.camera = camera;
+        }
+        bytes += K.bytes();
+        kept += K.kept;
+        kv.views.push_back(std::move(K));
+    }
+    return kept;
+}
+
+std::size_t Renderer::kept_view_count() const { return impl_->kept.views.size(); }
+
+std::size_t Renderer::kept_view_bytes() const {
+    std::size_t bytes = 0;
+    for (const KeptView& K : impl_->kept.views) bytes += K.bytes();
+    return bytes;
+}
+
+std::uint64_t Renderer::kept_views_id() const { return impl_->kept.id; }
+
+FrameStats Renderer::render_kept_xray(std::size_t view, std::span<const XrayRamp> ramps, const RenderOptions& options,
+                                      std::span<XrayImage> out) {
+    KeptViews& kv = impl_->kept;
+    if (view >= kv.views.size())
+        throw Error("kept view " + std::to_string(view) + " of " + std::to_string(kv.views.size()));
+    const KeptView& K = kv.views[view];
+    if (!K.kept) return render_xray(K.camera, ramps, options, out);
+    const auto t0 = Clock::now();
+    const ShadeParams P = xray_params(*impl_, ramps, options, out.size());
+    const SceneCache& c = impl_->cache;
+    Frame& F = impl_->frame;
+    const std::uint8_t* face_clear = P.skip_empty ? F.face_clear.data() : nullptr;
+    if (face_clear && kv.empty_faces_for != F.face_clear_for) {
+        std::size_t n = 0;
+        for (Index f = 0; f < static_cast<Index>(c.face_active.size()); ++f)
+            n += c.face_active[f] && culled_as_empty(c, face_clear, f);
+        kv.empty_faces = n;
+        kv.empty_faces_for = F.face_clear_for;
+    }
+    FrameStats st;
+    st.empty_space_seconds = seconds_since(t0);
+    const auto t1 = Clock::now();
+    F.camera = K.frame;
+    F.tiles_x = K.tiles_x;
+    F.tiles_y = K.tiles_y;
+    for (std::size_t r = 0; r < P.n_ramps; ++r) out[r].resize(K.camera.width, K.camera.height);
+    for (auto& s : F.scratch) s.fragments = s.rays_terminated = s.segments = s.segments_transparent = s.max_pixel_fragments = 0;
+    const int n_tiles = K.tiles_x * K.tiles_y;
+    std::vector<std::uint8_t> tile_empty(static_cast<std::size_t>(n_tiles));
+    tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& range) {
+        TileScratch& s = F.scratch.local();
+        for (int tile = range.begin(); tile != range.end(); ++tile) {
+            const std::size_t t = static_cast<std::size_t>(tile);
+            // The fragments of the tile's faces the masks draw, in the order the tile's
+            // rasteriser would make them, flagged as the cull pass would flag them.
+            std::size_t n = 0;
+            bool any = false;
+            for (std::uint32_t k = K.tile_item_start[t]; k < K.tile_item_start[t + 1]; ++k) {
+                const Index f = K.item_face[k];
+                if (!c.face_active[f] || culled_as_empty(c, face_clear, f)) continue;
+                any = true;
+                const std::uint32_t b = K.item_fragment_start[k], e = K.item_fragment_start[k + 1];
+                if (s.raw.size() < n + (e - b)) s.raw.resize(std::max(2 * s.raw.size(), n + (e - b)));
+                const std::uint8_t clear = face_clear ? face_clear[f] : 0;
+                for (std::uint32_t i = b; i < e; ++i) {
+                    Fragment g = K.fragments[i];
+                    if (!(g.flags & frag_opaque)) {
+                        const int side = (g.flags & frag_clear_behind) ? 0 : 1;
+                        g.flags = static_cast<std::uint8_t>((g.flags & ~frag_clear_behind) |
+                                                            (((clear >> side) & 1) ? frag_clear_behind : 0));
+                    }
+                    s.raw[n++] = g;
+                }
+            }
+            s.raw_count = n;
+            tile_empty[t] = !any;
+            composite_tile(c, F, P, tile, s, nullptr, out.data());
+        }
+    });
+    st.tile_seconds = seconds_since(t1);
+    st.faces = c.face_part.size();
+    st.culled_inactive = c.n_inactive;
+    st.culled_empty = face_clear ? kv.empty_faces : 0;
+    for (std::size_t i = 0; i < K.drawn_face.size(); ++i) {
+        const Index f = K.drawn_face[i];
+        if (!c.face_active[f] || culled_as_empty(c, face_clear, f)) continue;
+        ++st.faces_drawn;
+        st.triangles_drawn += K.drawn_face_triangles[i];
+    }
+    st.culled_no_pixel = st.faces - st.culled_inactive - st.culled_empty - st.faces_drawn;
+    st.setups_stored = false;
+    st.tiles = static_cast<std::size_t>(n_tiles);
+    st.tiles_empty = static_cast<std::size_t>(std::count(tile_empty.begin(), tile_empty.end(), std::uint8_t{1}));
+    for (const auto& s : F.scratch) {
+        st.fragments += s.fragments;
+        st.rays_terminated += s.rays_terminated;
+        st.segments += s.segments;
+        st.segments_transparent += s.segments_transparent;
+        st.max_pixel_fragments = std::max(st.max_pixel_fragments, s.max_pixel_fragments);
+    }
+    st.total_seconds = seconds_since(t0);
     return st;
 }
 

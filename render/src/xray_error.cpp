@@ -150,7 +150,7 @@ std::vector<double> ssim_map(std::span<const float> a, std::span<const float> b,
     return std::move(sc.map);
 }
 
-ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, double normalisation) {
+ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, double normalisation, bool ssim) {
     if (reference.width != test.width || reference.height != test.height ||
         reference.value.size() != test.value.size())
         throw Error("error metric: images of " + std::to_string(reference.width) + " x " +
@@ -159,16 +159,7 @@ ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, d
     if (!(normalisation > 0.0) || !std::isfinite(normalisation))
         throw Error("error metric: the normalisation must be positive and finite");
     const std::size_t np = reference.value.size();
-    thread_local CompareScratch sc;
-    sc.a.resize(np);
-    sc.b.resize(np);
-    std::vector<float>& a = sc.a;
-    std::vector<float>& b = sc.b;
     const double inv = 1.0 / normalisation;
-    for (std::size_t i = 0; i < np; ++i) {
-        a[i] = static_cast<float>(reference.value[i] * inv);
-        b[i] = static_cast<float>(test.value[i] * inv);
-    }
     ImagePairError e;
     double sum = 0.0;
     for (std::size_t i = 0; i < np; ++i) {
@@ -179,6 +170,16 @@ ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, d
     }
     if (e.observed == 0) return e;
     e.mse = sum / double(e.observed);
+    if (!ssim) return e;
+    thread_local CompareScratch sc;
+    sc.a.resize(np);
+    sc.b.resize(np);
+    std::vector<float>& a = sc.a;
+    std::vector<float>& b = sc.b;
+    for (std::size_t i = 0; i < np; ++i) {
+        a[i] = static_cast<float>(reference.value[i] * inv);
+        b[i] = static_cast<float>(test.value[i] * inv);
+    }
     ssim_map_into(a, b, reference.width, reference.height, sc);
     const std::vector<double>& map = sc.map;
     double ssum = 0.0;
@@ -225,16 +226,29 @@ XrayErrorMetric::XrayErrorMetric(Renderer& reference, const Bounds& bounds, Xray
 }
 
 namespace {
-/// View v's images, one a ramp, into out[v * ramps ..]; returns the seconds it took.
+/// View v's images, one a ramp, into out[v * ramps ..], from the renderer's kept views when
+/// `kept`; returns the seconds it took.
 double render_view(Renderer& renderer, const Bounds& bounds, const glm::dvec3& direction, const XrayErrorOptions& o,
-                   std::size_t v, std::vector<XrayImage>& out) {
+                   std::size_t v, std::vector<XrayImage>& out, bool kept = false) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t nr = o.ramps.size();
-    renderer.render_xray(error_view_camera(bounds, direction, o.size), o.ramps, o.render,
-                         std::span<XrayImage>(out.data() + v * nr, nr));
+    const std::span<XrayImage> images(out.data() + v * nr, nr);
+    if (kept)
+        renderer.render_kept_xray(v, o.ramps, o.render, images);
+    else
+        renderer.render_xray(error_view_camera(bounds, direction, o.size), o.ramps, o.render, images);
     return seconds_since(t0);
 }
 }  // namespace
+
+std::size_t XrayErrorMetric::keep_views(Renderer& test, std::size_t max_bytes) {
+    std::vector<Camera> cameras;
+    for (const glm::dvec3& d : directions_) cameras.push_back(error_view_camera(bounds_, d, options_.size));
+    const std::size_t kept = test.keep_views(cameras, max_bytes);
+    kept_in_ = &test;
+    kept_id_ = test.kept_views_id();
+    return kept;
+}
 
 double XrayErrorMetric::render_all(Renderer& renderer, std::vector<XrayImage>& out) const {
     out.resize(directions_.size() * options_.ramps.size());
@@ -251,14 +265,17 @@ XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* image
     const double n_pairs = double(directions_.size() * nr);
     decimated.resize(directions_.size() * nr);
     double sum = 0.0;
+    const bool kept = &test == kept_in_ && test.kept_views_id() == kept_id_ &&
+                      test.kept_view_count() == directions_.size();
     // View by view, each compared once rendered (the same sum, in the same order, as
     // rendering all first): the sum so far is a lower bound of the whole.
     for (std::size_t v = 0; v < directions_.size(); ++v) {
-        e.render_seconds += render_view(test, bounds_, directions_[v], options_, v, decimated);
+        e.render_seconds += render_view(test, bounds_, directions_[v], options_, v, decimated, kept);
         const auto t1 = std::chrono::steady_clock::now();
         for (std::size_t r = 0; r < nr; ++r) {
             const std::size_t i = v * nr + r;
-            ViewError ve{directions_[v], r, compare_xray(reference_[i], decimated[i], normalisation_[i])};
+            ViewError ve{directions_[v], r,
+                         compare_xray(reference_[i], decimated[i], normalisation_[i], options_.ssim)};
             sum += ve.pair.mse;
             e.max_view_error = std::max(e.max_view_error, ve.pair.error());
             e.views.push_back(ve);

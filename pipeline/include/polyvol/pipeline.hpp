@@ -135,6 +135,10 @@ struct AutoReport {
     std::size_t chosen = 0;     ///< index into candidates
     double window = 0.02;       ///< candidates this close to the target compete
     int judge_size = 96, judge_views = 8;
+    /// The judge's views kept rasterised for all the candidates (Renderer::keep_views), up
+    /// to this many bytes; what they took.
+    std::size_t max_kept_view_bytes = std::size_t{512} << 20;
+    std::size_t kept_view_bytes = 0;
     double judge_seconds = 0.0; ///< rendering and comparing the candidates (and the reference)
 };
 

@@ -23,6 +23,7 @@
 ///   window, sigma 1.5, K1 = 0.01, K2 = 0.03, peak 1; 1 when there is no such pixel).
 /// - Global error: sqrt(mean of the MSE of all pairs); with the paper's 16 views and two
 ///   ramps that is 32 pairs.
+#include <cstdint>
 #include <span>
 #include <string>
 #include <limits>
@@ -57,7 +58,9 @@ struct ImagePairError {
 
 /// Compares two x-ray images of one size, both divided by `normalisation` (> 0).
 /// Throws polyvol::Error when the sizes differ or the normalisation is not positive.
-ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, double normalisation);
+/// `ssim` false leaves ImagePairError::ssim at 1 (a search that ranks by MSE alone).
+ImagePairError compare_xray(const XrayImage& reference, const XrayImage& test, double normalisation,
+                            bool ssim = true);
 
 /// The SSIM map (Wang et al. 2004, see above) of two grey images of width x height in 0..1
 /// (row-major), one value per pixel; the Gaussian window is truncated at the image edges
@@ -73,6 +76,8 @@ struct XrayErrorOptions {
     /// When not empty, these directions (towards the eye) instead of the hemisphere's.
     std::vector<glm::dvec3> directions;
     RenderOptions render;          ///< x-ray ignores colour options; overlap rule etc. apply
+    /// false: pairs are compared by MSE only, ViewError's ssim left at 1.
+    bool ssim = true;
 };
 
 struct ViewError {
@@ -113,6 +118,12 @@ public:
     XrayError measure(Renderer& test, std::vector<XrayImage>* images = nullptr,
                       double give_up_at = std::numeric_limits<double>::infinity());
 
+    /// Keeps the metric's views in `test` (Renderer::keep_views, up to `max_bytes`): measure()
+    /// on that renderer then walks the kept fragments of the faces its masks draw instead of
+    /// rendering each view afresh, with the same images. For many measures of one scene under
+    /// different masks. Returns the views kept.
+    std::size_t keep_views(Renderer& test, std::size_t max_bytes);
+
     const XrayErrorOptions& options() const { return options_; }
     const std::vector<glm::dvec3>& directions() const { return directions_; }
     /// view-major: view v ramp r at v * ramps + r.
@@ -131,6 +142,8 @@ private:
     std::vector<double> normalisation_;
     double reference_seconds_ = 0.0;
     std::vector<XrayImage> scratch_;
+    const Renderer* kept_in_ = nullptr;  // keep_views' renderer, while its kept_views_id() is kept_id_
+    std::uint64_t kept_id_ = 0;
 };
 
 /// The difference image of a pair for viewing: |reference - test| / normalisation, scaled
