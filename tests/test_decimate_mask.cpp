@@ -194,6 +194,47 @@ TEST(DecimateRule, NeighbourhoodRangesGiveTheBucketRulesFlags) {
     }
 }
 
+TEST(DecimateRule, FaceRuleSearchCountsWhatTheFaceRuleCounts) {
+    std::mt19937 rng(5);
+    for (const bool tets : {false, true}) {
+        Grid g = tets ? test::tet_block({8, 7, 6}) : test::curvilinear_block({8, 7, 6});
+        // Terraces of 0.25 (neighbourhoods of one value: faces no boundary set keeps), ramps
+        // between them, a NaN and an importance region (vertices kept whatever).
+        V values = test::field_of(g, [](const glm::dvec3& p) { return p.x < 3.0 ? 0.25 * std::floor(p.y) : p.x + 0.3 * p.z; });
+        values[40] = std::numeric_limits<double>::quiet_NaN();
+        DecimateOptions o;
+        if (!tets) o.block_dims = g.dims;
+        else g.topology.build_vertex_neighbours();
+        o.keep = {ImportanceRegion::box({4.5, 1.5, 1.5}, {6.5, 3.5, 2.5})};
+        o.positions = g.positions;
+        const BucketRuleRanges ranges = bucket_rule_ranges(g.topology, values, o);
+        // Own bits: bit 0 everywhere (no relaxation), bits 1-2 on some vertices, none on a few.
+        std::vector<std::uint8_t> own(values.size());
+        for (std::size_t v = 0; v < own.size(); ++v)
+            own[v] = static_cast<std::uint8_t>(v % 11 == 0 ? 0 : 1 | (v % 3 ? 2 : 0) | (v % 5 ? 4 : 0));
+        const FaceRuleSearch search = face_rule_search(g.topology, ranges, own);
+        EXPECT_LT(search.face_bits.size(), g.topology.n_faces());  // some faces decided once
+        EXPECT_GT(search.constant[0], 0u);
+        std::vector<std::uint8_t> kept, scratch;
+        std::set<std::array<std::size_t, 8>> distinct;
+        for (int n = 0; n <= 30; ++n) {
+            V b;
+            for (int k = 0; k < n; ++k) b.push_back(std::uniform_real_distribution<double>(-0.5, 9.0)(rng));
+            if (n % 4 == 1) b.push_back(0.75);  // on a terrace's value
+            std::sort(b.begin(), b.end());
+            b.erase(std::unique(b.begin(), b.end()), b.end());
+            vertices_kept_by_ranges(ranges, b, kept);
+            for (std::size_t v = 0; v < kept.size(); ++v) kept[v] = kept[v] ? own[v] : 0;
+            const std::array<std::size_t, 8> want = faces_kept_by_bits(g.topology, kept);
+            EXPECT_EQ(faces_kept_by_ranges(search, b, scratch), want)
+                << (tets ? "tetrahedra" : "block") << ", " << b.size() << " boundaries";
+            distinct.insert(want);
+        }
+        EXPECT_GE(distinct.size(), 5u);
+        EXPECT_THROW(face_rule_search(g.topology, ranges, std::span(own).first(10)), Error);
+    }
+}
+
 TEST(DecimateCurvilinear, IblankHolesUseTheNeighbourLists) {
     // Blank the point (3, 3, 3) of a 7 x 7 x 7 block: its 8 hexahedra leave, their faces
     // around the hole become boundary faces, and the implicit neighbourhood no longer holds.

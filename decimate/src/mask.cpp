@@ -368,6 +368,93 @@ void vertices_kept_by_ranges(const BucketRuleRanges& r, std::span<const double> 
     });
 }
 
+FaceRuleSearch face_rule_search(const Topology& t, const BucketRuleRanges& r, std::span<const std::uint8_t> own) {
+    const std::size_t nv = t.n_vertices();
+    if (own.size() != nv || r.always_kept.size() != nv)
+        throw Error("face_rule_search: " + std::to_string(own.size()) + " vertex bits and " +
+                    std::to_string(r.always_kept.size()) + " ranges for " + std::to_string(nv) + " vertices");
+    // Per vertex: its number among the undecided, or one of two marks.
+    constexpr Index never = invalid_index, always = invalid_index - 1;
+    std::vector<Index> number(nv);
+    for (std::size_t v = 0; v < nv; ++v) number[v] = r.always_kept[v] && own[v] ? always : never;
+    FaceRuleSearch s;
+    for (std::size_t i = 0; i < r.by_least.size(); ++i) {
+        // A neighbourhood of one value spans no boundary; own bits 0 keep it for no variant.
+        if (!(r.least[i] < r.greatest[i]) || !own[r.by_least[i]]) continue;
+        number[r.by_least[i]] = static_cast<Index>(s.least.size());
+        s.least.push_back(r.least[i]);
+        s.greatest.push_back(r.greatest[i]);
+    }
+    const RaggedArray& fv = t.face_vertex_array();
+    for (std::size_t f = 0; f < t.n_faces(); ++f) {
+        std::uint8_t bits = 0xff;
+        bool decided = true, dropped = false;
+        const std::size_t start = s.face_vertices.size();
+        for (Index v : fv[f]) {
+            bits &= own[v];
+            if (number[v] == never) {
+                dropped = true;
+                break;
+            }
+            if (number[v] != always) {
+                decided = false;
+                s.face_vertices.push_back(number[v]);
+            }
+        }
+        if (dropped || decided) {
+            s.face_vertices.resize(start);
+            if (!dropped)
+                for (int j = 0; j < 8; ++j) s.constant[std::size_t(j)] += bits >> j & 1;
+            continue;
+        }
+        s.face_offsets.push_back(static_cast<Index>(s.face_vertices.size()));
+        s.face_bits.push_back(bits);
+    }
+    return s;
+}
+
+std::array<std::size_t, 8> faces_kept_by_ranges(const FaceRuleSearch& s, std::span<const double> boundaries,
+                                                std::vector<std::uint8_t>& kept) {
+    check_boundaries(boundaries);
+    const std::size_t nu = s.least.size();
+    kept.resize(nu);
+    const double* b = boundaries.data();
+    const std::size_t nb = boundaries.size();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nu, grain), [&](const tbb::blocked_range<std::size_t>& ri) {
+        // The sweep of vertices_kept_by_ranges, over the undecided vertices in their order.
+        std::size_t pos = static_cast<std::size_t>(std::upper_bound(b, b + nb, s.least[ri.begin()]) - b);
+        for (std::size_t i = ri.begin(); i < ri.end(); ++i) {
+            while (pos < nb && b[pos] <= s.least[i]) ++pos;
+            kept[i] = static_cast<std::uint8_t>(pos < nb && b[pos] <= s.greatest[i]);
+        }
+    });
+    using Counts = std::array<std::size_t, 8>;
+    const std::size_t nf = s.face_bits.size();
+    const Index* offsets = s.face_offsets.data();
+    const Index* vertices = s.face_vertices.data();
+    const std::uint8_t* k = kept.data();
+    Counts total = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, nf, grain), Counts{},
+        [&](const tbb::blocked_range<std::size_t>& r, Counts c) {
+            std::array<std::size_t, 256> of_value{};
+            for (std::size_t f = r.begin(); f < r.end(); ++f) {
+                std::uint8_t keep = 1;
+                for (Index i = offsets[f]; i < offsets[f + 1]; ++i) keep &= k[vertices[i]];
+                of_value[keep ? s.face_bits[f] : 0] += 1;
+            }
+            for (std::size_t value = 1; value < 256; ++value)
+                for (int j = 0; j < 8; ++j)
+                    if (value >> j & 1) c[std::size_t(j)] += of_value[value];
+            return c;
+        },
+        [](Counts a, const Counts& other) {
+            for (std::size_t j = 0; j < 8; ++j) a[j] += other[j];
+            return a;
+        });
+    for (std::size_t j = 0; j < 8; ++j) total[j] += s.constant[j];
+    return total;
+}
+
 Mask decimate(const Topology& t, std::span<const double> values, std::span<const double> boundaries,
               const DecimateOptions& o) {
     if (values.size() != t.n_vertices())

@@ -215,9 +215,12 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
             for (std::size_t v = 0; v < own[g].size(); ++v) own[g][v] |= fitted[g].vertex_active[v] ? bit : std::uint8_t{0};
     }
     // The bucket rule as neighbourhood ranges, once for every boundary set of the search.
-    std::vector<BucketRuleRanges> ranges(grids_.size());
-    for (std::size_t g = 0; g < grids_.size(); ++g)
-        ranges[g] = bucket_rule_ranges(grids_[g].grid->topology, grids_[g].values, options[g]);
+    // What no boundary set changes counted once (face_rule_search).
+    std::vector<FaceRuleSearch> face_rule(grids_.size());
+    tbb::parallel_for(std::size_t{0}, grids_.size(), [&](std::size_t g) {
+        const Topology& t = grids_[g].grid->topology;
+        face_rule[g] = face_rule_search(t, bucket_rule_ranges(t, grids_[g].values, options[g]), own[g]);
+    });
     // From here on nothing of this object changes: the strategies search side by side.
     std::vector<std::vector<TargetResult>> out(parsed.size());
     std::vector<std::exception_ptr> error(parsed.size());
@@ -229,12 +232,9 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
                 std::array<std::size_t, 8> faces_kept{};
                 std::size_t faces = 0;
                 for (std::size_t g = 0; g < grids_.size(); ++g) {
-                    const Topology& t = grids_[g].grid->topology;
-                    vertices_kept_by_ranges(ranges[g], b, kept);
-                    for (std::size_t v = 0; v < kept.size(); ++v) kept[v] = kept[v] ? own[g][v] : 0;
-                    const std::array<std::size_t, 8> c = faces_kept_by_bits(t, kept);
+                    const std::array<std::size_t, 8> c = faces_kept_by_ranges(face_rule[g], b, kept);
                     for (std::size_t i = 0; i < 8; ++i) faces_kept[i] += c[i];
-                    faces += t.n_faces();
+                    faces += grids_[g].grid->topology.n_faces();
                 }
                 std::vector<double> d(linears.size());  // as decimation(masks) counts
                 for (std::size_t i = 0; i < d.size(); ++i)

@@ -102,6 +102,32 @@ BucketRuleRanges bucket_rule_ranges(const Topology& topology, std::span<const do
 void vertices_kept_by_ranges(const BucketRuleRanges& ranges, std::span<const double> boundaries,
                              std::vector<std::uint8_t>& kept);
 
+/// A target search's face counts prepared once for all its boundary sets: the counts
+/// faces_kept_by_bits gives for the vertex bits `own[v]` where vertices_kept_by_ranges keeps
+/// v (0 elsewhere). What no boundary set changes is counted once: a face with a vertex no
+/// boundary set keeps (own bits 0, or a neighbourhood of one value) counts for no bit, and a
+/// face whose vertices the rule keeps whatever the boundaries counts the AND of their own
+/// bits every time. Only the other faces are looked at per boundary set, over their
+/// undecided vertices, numbered in the order of their least value (the sweep's).
+struct FaceRuleSearch {
+    std::vector<double> least, greatest;  ///< per undecided vertex, by least value
+    /// Per face still undecided: its undecided vertices (CSR), and the AND of the own bits
+    /// of all its vertices.
+    std::vector<Index> face_offsets{0};
+    std::vector<Index> face_vertices;
+    std::vector<std::uint8_t> face_bits;
+    std::array<std::size_t, 8> constant{};  ///< per bit: faces kept whatever the boundaries
+};
+
+/// Throws polyvol::Error when `own` or the ranges do not have one entry a vertex.
+FaceRuleSearch face_rule_search(const Topology& topology, const BucketRuleRanges& ranges,
+                                std::span<const std::uint8_t> own);
+
+/// faces_kept_by_bits of the rule under `boundaries` (see FaceRuleSearch); `kept` is a
+/// buffer reused across calls. Throws polyvol::Error when the boundaries are not valid.
+std::array<std::size_t, 8> faces_kept_by_ranges(const FaceRuleSearch& search, std::span<const double> boundaries,
+                                                std::vector<std::uint8_t>& kept);
+
 /// The rule over per-vertex buckets (bucket_of). Throws polyvol::Error when the sizes
 /// disagree or neighbours are needed and not built (Topology::build_vertex_neighbours).
 Mask decimate_buckets(const Topology& topology, std::span<const Bucket> buckets,
