@@ -208,12 +208,16 @@ TEST(DecimateRule, FaceRuleSearchCountsWhatTheFaceRuleCounts) {
         o.keep = {ImportanceRegion::box({4.5, 1.5, 1.5}, {6.5, 3.5, 2.5})};
         o.positions = g.positions;
         const BucketRuleRanges ranges = bucket_rule_ranges(g.topology, values, o);
-        // Own bits: bit 0 everywhere (no relaxation), bits 1-2 on some vertices, none on a few.
+        // Own bits: bit 0 everywhere (no relaxation), bit 1 where x < 4, bit 2 where z < 3,
+        // none on a few vertices.
         std::vector<std::uint8_t> own(values.size());
-        for (std::size_t v = 0; v < own.size(); ++v)
-            own[v] = static_cast<std::uint8_t>(v % 11 == 0 ? 0 : 1 | (v % 3 ? 2 : 0) | (v % 5 ? 4 : 0));
+        for (std::size_t v = 0; v < own.size(); ++v) {
+            const glm::dvec3& p = g.positions[v];
+            own[v] = static_cast<std::uint8_t>(v % 23 == 0 ? 0 : 1 | (p.x < 4.0 ? 2 : 0) | (p.z < 3.0 ? 4 : 0));
+        }
         const FaceRuleSearch search = face_rule_search(g.topology, ranges, own);
-        EXPECT_LT(search.face_bits.size(), g.topology.n_faces());  // some faces decided once
+        EXPECT_LT(search.n_faces(), g.topology.n_faces());
+        EXPECT_GE(search.group_bits.size(), 3u);  // faces of several own-bit patterns  // some faces decided once
         EXPECT_GT(search.constant[0], 0u);
         std::vector<std::uint8_t> kept, scratch;
         std::set<std::array<std::size_t, 8>> distinct;

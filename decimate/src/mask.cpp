@@ -385,11 +385,15 @@ FaceRuleSearch face_rule_search(const Topology& t, const BucketRuleRanges& r, st
         s.least.push_back(r.least[i]);
         s.greatest.push_back(r.greatest[i]);
     }
+    const Index pad = static_cast<Index>(s.least.size());
+    // The undecided faces (CSR of their undecided vertices, and their bits), then grouped.
     const RaggedArray& fv = t.face_vertex_array();
+    std::vector<Index> offsets{0}, vertices;
+    std::vector<std::uint8_t> bits_of;
     for (std::size_t f = 0; f < t.n_faces(); ++f) {
         std::uint8_t bits = 0xff;
         bool decided = true, dropped = false;
-        const std::size_t start = s.face_vertices.size();
+        const std::size_t start = vertices.size();
         for (Index v : fv[f]) {
             bits &= own[v];
             if (number[v] == never) {
@@ -398,26 +402,63 @@ FaceRuleSearch face_rule_search(const Topology& t, const BucketRuleRanges& r, st
             }
             if (number[v] != always) {
                 decided = false;
-                s.face_vertices.push_back(number[v]);
+                vertices.push_back(number[v]);
             }
         }
         if (dropped || decided) {
-            s.face_vertices.resize(start);
+            vertices.resize(start);
             if (!dropped)
                 for (int j = 0; j < 8; ++j) s.constant[std::size_t(j)] += bits >> j & 1;
             continue;
         }
-        s.face_offsets.push_back(static_cast<Index>(s.face_vertices.size()));
-        s.face_bits.push_back(bits);
+        s.stride = std::max<std::size_t>(s.stride, vertices.size() - start);
+        offsets.push_back(static_cast<Index>(vertices.size()));
+        bits_of.push_back(bits);
+    }
+    const std::size_t nf = bits_of.size();
+    std::array<std::size_t, 257> first{};  // counting sort by bits, face order kept in a group
+    for (std::uint8_t b : bits_of) ++first[std::size_t(b) + 1];
+    for (std::size_t b = 0; b < 256; ++b) first[b + 1] += first[b];
+    for (std::size_t b = 0; b < 256; ++b)
+        if (first[b + 1] > first[b]) {
+            s.group_bits.push_back(static_cast<std::uint8_t>(b));
+            s.group_start.push_back(first[b + 1]);
+        }
+    s.face_vertices.assign(nf * s.stride, pad);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const std::size_t at = first[bits_of[f]]++;
+        std::copy(vertices.begin() + offsets[f], vertices.begin() + offsets[f + 1],
+                  s.face_vertices.begin() + static_cast<std::ptrdiff_t>(at * s.stride));
     }
     return s;
 }
+
+namespace {
+
+/// Faces [b, e) of the search whose undecided vertices are all kept; STRIDE fixed where
+/// it is small, so the AND unrolls.
+template <std::size_t STRIDE>
+std::size_t count_kept_faces(const Index* v, std::size_t stride, const std::uint8_t* kept, std::size_t b,
+                             std::size_t e) {
+    const std::size_t s = STRIDE ? STRIDE : stride;
+    std::size_t n = 0;
+    for (std::size_t f = b; f < e; ++f) {
+        const Index* fv = v + f * s;
+        std::uint8_t keep = 1;
+        for (std::size_t k = 0; k < s; ++k) keep &= kept[fv[k]];
+        n += keep;
+    }
+    return n;
+}
+
+}  // namespace
 
 std::array<std::size_t, 8> faces_kept_by_ranges(const FaceRuleSearch& s, std::span<const double> boundaries,
                                                 std::vector<std::uint8_t>& kept) {
     check_boundaries(boundaries);
     const std::size_t nu = s.least.size();
-    kept.resize(nu);
+    kept.resize(nu + 1);
+    kept[nu] = 1;  // the padding vertex
     const double* b = boundaries.data();
     const std::size_t nb = boundaries.size();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nu, grain), [&](const tbb::blocked_range<std::size_t>& ri) {
@@ -429,22 +470,30 @@ std::array<std::size_t, 8> faces_kept_by_ranges(const FaceRuleSearch& s, std::sp
         }
     });
     using Counts = std::array<std::size_t, 8>;
-    const std::size_t nf = s.face_bits.size();
-    const Index* offsets = s.face_offsets.data();
-    const Index* vertices = s.face_vertices.data();
+    const Index* v = s.face_vertices.data();
     const std::uint8_t* k = kept.data();
+    auto count = [&](std::size_t fb, std::size_t fe) {
+        switch (s.stride) {
+            case 1: return count_kept_faces<1>(v, 1, k, fb, fe);
+            case 2: return count_kept_faces<2>(v, 2, k, fb, fe);
+            case 3: return count_kept_faces<3>(v, 3, k, fb, fe);
+            case 4: return count_kept_faces<4>(v, 4, k, fb, fe);
+            default: return count_kept_faces<0>(v, s.stride, k, fb, fe);
+        }
+    };
     Counts total = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, nf, grain), Counts{},
+        tbb::blocked_range<std::size_t>(0, s.n_faces(), grain), Counts{},
         [&](const tbb::blocked_range<std::size_t>& r, Counts c) {
-            std::array<std::size_t, 256> of_value{};
-            for (std::size_t f = r.begin(); f < r.end(); ++f) {
-                std::uint8_t keep = 1;
-                for (Index i = offsets[f]; i < offsets[f + 1]; ++i) keep &= k[vertices[i]];
-                of_value[keep ? s.face_bits[f] : 0] += 1;
-            }
-            for (std::size_t value = 1; value < 256; ++value)
+            // The groups this chunk of faces meets: each a count, added to its bits.
+            std::size_t g = static_cast<std::size_t>(
+                std::upper_bound(s.group_start.begin(), s.group_start.end(), r.begin()) - s.group_start.begin() - 1);
+            for (std::size_t f = r.begin(); f < r.end(); ++g) {
+                const std::size_t e = std::min(r.end(), s.group_start[g + 1]);
+                const std::size_t n = count(f, e);
                 for (int j = 0; j < 8; ++j)
-                    if (value >> j & 1) c[std::size_t(j)] += of_value[value];
+                    if (s.group_bits[g] >> j & 1) c[std::size_t(j)] += n;
+                f = e;
+            }
             return c;
         },
         [](Counts a, const Counts& other) {

@@ -111,12 +111,15 @@ void vertices_kept_by_ranges(const BucketRuleRanges& ranges, std::span<const dou
 /// undecided vertices, numbered in the order of their least value (the sweep's).
 struct FaceRuleSearch {
     std::vector<double> least, greatest;  ///< per undecided vertex, by least value
-    /// Per face still undecided: its undecided vertices (CSR), and the AND of the own bits
-    /// of all its vertices.
-    std::vector<Index> face_offsets{0};
+    /// The faces still undecided, grouped by the AND of the own bits of all their vertices
+    /// (group g: faces group_start[g] .. group_start[g + 1], bits group_bits[g]); per face
+    /// `stride` undecided vertices, padded with least.size() (a vertex the pass keeps).
+    std::size_t stride = 0;
     std::vector<Index> face_vertices;
-    std::vector<std::uint8_t> face_bits;
+    std::vector<std::uint8_t> group_bits;
+    std::vector<std::size_t> group_start{0};
     std::array<std::size_t, 8> constant{};  ///< per bit: faces kept whatever the boundaries
+    std::size_t n_faces() const { return group_start.back(); }
 };
 
 /// Throws polyvol::Error when `own` or the ranges do not have one entry a vertex.
