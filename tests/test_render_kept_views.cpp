@@ -59,11 +59,13 @@ std::size_t expect_kept_as_rendered(Renderer& r, const Camera& cam, std::size_t 
     EXPECT_EQ(a.fragments, b.fragments);
     EXPECT_EQ(a.max_pixel_fragments, b.max_pixel_fragments);
     EXPECT_EQ(a.tiles, b.tiles);
-    EXPECT_EQ(a.tiles_empty, b.tiles_empty);
+    EXPECT_LE(a.tiles_empty, b.tiles_empty);  // a kept view counts the tiles no fragment reaches
     EXPECT_EQ(a.segments, b.segments);
     EXPECT_EQ(a.segments_transparent, b.segments_transparent);
     EXPECT_EQ(a.rays_terminated, b.rays_terminated);
-    if (kept_view) EXPECT_FALSE(b.setups_stored);  // else a frame of its own, set-ups stored
+    if (kept_view) {
+        EXPECT_FALSE(b.setups_stored);  // else a frame of its own, set-ups stored
+    }
     return b.fragments;
 }
 
@@ -194,6 +196,18 @@ TEST(RenderKeptViews, TheMetricMeasuresAlikeFromKeptViews) {
     const Camera other[1] = {orbit_camera(scene.grid_bounds(), 10.0, 10.0, 1.0, 32, 32)};
     r.keep_views(other, std::size_t{1} << 30);
     EXPECT_EQ(metric.measure(r).error, a.error);
+    // Kept by the constructor: the reference rendered from the kept views is the same.
+    r.set_face_active(0, {});
+    XrayErrorOptions keeping = o;
+    keeping.keep_view_bytes = std::size_t{1} << 30;
+    XrayErrorMetric kept_metric(r, scene.grid_bounds(), keeping);
+    EXPECT_TRUE(kept_metric.views_kept_in(r));
+    EXPECT_FALSE(metric.views_kept_in(r));
+    ASSERT_EQ(kept_metric.reference().size(), metric.reference().size());
+    for (std::size_t i = 0; i < metric.reference().size(); ++i)
+        EXPECT_TRUE(same_bits(kept_metric.reference()[i].value, metric.reference()[i].value)) << i;
+    r.set_face_active(0, m.face_active);
+    EXPECT_EQ(kept_metric.measure(r).error, a.error);
     // Without SSIM: the same MSE, SSIM left at 1.
     XrayErrorOptions mse_only = o;
     mse_only.ssim = false;

@@ -386,49 +386,45 @@ FaceRuleSearch face_rule_search(const Topology& t, const BucketRuleRanges& r, st
         s.greatest.push_back(r.greatest[i]);
     }
     const Index pad = static_cast<Index>(s.least.size());
-    // The undecided faces (CSR of their undecided vertices, and their bits), then grouped.
+    // Two passes over the faces, so that nothing but the result is a face's size or more:
+    // the first counts (per face the AND of its own bits, 0 for a face out of the search:
+    // one that no boundary set keeps, or that every one keeps, counted here), the second
+    // writes each undecided face's vertices where its group puts it.
     const RaggedArray& fv = t.face_vertex_array();
-    std::vector<Index> offsets{0}, vertices;
-    std::vector<std::uint8_t> bits_of;
-    for (std::size_t f = 0; f < t.n_faces(); ++f) {
+    const std::size_t n_faces = t.n_faces();
+    std::vector<std::uint8_t> bits_of(n_faces);
+    for (std::size_t f = 0; f < n_faces; ++f) {
         std::uint8_t bits = 0xff;
-        bool decided = true, dropped = false;
-        const std::size_t start = vertices.size();
+        std::size_t undecided = 0;
+        bool dropped = false;
         for (Index v : fv[f]) {
             bits &= own[v];
-            if (number[v] == never) {
-                dropped = true;
-                break;
-            }
-            if (number[v] != always) {
-                decided = false;
-                vertices.push_back(number[v]);
-            }
+            dropped |= number[v] == never;
+            undecided += number[v] != never && number[v] != always;
         }
-        if (dropped || decided) {
-            vertices.resize(start);
-            if (!dropped)
-                for (int j = 0; j < 8; ++j) s.constant[std::size_t(j)] += bits >> j & 1;
+        if (dropped) continue;
+        if (undecided == 0) {
+            for (int j = 0; j < 8; ++j) s.constant[std::size_t(j)] += bits >> j & 1;
             continue;
         }
-        s.stride = std::max<std::size_t>(s.stride, vertices.size() - start);
-        offsets.push_back(static_cast<Index>(vertices.size()));
-        bits_of.push_back(bits);
+        bits_of[f] = bits;  // 0: kept for no variant, whatever the boundaries
+        if (bits) s.stride = std::max(s.stride, undecided);
     }
-    const std::size_t nf = bits_of.size();
     std::array<std::size_t, 257> first{};  // counting sort by bits, face order kept in a group
-    for (std::uint8_t b : bits_of) ++first[std::size_t(b) + 1];
+    for (std::uint8_t b : bits_of)
+        if (b) ++first[std::size_t(b) + 1];
     for (std::size_t b = 0; b < 256; ++b) first[b + 1] += first[b];
-    for (std::size_t b = 0; b < 256; ++b)
+    for (std::size_t b = 1; b < 256; ++b)
         if (first[b + 1] > first[b]) {
             s.group_bits.push_back(static_cast<std::uint8_t>(b));
             s.group_start.push_back(first[b + 1]);
         }
-    s.face_vertices.assign(nf * s.stride, pad);
-    for (std::size_t f = 0; f < nf; ++f) {
-        const std::size_t at = first[bits_of[f]]++;
-        std::copy(vertices.begin() + offsets[f], vertices.begin() + offsets[f + 1],
-                  s.face_vertices.begin() + static_cast<std::ptrdiff_t>(at * s.stride));
+    s.face_vertices.assign(first[256] * s.stride, pad);
+    for (std::size_t f = 0; f < n_faces; ++f) {
+        if (!bits_of[f]) continue;
+        Index* out = s.face_vertices.data() + first[bits_of[f]]++ * s.stride;
+        for (Index v : fv[f])
+            if (number[v] != always) *out++ = number[v];
     }
     return s;
 }

@@ -154,7 +154,9 @@ json auto_json(const AutoReport& r) {
             {"linear", won.request.linear ? json(*won.request.linear) : json(nullptr)},
             {"window", r.window},
             {"judge", {{"size", r.judge_size}, {"views", r.judge_views}, {"kept_view_bytes", r.kept_view_bytes}}},
-            {"seconds", r.judge_seconds},
+            {"seconds", r.seconds},
+            {"search_seconds", r.search_seconds},
+            {"judge_seconds", r.judge_seconds},
             {"candidates", candidates}};
 }
 

@@ -57,6 +57,7 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
             c.decimation = found[k][i].reached;
             r.candidates.push_back(std::move(c));
         }
+    r.search_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // Only candidates near the target compete: a level that removes less errs less.
     double nearest = 1.0;
     for (const AutoCandidate& c : r.candidates) nearest = std::min(nearest, std::abs(c.decimation - *request.target));
@@ -77,18 +78,21 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         o.views = judge.views;
         o.size = judge.size;
         o.ssim = false;  // the judge ranks by the error alone
+        // Its views rasterised once, for the reference and all the candidates, each of which
+        // then walks the fragments of the faces it keeps (the same images as rendering it).
+        o.keep_view_bytes = r.max_kept_view_bytes;
         show_all();
         judge_ = std::make_unique<XrayErrorMetric>(renderer(), scene_->grid_bounds(), std::move(o));
         judge_request_ = judge;
     }
-    // The judge's views rasterised once for all the candidates, each of which then walks the
-    // fragments of the faces it keeps (the same images as rendering it afresh).
-    // They are let go once judged, so a session holds no more than it did.
+    // The kept views are let go once judged, so a session holds no more than it did; a
+    // later search keeps them again.
     struct DropKeptViews {
         Renderer& renderer;
         ~DropKeptViews() { renderer.keep_views({}, 0); }
     } drop{renderer()};
-    if (judge_->keep_views(renderer(), r.max_kept_view_bytes) > 0) r.kept_view_bytes = renderer().kept_view_bytes();
+    if (!judge_->views_kept_in(renderer())) judge_->keep_views(renderer(), r.max_kept_view_bytes);
+    r.kept_view_bytes = renderer().kept_view_bytes();
     bool have = false;
     for (std::size_t i = 0; i < r.candidates.size(); ++i) {
         AutoCandidate& c = r.candidates[i];
@@ -107,7 +111,8 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         if (judged.complete && (!have || c.judged_error < r.candidates[r.chosen].judged_error)) r.chosen = i, have = true;
     }
     show_all();
-    r.judge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.judge_seconds = r.seconds - r.search_seconds;
     LevelRequest chosen = r.candidates[r.chosen].request;
     if (report) *report = std::move(r);
     return chosen;

@@ -296,8 +296,9 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
 void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out);
 // binning.cpp: the items to screen tiles, each tile keeping the items' order.
 void bin_items(Frame& frame);
-/// The triangles of face f that cull_and_setup draws, for a frame that needs no clipping.
-std::size_t drawn_triangles(const SceneCache& cache, const Frame& frame, Index f);
+/// ORs `bit` into out[t - first triangle of f] for each triangle t of face f that
+/// cull_and_setup draws, in a frame that needs no clipping.
+void mark_drawn_triangles(const SceneCache& cache, const Frame& frame, Index f, std::uint16_t bit, std::uint16_t* out);
 // rasterize.cpp: the fragments of one tile into scratch.raw[0, raw_count); returns raw_count.
 // `item_ends`, when given, receives after each of the tile's items the fragment count so far.
 std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile, TileScratch& scratch,
@@ -312,7 +313,7 @@ namespace polyvol::render_detail {
 /// One view of Renderer::keep_views: its frame rasterised with every face drawn and no
 /// empty-space culling. Fragments carry frag_clear_behind where the ray goes on into the
 /// face's side 0 (render_kept_xray sets the bit from the current empty cells); per tile,
-/// its items (faces, in bin order) and each item's fragments.
+/// its items that made fragments (faces, in bin order) and each item's fragments.
 struct KeptView {
     Camera camera;
     bool kept = false;  // false: rendered afresh
@@ -322,20 +323,28 @@ struct KeptView {
     std::vector<Index> item_face;
     std::vector<std::uint32_t> item_fragment_start;  // items + 1, into fragments
     std::vector<Fragment> fragments;
-    std::vector<Index> drawn_face;  // the faces the frame draws with every face active
-    std::vector<std::uint32_t> drawn_face_triangles;
     std::size_t bytes() const {
-        return fragments.size() * sizeof(Fragment) + item_face.size() * 8 + drawn_face.size() * 8;
+        return fragments.size() * sizeof(Fragment) + item_face.size() * 8 + tile_item_start.size() * 4;
     }
 };
 
 struct KeptViews {
+    static constexpr std::size_t max_views = 16;  // bits of triangle_views
     std::vector<KeptView> views;
     std::uint64_t id = 0;
-    /// Faces culled as empty under the current masks and empty cells (FrameStats::culled_empty),
-    /// and the Frame::face_clear_for key they were counted for.
+    /// Per triangle, bit v: view v's frame (every face active) draws it. The face counts of
+    /// a kept frame come from these.
+    std::vector<std::uint16_t> triangle_views;
+    /// The counts under the current masks and empty cells, and what they were counted for
+    /// (Frame::face_clear_for, or the mask version without empty-space skipping).
+    std::vector<double> counts_for;
     std::size_t empty_faces = 0;
-    std::vector<double> empty_faces_for;
+    std::array<std::size_t, max_views> faces_drawn{}, triangles_drawn{};
+    std::size_t bytes() const {
+        std::size_t b = triangle_views.size() * sizeof(std::uint16_t);
+        for (const KeptView& K : views) b += K.bytes();
+        return b;
+    }
 };
 }  // namespace polyvol::render_detail
 

@@ -516,11 +516,16 @@ BinItem bin_item(std::uint32_t ref, const TriSetup* t, const TriSetup* end) {
 
 }  // namespace
 
-std::size_t drawn_triangles(const SceneCache& cache, const Frame& frame, Index f) {
-    FaceOutcome o;
-    std::size_t n = 0;
-    BinItem item;
-    return cover_face(cache, frame, f, o, n, item) ? n : 0;
+void mark_drawn_triangles(const SceneCache& cache, const Frame& frame, Index f, std::uint16_t bit, std::uint16_t* out) {
+    // As cover_face decides, triangle by triangle.
+    for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
+        const ProjectedTriangle pt = projected_triangle(frame, cache.tris[t]);
+        if (pt.states != vertex_ok) continue;
+        const ScreenVertex sv[3] = {projected_screen_vertex(*pt.v[0], 0.0f), projected_screen_vertex(*pt.v[1], 0.0f),
+                                    projected_screen_vertex(*pt.v[2], 0.0f)};
+        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
+        if (triangle_cover(svp, 0, frame.camera).result == SetupResult::drawn) out[t - cache.tri_begin[f]] |= bit;
+    }
 }
 
 void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out) {

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 // One frame: project, cull, bin, then tiles in parallel.
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <chrono>
 #include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "frame.hpp"
 #include "polyvol/mesh/error.hpp"
@@ -246,8 +249,11 @@ inline bool culled_as_empty(const SceneCache& c, const std::uint8_t* face_clear,
     return face_clear && face_clear[f] == 3 && !(c.face_flags[f] & (face_boundary | face_opaque));
 }
 
-/// View v of keep_views: its frame with every face active and no empty space culled.
-KeptView keep_view(Renderer::Impl& R, const Camera& camera) {
+/// View `bit`'s frame of keep_views (every face active, no empty space culled), its drawn
+/// triangles marked with `bit` in `triangle_views`.
+/// `all_active` and `side0` hold a 1 a face (buffers of keep_views).
+KeptView keep_view(Renderer::Impl& R, const Camera& camera, std::uint16_t bit, std::vector<std::uint16_t>& triangle_views,
+                   std::vector<std::uint8_t>& all_active, const std::vector<std::uint8_t>& side0) {
     SceneCache& c = R.cache;
     Frame& F = R.frame;
     KeptView K;
@@ -258,12 +264,13 @@ KeptView keep_view(Renderer::Impl& R, const Camera& camera) {
     F.camera = K.frame;
     F.tiles_x = K.tiles_x;
     F.tiles_y = K.tiles_y;
-    // Every face drawn: the masks set aside for the pass.
-    std::vector<std::uint8_t> all_active(c.face_active.size(), 1);
+    // Every face drawn: the masks set aside for the pass. Side 0 "empty" on every face: no
+    // face is culled, and frag_clear_behind marks the fragments whose ray goes on into side 0.
     std::swap(c.face_active, all_active);
-    // Side 0 "empty" on every face: no face is culled, and frag_clear_behind marks the
-    // fragments whose ray goes on into side 0.
-    const std::vector<std::uint8_t> side0(c.face_active.size(), 1);
+    struct ForgetSide0 {  // side0 dies with this call; the pointer must not outlive it
+        Frame& F;
+        ~ForgetSide0() { F.face_clear_used = nullptr; }
+    } forget{F};
     CullCounts cc;
     bool behind = false;
     try {
@@ -277,17 +284,12 @@ KeptView keep_view(Renderer::Impl& R, const Camera& camera) {
         throw;
     }
     std::swap(c.face_active, all_active);
-    if (behind) return K;
-    struct ForgetSide0 {  // side0 dies with this call; the pointer must not outlive it
-        Frame& F;
-        ~ForgetSide0() { F.face_clear_used = nullptr; }
-    } forget{F};
-    if (cc.clipped || cc.cap_triangles || cc.behind || cc.outside || !F.extra.empty()) return K;
-    for (const auto& items : F.chunk_items)
-        for (const BinItem& item : items) K.drawn_face.push_back(static_cast<Index>(item.ref));
-    K.drawn_face_triangles.resize(K.drawn_face.size());
-    tbb::parallel_for(std::size_t(0), K.drawn_face.size(), [&](std::size_t i) {
-        K.drawn_face_triangles[i] = static_cast<std::uint32_t>(drawn_triangles(c, F, K.drawn_face[i]));
+    if (behind || cc.clipped || cc.cap_triangles || cc.behind || cc.outside || !F.extra.empty()) return K;
+    tbb::parallel_for(std::size_t(0), F.chunk_items.size(), [&](std::size_t chunk) {
+        for (const BinItem& item : F.chunk_items[chunk]) {
+            const Index f = static_cast<Index>(item.ref);
+            mark_drawn_triangles(c, F, f, bit, triangle_views.data() + c.tri_begin[f]);
+        }
     });
     bin_items(F);
     const int n_tiles = K.tiles_x * K.tiles_y;
@@ -302,19 +304,65 @@ KeptView keep_view(Renderer::Impl& R, const Camera& camera) {
             tile_fragments[t].assign(s.raw.begin(), s.raw.begin() + static_cast<std::ptrdiff_t>(s.raw_count));
         }
     });
+    // Per tile the items that made fragments (most faces of a large mesh cover a pixel
+    // centre's box and no centre): the others add nothing to any image.
     K.tile_item_start.assign(1, 0);
     K.item_fragment_start.assign(1, 0);
     for (std::size_t t = 0; t < tile_fragments.size(); ++t) {
         const std::uint32_t base = static_cast<std::uint32_t>(K.fragments.size());
-        for (std::uint32_t k = F.tile_start[t]; k < F.tile_start[t + 1]; ++k)
+        std::uint32_t prev = 0;
+        for (std::uint32_t k = F.tile_start[t], i = 0; k < F.tile_start[t + 1]; ++k, ++i) {
+            const std::uint32_t end = tile_ends[t][i];
+            if (end == prev) continue;
             K.item_face.push_back(static_cast<Index>(F.tile_items[k]));
-        for (std::uint32_t end : tile_ends[t]) K.item_fragment_start.push_back(base + end);
+            K.item_fragment_start.push_back(base + end);
+            prev = end;
+        }
         K.fragments.insert(K.fragments.end(), tile_fragments[t].begin(), tile_fragments[t].end());
         K.tile_item_start.push_back(static_cast<std::uint32_t>(K.item_face.size()));
     }
-    if (K.item_fragment_start.size() != K.item_face.size() + 1) throw Error("kept view: items and their fragments disagree");
     K.kept = true;
     return K;
+}
+
+/// KeptViews' face counts for the current masks and `face_clear` (null: no empty space
+/// culled), unless counted for them already.
+void update_kept_counts(const SceneCache& c, const Frame& F, KeptViews& kv, const std::uint8_t* face_clear) {
+    std::vector<double> key = face_clear ? F.face_clear_for : std::vector<double>{-1.0, double(c.mask_version)};
+    if (key == kv.counts_for) return;
+    struct Counts {
+        std::size_t empty = 0;
+        std::array<std::size_t, KeptViews::max_views> faces{}, triangles{};
+    };
+    const Index n_faces = static_cast<Index>(c.face_active.size());
+    const std::uint16_t* tv = kv.triangle_views.data();
+    const Counts total = tbb::parallel_reduce(
+        tbb::blocked_range<Index>(0, n_faces, 16384), Counts{},
+        [&](const tbb::blocked_range<Index>& r, Counts n) {
+            for (Index f = r.begin(); f != r.end(); ++f) {
+                if (!c.face_active[f]) continue;
+                if (culled_as_empty(c, face_clear, f)) {
+                    ++n.empty;
+                    continue;
+                }
+                std::uint16_t any = 0;
+                for (Index t = c.tri_begin[f]; t < c.tri_begin[f + 1]; ++t) {
+                    any |= tv[t];
+                    for (unsigned b = tv[t]; b; b &= b - 1) ++n.triangles[std::size_t(std::countr_zero(b))];
+                }
+                for (unsigned b = any; b; b &= b - 1) ++n.faces[std::size_t(std::countr_zero(b))];
+            }
+            return n;
+        },
+        [](Counts a, const Counts& b) {
+            a.empty += b.empty;
+            for (std::size_t v = 0; v < KeptViews::max_views; ++v) a.faces[v] += b.faces[v], a.triangles[v] += b.triangles[v];
+            return a;
+        });
+    kv.empty_faces = total.empty;
+    kv.faces_drawn = total.faces;
+    kv.triangles_drawn = total.triangles;
+    kv.counts_for = std::move(key);
 }
 
 }  // namespace
@@ -332,30 +380,38 @@ FrameStats Renderer::render_xray(const Camera& camera, std::span<const XrayRamp>
 
 std::size_t Renderer::keep_views(std::span<const Camera> cameras, std::size_t max_bytes) {
     KeptViews& kv = impl_->kept;
-    kv.views.clear();
-    kv.views.shrink_to_fit();
-    ++kv.id;
-    std::size_t bytes = 0, kept = 0;
-    for (const Camera& camera : cameras) {
-        KeptView K = keep_view(*impl_, camera);
-        if (K.kept && bytes + K.bytes() > max_bytes) {
-            K = KeptView{};
-            K.camera = camera;
+    const std::uint64_t id = kv.id + 1;
+    kv = KeptViews{};
+    kv.id = id;
+    if (cameras.empty()) return 0;
+    kv.triangle_views.assign(impl_->cache.tris.size(), 0);
+    std::vector<std::uint8_t> all_active(impl_->cache.face_active.size(), 1);
+    const std::vector<std::uint8_t> side0(impl_->cache.face_active.size(), 1);
+    std::size_t bytes = kv.bytes(), kept = 0;
+    for (std::size_t v = 0; v < cameras.size(); ++v) {
+        KeptView K;
+        K.camera = cameras[v];
+        if (v < KeptViews::max_views) {
+            const auto bit = static_cast<std::uint16_t>(1u << v);
+            K = keep_view(*impl_, cameras[v], bit, kv.triangle_views, all_active, side0);
+            if (K.kept && bytes + K.bytes() > max_bytes) {
+                K = KeptView{};
+                K.camera = cameras[v];
+            }
+            if (!K.kept)  // rendered afresh: its marks go
+                for (std::uint16_t& t : kv.triangle_views) t &= static_cast<std::uint16_t>(~bit);
         }
         bytes += K.bytes();
         kept += K.kept;
         kv.views.push_back(std::move(K));
     }
+    if (kept == 0) kv.triangle_views = {};
     return kept;
 }
 
 std::size_t Renderer::kept_view_count() const { return impl_->kept.views.size(); }
 
-std::size_t Renderer::kept_view_bytes() const {
-    std::size_t bytes = 0;
-    for (const KeptView& K : impl_->kept.views) bytes += K.bytes();
-    return bytes;
-}
+std::size_t Renderer::kept_view_bytes() const { return impl_->kept.bytes(); }
 
 std::uint64_t Renderer::kept_views_id() const { return impl_->kept.id; }
 
@@ -371,13 +427,7 @@ FrameStats Renderer::render_kept_xray(std::size_t view, std::span<const XrayRamp
     const SceneCache& c = impl_->cache;
     Frame& F = impl_->frame;
     const std::uint8_t* face_clear = P.skip_empty ? F.face_clear.data() : nullptr;
-    if (face_clear && kv.empty_faces_for != F.face_clear_for) {
-        std::size_t n = 0;
-        for (Index f = 0; f < static_cast<Index>(c.face_active.size()); ++f)
-            n += c.face_active[f] && culled_as_empty(c, face_clear, f);
-        kv.empty_faces = n;
-        kv.empty_faces_for = F.face_clear_for;
-    }
+    update_kept_counts(c, F, kv, face_clear);
     FrameStats st;
     st.empty_space_seconds = seconds_since(t0);
     const auto t1 = Clock::now();
@@ -421,13 +471,9 @@ FrameStats Renderer::render_kept_xray(std::size_t view, std::span<const XrayRamp
     st.tile_seconds = seconds_since(t1);
     st.faces = c.face_part.size();
     st.culled_inactive = c.n_inactive;
-    st.culled_empty = face_clear ? kv.empty_faces : 0;
-    for (std::size_t i = 0; i < K.drawn_face.size(); ++i) {
-        const Index f = K.drawn_face[i];
-        if (!c.face_active[f] || culled_as_empty(c, face_clear, f)) continue;
-        ++st.faces_drawn;
-        st.triangles_drawn += K.drawn_face_triangles[i];
-    }
+    st.culled_empty = kv.empty_faces;
+    st.faces_drawn = kv.faces_drawn[view];
+    st.triangles_drawn = kv.triangles_drawn[view];
     st.culled_no_pixel = st.faces - st.culled_inactive - st.culled_empty - st.faces_drawn;
     st.setups_stored = false;
     st.tiles = static_cast<std::size_t>(n_tiles);

@@ -220,6 +220,7 @@ XrayErrorMetric::XrayErrorMetric(Renderer& reference, const Bounds& bounds, Xray
         directions_ = hemisphere_view_directions();
         directions_.resize(static_cast<std::size_t>(options_.views));
     }
+    if (options_.keep_view_bytes > 0) keep_views(reference, options_.keep_view_bytes);
     reference_seconds_ = render_all(reference, reference_);
     for (const XrayImage& image : reference_) normalisation_.push_back(xray_normalisation(std::span(&image, 1)));
     scratch_ = reference_;  // the first measure() then finds its image memory faulted in
@@ -252,10 +253,15 @@ std::size_t XrayErrorMetric::keep_views(Renderer& test, std::size_t max_bytes) {
 
 double XrayErrorMetric::render_all(Renderer& renderer, std::vector<XrayImage>& out) const {
     out.resize(directions_.size() * options_.ramps.size());
+    const bool kept = views_kept_in(renderer);
     double seconds = 0.0;
     for (std::size_t v = 0; v < directions_.size(); ++v)
-        seconds += render_view(renderer, bounds_, directions_[v], options_, v, out);
+        seconds += render_view(renderer, bounds_, directions_[v], options_, v, out, kept);
     return seconds;
+}
+
+bool XrayErrorMetric::views_kept_in(const Renderer& test) const {
+    return &test == kept_in_ && test.kept_views_id() == kept_id_ && test.kept_view_count() == directions_.size();
 }
 
 XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* images, double give_up_at) {
@@ -265,8 +271,7 @@ XrayError XrayErrorMetric::measure(Renderer& test, std::vector<XrayImage>* image
     const double n_pairs = double(directions_.size() * nr);
     decimated.resize(directions_.size() * nr);
     double sum = 0.0;
-    const bool kept = &test == kept_in_ && test.kept_views_id() == kept_id_ &&
-                      test.kept_view_count() == directions_.size();
+    const bool kept = views_kept_in(test);
     // View by view, each compared once rendered (the same sum, in the same order, as
     // rendering all first): the sum so far is a lower bound of the whole.
     for (std::size_t v = 0; v < directions_.size(); ++v) {

@@ -139,7 +139,9 @@ struct AutoReport {
     /// to this many bytes; what they took.
     std::size_t max_kept_view_bytes = std::size_t{512} << 20;
     std::size_t kept_view_bytes = 0;
-    double judge_seconds = 0.0; ///< rendering and comparing the candidates (and the reference)
+    double seconds = 0.0;        ///< the whole choice: search_seconds + judge_seconds
+    double search_seconds = 0.0; ///< the candidates' target searches
+    double judge_seconds = 0.0;  ///< rendering and comparing the candidates (and the reference)
 };
 
 /// One decimation level over a scene: a mask per grid, and how it was reached.

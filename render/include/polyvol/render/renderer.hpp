@@ -183,13 +183,13 @@ public:
 
     /// Keeps these views for rendering under many masks (an error metric judging candidate
     /// levels): each camera's frame is projected, culled, binned and rasterised once with
-    /// every face drawn, and its fragments kept (16 bytes a fragment, 8 for each tile a face
-    /// covers, 8 for each face drawn) while the views kept so far fit `max_bytes`.
-    /// render_kept_xray(v, ...) then walks only the fragments of the faces the current
-    /// masks draw. A view whose frame the near plane or the guard band cuts, that culls a
-    /// face as behind the eye or off the image, or past the budget, is not kept:
-    /// render_kept_xray renders it afresh. Replaces the views kept before; returns how many
-    /// were kept.
+    /// every face drawn, and its fragments kept (16 bytes a fragment, 8 for each face whose
+    /// fragments fall in a tile, and 2 bytes a triangle of the scene for all the views),
+    /// while the views kept so far fit `max_bytes`. render_kept_xray(v, ...) then walks only
+    /// the fragments of the faces the current masks draw. A view whose frame the near plane
+    /// or the guard band cuts, that culls a face as behind the eye or off the image, past
+    /// the budget or past the 16th, is not kept: render_kept_xray renders it afresh.
+    /// Replaces the views kept before (none: keep_views({}, 0)); returns how many were kept.
     std::size_t keep_views(std::span<const Camera> cameras, std::size_t max_bytes);
     /// The cameras keep_views was last given (kept or not), and the bytes the kept hold.
     std::size_t kept_view_count() const;
@@ -197,8 +197,9 @@ public:
     /// Counts keep_views calls: tells a caller whether the views it kept are still those.
     std::uint64_t kept_views_id() const;
     /// render_xray(cameras[view], ramps, options, out) for keep_views' cameras: the same
-    /// images to the bit, and the same stats but for the times and setups_stored (false:
-    /// kept views hold an item per face, as a frame that sets faces up in each tile does).
+    /// images to the bit, and the same stats but for the times, setups_stored (false) and
+    /// tiles_empty (the tiles no fragment of a drawn face reaches; a frame counts those no
+    /// drawn face's bounding box reaches).
     FrameStats render_kept_xray(std::size_t view, std::span<const XrayRamp> ramps, const RenderOptions& options,
                                 std::span<XrayImage> out);
 

@@ -78,6 +78,9 @@ struct XrayErrorOptions {
     RenderOptions render;          ///< x-ray ignores colour options; overlap rule etc. apply
     /// false: pairs are compared by MSE only, ViewError's ssim left at 1.
     bool ssim = true;
+    /// > 0: the constructor keeps the views in the reference renderer (keep_views, up to this
+    /// many bytes) and renders the reference from them.
+    std::size_t keep_view_bytes = 0;
 };
 
 struct ViewError {
@@ -123,6 +126,8 @@ public:
     /// rendering each view afresh, with the same images. For many measures of one scene under
     /// different masks. Returns the views kept.
     std::size_t keep_views(Renderer& test, std::size_t max_bytes);
+    /// Whether measure(test) walks views kept in `test` (no keep_views on it since).
+    bool views_kept_in(const Renderer& test) const;
 
     const XrayErrorOptions& options() const { return options_; }
     const std::vector<glm::dvec3>& directions() const { return directions_; }
