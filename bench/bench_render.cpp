@@ -76,7 +76,50 @@ void BM_RenderBluntFin(benchmark::State& state) {
     report(state, st);
 }
 
+/// The auto judge's setting: the error metric's first 8 views at 96 x 96, both ramps, a
+/// decimated mask (features, 4 boundaries). args: tetrahedra (0/1), way (0: each view
+/// rendered, render_xray; 1: from kept views, render_kept_xray; 2: keep_views alone).
+void BM_JudgeViewsBluntFin(benchmark::State& state) {
+    const bool tets = state.range(0) != 0;
+    const int way = static_cast<int>(state.range(1));
+    const Scene& scene = bluntfin(tets);
+    Renderer r(scene, {});
+    std::vector<Camera> cams;
+    for (const glm::dvec3& d : hemisphere_view_directions()) cams.push_back(error_view_camera(scene.grid_bounds(), d, 96));
+    cams.resize(8);
+    const XrayRamp ramps[2] = {{1.0, 5.0}, {1.0, 0.19}};
+    XrayImage x[2];
+    const auto masks = decimate(scene, "density", feature_boundaries(make_histogram(scene, "density"), 4));
+    if (way == 1) r.keep_views(cams, std::size_t{1} << 30);
+    r.set_face_active(0, masks[0].face_active);
+    std::size_t fragments = 0;
+    for (auto _ : state) {
+        fragments = 0;
+        if (way == 2) {
+            benchmark::DoNotOptimize(r.keep_views(cams, std::size_t{1} << 30));
+            continue;
+        }
+        for (std::size_t v = 0; v < cams.size(); ++v)
+            fragments += (way == 1 ? r.render_kept_xray(v, ramps, {}, x) : r.render_xray(cams[v], ramps, {}, x)).fragments;
+        benchmark::DoNotOptimize(x[0].value.data());
+    }
+    state.counters["fragments"] = static_cast<double>(fragments);
+    state.counters["kept_bytes"] = static_cast<double>(r.kept_view_bytes());
+}
+
 }  // namespace
+
+BENCHMARK(BM_JudgeViewsBluntFin)
+    ->ArgNames({"tets", "way"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(0.2);
 
 BENCHMARK(BM_RenderBluntFin)
     ->ArgNames({"tets", "decimated", "xray"})

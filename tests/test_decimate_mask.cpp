@@ -221,7 +221,9 @@ TEST(DecimateRule, FaceRuleSearchCountsWhatTheFaceRuleCounts) {
         EXPECT_GT(search.constant[0], 0u);
         std::vector<std::uint8_t> kept, scratch;
         std::set<std::array<std::size_t, 8>> distinct;
-        for (int n = 0; n <= 30; ++n) {
+        std::vector<V> sets;
+        std::vector<std::array<std::size_t, 8>> one_by_one;
+        for (int n = 0; n <= 70; ++n) {
             V b;
             for (int k = 0; k < n; ++k) b.push_back(std::uniform_real_distribution<double>(-0.5, 9.0)(rng));
             if (n % 4 == 1) b.push_back(0.75);  // on a terrace's value
@@ -233,7 +235,15 @@ TEST(DecimateRule, FaceRuleSearchCountsWhatTheFaceRuleCounts) {
             EXPECT_EQ(faces_kept_by_ranges(search, b, scratch), want)
                 << (tets ? "tetrahedra" : "block") << ", " << b.size() << " boundaries";
             distinct.insert(want);
+            sets.push_back(b);
+            one_by_one.push_back(want);
         }
+        // All 71 sets at once (64 lanes, then 7): what each alone gives.
+        std::vector<std::uint64_t> lanes;
+        EXPECT_EQ(faces_kept_by_ranges(search, sets, lanes), one_by_one);
+        EXPECT_EQ(faces_kept_by_ranges(search, std::span(sets).subspan(60), lanes),
+                  std::vector(one_by_one.begin() + 60, one_by_one.end()));
+        EXPECT_TRUE(faces_kept_by_ranges(search, std::span<const V>{}, lanes).empty());
         EXPECT_GE(distinct.size(), 5u);
         EXPECT_THROW(face_rule_search(g.topology, ranges, std::span(own).first(10)), Error);
     }

@@ -108,10 +108,15 @@ TEST(Target, VariantsSearchedTogetherFindWhatEachFindsAlone) {
     auto dip = [](double n) { return n == 37 ? 0.05 : 0.1 + std::abs(n - 38) / 100.0; };
     auto flat = [](double) { return 0.3; };
     auto falling = [](double n) { return 1.0 - n / 100.0; };
-    int calls = 0;
-    const auto all = find_targets(0.0, 2, 256, 3, tag, [&](std::span<const double> b) {
-        ++calls;
-        return V{dip(b[0]), flat(b[0]), falling(b[0])};
+    int calls = 0, batches = 0;
+    const auto all = find_targets(0.0, 2, 256, 3, tag, [&](std::span<const V> sets) {
+        ++batches;
+        std::vector<V> out;
+        for (const V& b : sets) {
+            ++calls;
+            out.push_back(V{dip(b[0]), flat(b[0]), falling(b[0])});
+        }
+        return out;
     });
     ASSERT_EQ(all.size(), 3u);
     const std::function<double(double)> rates[3] = {dip, flat, falling};
@@ -131,9 +136,12 @@ TEST(Target, VariantsSearchedTogetherFindWhatEachFindsAlone) {
     // 148 185 232 256); the dip's refinement adds 31..47 but 38 (16), the flat rate's none (2
     // is the first rung, 3 the next), the falling rate's 76..117 but 94 (41): 78 sets.
     EXPECT_EQ(calls, 78);
+    EXPECT_EQ(batches, 2);  // the rungs, then the refinements
     EXPECT_LT(calls, all[0].evaluations + all[1].evaluations + all[2].evaluations);
-    EXPECT_THROW(find_targets(0.5, 1, 10, 0, tag, [](std::span<const double>) { return V{}; }), Error);
-    EXPECT_THROW(find_targets(0.5, 1, 10, 2, tag, [](std::span<const double>) { return V{0.5}; }), Error);
+    auto each = [](V r) { return [r](std::span<const V> sets) { return std::vector<V>(sets.size(), r); }; };
+    EXPECT_THROW(find_targets(0.5, 1, 10, 0, tag, each(V{})), Error);
+    EXPECT_THROW(find_targets(0.5, 1, 10, 2, tag, each(V{0.5})), Error);
+    EXPECT_THROW(find_targets(0.5, 1, 10, 1, tag, [](std::span<const V>) { return std::vector<V>{}; }), Error);
 }
 
 void face_rule_of_eight_masks_counts_as_each_alone(const Grid& g);

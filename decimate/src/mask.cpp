@@ -500,6 +500,113 @@ std::array<std::size_t, 8> faces_kept_by_ranges(const FaceRuleSearch& s, std::sp
     return total;
 }
 
+namespace {
+
+/// Bit-sliced counters of 64 lanes (carry-save): add() counts the set bits of a word lane
+/// by lane in a few operations whatever the lanes; up to 2^16 - 1 words between flushes.
+struct LaneCounters {
+    std::array<std::uint64_t, 16> level{};
+    std::size_t added = 0;
+    void add(std::uint64_t word) {
+        for (std::size_t i = 0; word; ++i) {
+            const std::uint64_t carry = level[i] & word;
+            level[i] ^= word;
+            word = carry;
+        }
+        ++added;
+    }
+    /// Adds lane j's count to out[j] (j < lanes) and clears.
+    void flush(std::size_t* out, std::size_t lanes) {
+        for (std::size_t j = 0; j < lanes; ++j) {
+            std::size_t n = 0;
+            for (std::size_t i = 0; i < level.size(); ++i) n |= std::size_t((level[i] >> j) & 1) << i;
+            out[j] += n;
+        }
+        level = {};
+        added = 0;
+    }
+};
+
+template <std::size_t STRIDE>
+void count_kept_faces_by_lane(const Index* v, std::size_t stride, const std::uint64_t* kept, std::size_t b,
+                              std::size_t e, LaneCounters& counters, std::size_t* out, std::size_t lanes) {
+    const std::size_t s = STRIDE ? STRIDE : stride;
+    for (std::size_t f = b; f < e; ++f) {
+        const Index* fv = v + f * s;
+        std::uint64_t keep = ~std::uint64_t{0};
+        for (std::size_t k = 0; k < s; ++k) keep &= kept[fv[k]];
+        counters.add(keep);
+        if (counters.added == 65535) counters.flush(out, lanes);
+    }
+}
+
+}  // namespace
+
+std::vector<std::array<std::size_t, 8>> faces_kept_by_ranges(const FaceRuleSearch& s,
+                                                             std::span<const std::vector<double>> sets,
+                                                             std::vector<std::uint64_t>& kept) {
+    for (const auto& b : sets) check_boundaries(b);
+    std::vector<std::array<std::size_t, 8>> out(sets.size());
+    const std::size_t nu = s.least.size();
+    for (std::size_t first = 0; first < sets.size(); first += 64) {
+        const std::size_t lanes = std::min<std::size_t>(64, sets.size() - first);
+        kept.assign(nu + 1, 0);
+        kept[nu] = ~std::uint64_t{0};  // the padding vertex
+        // Bit j of a vertex: set first + j keeps it (the sweep of vertices_kept_by_ranges).
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nu, grain), [&](const tbb::blocked_range<std::size_t>& ri) {
+            for (std::size_t j = 0; j < lanes; ++j) {
+                const std::vector<double>& bs = sets[first + j];
+                const double* b = bs.data();
+                const std::size_t nb = bs.size();
+                const std::uint64_t bit = std::uint64_t{1} << j;
+                std::size_t pos = static_cast<std::size_t>(std::upper_bound(b, b + nb, s.least[ri.begin()]) - b);
+                for (std::size_t i = ri.begin(); i < ri.end(); ++i) {
+                    while (pos < nb && b[pos] <= s.least[i]) ++pos;
+                    kept[i] |= (pos < nb && b[pos] <= s.greatest[i]) ? bit : 0;
+                }
+            }
+        });
+        // Per group of faces (one set of own bits), each lane's count.
+        using LaneCounts = std::vector<std::size_t>;  // group-major: group * 64 + lane
+        const std::size_t n_groups = s.group_bits.size();
+        const Index* v = s.face_vertices.data();
+        const std::uint64_t* k = kept.data();
+        const LaneCounts counts = tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, s.n_faces(), grain), LaneCounts(n_groups * 64, 0),
+            [&](const tbb::blocked_range<std::size_t>& r, LaneCounts c) {
+                std::size_t g = static_cast<std::size_t>(
+                    std::upper_bound(s.group_start.begin(), s.group_start.end(), r.begin()) - s.group_start.begin() - 1);
+                for (std::size_t f = r.begin(); f < r.end(); ++g) {
+                    const std::size_t e = std::min(r.end(), s.group_start[g + 1]);
+                    LaneCounters counters;
+                    std::size_t* to = c.data() + g * 64;
+                    switch (s.stride) {
+                        case 1: count_kept_faces_by_lane<1>(v, 1, k, f, e, counters, to, lanes); break;
+                        case 2: count_kept_faces_by_lane<2>(v, 2, k, f, e, counters, to, lanes); break;
+                        case 3: count_kept_faces_by_lane<3>(v, 3, k, f, e, counters, to, lanes); break;
+                        case 4: count_kept_faces_by_lane<4>(v, 4, k, f, e, counters, to, lanes); break;
+                        default: count_kept_faces_by_lane<0>(v, s.stride, k, f, e, counters, to, lanes); break;
+                    }
+                    counters.flush(to, lanes);
+                    f = e;
+                }
+                return c;
+            },
+            [](LaneCounts a, const LaneCounts& b) {
+                for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
+                return a;
+            });
+        for (std::size_t j = 0; j < lanes; ++j) {
+            std::array<std::size_t, 8>& o = out[first + j];
+            o = s.constant;
+            for (std::size_t g = 0; g < n_groups; ++g)
+                for (int b = 0; b < 8; ++b)
+                    if (s.group_bits[g] >> b & 1) o[std::size_t(b)] += counts[g * 64 + j];
+        }
+    }
+    return out;
+}
+
 Mask decimate(const Topology& t, std::span<const double> values, std::span<const double> boundaries,
               const DecimateOptions& o) {
     if (values.size() != t.n_vertices())

@@ -227,18 +227,20 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
     tbb::parallel_for(std::size_t{0}, parsed.size(), [&](std::size_t k) {
         try {
             const Strategy s = parsed[k];
-            std::vector<std::uint8_t> kept;  // this strategy's, reused by every boundary set
-            auto decimations_of = [&](std::span<const double> b) {
-                std::array<std::size_t, 8> faces_kept{};
+            std::vector<std::uint64_t> kept;  // this strategy's, reused by every batch
+            auto decimations_of = [&](std::span<const std::vector<double>> sets) {
+                std::vector<std::array<std::size_t, 8>> faces_kept(sets.size());
                 std::size_t faces = 0;
                 for (std::size_t g = 0; g < grids_.size(); ++g) {
-                    const std::array<std::size_t, 8> c = faces_kept_by_ranges(face_rule[g], b, kept);
-                    for (std::size_t i = 0; i < 8; ++i) faces_kept[i] += c[i];
+                    const auto c = faces_kept_by_ranges(face_rule[g], sets, kept);
+                    for (std::size_t j = 0; j < sets.size(); ++j)
+                        for (std::size_t i = 0; i < 8; ++i) faces_kept[j][i] += c[j][i];
                     faces += grids_[g].grid->topology.n_faces();
                 }
-                std::vector<double> d(linears.size());  // as decimation(masks) counts
-                for (std::size_t i = 0; i < d.size(); ++i)
-                    d[i] = faces ? 1.0 - double(faces_kept[i]) / double(faces) : 0.0;
+                std::vector<std::vector<double>> d(sets.size(), std::vector<double>(linears.size()));
+                for (std::size_t j = 0; j < sets.size(); ++j)  // as decimation(masks) counts
+                    for (std::size_t i = 0; i < linears.size(); ++i)
+                        d[j][i] = faces ? 1.0 - double(faces_kept[j][i]) / double(faces) : 0.0;
                 return d;
             };
             const auto [lo, hi] = target_range(s);

@@ -131,6 +131,13 @@ FaceRuleSearch face_rule_search(const Topology& topology, const BucketRuleRanges
 std::array<std::size_t, 8> faces_kept_by_ranges(const FaceRuleSearch& search, std::span<const double> boundaries,
                                                 std::vector<std::uint8_t>& kept);
 
+/// faces_kept_by_ranges for many boundary sets at once, one result a set: per 64 sets, one
+/// sweep per set over the undecided vertices (a bit each) and one pass over the faces.
+/// `kept` is a buffer reused across calls.
+std::vector<std::array<std::size_t, 8>> faces_kept_by_ranges(const FaceRuleSearch& search,
+                                                             std::span<const std::vector<double>> boundary_sets,
+                                                             std::vector<std::uint64_t>& kept);
+
 /// The rule over per-vertex buckets (bucket_of). Throws polyvol::Error when the sizes
 /// disagree or neighbours are needed and not built (Topology::build_vertex_neighbours).
 Mask decimate_buckets(const Topology& topology, std::span<const Bucket> buckets,

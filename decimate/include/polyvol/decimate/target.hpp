@@ -27,14 +27,19 @@ TargetResult find_target(double wanted, int n_min, int n_max,
                          const std::function<std::vector<double>(int)>& boundaries,
                          const std::function<double(std::span<const double>)>& evaluate);
 
+/// `evaluate(sets)`: per boundary set, the decimation of each variant.
+using BatchEvaluation =
+    std::function<std::vector<std::vector<double>>(std::span<const std::vector<double>> boundary_sets)>;
+
 /// find_target for several variants of one rule at once (a strategy plain and relaxed at
-/// several tolerances): `evaluate(boundaries)` gives the decimation of each of the
-/// `n_variants` variants, so a boundary set is evaluated once for all of them. Each variant's
-/// result is what find_target with its own evaluation gives (its ladder, then the N between
-/// its own best rung's neighbours; `evaluations` counts the boundary sets it considered).
+/// several tolerances), the boundary sets evaluated in two batches (the ladder's rungs, then
+/// every variant's refinement) so that an evaluation can share one pass over the mesh among
+/// many sets; each set is evaluated once for all the variants. Each variant's result is what
+/// find_target with its own evaluation gives (its ladder, then the N between its own best
+/// rung's neighbours; `evaluations` counts the boundary sets it considered).
 std::vector<TargetResult> find_targets(double wanted, int n_min, int n_max, std::size_t n_variants,
                                        const std::function<std::vector<double>(int)>& boundaries,
-                                       const std::function<std::vector<double>(std::span<const double>)>& evaluate);
+                                       const BatchEvaluation& evaluate);
 
 /// Default search range of a counted strategy: 1..256 for the uniform ones (buckets; one
 /// bucket removes every vertex that is not exterior, the most the rule can),
