@@ -56,11 +56,22 @@ TEST(AutoStrategy, JudgesEveryCandidateNearTheTargetAndTakesTheLeastError) {
     EXPECT_EQ(report.judge_size, 96);
     EXPECT_EQ(report.judge_views, 8);
     std::size_t eligible = 0;
+    // Searched alone, in a preparation of its own (the session's reuses the searches auto made).
+    SceneRequest request;
+    request.specs = {fin};
+    Scene scene = load_grids(request);
+    PreparedDecimation fresh(scene, "density");
+    const std::size_t reused = s.decimation().searches_reused();
     for (std::size_t i = 0; i < report.candidates.size(); ++i) {
         const AutoCandidate& c = report.candidates[i];
         // Each candidate is its strategy searched to the target (all five variants of a
         // strategy searched together): its own level says the same, N and decimation.
-        const Level alone = s.decimation().level(c.request);
+        const Level alone = fresh.level(c.request);
+        const Level again = s.decimation().level(c.request);  // the search auto made, reused
+        EXPECT_EQ(again.target->n, alone.target->n) << i;
+        EXPECT_EQ(again.target->reached, alone.target->reached) << i;
+        EXPECT_EQ(again.target->evaluations, alone.target->evaluations) << i;
+        EXPECT_EQ(again.decimation(), alone.decimation()) << i;
         EXPECT_EQ(c.decimation, alone.decimation()) << i;
         EXPECT_EQ(std::optional<int>(c.buckets), alone.n) << i;
         EXPECT_EQ(c.decimation, alone.target->reached) << i;
@@ -71,6 +82,8 @@ TEST(AutoStrategy, JudgesEveryCandidateNearTheTargetAndTakesTheLeastError) {
         EXPECT_LE(report.candidates[report.chosen].judged_error, c.judged_error);
     }
     EXPECT_EQ(eligible, 9u);
+    EXPECT_EQ(s.decimation().searches_reused(), reused + report.candidates.size());
+    EXPECT_EQ(fresh.searches_reused(), 0u);
     EXPECT_TRUE(report.candidates[report.chosen].eligible);
     // The winner is judged over every view; a candidate the judge gave up on had a bound at
     // least the best error so far (checked above against the winner's).

@@ -253,7 +253,34 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
     });
     for (const auto& e : error)
         if (e) std::rethrow_exception(e);
+    for (std::size_t k = 0; k < out.size(); ++k)
+        for (std::size_t i = 0; i < out[k].size(); ++i) {
+            LevelRequest one = r;
+            one.strategy = strategies[k];
+            one.linear = linears[i];
+            if (searched(one)) continue;
+            searched_.push_back({strategies[k], linears[i], *r.target, r.keep, out[k][i]});
+        }
+    constexpr std::size_t kept_searches = 64;
+    if (searched_.size() > kept_searches)
+        searched_.erase(searched_.begin(), searched_.end() - static_cast<std::ptrdiff_t>(kept_searches));
     return out;
+}
+
+namespace {
+bool same_regions(std::span<const ImportanceRegion> a, std::span<const ImportanceRegion> b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const ImportanceRegion& x, const ImportanceRegion& y) {
+        return x.kind == y.kind && x.min == y.min && x.max == y.max && x.radius == y.radius && x.grid == y.grid;
+    });
+}
+}  // namespace
+
+const TargetResult* PreparedDecimation::searched(const LevelRequest& r) const {
+    if (!r.target) return nullptr;
+    for (const Searched& s : searched_)
+        if (s.strategy == r.strategy && s.linear == r.linear && s.target == *r.target && same_regions(s.keep, r.keep))
+            return &s.result;
+    return nullptr;
 }
 
 Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> tf_points, bool time_warm_run) {
@@ -271,7 +298,12 @@ Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> t
             const auto t0 = std::chrono::steady_clock::now();
             const std::string strategy[1] = {r.strategy};
             const std::optional<double> linear[1] = {r.linear};
-            out.target = find_targets(r, strategy, linear).front().front();
+            if (const TargetResult* done = searched(r)) {
+                out.target = *done;
+                ++searches_reused_;
+            } else {
+                out.target = find_targets(r, strategy, linear).front().front();
+            }
             out.boundaries = out.target->boundaries;
             out.n = out.target->n;
             out.search_seconds = seconds_since(t0);

@@ -192,8 +192,20 @@ public:
                                                         std::span<const std::optional<double>> linears);
     /// How many grid neighbour lists this object has built (each at most once).
     std::size_t neighbour_builds() const { return neighbour_builds_; }
+    /// How many target searches level() took from an earlier find_targets instead of
+    /// searching again (the same strategy, relaxation, target and regions: the same result).
+    std::size_t searches_reused() const { return searches_reused_; }
 
 private:
+    /// A target search done, kept for level() to reuse.
+    struct Searched {
+        std::string strategy;
+        std::optional<double> linear;
+        double target = 0.0;
+        std::vector<ImportanceRegion> keep;
+        TargetResult result;
+    };
+    const TargetResult* searched(const LevelRequest& request) const;
     struct PerGrid {
         Grid* grid;
         std::vector<double> values;
@@ -214,6 +226,8 @@ private:
     bool all_lists_ = false;
     std::size_t neighbour_builds_ = 0;
     std::vector<NeighbourhoodFits> fits_;
+    std::vector<Searched> searched_;  // the last few, oldest first
+    std::size_t searches_reused_ = 0;
 };
 
 /// The kept faces of every grid as one polygon set over all grids' points, with the field,
