@@ -26,7 +26,7 @@ common=(--tf "$tf" --tf-use 2,5,6,7,8 --frames 9)
   --json >"$out/fin_noskip.json"
 "$polyvol" bench "$fin" --tetrahedra --strategies "$table" "${common[@]}" --markdown "$out/tets.md" --json >"$out/tets.json"
 "$polyvol" bench "$two" --strategies "$table" "${common[@]}" --markdown "$out/overlap.md" --json >"$out/overlap.json"
-sweep=uniform-range,uniform-histogram,curvature,features,tf,local,features+linear,curvature+linear
+sweep=uniform-range,uniform-histogram,curvature,features,tf,local,features+linear,curvature+linear,auto
 "$polyvol" bench "$fin" --tf "$tf" --strategies "$sweep" --buckets 2,3,4,5,6,8,10,12,16 \
   --tolerances 0.002,0.003,0.005,0.0065,0.0075,0.01 --frames 7 --csv "$out/sweep.csv" --markdown "$out/sweep.md" \
   --plot "$out/sweep.svg" --plot "$out/sweep.png" --decimation-plot "$out/sweep_decimation.svg" >/dev/null
