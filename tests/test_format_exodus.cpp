@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -148,6 +149,38 @@ TEST(FormatExodus, EveryNetcdfKindReadsTheSameAndACutOneFails) {
                                                  std::vector<std::uint8_t>(bytes.begin(), bytes.end() - 40));
         EXPECT_THROW(read_exodus_meshes(cut), Error);
     }
+}
+
+// A netCDF-4 file of a few kilobytes can declare two billion nodes (HDF5 leaves unwritten
+// chunks out): refused from the header's counts, before anything is allocated (it took 24 GB
+// and the kernel's OOM kill before).
+TEST(FormatExodus, CountsNoMemoryHoldsAreRefusedBeforeAllocating) {
+    REQUIRE_NCGEN();
+    std::string cdl = cdl_text();
+    const std::string nodes = "num_nodes = 23 ;";
+    ASSERT_NE(cdl.find(nodes), std::string::npos);
+    cdl.replace(cdl.find(nodes), nodes.size(), "num_nodes = 2000000000 ;");
+    for (const std::string v : {"coordx", "coordy", "coordz", "vals_nod_var1"}) {  // their data left out
+        const std::size_t at = cdl.find("\n " + v + " = ");
+        ASSERT_NE(at, std::string::npos) << v;
+        cdl.erase(at, cdl.find(';', at) + 1 - at);
+    }
+    const std::string src = test::write_file("huge.cdl", cdl);
+    const std::string path = test::temp_path("huge.exo");
+    std::filesystem::remove(path);
+    ASSERT_EQ(std::system(("ncgen -k nc4 -o " + path + " " + src).c_str()), 0);
+    EXPECT_LT(std::filesystem::file_size(path), 1u << 20);
+    try {
+        read_exodus_meshes(path);
+        FAIL() << "read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.file(), path);
+        EXPECT_NE(std::string(e.what()).find("the header: 2000000000 nodes and 5 elements"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("memory limit"), std::string::npos) << e.what();
+    }
+    const auto r = run_cli("info " + path);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("2000000000 nodes"), std::string::npos) << r.err;
 }
 
 TEST(FormatExodus, CliInfoAndConvertToVtu) {

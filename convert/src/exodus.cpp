@@ -14,6 +14,8 @@
 
 #include <exodusII.h>
 
+#include "polyvol/mesh/memory.hpp"
+
 #include "byte_buffer.hpp"
 #include "cell_codes.hpp"
 #include "fields.hpp"
@@ -250,6 +252,12 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
     f.check(f.ex.get_init(f.id(), title, &n_dim, &n_nodes, &n_elem, &n_blocks, &n_node_sets, &n_side_sets), "the header");
     if (n_dim != 3) f.fail("the header", std::to_string(n_dim) + "-D coordinates; polyvol reads 3-D volumes");
     if (n_nodes < 0 || n_elem < 0 || n_blocks < 0) f.fail("the header", "negative counts");
+    // The counts against the memory limit before anything is allocated: a netCDF-4 file of a
+    // few kilobytes can declare a billion nodes (HDF5 leaves unwritten chunks out), and would
+    // read as that many zeros. Per node its coordinates twice (as read, then as positions);
+    // per element at least its block number and a cell.
+    check_memory(saturating_add(saturating_mul(std::uint64_t(n_nodes), 48), saturating_mul(std::uint64_t(n_elem), 16)),
+                 "the header: " + std::to_string(n_nodes) + " nodes and " + std::to_string(n_elem) + " elements", path);
 
     std::vector<double> x(static_cast<std::size_t>(n_nodes)), y(x.size()), z(x.size());
     f.check(f.ex.get_coord(f.id(), x.data(), y.data(), z.data()), "coordinates");
@@ -291,6 +299,10 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
             f.fail(bw, std::string("element type '") + type_name + "' with " + std::to_string(n_per) +
                            " nodes is not read by polyvol");
         const std::size_t n = static_cast<std::size_t>(n_in_block);
+        // Its connectivity as read and as corners, its block numbers, its variables twice.
+        check_memory(saturating_mul(n, saturating_add(saturating_mul(std::uint64_t(n_per) + 9, 4),
+                                                      saturating_mul(std::uint64_t(n_elem_vars), 16))),
+                     bw + ": " + std::to_string(n) + " elements of " + std::to_string(n_per) + " nodes", path);
         conn.resize(n * static_cast<std::size_t>(n_per));
         if (n) f.check(f.ex.get_conn(f.id(), EX_ELEM_BLOCK, ids[b], conn.data(), nullptr, nullptr), bw + " connectivity");
         const int nc = descriptor(bt.cell.type).n_vertices;
@@ -330,6 +342,7 @@ std::vector<MeshData> read_exodus_meshes(const std::string& path, const std::str
         for (int v = 0; v < n_nod_vars; ++v) {
             detail::FileField ff;
             ff.name = nod_names[v];
+            check_memory(saturating_mul(std::uint64_t(n_nodes), 8), "nodal variable '" + ff.name + "'", path);
             ff.values.resize(static_cast<std::size_t>(n_nodes));
             f.check(f.ex.get_var(f.id(), step, EX_NODAL, v + 1, 1, n_nodes, ff.values.data()), "nodal variable '" + ff.name + "'");
             fields.push_back(std::move(ff));
