@@ -305,22 +305,43 @@ KeptView keep_view(Renderer::Impl& R, const Camera& camera, std::uint16_t bit, s
         }
     });
     // Per tile the items that made fragments (most faces of a large mesh cover a pixel
-    // centre's box and no centre): the others add nothing to any image.
-    K.tile_item_start.assign(1, 0);
-    K.item_fragment_start.assign(1, 0);
-    for (std::size_t t = 0; t < tile_fragments.size(); ++t) {
-        const std::uint32_t base = static_cast<std::uint32_t>(K.fragments.size());
+    // centre's box and no centre): the others add nothing to any image. Counted per tile,
+    // then each tile's part filled in place, in parallel.
+    const std::size_t n_t = tile_fragments.size();
+    std::vector<std::size_t> item_at(n_t + 1, 0), fragment_at(n_t + 1, 0);
+    tbb::parallel_for(std::size_t(0), n_t, [&](std::size_t t) {
+        std::size_t n = 0;
+        std::uint32_t prev = 0;
+        for (const std::uint32_t end : tile_ends[t]) n += end != prev, prev = end;
+        item_at[t + 1] = n;
+        fragment_at[t + 1] = tile_fragments[t].size();
+    });
+    for (std::size_t t = 0; t < n_t; ++t) item_at[t + 1] += item_at[t], fragment_at[t + 1] += fragment_at[t];
+    if (fragment_at[n_t] > UINT32_MAX) {  // beyond 32-bit offsets: not kept
+        KeptView none;
+        none.camera = camera;
+        return none;
+    }
+    K.item_face.resize(item_at[n_t]);
+    K.item_fragment_start.resize(item_at[n_t] + 1);
+    K.item_fragment_start[0] = 0;
+    K.fragments.resize(fragment_at[n_t]);
+    K.tile_item_start.resize(n_t + 1);
+    for (std::size_t t = 0; t <= n_t; ++t) K.tile_item_start[t] = static_cast<std::uint32_t>(item_at[t]);
+    tbb::parallel_for(std::size_t(0), n_t, [&](std::size_t t) {
+        const auto base = static_cast<std::uint32_t>(fragment_at[t]);
+        std::size_t out = item_at[t];
         std::uint32_t prev = 0;
         for (std::uint32_t k = F.tile_start[t], i = 0; k < F.tile_start[t + 1]; ++k, ++i) {
             const std::uint32_t end = tile_ends[t][i];
             if (end == prev) continue;
-            K.item_face.push_back(static_cast<Index>(F.tile_items[k]));
-            K.item_fragment_start.push_back(base + end);
+            K.item_face[out] = static_cast<Index>(F.tile_items[k]);
+            K.item_fragment_start[++out] = base + end;
             prev = end;
         }
-        K.fragments.insert(K.fragments.end(), tile_fragments[t].begin(), tile_fragments[t].end());
-        K.tile_item_start.push_back(static_cast<std::uint32_t>(K.item_face.size()));
-    }
+        std::copy(tile_fragments[t].begin(), tile_fragments[t].end(),
+                  K.fragments.begin() + static_cast<std::ptrdiff_t>(fragment_at[t]));
+    });
     K.kept = true;
     return K;
 }
