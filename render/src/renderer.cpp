@@ -23,6 +23,21 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+/// The tile pass's per-thread counts: cleared before it, added into the frame's stats after.
+void clear_tile_counts(Frame& F) {
+    for (auto& s : F.scratch) s.fragments = s.rays_terminated = s.segments = s.segments_transparent = s.max_pixel_fragments = 0;
+}
+
+void add_tile_counts(const Frame& F, FrameStats& st) {
+    for (const auto& s : F.scratch) {
+        st.fragments += s.fragments;
+        st.rays_terminated += s.rays_terminated;
+        st.segments += s.segments;
+        st.segments_transparent += s.segments_transparent;
+        st.max_pixel_fragments = std::max(st.max_pixel_fragments, s.max_pixel_fragments);
+    }
+}
+
 FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams& P, Image* image,
                      XrayImage* xrays) {
     const auto t0 = Clock::now();
@@ -43,7 +58,7 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
     st.bin_seconds = seconds_since(t1);
     const auto t2 = Clock::now();
 
-    for (auto& s : F.scratch) s.fragments = s.rays_terminated = s.segments = s.segments_transparent = s.max_pixel_fragments = 0;
+    clear_tile_counts(F);
     const int n_tiles = F.tiles_x * F.tiles_y;
     tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
         TileScratch& s = F.scratch.local();
@@ -69,13 +84,7 @@ FrameStats run_frame(Renderer::Impl& R, const Camera& camera, const ShadeParams&
     st.tiles = static_cast<std::size_t>(n_tiles);
     for (int i = 0; i < n_tiles; ++i)
         if (F.tile_start[static_cast<std::size_t>(i)] == F.tile_start[static_cast<std::size_t>(i) + 1]) ++st.tiles_empty;
-    for (const auto& s : F.scratch) {
-        st.fragments += s.fragments;
-        st.rays_terminated += s.rays_terminated;
-        st.segments += s.segments;
-        st.segments_transparent += s.segments_transparent;
-        st.max_pixel_fragments = std::max(st.max_pixel_fragments, s.max_pixel_fragments);
-    }
+    add_tile_counts(F, st);
     st.setups_stored = F.store_setups;
     st.total_seconds = seconds_since(t0);
     return st;
@@ -456,7 +465,7 @@ FrameStats Renderer::render_kept_xray(std::size_t view, std::span<const XrayRamp
     F.tiles_x = K.tiles_x;
     F.tiles_y = K.tiles_y;
     for (std::size_t r = 0; r < P.n_ramps; ++r) out[r].resize(K.camera.width, K.camera.height);
-    for (auto& s : F.scratch) s.fragments = s.rays_terminated = s.segments = s.segments_transparent = s.max_pixel_fragments = 0;
+    clear_tile_counts(F);
     const int n_tiles = K.tiles_x * K.tiles_y;
     std::vector<std::uint8_t> tile_empty(static_cast<std::size_t>(n_tiles));
     tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& range) {
@@ -499,13 +508,7 @@ FrameStats Renderer::render_kept_xray(std::size_t view, std::span<const XrayRamp
     st.setups_stored = false;
     st.tiles = static_cast<std::size_t>(n_tiles);
     st.tiles_empty = static_cast<std::size_t>(std::count(tile_empty.begin(), tile_empty.end(), std::uint8_t{1}));
-    for (const auto& s : F.scratch) {
-        st.fragments += s.fragments;
-        st.rays_terminated += s.rays_terminated;
-        st.segments += s.segments;
-        st.segments_transparent += s.segments_transparent;
-        st.max_pixel_fragments = std::max(st.max_pixel_fragments, s.max_pixel_fragments);
-    }
+    add_tile_counts(F, st);
     st.total_seconds = seconds_since(t0);
     return st;
 }
