@@ -150,6 +150,17 @@ TEST(DecimateRule, ImplicitBlockNeighboursEqualTheCsrOnARandomField) {
     EXPECT_EQ(counts(csr), test::reference_decimate(g, values, b));
 }
 
+/// The rule's options on a test block (its implicit neighbourhood) or tetrahedra (the CSR,
+/// built here), with one importance region.
+DecimateOptions rule_options(Grid& g, bool tets, const ImportanceRegion& region) {
+    DecimateOptions o;
+    if (!tets) o.block_dims = g.dims;
+    else g.topology.build_vertex_neighbours();
+    o.keep = {region};
+    o.positions = g.positions;
+    return o;
+}
+
 // The ranges a search prepares once give the bucket rule's flags for any boundaries: on the
 // implicit block and the CSR, with values on the boundaries themselves (ties), NaN and
 // infinities, an importance region, and boundary sets of 1 to 40 values.
@@ -165,11 +176,7 @@ TEST(DecimateRule, NeighbourhoodRangesGiveTheBucketRulesFlags) {
         values[17] = std::numeric_limits<double>::quiet_NaN();
         values[101] = std::numeric_limits<double>::infinity();
         values[150] = -std::numeric_limits<double>::infinity();
-        DecimateOptions o;
-        if (!tets) o.block_dims = g.dims;
-        else g.topology.build_vertex_neighbours();
-        o.keep = {ImportanceRegion::box({1.5, 1.5, 1.5}, {3.5, 2.5, 2.5})};
-        o.positions = g.positions;
+        const DecimateOptions o = rule_options(g, tets, ImportanceRegion::box({1.5, 1.5, 1.5}, {3.5, 2.5, 2.5}));
         const BucketRuleRanges ranges = bucket_rule_ranges(g.topology, values, o);
         std::vector<std::uint8_t> kept;
         std::size_t differing_sets = 0;
@@ -202,11 +209,7 @@ TEST(DecimateRule, FaceRuleSearchCountsWhatTheFaceRuleCounts) {
         // between them, a NaN and an importance region (vertices kept whatever).
         V values = test::field_of(g, [](const glm::dvec3& p) { return p.x < 3.0 ? 0.25 * std::floor(p.y) : p.x + 0.3 * p.z; });
         values[40] = std::numeric_limits<double>::quiet_NaN();
-        DecimateOptions o;
-        if (!tets) o.block_dims = g.dims;
-        else g.topology.build_vertex_neighbours();
-        o.keep = {ImportanceRegion::box({4.5, 1.5, 1.5}, {6.5, 3.5, 2.5})};
-        o.positions = g.positions;
+        const DecimateOptions o = rule_options(g, tets, ImportanceRegion::box({4.5, 1.5, 1.5}, {6.5, 3.5, 2.5}));
         const BucketRuleRanges ranges = bucket_rule_ranges(g.topology, values, o);
         // Own bits: bit 0 everywhere (no relaxation), bit 1 where x < 4, bit 2 where z < 3,
         // none on a few vertices.
@@ -219,7 +222,8 @@ TEST(DecimateRule, FaceRuleSearchCountsWhatTheFaceRuleCounts) {
         EXPECT_LT(search.n_faces(), g.topology.n_faces());
         EXPECT_GE(search.group_bits.size(), 3u);  // faces of several own-bit patterns  // some faces decided once
         EXPECT_GT(search.constant[0], 0u);
-        std::vector<std::uint8_t> kept, scratch;
+        std::vector<std::uint8_t> kept;
+        std::vector<std::uint64_t> lanes;
         std::set<std::array<std::size_t, 8>> distinct;
         std::vector<V> sets;
         std::vector<std::array<std::size_t, 8>> one_by_one;
@@ -232,14 +236,13 @@ TEST(DecimateRule, FaceRuleSearchCountsWhatTheFaceRuleCounts) {
             vertices_kept_by_ranges(ranges, b, kept);
             for (std::size_t v = 0; v < kept.size(); ++v) kept[v] = kept[v] ? own[v] : 0;
             const std::array<std::size_t, 8> want = faces_kept_by_bits(g.topology, kept);
-            EXPECT_EQ(faces_kept_by_ranges(search, b, scratch), want)
+            EXPECT_EQ(faces_kept_by_ranges(search, std::span(&b, 1), lanes), std::vector{want})
                 << (tets ? "tetrahedra" : "block") << ", " << b.size() << " boundaries";
             distinct.insert(want);
             sets.push_back(b);
             one_by_one.push_back(want);
         }
         // All 71 sets at once (64 lanes, then 7): what each alone gives.
-        std::vector<std::uint64_t> lanes;
         EXPECT_EQ(faces_kept_by_ranges(search, sets, lanes), one_by_one);
         EXPECT_EQ(faces_kept_by_ranges(search, std::span(sets).subspan(60), lanes),
                   std::vector(one_by_one.begin() + 60, one_by_one.end()));

@@ -93,6 +93,40 @@ TEST(AutoStrategy, JudgesEveryCandidateNearTheTargetAndTakesTheLeastError) {
     EXPECT_EQ(chosen.target, std::optional<double>(0.6));
 }
 
+// level() reuses a target search only for the same strategy, relaxation, target and regions.
+TEST(PreparedDecimationSearch, ReusesOnlyTheSameSearch) {
+    SceneRequest request;
+    request.specs = {fin};
+    Scene scene = load_grids(request), other_scene = load_grids(request);
+    PreparedDecimation p(scene, "density");
+    LevelRequest r;
+    r.strategy = "features";
+    r.target = 0.6;
+    const Level a = p.level(r);
+    EXPECT_EQ(p.searches_reused(), 0u);
+    EXPECT_EQ(p.level(r).target->n, a.target->n);
+    EXPECT_EQ(p.searches_reused(), 1u);
+    LevelRequest kept = r;  // a region kept whole: another search, another result
+    kept.keep = {ImportanceRegion::box({-100, -100, -100}, {100, 100, 2.0})};
+    LevelRequest kept_more = r;  // the same region but its upper corner
+    kept_more.keep = {ImportanceRegion::box({-100, -100, -100}, {100, 100, 4.0})};
+    LevelRequest relaxed = r;
+    relaxed.linear = 0.005;
+    LevelRequest lower = r;
+    lower.target = 0.5;
+    PreparedDecimation fresh(other_scene, "density");
+    for (const LevelRequest& q : {kept, kept_more, relaxed, lower}) {
+        const Level searched = p.level(q);
+        const Level alone = fresh.level(q);
+        EXPECT_EQ(searched.target->n, alone.target->n);
+        EXPECT_EQ(searched.target->reached, alone.target->reached);
+    }
+    EXPECT_EQ(p.searches_reused(), 1u);
+    EXPECT_NE(p.level(kept).target->reached, a.target->reached);
+    EXPECT_NE(p.level(kept_more).target->reached, p.level(kept).target->reached);
+    EXPECT_EQ(p.searches_reused(), 4u);
+}
+
 TEST(AutoStrategy, OnTheBluntFinBeatsEveryPaperStrategyAtSixtyPercent) {
     Session& s = fin_session();
     const Level level = s.decimate(auto_at(0.6));

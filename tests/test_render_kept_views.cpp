@@ -4,31 +4,23 @@
 // counts those of a frame that sets faces up per tile, whatever the masks, the empty-space
 // skipping, the walls and the overlap rule; views the near plane cuts or past the budget
 // are rendered afresh.
-#include <cstring>
-
 #include <gtest/gtest.h>
 
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"
+#include "render_fixtures.hpp"
 
 using namespace polyvol;
+using polyvol::test::load;
+using polyvol::test::same_bits;
 
 namespace {
 
 const std::string data = POLYVOL_DATA_DIR;
 
-Scene load(const std::string& spec) {
-    const std::string specs[1] = {spec};
-    return load_scene(specs);
-}
-
 Scene bluntfin() { return load(data + "/bluntfinxyz.bin+" + data + "/bluntfinq.bin"); }
-
-bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-}
 
 const XrayRamp fin_ramps[2] = {{1.0, 5.0}, {1.0, 0.19}};
 
@@ -97,6 +89,11 @@ TEST(RenderKeptViews, BluntFinUnderMasksWithAndWithoutEmptySpace) {
             const std::size_t fewer = expect_kept_as_rendered(r, cams[v], v, fin_ramps);
             EXPECT_LT(fewer, full);
             expect_kept_as_rendered(r, cams[v], v, std::span(fin_ramps, 1), no_skip);
+        }
+        // Without empty-space skipping twice in a row under two masks: the counts follow the mask.
+        for (const Mask& m : masks) {
+            r.set_face_active(0, m.face_active);
+            expect_kept_as_rendered(r, cams[v], v, fin_ramps, no_skip);
         }
     }
 }

@@ -3,34 +3,26 @@
 // drawn triangle, or each face set up again in every tile it covers (scenes beyond
 // RenderOptions::max_stored_setup_bytes). They must give the same bits, with several grids,
 // walls, decimation masks, near-plane clipping and caps, colour and x-ray.
-#include <cstring>
-
 #include <gtest/gtest.h>
 
 #include "polyvol/convert/scene_io.hpp"
 #include "polyvol/convert/tetrahedralize.hpp"
 #include "polyvol/decimate.hpp"
 #include "polyvol/render.hpp"
+#include "render_fixtures.hpp"
 
 using namespace polyvol;
+using polyvol::test::load;
+using polyvol::test::same_bits;
 
 namespace {
 
 const std::string data = POLYVOL_DATA_DIR;
 
-Scene load(const std::string& spec) {
-    const std::string specs[1] = {spec};
-    return load_scene(specs);
-}
-
 RenderOptions per_tile() {
     RenderOptions o;
     o.max_stored_setup_bytes = 0;  // nothing fits: every face is set up in its tiles
     return o;
-}
-
-bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
 /// Renders colour with both set-ups; expects identical images and counts.

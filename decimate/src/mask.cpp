@@ -350,6 +350,25 @@ BucketRuleRanges bucket_rule_ranges(const Topology& t, std::span<const double> v
     return r;
 }
 
+namespace {
+
+/// Vertices [begin, end) in order of their least value (`least`, `greatest` their
+/// neighbourhoods' ranges): visit(i, kept) with kept iff a boundary lies in (least, greatest],
+/// since bucket_of is monotone. In that order the first boundary above the least value only
+/// moves forward: one sweep through the boundaries, from where the range starts.
+template <class Visit>
+inline void sweep_ranges(const double* least, const double* greatest, std::size_t begin, std::size_t end,
+                         const double* b, std::size_t nb, Visit&& visit) {
+    if (begin >= end) return;
+    std::size_t pos = static_cast<std::size_t>(std::upper_bound(b, b + nb, least[begin]) - b);
+    for (std::size_t i = begin; i < end; ++i) {
+        while (pos < nb && b[pos] <= least[i]) ++pos;
+        visit(i, pos < nb && b[pos] <= greatest[i]);
+    }
+}
+
+}  // namespace
+
 void vertices_kept_by_ranges(const BucketRuleRanges& r, std::span<const double> boundaries,
                              std::vector<std::uint8_t>& kept) {
     check_boundaries(boundaries);
@@ -357,14 +376,8 @@ void vertices_kept_by_ranges(const BucketRuleRanges& r, std::span<const double> 
     const double* b = boundaries.data();
     const std::size_t nb = boundaries.size();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, r.by_least.size(), grain), [&](const tbb::blocked_range<std::size_t>& ri) {
-        // In order of least value the first boundary above it only moves forward: one sweep
-        // through the boundaries, from where this chunk starts (std::upper_bound).
-        std::size_t pos = static_cast<std::size_t>(std::upper_bound(b, b + nb, r.least[ri.begin()]) - b);
-        for (std::size_t i = ri.begin(); i < ri.end(); ++i) {
-            while (pos < nb && b[pos] <= r.least[i]) ++pos;
-            // The neighbourhood spans two buckets iff that boundary is at most its greatest value.
-            kept[r.by_least[i]] = static_cast<std::uint8_t>(pos < nb && b[pos] <= r.greatest[i]);
-        }
+        sweep_ranges(r.least.data(), r.greatest.data(), ri.begin(), ri.end(), b, nb,
+                     [&](std::size_t i, bool k) { kept[r.by_least[i]] = static_cast<std::uint8_t>(k); });
     });
 }
 
@@ -431,77 +444,6 @@ FaceRuleSearch face_rule_search(const Topology& t, const BucketRuleRanges& r, st
 
 namespace {
 
-/// Faces [b, e) of the search whose undecided vertices are all kept; STRIDE fixed where
-/// it is small, so the AND unrolls.
-template <std::size_t STRIDE>
-std::size_t count_kept_faces(const Index* v, std::size_t stride, const std::uint8_t* kept, std::size_t b,
-                             std::size_t e) {
-    const std::size_t s = STRIDE ? STRIDE : stride;
-    std::size_t n = 0;
-    for (std::size_t f = b; f < e; ++f) {
-        const Index* fv = v + f * s;
-        std::uint8_t keep = 1;
-        for (std::size_t k = 0; k < s; ++k) keep &= kept[fv[k]];
-        n += keep;
-    }
-    return n;
-}
-
-}  // namespace
-
-std::array<std::size_t, 8> faces_kept_by_ranges(const FaceRuleSearch& s, std::span<const double> boundaries,
-                                                std::vector<std::uint8_t>& kept) {
-    check_boundaries(boundaries);
-    const std::size_t nu = s.least.size();
-    kept.resize(nu + 1);
-    kept[nu] = 1;  // the padding vertex
-    const double* b = boundaries.data();
-    const std::size_t nb = boundaries.size();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nu, grain), [&](const tbb::blocked_range<std::size_t>& ri) {
-        // The sweep of vertices_kept_by_ranges, over the undecided vertices in their order.
-        std::size_t pos = static_cast<std::size_t>(std::upper_bound(b, b + nb, s.least[ri.begin()]) - b);
-        for (std::size_t i = ri.begin(); i < ri.end(); ++i) {
-            while (pos < nb && b[pos] <= s.least[i]) ++pos;
-            kept[i] = static_cast<std::uint8_t>(pos < nb && b[pos] <= s.greatest[i]);
-        }
-    });
-    using Counts = std::array<std::size_t, 8>;
-    const Index* v = s.face_vertices.data();
-    const std::uint8_t* k = kept.data();
-    auto count = [&](std::size_t fb, std::size_t fe) {
-        switch (s.stride) {
-            case 1: return count_kept_faces<1>(v, 1, k, fb, fe);
-            case 2: return count_kept_faces<2>(v, 2, k, fb, fe);
-            case 3: return count_kept_faces<3>(v, 3, k, fb, fe);
-            case 4: return count_kept_faces<4>(v, 4, k, fb, fe);
-            default: return count_kept_faces<0>(v, s.stride, k, fb, fe);
-        }
-    };
-    Counts total = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, s.n_faces(), grain), Counts{},
-        [&](const tbb::blocked_range<std::size_t>& r, Counts c) {
-            // The groups this chunk of faces meets: each a count, added to its bits.
-            std::size_t g = static_cast<std::size_t>(
-                std::upper_bound(s.group_start.begin(), s.group_start.end(), r.begin()) - s.group_start.begin() - 1);
-            for (std::size_t f = r.begin(); f < r.end(); ++g) {
-                const std::size_t e = std::min(r.end(), s.group_start[g + 1]);
-                const std::size_t n = count(f, e);
-                for (int j = 0; j < 8; ++j)
-                    if (s.group_bits[g] >> j & 1) c[std::size_t(j)] += n;
-                f = e;
-            }
-            return c;
-        },
-        [](Counts a, const Counts& other) {
-            for (std::size_t j = 0; j < 8; ++j) a[j] += other[j];
-            return a;
-        });
-    for (std::size_t j = 0; j < 8; ++j) total[j] += s.constant[j];
-    return total;
-}
-
-namespace {
-
 /// Bit-sliced counters of 64 lanes (carry-save): add() counts the set bits of a word lane
 /// by lane in a few operations whatever the lanes; up to 2^16 - 1 words between flushes.
 struct LaneCounters {
@@ -556,14 +498,9 @@ std::vector<std::array<std::size_t, 8>> faces_kept_by_ranges(const FaceRuleSearc
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nu, grain), [&](const tbb::blocked_range<std::size_t>& ri) {
             for (std::size_t j = 0; j < lanes; ++j) {
                 const std::vector<double>& bs = sets[first + j];
-                const double* b = bs.data();
-                const std::size_t nb = bs.size();
                 const std::uint64_t bit = std::uint64_t{1} << j;
-                std::size_t pos = static_cast<std::size_t>(std::upper_bound(b, b + nb, s.least[ri.begin()]) - b);
-                for (std::size_t i = ri.begin(); i < ri.end(); ++i) {
-                    while (pos < nb && b[pos] <= s.least[i]) ++pos;
-                    kept[i] |= (pos < nb && b[pos] <= s.greatest[i]) ? bit : 0;
-                }
+                sweep_ranges(s.least.data(), s.greatest.data(), ri.begin(), ri.end(), bs.data(), bs.size(),
+                             [&](std::size_t i, bool k) { kept[i] |= k ? bit : 0; });
             }
         });
         // Per group of faces (one set of own bits), each lane's count.

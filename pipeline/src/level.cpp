@@ -214,8 +214,8 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
         for (std::size_t g = 0; g < grids_.size(); ++g)
             for (std::size_t v = 0; v < own[g].size(); ++v) own[g][v] |= fitted[g].vertex_active[v] ? bit : std::uint8_t{0};
     }
-    // The bucket rule as neighbourhood ranges, once for every boundary set of the search.
-    // What no boundary set changes counted once (face_rule_search).
+    // The bucket rule as neighbourhood ranges, and what no boundary set changes counted,
+    // once for every boundary set of the search (face_rule_search).
     std::vector<FaceRuleSearch> face_rule(grids_.size());
     tbb::parallel_for(std::size_t{0}, grids_.size(), [&](std::size_t g) {
         const Topology& t = grids_[g].grid->topology;

@@ -80,7 +80,7 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         o.ssim = false;  // the judge ranks by the error alone
         // Its views rasterised once, for the reference and all the candidates, each of which
         // then walks the fragments of the faces it keeps (the same images as rendering it).
-        o.keep_view_bytes = r.max_kept_view_bytes;
+        o.keep_view_bytes = judge_kept_view_bytes;
         show_all();
         judge_ = std::make_unique<XrayErrorMetric>(renderer(), scene_->grid_bounds(), std::move(o));
         judge_request_ = judge;
@@ -91,7 +91,7 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         Renderer& renderer;
         ~DropKeptViews() { renderer.keep_views({}, 0); }
     } drop{renderer()};
-    if (!judge_->views_kept_in(renderer())) judge_->keep_views(renderer(), r.max_kept_view_bytes);
+    if (!judge_->views_kept_in(renderer())) judge_->keep_views(renderer(), judge_kept_view_bytes);
     r.kept_view_bytes = renderer().kept_view_bytes();
     bool have = false;
     for (std::size_t i = 0; i < r.candidates.size(); ++i) {

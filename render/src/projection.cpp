@@ -482,6 +482,15 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
 /// setup_face's decision for face f and the tiles its drawn triangles cover, without setting
 /// them up (a face set up again in each tile it covers needs no more from the cull pass).
 /// Returns false, deciding nothing, when a triangle needs the clipper: setup_face then.
+/// triangle_cover of a projected triangle with no vertex behind or beyond the guard band
+/// (the value does not decide coverage: not read).
+inline TriangleCover projected_cover(const ProjectedTriangle& pt, const CameraFrame& cam) {
+    const ScreenVertex sv[3] = {projected_screen_vertex(*pt.v[0], 0.0f), projected_screen_vertex(*pt.v[1], 0.0f),
+                                projected_screen_vertex(*pt.v[2], 0.0f)};
+    const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
+    return triangle_cover(svp, 0, cam);
+}
+
 bool cover_face(const SceneCache& cache, const Frame& frame, Index f, FaceOutcome& r, std::size_t& triangles,
                 BinItem& item) {
     r = FaceOutcome{};
@@ -493,11 +502,7 @@ bool cover_face(const SceneCache& cache, const Frame& frame, Index f, FaceOutcom
         r.all_behind &= pt.behind;
         if (pt.behind) continue;
         if (pt.states != vertex_ok) return false;
-        // The value does not decide coverage: not read.
-        const ScreenVertex sv[3] = {projected_screen_vertex(*pt.v[0], 0.0f), projected_screen_vertex(*pt.v[1], 0.0f),
-                                    projected_screen_vertex(*pt.v[2], 0.0f)};
-        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
-        const TriangleCover c = triangle_cover(svp, 0, frame.camera);
+        const TriangleCover c = projected_cover(pt, frame.camera);
         if (c.result != SetupResult::outside) r.outside = false;
         if (c.result != SetupResult::drawn) continue;
         r.drawn = true;
@@ -520,11 +525,8 @@ void mark_drawn_triangles(const SceneCache& cache, const Frame& frame, Index f, 
     // As cover_face decides, triangle by triangle.
     for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
         const ProjectedTriangle pt = projected_triangle(frame, cache.tris[t]);
-        if (pt.states != vertex_ok) continue;
-        const ScreenVertex sv[3] = {projected_screen_vertex(*pt.v[0], 0.0f), projected_screen_vertex(*pt.v[1], 0.0f),
-                                    projected_screen_vertex(*pt.v[2], 0.0f)};
-        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
-        if (triangle_cover(svp, 0, frame.camera).result == SetupResult::drawn) out[t - cache.tri_begin[f]] |= bit;
+        if (pt.states == vertex_ok && projected_cover(pt, frame.camera).result == SetupResult::drawn)
+            out[t - cache.tri_begin[f]] |= bit;
     }
 }
 

@@ -424,12 +424,10 @@ std::size_t Renderer::keep_views(std::span<const Camera> cameras, std::size_t ma
         if (v < KeptViews::max_views) {
             const auto bit = static_cast<std::uint16_t>(1u << v);
             K = keep_view(*impl_, cameras[v], bit, kv.triangle_views, all_active, side0);
-            if (K.kept && bytes + K.bytes() > max_bytes) {
+            if (K.kept && bytes + K.bytes() > max_bytes) {  // rendered afresh: its marks are never read
                 K = KeptView{};
                 K.camera = cameras[v];
             }
-            if (!K.kept)  // rendered afresh: its marks go
-                for (std::uint16_t& t : kv.triangle_views) t &= static_cast<std::uint16_t>(~bit);
         }
         bytes += K.bytes();
         kept += K.kept;

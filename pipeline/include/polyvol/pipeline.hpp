@@ -135,9 +135,8 @@ struct AutoReport {
     std::size_t chosen = 0;     ///< index into candidates
     double window = 0.02;       ///< candidates this close to the target compete
     int judge_size = 96, judge_views = 8;
-    /// The judge's views kept rasterised for all the candidates (Renderer::keep_views), up
-    /// to this many bytes; what they took.
-    std::size_t max_kept_view_bytes = std::size_t{512} << 20;
+    /// What the judge's views kept rasterised for all the candidates took
+    /// (Renderer::keep_views; at most Session::judge_kept_view_bytes).
     std::size_t kept_view_bytes = 0;
     double seconds = 0.0;        ///< the whole choice: search_seconds + judge_seconds
     double search_seconds = 0.0; ///< the candidates' target searches
@@ -401,6 +400,9 @@ public:
     ~Session();
     Session(const Session&) = delete;
     Session& operator=(const Session&) = delete;
+    /// The most the automatic strategy's judge keeps of its views for all its candidates
+    /// (Renderer::keep_views); they are let go once it has judged.
+    static constexpr std::size_t judge_kept_view_bytes = std::size_t{512} << 20;
 
     const Scene& scene() const { return *scene_; }
     const std::string& field() const { return setup_.field; }

@@ -126,14 +126,10 @@ struct FaceRuleSearch {
 FaceRuleSearch face_rule_search(const Topology& topology, const BucketRuleRanges& ranges,
                                 std::span<const std::uint8_t> own);
 
-/// faces_kept_by_bits of the rule under `boundaries` (see FaceRuleSearch); `kept` is a
-/// buffer reused across calls. Throws polyvol::Error when the boundaries are not valid.
-std::array<std::size_t, 8> faces_kept_by_ranges(const FaceRuleSearch& search, std::span<const double> boundaries,
-                                                std::vector<std::uint8_t>& kept);
-
-/// faces_kept_by_ranges for many boundary sets at once, one result a set: per 64 sets, one
-/// sweep per set over the undecided vertices (a bit each) and one pass over the faces.
-/// `kept` is a buffer reused across calls.
+/// faces_kept_by_bits of the rule under each of `boundary_sets` (see FaceRuleSearch), one
+/// result a set: per 64 sets, one sweep per set over the undecided vertices (a bit each) and
+/// one pass over the faces. `kept` is a buffer reused across calls. Throws polyvol::Error
+/// when a set of boundaries is not valid.
 std::vector<std::array<std::size_t, 8>> faces_kept_by_ranges(const FaceRuleSearch& search,
                                                              std::span<const std::vector<double>> boundary_sets,
                                                              std::vector<std::uint64_t>& kept);
