@@ -47,8 +47,14 @@ struct SceneCache {
     std::size_t n_grids = 0;
     std::vector<std::string> association;  // per grid
     std::vector<std::size_t> nonfinite;    // per grid: NaN or infinite values of the field
-    // Per face (all parts, in order): its triangles tri_begin[f] .. tri_begin[f + 1].
+    // Per face (all parts, in order): its triangles first_tri(f) .. end_tri(f). When every
+    // face has the same number (a tetrahedral mesh: one; hexahedral: two) that is
+    // tris_per_face and tri_begin is empty: a face's triangles are found without a read that
+    // the cull and tile passes would wait on for each face.
     std::vector<Index> tri_begin;
+    Index tris_per_face = 0;
+    Index first_tri(Index f) const { return tris_per_face ? f * tris_per_face : tri_begin[f]; }
+    Index end_tri(Index f) const { return tris_per_face ? (f + 1) * tris_per_face : tri_begin[f + 1]; }
     std::vector<std::uint16_t> face_part;
     std::vector<std::uint8_t> face_flags;
     std::vector<std::uint8_t> face_active;  // the decimation mask, 1 = draw
@@ -76,6 +82,7 @@ struct ProjectedVertex {
     std::int32_t x, y;   // screen position, 1/subpixel pixel
     float depth;         // along the view direction, grid units
     float inv_depth;     // 1 / depth (perspective)
+    float value;         // SceneCache::vertex_value, beside the rest: one cache line a vertex
     std::uint8_t state;  // VertexState: behind the near plane, or beyond the guard band
 };
 
@@ -128,6 +135,13 @@ struct BinItem {
 };
 inline constexpr std::uint32_t extra_bit = 0x80000000u;
 
+/// Calls f(tile) for each tile the item covers, row by row (`tiles_x` tiles a row).
+template <class F>
+inline void for_each_tile(const BinItem& item, int tiles_x, F&& f) {
+    for (int ty = item.ty0; ty <= item.ty1; ++ty)
+        for (int tx = item.tx0; tx <= item.tx1; ++tx) f(static_cast<std::size_t>(ty * tiles_x + tx));
+}
+
 struct CullCounts {
     std::size_t drawn = 0, empty = 0, inactive = 0, behind = 0, outside = 0, no_pixel = 0, triangles = 0;
     std::size_t clipped = 0, cap_triangles = 0;
@@ -155,7 +169,12 @@ struct Frame {
     std::vector<CullCounts> chunk_counts;
     std::vector<std::uint32_t> tile_start;           // tiles + 1
     std::vector<std::uint32_t> tile_items;           // BinItem refs, per tile in order
-    std::vector<std::uint32_t> bin_offset;           // binning: per group of item lists and tile
+    /// Binning: the cull pass works on groups of consecutive chunks, group g being chunks
+    /// bin_group_begin[g] .. bin_group_begin[g + 1], and counts each group's items per tile
+    /// while they are in cache: bin_offset[(g + 1) * tiles + tile] (row 0: the caps).
+    /// bin_items turns the counts into offsets and fills.
+    std::vector<std::uint32_t> bin_group_begin;
+    std::vector<std::uint32_t> bin_offset;
     /// Empty-space skipping, rebuilt when the transfer function's opacity changes: per face,
     /// bit s set when the cell on side s is empty (zero extinction over its value range, or
     /// no cell). `face_clear_for` holds the knots and extinctions it was built for.
@@ -294,7 +313,8 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
 /// The triangles of a drawn face that the clipper does not cut, set up as cull_and_setup set
 /// them up (the tile pass calls it for each face item).
 void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out);
-// binning.cpp: the items to screen tiles, each tile keeping the items' order.
+// binning.cpp: the items to screen tiles, each tile keeping the items' order, from the
+// counts cull_and_setup made (Frame::bin_offset).
 void bin_items(Frame& frame);
 /// ORs `bit` into out[t - first triangle of f] for each triangle t of face f that
 /// cull_and_setup draws, in a frame that needs no clipping.

@@ -23,6 +23,9 @@ namespace {
 
 constexpr Index face_chunk = 8192;  // fixed, so the triangle order never depends on threads
 constexpr Index cell_chunk = 8192;
+// Few bin groups: their per-tile counters are groups x tiles words (a 4000 x 4000 image has
+// 62,500 tiles).
+constexpr Index max_bin_groups = 32;
 // Clipping keeps screen coordinates within half the guard band, so clip points rounded to
 // the subpixel grid stay well inside it.
 constexpr double clip_guard_pixels = 0.5 * guard_pixels;
@@ -228,9 +231,11 @@ SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const Tria
 /// setup_triangle appending to `out`.
 SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
                            const CameraFrame& cam, TriSink& out) {
-    TriSetup s;
+    // Set up in place: a set-up built on the stack and copied in is read back with wide
+    // loads from narrow stores, which stalls store-to-load forwarding.
+    TriSetup& s = out.emplace_back();
     const SetupResult r = setup_triangle(v, orientation, kind, cam, s);
-    if (r == SetupResult::drawn) out.push_back(s);
+    if (r != SetupResult::drawn) out.pop_back();
     return r;
 }
 
@@ -289,7 +294,7 @@ void build_caps(const SceneCache& cache, const Frame& frame, const ClipPlanes& p
         corners.clear();
         for (Index h : topo.cell_halffaces(CellHandle(c))) {
             const Index f = P.face_begin + (h >> 1);
-            for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
+            for (Index t = cache.first_tri(f); t < cache.end_tri(f); ++t) {
                 const auto& tri = cache.tris[t];
                 for (int e = 0; e < 3; ++e) {
                     const Index a = tri[e], b = tri[(e + 1) % 3];
@@ -345,12 +350,14 @@ void project_vertices(const SceneCache& cache, Frame& frame) {
         const Part& part = cache.parts[pi];
         const std::size_t n = part.positions.size();
         ProjectedVertex* out = frame.vertices.data() + part.vertex_begin;
+        const float* value = cache.vertex_value.data() + part.vertex_begin;
         std::atomic<std::size_t> n_behind{0};
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
             std::size_t behind = 0;
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 const CameraPoint p = camera_point(cam, part.positions[i], 0.0, invalid_index);
                 ProjectedVertex& v = out[i];
+                v.value = value[i];
                 v.depth = static_cast<float>(p.z);
                 v.state = vertex_ok;
                 if (!(p.z >= cam.near)) {  // the clipper's plane 0 keeps z - near >= 0
@@ -447,9 +454,9 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
     TriangleKind kind = face_kind(cache, face_clear, f);
     const Part& P = cache.parts[kind.part];
     FaceOutcome r;
-    r.all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
+    r.all_behind = cache.first_tri(f) != cache.end_tri(f);
     std::optional<ClipPlanes> own_planes;
-    for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
+    for (Index t = cache.first_tri(f); t < cache.end_tri(f); ++t) {
         const auto& tri = cache.tris[t];
         const ProjectedTriangle pt = projected_triangle(frame, tri);
         const auto& v = pt.v;
@@ -457,9 +464,9 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
         if (pt.behind) continue;
         if (kind.face_flags & face_opaque) kind.shade = opaque_shade(P, tri, cam);
         if (pt.states == vertex_ok) {
-            const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], cache.vertex_value[tri[0]]),
-                                        projected_screen_vertex(*v[1], cache.vertex_value[tri[1]]),
-                                        projected_screen_vertex(*v[2], cache.vertex_value[tri[2]])};
+            const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], v[0]->value),
+                                        projected_screen_vertex(*v[1], v[1]->value),
+                                        projected_screen_vertex(*v[2], v[2]->value)};
             const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
             const SetupResult res = setup_triangle(svp, 0, kind, cam, out);
             if (res != SetupResult::outside) r.outside = false;
@@ -496,8 +503,8 @@ bool cover_face(const SceneCache& cache, const Frame& frame, Index f, FaceOutcom
     r = FaceOutcome{};
     triangles = 0;
     item = BinItem{static_cast<std::uint32_t>(f), UINT16_MAX, 0, UINT16_MAX, 0};
-    r.all_behind = cache.tri_begin[f] != cache.tri_begin[f + 1];
-    for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
+    r.all_behind = cache.first_tri(f) != cache.end_tri(f);
+    for (Index t = cache.first_tri(f); t < cache.end_tri(f); ++t) {
         const ProjectedTriangle pt = projected_triangle(frame, cache.tris[t]);
         r.all_behind &= pt.behind;
         if (pt.behind) continue;
@@ -523,10 +530,10 @@ BinItem bin_item(std::uint32_t ref, const TriSetup* t, const TriSetup* end) {
 
 void mark_drawn_triangles(const SceneCache& cache, const Frame& frame, Index f, std::uint16_t bit, std::uint16_t* out) {
     // As cover_face decides, triangle by triangle.
-    for (Index t = cache.tri_begin[f]; t < cache.tri_begin[f + 1]; ++t) {
+    for (Index t = cache.first_tri(f); t < cache.end_tri(f); ++t) {
         const ProjectedTriangle pt = projected_triangle(frame, cache.tris[t]);
         if (pt.states == vertex_ok && projected_cover(pt, frame.camera).result == SetupResult::drawn)
-            out[t - cache.tri_begin[f]] |= bit;
+            out[t - cache.first_tri(f)] |= bit;
     }
 }
 
@@ -549,13 +556,21 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
     frame.chunk_extra.resize(n_chunks);
     frame.chunk_counts.assign(n_chunks, CullCounts{});
     const ClipPlanes planes(frame.camera);
+    // Groups of consecutive chunks, each counting its items per tile (Frame::bin_offset).
+    const std::size_t n_tiles = static_cast<std::size_t>(frame.tiles_x) * static_cast<std::size_t>(frame.tiles_y);
+    const Index n_groups = std::min<Index>(max_bin_groups, n_chunks);
+    frame.bin_group_begin.resize(n_groups + 1);
+    for (Index g = 0; g <= n_groups; ++g)
+        frame.bin_group_begin[g] = static_cast<std::uint32_t>(std::uint64_t{g} * n_chunks / std::max<Index>(1, n_groups));
+    frame.bin_offset.assign((n_groups + 1) * n_tiles, 0);
 
     // Each drawn face becomes one item, its triangles set up again tile by tile; or, with
     // store_setups and for a face the clipper cut, its triangles are kept in chunk_extra,
     // an item each.
-    tbb::parallel_for(tbb::blocked_range<Index>(0, n_chunks, 1), [&](const tbb::blocked_range<Index>& r) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, n_groups, 1), [&](const tbb::blocked_range<Index>& r) {
         TriSink tris;
-        for (Index chunk = r.begin(); chunk != r.end(); ++chunk) {
+        for (Index group = r.begin(); group != r.end(); ++group) {
+        for (Index chunk = frame.bin_group_begin[group]; chunk != frame.bin_group_begin[group + 1]; ++chunk) {
             CullCounts& cc = frame.chunk_counts[chunk];
             std::vector<BinItem>& items = frame.chunk_items[chunk];
             std::vector<TriSetup>& extra = frame.chunk_extra[chunk];
@@ -604,6 +619,9 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
                     ++cc.no_pixel;
                 }
             }
+            std::uint32_t* count = frame.bin_offset.data() + (group + 1) * n_tiles;
+            for (const BinItem& item : items) for_each_tile(item, frame.tiles_x, [&](std::size_t tile) { ++count[tile]; });
+        }
         }
     });
     // Near-plane caps of the grids the near plane cuts, ahead of every face's triangles: at

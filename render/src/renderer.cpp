@@ -297,7 +297,7 @@ KeptView keep_view(Renderer::Impl& R, const Camera& camera, std::uint16_t bit, s
     tbb::parallel_for(std::size_t(0), F.chunk_items.size(), [&](std::size_t chunk) {
         for (const BinItem& item : F.chunk_items[chunk]) {
             const Index f = static_cast<Index>(item.ref);
-            mark_drawn_triangles(c, F, f, bit, triangle_views.data() + c.tri_begin[f]);
+            mark_drawn_triangles(c, F, f, bit, triangle_views.data() + c.first_tri(f));
         }
     });
     bin_items(F);
@@ -376,7 +376,7 @@ void update_kept_counts(const SceneCache& c, const Frame& F, KeptViews& kv, cons
                     continue;
                 }
                 std::uint16_t any = 0;
-                for (Index t = c.tri_begin[f]; t < c.tri_begin[f + 1]; ++t) {
+                for (Index t = c.first_tri(f); t < c.end_tri(f); ++t) {
                     any |= tv[t];
                     for (unsigned b = tv[t]; b; b &= b - 1) ++n.triangles[std::size_t(std::countr_zero(b))];
                 }
