@@ -57,16 +57,6 @@ Fragment* raster_triangle(const TriSetup& t, int x0, int x1, int y0, int y1, int
         E0[i] = dx * Y - dy * X;
         Eb[i] = E0[i] - (owns_edge(dx, dy) ? 0 : 1);  // covered iff every Eb >= 0
     }
-    // A small box (most boxes, in a mesh of millions of cells) often holds no covered centre:
-    // found before the attribute planes are made.
-    if ((x1 - x0 + 1) * (y1 - y0 + 1) <= 4) {
-        bool covered = false;
-        for (int ry = 0; ry <= y1 - y0; ++ry)
-            for (int rx = 0; rx <= x1 - x0; ++rx)
-                covered |= ((Eb[0] + A[0] * rx + B[0] * ry) | (Eb[1] + A[1] * rx + B[1] * ry) |
-                            (Eb[2] + A[2] * rx + B[2] * ry)) >= 0;
-        if (!covered) return out;
-    }
     // The three edge functions sum to twice the area everywhere. Attributes are planes
     // over the pixel grid: q(x, y) = q0 + qx (x - x0) + qy (y - y0), from the barycentric
     // weights E_i / area.
