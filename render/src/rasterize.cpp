@@ -133,28 +133,13 @@ std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile
             end = raster_triangle<false>(t, x0, x1, y0, y1, tile_x0, tile_y0, out);
         n = static_cast<std::size_t>(end - s.raw.data());
     };
-    // A tile's faces are scattered over the scene's arrays, and setting one up reads its
-    // triangle list, then its vertices: fetch ahead in three stages (the triangle offsets
-    // 24 items ahead unless every face has as many triangles, the triangles 16 ahead, the
-    // face's flags, part and projected vertices 8 ahead).
-    auto face_ahead = [&](std::uint32_t at) -> const std::uint32_t* {
-        if (at >= e) return nullptr;
-        const std::uint32_t ref = frame.tile_items[at];
-        return ref & extra_bit ? nullptr : &frame.tile_items[at];
-    };
+    // With every set-up kept, the set-up 8 items ahead is fetched. Faces set up again here
+    // are not: fetching their triangles and vertices ahead (three stages, tried) cost more
+    // instructions than the waits it saved.
+    const bool fetch_ahead = frame.store_setups;
     for (std::uint32_t k = b; k < e; ++k) {
-        if (k + 8 < e && (frame.tile_items[k + 8] & extra_bit))
+        if (fetch_ahead && k + 8 < e && (frame.tile_items[k + 8] & extra_bit))
             __builtin_prefetch(&frame.extra[frame.tile_items[k + 8] & ~extra_bit]);
-        if (cache.tris_per_face == 0)
-            if (const std::uint32_t* r = face_ahead(k + 24)) __builtin_prefetch(&cache.tri_begin[*r]);
-        if (const std::uint32_t* r = face_ahead(k + 16)) __builtin_prefetch(&cache.tris[cache.first_tri(*r)]);
-        if (const std::uint32_t* r = face_ahead(k + 8)) {
-            __builtin_prefetch(&cache.face_part[*r]);
-            __builtin_prefetch(&cache.face_flags[*r]);
-            if (frame.face_clear_used) __builtin_prefetch(&frame.face_clear_used[*r]);
-            const auto& tri = cache.tris[cache.first_tri(*r)];
-            for (Index v : tri) __builtin_prefetch(&frame.vertices[v]);
-        }
         const std::uint32_t ref = frame.tile_items[k];
         if (ref & extra_bit) {
             draw(frame.extra[ref & ~extra_bit]);
