@@ -161,13 +161,13 @@ inline TriangleCover triangle_cover(const ScreenVertex* v[3], int orientation, c
     const std::int64_t miny = std::min({v[0]->y, v[1]->y, v[2]->y});
     const std::int64_t maxy = std::max({v[0]->y, v[1]->y, v[2]->y});
     if (maxx < 0 || maxy < 0 || minx >= W * subpixel || miny >= H * subpixel) return c;
-    // Pixel centres (p + 1/2) inside the bounding box.
-    auto ceil_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); };
-    auto floor_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
-    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_div(minx - half, subpixel));
-    const std::int64_t px1 = std::min<std::int64_t>(W - 1, floor_div(maxx - half, subpixel));
-    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - half, subpixel));
-    const std::int64_t py1 = std::min<std::int64_t>(H - 1, floor_div(maxy - half, subpixel));
+    // Pixel centres (p + 1/2) inside the bounding box. An arithmetic shift floors (C++20).
+    auto floor_div = [](std::int64_t a) { return a >> subpixel_bits; };
+    auto ceil_div = [](std::int64_t a) { return (a + subpixel - 1) >> subpixel_bits; };
+    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_div(minx - half));
+    const std::int64_t px1 = std::min<std::int64_t>(W - 1, floor_div(maxx - half));
+    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - half));
+    const std::int64_t py1 = std::min<std::int64_t>(H - 1, floor_div(maxy - half));
     c.result = SetupResult::no_pixel;
     if (px0 > px1 || py0 > py1) return c;
     c.area = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
@@ -438,7 +438,7 @@ inline ProjectedTriangle projected_triangle(const Frame& frame, const std::array
 }
 
 /// Widens `item` to the tiles of the pixel range [px0, px1] x [py0, py1].
-inline void cover_tiles(BinItem& item, int px0, int px1, int py0, int py1) {
+inline void cover_tiles(BinItem& item, unsigned px0, unsigned px1, unsigned py0, unsigned py1) {
     item.tx0 = std::min<std::uint16_t>(item.tx0, static_cast<std::uint16_t>(px0 / tile_size));
     item.tx1 = std::max<std::uint16_t>(item.tx1, static_cast<std::uint16_t>(px1 / tile_size));
     item.ty0 = std::min<std::uint16_t>(item.ty0, static_cast<std::uint16_t>(py0 / tile_size));
