@@ -3,6 +3,7 @@
 // drawn triangle, or each face set up again in every tile it covers (scenes beyond
 // RenderOptions::max_stored_setup_bytes). They must give the same bits, with several grids,
 // walls, decimation masks, near-plane clipping and caps, colour and x-ray.
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "polyvol/convert/scene_io.hpp"
@@ -102,4 +103,34 @@ TEST(RenderTileSetup, XrayTwoRamps) {
     r.render_xray(cam, ramps, RenderOptions{}, a);
     r.render_xray(cam, ramps, per_tile(), b);
     for (int k = 0; k < 2; ++k) EXPECT_TRUE(same_bits(a[k].value, b[k].value)) << k;
+}
+
+// A scene whose faces all have as many triangles (hexahedra: two) finds a face's triangles
+// without offsets (SceneCache::tris_per_face); one surface triangle more, out of view, makes
+// the counts differ and the offsets come back. Both set-ups must draw the same in both.
+TEST(RenderTileSetup, FacesOfEqualTriangleCountsDrawAsWithOffsets) {
+    Scene uniform = load(data + "/bluntfinxyz.bin+" + data + "/bluntfinq.bin");
+    Scene mixed = load(data + "/bluntfinxyz.bin+" + data + "/bluntfinq.bin");
+    const Bounds box = uniform.grid_bounds();
+    const Camera cam = orbit_camera(box, 40.0, 25.0, 1.2, 200, 150);
+    // Beside the box, far off the image to the right, in front of the eye.
+    const CameraFrame frame = camera_frame(cam);
+    const glm::dvec3 far = cam.centre + 100.0 * glm::length(box.max - box.min) * frame.right;
+    Surface off_screen;
+    off_screen.name = "off screen";
+    off_screen.positions = {far, far + glm::dvec3(1, 0, 0), far + glm::dvec3(0, 1, 0)};
+    off_screen.triangles = {{0, 1, 2}};
+    mixed.add_surface(off_screen);
+    Renderer ru(uniform, RenderSetup{}), rm(mixed, RenderSetup{});
+    for (const RenderOptions& o : {RenderOptions{}, per_tile()}) {
+        Image a, b;
+        const FrameStats sa = ru.render(cam, fin_tf(), o, a);
+        const FrameStats sb = rm.render(cam, fin_tf(), o, b);
+        EXPECT_TRUE(same_bits(a.rgba, b.rgba));
+        EXPECT_EQ(sa.fragments, sb.fragments);
+        EXPECT_EQ(sa.faces_drawn, sb.faces_drawn);
+        EXPECT_EQ(sa.triangles_drawn, sb.triangles_drawn);
+        EXPECT_EQ(sa.culled_outside + 1, sb.culled_outside);
+        EXPECT_GT(sa.fragments, 1000u);
+    }
 }
