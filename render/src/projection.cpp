@@ -182,7 +182,7 @@ inline TriangleCover triangle_cover(const ScreenVertex* v[3], int orientation, c
 }
 
 /// One screen triangle set up into `s` (see triangle_cover); `s` is written only when drawn.
-SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
+[[gnu::always_inline]] inline SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
                            const CameraFrame& cam, TriSetup& s) {
     const TriangleCover cover = triangle_cover(v, orientation, cam);
     if (cover.result != SetupResult::drawn) return cover.result;
