@@ -229,7 +229,7 @@ inline TriangleCover triangle_cover(const ScreenVertex* v[3], int orientation, c
 }
 
 /// setup_triangle appending to `out`.
-SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
+[[gnu::always_inline]] inline SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
                            const CameraFrame& cam, TriSink& out) {
     // Set up in place: a set-up built on the stack and copied in is read back with wide
     // loads from narrow stores, which stalls store-to-load forwarding.
@@ -453,14 +453,15 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
     const bool persp = cam.perspective;
     TriangleKind kind = face_kind(cache, face_clear, f);
     const Part& P = cache.parts[kind.part];
-    FaceOutcome r;
-    r.all_behind = cache.first_tri(f) != cache.end_tri(f);
+    // The outcome is gathered in locals, not in a FaceOutcome on the stack: its bytes, stored
+    // one by one and returned as one word, stall store-to-load forwarding once a face.
+    bool drawn = false, all_behind = cache.first_tri(f) != cache.end_tri(f), outside = true, clipped = false;
     std::optional<ClipPlanes> own_planes;
     for (Index t = cache.first_tri(f); t < cache.end_tri(f); ++t) {
         const auto& tri = cache.tris[t];
         const ProjectedTriangle pt = projected_triangle(frame, tri);
         const auto& v = pt.v;
-        r.all_behind &= pt.behind;
+        all_behind &= pt.behind;
         if (pt.behind) continue;
         if (kind.face_flags & face_opaque) kind.shade = opaque_shade(P, tri, cam);
         if (pt.states == vertex_ok) {
@@ -469,8 +470,8 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
                                         projected_screen_vertex(*v[2], v[2]->value)};
             const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
             const SetupResult res = setup_triangle(svp, 0, kind, cam, out);
-            if (res != SetupResult::outside) r.outside = false;
-            r.drawn |= res == SetupResult::drawn;
+            outside &= res == SetupResult::outside;
+            drawn |= res == SetupResult::drawn;
             continue;
         }
         // Behind the near plane or beyond the guard band: clip in camera space.
@@ -481,8 +482,13 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
         if (orientation == 0) continue;  // seen edge-on
         const unsigned mask = (pt.states & vertex_behind) ? 0x1fu : 0x1eu;
         if (!planes) planes = &own_planes.emplace(cam);
-        if (setup_clipped(cache, frame, *planes, mask, poly, 3, orientation, kind, r.outside, out)) r.drawn = r.clipped = true;
+        if (setup_clipped(cache, frame, *planes, mask, poly, 3, orientation, kind, outside, out)) drawn = clipped = true;
     }
+    FaceOutcome r;
+    r.drawn = drawn;
+    r.all_behind = all_behind;
+    r.outside = outside;
+    r.clipped = clipped;
     return r;
 }
 
