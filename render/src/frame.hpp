@@ -112,7 +112,6 @@ struct Fragment {
 struct TileScratch {
     std::vector<Fragment> raw;      // pooled: only the first raw_count are this tile's
     std::vector<Fragment> by_pixel; // pooled: the tile's fragments grouped by pixel (composite_tile)
-    std::vector<TriSetup> face_tris;  // the current face's triangles
     std::size_t raw_count = 0;
     std::vector<std::uint32_t> pixel_start;
     std::vector<std::uint64_t> keys;
@@ -310,9 +309,6 @@ void project_vertices(const SceneCache& cache, Frame& frame);
 /// both sides empty are culled, the others mark fragments frag_clear_behind.
 CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear,
                           std::size_t max_stored_setup_bytes);
-/// The triangles of a drawn face that the clipper does not cut, set up as cull_and_setup set
-/// them up (the tile pass calls it for each face item).
-void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out);
 // binning.cpp: the items to screen tiles, each tile keeping the items' order, from the
 // counts cull_and_setup made (Frame::bin_offset).
 void bin_items(Frame& frame);

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <optional>
 #include <span>
 
 #include <glm/geometric.hpp>
@@ -15,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "frame.hpp"
+#include "triangle_setup.hpp"
 #include "polyvol/mesh/huge_pages.hpp"
 
 namespace polyvol::render_detail {
@@ -110,11 +110,6 @@ int clip_polygon(const ClipPlanes& planes, unsigned plane_mask, CameraPoint* pol
 /// Where set-up triangles go.
 using TriSink = std::vector<TriSetup>;
 
-/// What a triangle needs on screen.
-struct ScreenVertex {
-    std::int32_t x, y;
-    float depth, inv_depth, value;
-};
 
 ScreenVertex screen_vertex(const CameraFrame& cam, const std::vector<ProjectedVertex>& projected,
                            const std::vector<float>& vertex_value, const CameraPoint& p) {
@@ -126,106 +121,6 @@ ScreenVertex screen_vertex(const CameraFrame& cam, const std::vector<ProjectedVe
     screen_of(cam, p.x, p.y, p.z, sx, sy);
     return {static_cast<std::int32_t>(std::lround(sx)), static_cast<std::int32_t>(std::lround(sy)),
             static_cast<float>(p.z), static_cast<float>(1.0 / p.z), static_cast<float>(p.value)};
-}
-
-/// The face-level attributes of a triangle.
-struct TriangleKind {
-    std::uint16_t part = 0;
-    std::uint8_t face_flags = 0;  // FaceFlag bits
-    bool cap = false;             // enters its grid whatever its orientation
-    bool cell_constant = false;
-    std::uint8_t clear_sides = 0;  // bit s: the cell on side s is empty (Frame::face_clear); caps: bit 0
-    std::array<float, 2> side_value{0.0f, 0.0f};  // cell-constant values, sides 0 and 1
-    float shade = 0.0f;                           // opaque faces
-};
-
-enum class SetupResult { drawn, outside, no_pixel };
-
-/// The pixel centres a screen triangle's bounding box holds (clamped to the image), and
-/// whether it draws: `orientation` (+1 / -1) is the sign its screen area must have (a clipped
-/// piece keeps its face's; snapping may flip a sliver, which is dropped); 0 takes either.
-/// The cull pass of a face set up again per tile needs only this; setup_triangle builds on it,
-/// so both decide alike.
-struct TriangleCover {
-    SetupResult result = SetupResult::outside;
-    std::int64_t area = 0;  // twice the screen area, subpixels squared
-    std::int16_t px0 = 0, px1 = 0, py0 = 0, py1 = 0;
-};
-
-inline TriangleCover triangle_cover(const ScreenVertex* v[3], int orientation, const CameraFrame& cam) {
-    TriangleCover c;
-    const std::int64_t W = cam.width, H = cam.height;
-    const std::int64_t half = subpixel / 2;
-    const std::int64_t minx = std::min({v[0]->x, v[1]->x, v[2]->x});
-    const std::int64_t maxx = std::max({v[0]->x, v[1]->x, v[2]->x});
-    const std::int64_t miny = std::min({v[0]->y, v[1]->y, v[2]->y});
-    const std::int64_t maxy = std::max({v[0]->y, v[1]->y, v[2]->y});
-    if (maxx < 0 || maxy < 0 || minx >= W * subpixel || miny >= H * subpixel) return c;
-    // Pixel centres (p + 1/2) inside the bounding box. An arithmetic shift floors (C++20).
-    auto floor_div = [](std::int64_t a) { return a >> subpixel_bits; };
-    auto ceil_div = [](std::int64_t a) { return (a + subpixel - 1) >> subpixel_bits; };
-    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_div(minx - half));
-    const std::int64_t px1 = std::min<std::int64_t>(W - 1, floor_div(maxx - half));
-    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - half));
-    const std::int64_t py1 = std::min<std::int64_t>(H - 1, floor_div(maxy - half));
-    c.result = SetupResult::no_pixel;
-    if (px0 > px1 || py0 > py1) return c;
-    c.area = (std::int64_t(v[1]->x) - v[0]->x) * (std::int64_t(v[2]->y) - v[0]->y) -
-             (std::int64_t(v[1]->y) - v[0]->y) * (std::int64_t(v[2]->x) - v[0]->x);
-    if (c.area == 0 || (orientation > 0 && c.area < 0) || (orientation < 0 && c.area > 0)) return c;
-    c.result = SetupResult::drawn;
-    c.px0 = static_cast<std::int16_t>(px0);
-    c.px1 = static_cast<std::int16_t>(px1);
-    c.py0 = static_cast<std::int16_t>(py0);
-    c.py1 = static_cast<std::int16_t>(py1);
-    return c;
-}
-
-/// One screen triangle set up into `s` (see triangle_cover); `s` is written only when drawn.
-[[gnu::always_inline]] inline SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
-                           const CameraFrame& cam, TriSetup& s) {
-    const TriangleCover cover = triangle_cover(v, orientation, cam);
-    if (cover.result != SetupResult::drawn) return cover.result;
-    // With y down, a negative area is counter-clockwise as the viewer sees it: the viewer
-    // sees the outside of the face's side-0 cell, so the ray goes from side 1 into side 0.
-    const bool into_side0 = cover.area < 0;
-    const bool persp = cam.perspective;
-    const int order[3] = {0, into_side0 ? 2 : 1, into_side0 ? 1 : 2};  // make area > 0
-    for (int k = 0; k < 3; ++k) {
-        const ScreenVertex& pv = *v[order[k]];
-        s.x[k] = pv.x;
-        s.y[k] = pv.y;
-        s.depth[k] = persp ? pv.inv_depth : pv.depth;
-        s.value[k] = persp ? pv.value * pv.inv_depth : pv.value;
-    }
-    s.part = kind.part;
-    s.flags = 0;
-    s.interpolate = 1;
-    s.front = s.back = 0.0f;
-    if (kind.cap) {
-        s.flags = frag_enter | ((kind.clear_sides & 1) ? frag_clear_behind : 0);
-    } else {
-        if (kind.cell_constant) {
-            s.front = into_side0 ? kind.side_value[1] : kind.side_value[0];
-            s.back = into_side0 ? kind.side_value[0] : kind.side_value[1];
-            s.interpolate = 0;
-        }
-        if (kind.face_flags & face_opaque) {
-            // The ray ends here: `back` carries the shade instead of a scalar.
-            s.flags = frag_opaque;
-            s.back = kind.shade;
-        } else if (kind.face_flags & face_boundary) {
-            s.flags = into_side0 ? frag_enter : frag_exit;
-        }
-        // The ray goes on into side 0 (into_side0) or side 1.
-        if (!(kind.face_flags & face_opaque) && ((kind.clear_sides >> (into_side0 ? 0 : 1)) & 1))
-            s.flags |= frag_clear_behind;
-    }
-    s.px0 = cover.px0;
-    s.px1 = cover.px1;
-    s.py0 = cover.py0;
-    s.py1 = cover.py1;
-    return SetupResult::drawn;
 }
 
 /// setup_triangle appending to `out`.
@@ -394,49 +289,6 @@ struct FaceOutcome {
     bool clipped = false;       // drawn through the clipper
 };
 
-/// The face-level attributes of face f's triangles (the shade of an opaque face is per
-/// triangle: opaque_shade).
-TriangleKind face_kind(const SceneCache& cache, const std::uint8_t* face_clear, Index f) {
-    TriangleKind kind;
-    kind.part = cache.face_part[f];
-    kind.face_flags = cache.face_flags[f];
-    if (face_clear) kind.clear_sides = face_clear[f];
-    kind.cell_constant = !cache.face_side_value.empty() && cache.parts[kind.part].cell_constant;
-    if (kind.cell_constant) kind.side_value = cache.face_side_value[f];
-    return kind;
-}
-
-/// The shade of an opaque triangle: by the angle between its normal and the view.
-float opaque_shade(const Part& P, const std::array<Index, 3>& tri, const CameraFrame& cam) {
-    const glm::dvec3 a = P.positions[tri[0] - P.vertex_begin];
-    const glm::dvec3 b = P.positions[tri[1] - P.vertex_begin];
-    const glm::dvec3 c = P.positions[tri[2] - P.vertex_begin];
-    const glm::dvec3 n = glm::cross(b - a, c - a);
-    const double len = glm::length(n);
-    glm::dvec3 view = cam.forward;
-    if (cam.perspective) view = glm::normalize((a + b + c) / 3.0 - cam.eye);
-    const double cosang = len > 0.0 ? std::abs(glm::dot(n, view)) / len : 1.0;
-    return static_cast<float>(0.25 + 0.75 * cosang);
-}
-
-inline ScreenVertex projected_screen_vertex(const ProjectedVertex& v, float value) {
-    return {v.x, v.y, v.depth, v.inv_depth, value};
-}
-
-/// A triangle's projected vertices and what their states say.
-struct ProjectedTriangle {
-    const ProjectedVertex* v[3];
-    unsigned states;  // VertexState bits of the three
-    bool behind;      // all three behind the near plane
-};
-
-inline ProjectedTriangle projected_triangle(const Frame& frame, const std::array<Index, 3>& tri) {
-    ProjectedTriangle p{{&frame.vertices[tri[0]], &frame.vertices[tri[1]], &frame.vertices[tri[2]]}, 0, false};
-    p.states = p.v[0]->state | p.v[1]->state | p.v[2]->state;
-    p.behind = p.v[0]->state == vertex_behind && p.v[1]->state == vertex_behind && p.v[2]->state == vertex_behind;
-    return p;
-}
-
 /// Widens `item` to the tiles of the pixel range [px0, px1] x [py0, py1].
 inline void cover_tiles(BinItem& item, unsigned px0, unsigned px1, unsigned py0, unsigned py1) {
     item.tx0 = std::min<std::uint16_t>(item.tx0, static_cast<std::uint16_t>(px0 / tile_size));
@@ -445,9 +297,9 @@ inline void cover_tiles(BinItem& item, unsigned px0, unsigned px1, unsigned py0,
     item.ty1 = std::max<std::uint16_t>(item.ty1, static_cast<std::uint16_t>(py1 / tile_size));
 }
 
-/// The triangles of active face f (not culled as empty) set up into `out`. `planes` may be
-/// null (the tile pass, whose faces need no clipping): made here if a triangle needs them.
-FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPlanes* planes,
+/// The triangles of active face f (not culled as empty) set up into `out`, clipped where
+/// they need it (the tile pass sets up the others again: for_each_face_triangle).
+FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPlanes& planes,
                        const std::uint8_t* face_clear, Index f, TriSink& out) {
     const CameraFrame& cam = frame.camera;
     const bool persp = cam.perspective;
@@ -456,7 +308,6 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
     // The outcome is gathered in locals, not in a FaceOutcome on the stack: its bytes, stored
     // one by one and returned as one word, stall store-to-load forwarding once a face.
     bool drawn = false, all_behind = cache.first_tri(f) != cache.end_tri(f), outside = true, clipped = false;
-    std::optional<ClipPlanes> own_planes;
     for (Index t = cache.first_tri(f); t < cache.end_tri(f); ++t) {
         const auto& tri = cache.tris[t];
         const ProjectedTriangle pt = projected_triangle(frame, tri);
@@ -481,8 +332,7 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
         const int orientation = screen_orientation(poly, persp);
         if (orientation == 0) continue;  // seen edge-on
         const unsigned mask = (pt.states & vertex_behind) ? 0x1fu : 0x1eu;
-        if (!planes) planes = &own_planes.emplace(cam);
-        if (setup_clipped(cache, frame, *planes, mask, poly, 3, orientation, kind, outside, out)) drawn = clipped = true;
+        if (setup_clipped(cache, frame, planes, mask, poly, 3, orientation, kind, outside, out)) drawn = clipped = true;
     }
     FaceOutcome r;
     r.drawn = drawn;
@@ -543,12 +393,6 @@ void mark_drawn_triangles(const SceneCache& cache, const Frame& frame, Index f, 
     }
 }
 
-void setup_face_triangles(const SceneCache& cache, const Frame& frame, Index face, std::vector<TriSetup>& out) {
-    out.clear();
-    // A face item needs no clipping (cull_and_setup keeps the set-ups of those): no planes.
-    setup_face(cache, frame, nullptr, frame.face_clear_used, face, out);
-}
-
 CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint8_t* face_clear,
                           std::size_t max_stored_setup_bytes) {
     const Index n_faces = static_cast<Index>(cache.face_part.size());
@@ -602,7 +446,7 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
                 const bool covered = !frame.store_setups && cover_face(cache, frame, f, o, n_tris, face_item);
                 if (!covered) {
                     tris.clear();
-                    o = setup_face(cache, frame, &planes, face_clear, f, tris);
+                    o = setup_face(cache, frame, planes, face_clear, f, tris);
                     n_tris = tris.size();
                 }
                 if (o.drawn) {

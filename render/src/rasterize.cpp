@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "frame.hpp"
+#include "triangle_setup.hpp"
 
 namespace polyvol::render_detail {
 
@@ -145,8 +146,7 @@ std::size_t rasterize_tile(const SceneCache& cache, const Frame& frame, int tile
             draw(frame.extra[ref & ~extra_bit]);
         } else {
             // A face: its triangles set up again here (the same arithmetic as the cull pass).
-            setup_face_triangles(cache, frame, static_cast<Index>(ref), s.face_tris);
-            for (const TriSetup& t : s.face_tris) draw(t);
+            for_each_face_triangle(cache, frame, static_cast<Index>(ref), draw);
         }
         if (item_ends) item_ends->push_back(static_cast<std::uint32_t>(n));
     }
