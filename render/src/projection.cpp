@@ -124,8 +124,9 @@ ScreenVertex screen_vertex(const CameraFrame& cam, const std::vector<ProjectedVe
 }
 
 /// setup_triangle appending to `out`.
-[[gnu::always_inline]] inline SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
-                           const CameraFrame& cam, TriSink& out) {
+[[gnu::always_inline]] inline SetupResult setup_triangle(const ScreenVertex* v[3], int orientation,
+                                                         const TriangleKind& kind, const CameraFrame& cam,
+                                                         TriSink& out) {
     // Set up in place: a set-up built on the stack and copied in is read back with wide
     // loads from narrow stores, which stalls store-to-load forwarding.
     TriSetup& s = out.emplace_back();
@@ -411,7 +412,8 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
     const Index n_groups = std::min<Index>(max_bin_groups, n_chunks);
     frame.bin_group_begin.resize(n_groups + 1);
     for (Index g = 0; g <= n_groups; ++g)
-        frame.bin_group_begin[g] = static_cast<std::uint32_t>(std::uint64_t{g} * n_chunks / std::max<Index>(1, n_groups));
+        frame.bin_group_begin[g] =
+            static_cast<std::uint32_t>(std::uint64_t{g} * n_chunks / std::max<Index>(1, n_groups));
     frame.bin_offset.assign((n_groups + 1) * n_tiles, 0);
 
     // Each drawn face becomes one item, its triangles set up again tile by tile; or, with
@@ -420,58 +422,59 @@ CullCounts cull_and_setup(const SceneCache& cache, Frame& frame, const std::uint
     tbb::parallel_for(tbb::blocked_range<Index>(0, n_groups, 1), [&](const tbb::blocked_range<Index>& r) {
         TriSink tris;
         for (Index group = r.begin(); group != r.end(); ++group) {
-        for (Index chunk = frame.bin_group_begin[group]; chunk != frame.bin_group_begin[group + 1]; ++chunk) {
-            CullCounts& cc = frame.chunk_counts[chunk];
-            std::vector<BinItem>& items = frame.chunk_items[chunk];
-            std::vector<TriSetup>& extra = frame.chunk_extra[chunk];
-            items.clear();
-            extra.clear();
-            const Index f_end = std::min(n_faces, (chunk + 1) * face_chunk);
-            for (Index f = chunk * face_chunk; f < f_end; ++f) {
-                if (!cache.face_active[f]) {
-                    ++cc.inactive;
-                    continue;
-                }
-                // Between two empty cells: nothing to integrate on either side. Boundary
-                // faces stay (they count the ray in and out of the grid).
-                if (face_clear && face_clear[f] == 3 && !(cache.face_flags[f] & (face_boundary | face_opaque))) {
-                    ++cc.empty;
-                    continue;
-                }
-                // A face set up again per tile needs only its tiles here (cover_face); one
-                // the clipper cuts, or every face while store_setups, is set up now.
-                FaceOutcome o;
-                std::size_t n_tris = 0;
-                BinItem face_item;
-                const bool covered = !frame.store_setups && cover_face(cache, frame, f, o, n_tris, face_item);
-                if (!covered) {
-                    tris.clear();
-                    o = setup_face(cache, frame, planes, face_clear, f, tris);
-                    n_tris = tris.size();
-                }
-                if (o.drawn) {
-                    ++cc.drawn;
-                    cc.clipped += o.clipped;
-                    cc.triangles += n_tris;
-                    if (covered) {
-                        items.push_back(face_item);
-                    } else {
-                        for (const TriSetup& t : tris) {
-                            items.push_back(bin_item(extra_bit | static_cast<std::uint32_t>(extra.size()), &t, &t + 1));
-                            extra.push_back(t);
-                        }
+            for (Index chunk = frame.bin_group_begin[group]; chunk != frame.bin_group_begin[group + 1]; ++chunk) {
+                CullCounts& cc = frame.chunk_counts[chunk];
+                std::vector<BinItem>& items = frame.chunk_items[chunk];
+                std::vector<TriSetup>& extra = frame.chunk_extra[chunk];
+                items.clear();
+                extra.clear();
+                const Index f_end = std::min(n_faces, (chunk + 1) * face_chunk);
+                for (Index f = chunk * face_chunk; f < f_end; ++f) {
+                    if (!cache.face_active[f]) {
+                        ++cc.inactive;
+                        continue;
                     }
-                } else if (o.all_behind) {
-                    ++cc.behind;
-                } else if (o.outside) {
-                    ++cc.outside;
-                } else {
-                    ++cc.no_pixel;
+                    // Between two empty cells: nothing to integrate on either side. Boundary
+                    // faces stay (they count the ray in and out of the grid).
+                    if (face_clear && face_clear[f] == 3 && !(cache.face_flags[f] & (face_boundary | face_opaque))) {
+                        ++cc.empty;
+                        continue;
+                    }
+                    // A face set up again per tile needs only its tiles here (cover_face); one
+                    // the clipper cuts, or every face while store_setups, is set up now.
+                    FaceOutcome o;
+                    std::size_t n_tris = 0;
+                    BinItem face_item;
+                    const bool covered = !frame.store_setups && cover_face(cache, frame, f, o, n_tris, face_item);
+                    if (!covered) {
+                        tris.clear();
+                        o = setup_face(cache, frame, planes, face_clear, f, tris);
+                        n_tris = tris.size();
+                    }
+                    if (o.drawn) {
+                        ++cc.drawn;
+                        cc.clipped += o.clipped;
+                        cc.triangles += n_tris;
+                        if (covered) {
+                            items.push_back(face_item);
+                        } else {
+                            for (const TriSetup& t : tris) {
+                                items.push_back(bin_item(extra_bit | static_cast<std::uint32_t>(extra.size()), &t, &t + 1));
+                                extra.push_back(t);
+                            }
+                        }
+                    } else if (o.all_behind) {
+                        ++cc.behind;
+                    } else if (o.outside) {
+                        ++cc.outside;
+                    } else {
+                        ++cc.no_pixel;
+                    }
                 }
+                std::uint32_t* count = frame.bin_offset.data() + (group + 1) * n_tiles;
+                for (const BinItem& item : items)
+                    for_each_tile(item, frame.tiles_x, [&](std::size_t tile) { ++count[tile]; });
             }
-            std::uint32_t* count = frame.bin_offset.data() + (group + 1) * n_tiles;
-            for (const BinItem& item : items) for_each_tile(item, frame.tiles_x, [&](std::size_t tile) { ++count[tile]; });
-        }
         }
     });
     // Near-plane caps of the grids the near plane cuts, ahead of every face's triangles: at

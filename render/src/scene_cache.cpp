@@ -229,7 +229,8 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         c.parts.push_back(p);
         vbase += static_cast<Index>(sf.positions.size());
     }
-    if (c.tris.size() >= invalid_index) throw Error("scene too large to render: " + std::to_string(c.tris.size()) + " triangles");
+    if (c.tris.size() >= invalid_index)
+        throw Error("scene too large to render: " + std::to_string(c.tris.size()) + " triangles");
     c.tri_begin.push_back(static_cast<Index>(c.tris.size()));
     // Faces with equal triangle counts need no offsets (SceneCache::first_tri).
     const Index n_all = static_cast<Index>(c.face_part.size());

@@ -74,8 +74,9 @@ inline TriangleCover triangle_cover(const ScreenVertex* v[3], int orientation, c
 }
 
 /// One screen triangle set up into `s` (see triangle_cover); `s` is written only when drawn.
-[[gnu::always_inline]] inline SetupResult setup_triangle(const ScreenVertex* v[3], int orientation, const TriangleKind& kind,
-                           const CameraFrame& cam, TriSetup& s) {
+[[gnu::always_inline]] inline SetupResult setup_triangle(const ScreenVertex* v[3], int orientation,
+                                                         const TriangleKind& kind, const CameraFrame& cam,
+                                                         TriSetup& s) {
     const TriangleCover cover = triangle_cover(v, orientation, cam);
     if (cover.result != SetupResult::drawn) return cover.result;
     // With y down, a negative area is counter-clockwise as the viewer sees it: the viewer
