@@ -312,16 +312,13 @@ FaceOutcome setup_face(const SceneCache& cache, const Frame& frame, const ClipPl
     for (Index t = cache.first_tri(f); t < cache.end_tri(f); ++t) {
         const auto& tri = cache.tris[t];
         const ProjectedTriangle pt = projected_triangle(frame, tri);
-        const auto& v = pt.v;
         all_behind &= pt.behind;
         if (pt.behind) continue;
         if (kind.face_flags & face_opaque) kind.shade = opaque_shade(P, tri, cam);
         if (pt.states == vertex_ok) {
-            const ScreenVertex sv[3] = {projected_screen_vertex(*v[0], v[0]->value),
-                                        projected_screen_vertex(*v[1], v[1]->value),
-                                        projected_screen_vertex(*v[2], v[2]->value)};
-            const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
-            const SetupResult res = setup_triangle(svp, 0, kind, cam, out);
+            // Set up in place (see setup_triangle appending to a TriSink).
+            const SetupResult res = setup_projected(pt, kind, cam, out.emplace_back());
+            if (res != SetupResult::drawn) out.pop_back();
             outside &= res == SetupResult::outside;
             drawn |= res == SetupResult::drawn;
             continue;

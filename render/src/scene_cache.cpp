@@ -233,15 +233,13 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup) : impl_(std::make_uniq
         throw Error("scene too large to render: " + std::to_string(c.tris.size()) + " triangles");
     c.tri_begin.push_back(static_cast<Index>(c.tris.size()));
     // Faces with equal triangle counts need no offsets (SceneCache::first_tri).
-    const Index n_all = static_cast<Index>(c.face_part.size());
-    if (n_all > 0 && c.tri_begin[1] > 0 && static_cast<std::size_t>(c.tri_begin[1]) * n_all == c.tris.size()) {
-        const Index k = c.tri_begin[1];
-        bool uniform = true;
-        for (Index f = 0; f <= n_all && uniform; ++f) uniform = c.tri_begin[f] == f * k;
-        if (uniform) {
-            c.tris_per_face = k;
-            std::vector<Index>().swap(c.tri_begin);
-        }
+    const std::size_t n_all = c.face_part.size();
+    const Index k = n_all > 0 ? c.tri_begin[1] : 0;
+    bool uniform = k > 0;
+    for (std::size_t f = 0; f <= n_all && uniform; ++f) uniform = c.tri_begin[f] == f * k;
+    if (uniform) {
+        c.tris_per_face = k;
+        std::vector<Index>().swap(c.tri_begin);
     }
     c.face_active.assign(c.face_part.size(), 1);
     c.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

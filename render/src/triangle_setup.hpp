@@ -164,6 +164,16 @@ inline ProjectedTriangle projected_triangle(const Frame& frame, const std::array
     return p;
 }
 
+/// setup_triangle of a projected triangle with no vertex behind or beyond the guard band.
+[[gnu::always_inline]] inline SetupResult setup_projected(const ProjectedTriangle& pt, const TriangleKind& kind,
+                                                          const CameraFrame& cam, TriSetup& s) {
+    const ScreenVertex sv[3] = {projected_screen_vertex(*pt.v[0], pt.v[0]->value),
+                                projected_screen_vertex(*pt.v[1], pt.v[1]->value),
+                                projected_screen_vertex(*pt.v[2], pt.v[2]->value)};
+    const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
+    return setup_triangle(svp, 0, kind, cam, s);
+}
+
 /// Face f's triangles set up and handed to draw(const TriSetup&) one at a time, as the cull
 /// pass sets them up: for a face item (Frame::chunk_items without extra_bit), whose every
 /// triangle is behind the near plane or needs no clipping (cover_face). The set-up stays in
@@ -178,12 +188,8 @@ inline void for_each_face_triangle(const SceneCache& cache, const Frame& frame, 
         const ProjectedTriangle pt = projected_triangle(frame, tri);
         if (pt.states != vertex_ok) continue;  // behind the near plane (a face item is never clipped)
         if (kind.face_flags & face_opaque) kind.shade = opaque_shade(P, tri, cam);
-        const ScreenVertex sv[3] = {projected_screen_vertex(*pt.v[0], pt.v[0]->value),
-                                    projected_screen_vertex(*pt.v[1], pt.v[1]->value),
-                                    projected_screen_vertex(*pt.v[2], pt.v[2]->value)};
-        const ScreenVertex* svp[3] = {&sv[0], &sv[1], &sv[2]};
         TriSetup s;
-        if (setup_triangle(svp, 0, kind, cam, s) == SetupResult::drawn) draw(s);
+        if (setup_projected(pt, kind, cam, s) == SetupResult::drawn) draw(s);
     }
 }
 
