@@ -88,9 +88,26 @@ void run(const DecimateArgs& a, const CLI::App& cmd) {
                     scene.grids()[g].name.c_str(), m.n_vertices(), m.vertices_kept, percent(m.vertex_decimation()),
                     m.n_faces(), m.faces_kept, percent(m.decimation()));
     }
+    if (level.automatic) {
+        const pipeline::AutoReport& r = *level.automatic;
+        const pipeline::AutoCandidate& won = r.candidates.at(r.chosen);
+        std::size_t judged = 0;
+        for (const pipeline::AutoCandidate& c : r.candidates) judged += c.eligible;
+        char how[64], linear[32] = "";
+        if (r.max_error) std::snprintf(how, sizeof how, "error at most %g", *r.max_error);
+        else std::snprintf(how, sizeof how, "target %.1f%%", percent(*request.target));
+        if (won.request.linear) std::snprintf(linear, sizeof linear, " + linear %g", *won.request.linear);
+        std::printf("auto (%s): %s%s N=%d, judged error %.4g (%d x %d, %d views); %zu candidates judged in %.2f s\n",
+                    how, won.request.strategy.c_str(), linear, won.buckets, won.judged_error, r.judge_size,
+                    r.judge_size, r.judge_views, judged, r.seconds);
+    }
     if (level.target)
         std::printf("target %.1f%%: reached %.1f%% with %s %d\n", percent(*request.target),
-                    percent(level.target->reached), request.strategy.c_str(), level.target->n);
+                    percent(level.target->reached),
+                    (level.automatic ? level.automatic->candidates.at(level.automatic->chosen).request.label()
+                                     : request.strategy)
+                        .c_str(),
+                    level.target->n);
     std::printf("decimation %.1f%% of faces, %.1f%% of vertices, in %.3f ms", percent(level.decimation()),
                 percent(level.vertex_decimation()), level.seconds * 1e3);
     if (!request.is_local()) {
@@ -110,7 +127,8 @@ void add_decimate_command(CLI::App& app) {
                     "uniform-range, uniform-histogram (N buckets), curvature, features (N boundaries), "
                     "tf (a boundary per transfer-function control point), user (--boundaries), local "
                     "(the paper's local-linearity baseline), auto (with --target: the paper strategy and linear "
-                    "relaxation that err least on this field, judged by a small error metric); --linear relaxes "
+                    "relaxation that err least on this field, judged by a small error metric; with --max-error: "
+                    "the one that removes the most within that error); --linear relaxes "
                     "a bucket strategy")
         ->required()
         ->check(CLI::IsMember(std::vector<std::string>(pipeline::level_strategy_names().begin(),

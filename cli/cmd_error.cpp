@@ -44,7 +44,8 @@ void run(const ErrorArgs& a, const CLI::App& cmd) {
     const auto t_start = std::chrono::steady_clock::now();
     pipeline::LevelRequest request = a.buckets.request(cmd);
     request.check("--strategy", !a.tf.empty());
-    request.free_stream = a.metric.free_stream;  // auto judges by the same ramps
+    // auto judges by the metric's ramps: the same free stream (given, or the Q file's)
+    request.free_stream = a.metric.request(cmd, a.scene.gamma).free_stream;
     request.gamma = a.scene.gamma;
     pipeline::check_metric_size(a.metric.views, a.metric.size);
     if (!(a.difference_gain > 0.0)) throw Error("--difference-gain must be positive");
@@ -126,7 +127,7 @@ void add_error_command(CLI::App& app) {
     cmd->add_option("--strategy", a->buckets.strategy,
                     "uniform-range, uniform-histogram (N buckets), curvature, features (N boundaries), tf, user, "
                     "local (the paper's local-linearity baseline) or auto (with --target: the strategy and relaxation "
-                    "that err least here); --linear relaxes a bucket strategy")
+                    "that err least here; with --max-error: that remove the most within it); --linear relaxes a bucket strategy")
         ->required()
         ->check(CLI::IsMember(std::vector<std::string>(pipeline::level_strategy_names().begin(),
                                                         pipeline::level_strategy_names().end())));

@@ -326,8 +326,8 @@ void add_render_command(CLI::App& app) {
                     "resolution predicted to fit, from probe frames");
     auto* d = cmd->add_option_group("Decimation", "Decimate before rendering (polyvol decimate's strategies)");
     d->add_option("--decimate", a->decimate.strategy,
-                  "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user, or local (the "
-                  "local-linearity baseline, with --tolerance)")
+                  "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user, local (the "
+                  "local-linearity baseline, with --tolerance) or auto (with --target or --max-error)")
         ->check(CLI::IsMember(std::vector<std::string>(pipeline::level_strategy_names().begin(),
                                                         pipeline::level_strategy_names().end())));
     a->decimate.add_to(*d);

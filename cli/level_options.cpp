@@ -8,6 +8,9 @@ void LevelOptions::add_to(CLI::App& cmd) {
     cmd.add_option("--boundaries", boundaries, "Bucket boundaries for the user strategy, ascending")->delimiter(',');
     cmd.add_option("--use", use, "Keep only these boundaries (indices from 0, comma-separated)")->delimiter(',');
     cmd.add_option("--target", target, "Wanted fraction of faces removed (0..1): searches N");
+    cmd.add_option("--max-error", max_error,
+                   "With auto, instead of --target: remove the most faces whose error, judged by the paper's metric "
+                   "at 96 x 96 over 8 views, is at most this");
     cmd.add_option("--keep", keep,
                    "Importance region kept whole: box:x0,y0,z0,x1,y1,z1 or sphere:cx,cy,cz,r, optionally GRID@ "
                    "first (repeatable)");
@@ -24,6 +27,7 @@ pipeline::LevelRequest LevelOptions::request(const CLI::App& cmd) const {
     r.boundaries = boundaries;
     r.use = use;
     if (cmd.count("--target") > 0) r.target = target;
+    if (cmd.count("--max-error") > 0) r.max_error = max_error;
     if (cmd.count("--tolerance") > 0) r.tolerance = tolerance;
     if (cmd.count("--linear") > 0) r.linear = linear;
     if (strategy.empty())

@@ -17,11 +17,12 @@ struct LevelOptions {
     std::vector<double> boundaries;
     std::vector<int> use;
     double target = 0.0;
+    double max_error = 0.0;
     std::vector<std::string> keep;
     double tolerance = 0.01;
     double linear = 0.0;
 
-    /// Registers --buckets, --boundaries, --use, --target, --keep, --tolerance and --linear.
+    /// Registers --buckets, --boundaries, --use, --target, --max-error, --keep, --tolerance and --linear.
     void add_to(CLI::App& cmd);
     /// The request of the options given on `cmd` (call in its callback); parses --keep.
     pipeline::LevelRequest request(const CLI::App& cmd) const;

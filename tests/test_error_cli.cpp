@@ -272,3 +272,52 @@ TEST(ErrorCli, AutoReportsItsCandidatesAndTheColourErrorWithTheTransferFunction)
     EXPECT_EQ(run_cli("error " + bluntfin_spec() + " --strategy auto").code, 2);
     EXPECT_EQ(run_cli("error " + bluntfin_spec() + " --strategy auto --target 0.6 --buckets 4").code, 2);
 }
+
+// error's auto judges by the metric's ramps, as decimate's does: the same candidates, judged
+// errors and choice (it once judged with a free stream of 0 whatever the Q file said).
+TEST(ErrorCli, AutoJudgesAsDecimateDoes) {
+    for (const std::string how : {"--target 0.84", "--max-error 0.05"}) {
+        const auto d = run_cli("decimate " + bluntfin_spec() + " --strategy auto " + how + " --json");
+        const auto e = run_cli("error " + bluntfin_spec() + " --strategy auto " + how + " --views 1 --size 32 --json");
+        ASSERT_EQ(d.code, 0) << d.err;
+        ASSERT_EQ(e.code, 0) << e.err;
+        const auto jd = nlohmann::json::parse(d.out)["auto"], je = nlohmann::json::parse(e.out)["auto"];
+        EXPECT_EQ(je["chosen"], jd["chosen"]) << how;
+        EXPECT_EQ(je["chosen_buckets"], jd["chosen_buckets"]) << how;
+        ASSERT_EQ(je["candidates"].size(), jd["candidates"].size()) << how;
+        for (std::size_t i = 0; i < jd["candidates"].size(); ++i)
+            if (jd["candidates"][i]["eligible"].get<bool>()) {
+                EXPECT_EQ(je["candidates"][i]["judged_error"], jd["candidates"][i]["judged_error"]) << how << " " << i;
+            }
+    }
+    // On the blunt fin at 84% (measured): curvature relaxed at 0.005, N = 1, judged 0.179.
+    const auto d = run_cli("decimate " + bluntfin_spec() + " --strategy auto --target 0.84 --json");
+    const auto j = nlohmann::json::parse(d.out)["auto"];
+    EXPECT_EQ(j["chosen"], "curvature+linear");
+    EXPECT_NEAR(j["chosen_judged_error"].get<double>(), 0.1792, 5e-4);
+}
+
+TEST(ErrorCli, AutoWithAMaximumError) {
+    const auto d = run_cli("decimate " + bluntfin_spec() + " --strategy auto --max-error 0.05 --json");
+    ASSERT_EQ(d.code, 0) << d.err;
+    const auto j = nlohmann::json::parse(d.out);
+    EXPECT_EQ(j["auto"]["mode"], "max-error");
+    EXPECT_EQ(j["auto"]["max_error"], 0.05);
+    EXPECT_EQ(j["auto"]["targets"].size(), 6u);
+    EXPECT_EQ(j["auto"]["chosen"], "features+linear");
+    EXPECT_EQ(j["buckets"], 8);
+    EXPECT_LE(j["auto"]["chosen_judged_error"].get<double>(), 0.05);
+    // The human form says what auto chose and why.
+    const auto h = run_cli("decimate " + bluntfin_spec() + " --strategy auto --max-error 0.05");
+    ASSERT_EQ(h.code, 0) << h.err;
+    EXPECT_NE(h.out.find("auto (error at most 0.05): features + linear 0.005 N=8, judged error 0.04413"),
+              std::string::npos)
+        << h.out;
+    // Refused: with a target too, negative, on another strategy; an error no level meets.
+    EXPECT_EQ(run_cli("decimate " + bluntfin_spec() + " --strategy auto --max-error 0.05 --target 0.5").code, 2);
+    EXPECT_EQ(run_cli("decimate " + bluntfin_spec() + " --strategy auto --max-error -1").code, 2);
+    EXPECT_EQ(run_cli("decimate " + bluntfin_spec() + " --strategy features --max-error 0.05").code, 2);
+    const auto none = run_cli("decimate " + bluntfin_spec() + " --strategy auto --max-error 1e-6");
+    EXPECT_EQ(none.code, 2);
+    EXPECT_NE(none.err.find("no candidate level errs that little"), std::string::npos) << none.err;
+}

@@ -104,8 +104,8 @@ TEST(PipelineLevel, ChecksNameTheOption) {
     t.strategy = "tf";
     EXPECT_EQ(message(t), "--strategy tf needs --tf FILE");
     // Without a strategy every level option is refused, each alone.
-    const std::string alone = "--buckets, --target, --tolerance, --linear, --boundaries, --use and --keep go with "
-                              "--strategy STRATEGY";
+    const std::string alone = "--buckets, --target, --max-error, --tolerance, --linear, --boundaries, --use and "
+                              "--keep go with --strategy STRATEGY";
     pl::LevelRequest none;
     EXPECT_EQ(message(none), "");
     none.buckets = 4;
@@ -115,6 +115,9 @@ TEST(PipelineLevel, ChecksNameTheOption) {
     EXPECT_EQ(message(none), alone);
     none = {};
     none.use = {0};
+    EXPECT_EQ(message(none), alone);
+    none = {};
+    none.max_error = 0.05;
     EXPECT_EQ(message(none), alone);
 }
 

@@ -2,7 +2,11 @@
 // The automatic strategy: its candidates, the judge's choice, and what it gives on the blunt fin.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <set>
+#include <tuple>
 #include <string>
 
 #include "polyvol/pipeline.hpp"
@@ -43,6 +47,24 @@ TEST(AutoStrategy, RefusesWhatItChoosesItself) {
     EXPECT_THROW(r.check("--strategy", false), Error);
     r = auto_at(1.5);
     EXPECT_THROW(r.check("--strategy", false), Error);
+    // A maximum error instead of a target: not both, finite and not negative, auto only.
+    r = auto_at(0.6);
+    r.max_error = 0.05;
+    EXPECT_THROW(r.check("--strategy", false), Error);
+    r.target.reset();
+    EXPECT_NO_THROW(r.check("--strategy", false));
+    for (const double bad : {-0.01, std::nan(""), std::numeric_limits<double>::infinity()}) {
+        r.max_error = bad;
+        EXPECT_THROW(r.check("--strategy", false), Error) << bad;
+    }
+    LevelRequest features;
+    features.strategy = "features";
+    features.buckets = 4;
+    features.max_error = 0.05;
+    EXPECT_THROW(features.check("--strategy", false), Error);
+    features.strategy.clear();
+    features.buckets.reset();
+    EXPECT_THROW(features.check("--decimate", false), Error);
     EXPECT_TRUE(auto_at(0.6).uses_local_fits());
     // The prepared decimation cannot render: auto goes through a session.
     EXPECT_THROW(fin_session().decimation().level(auto_at(0.6)), Error);
@@ -152,6 +174,84 @@ TEST(AutoStrategy, OnTheBluntFinBeatsEveryPaperStrategyAtSixtyPercent) {
     const XrayError ef = s.error(s.decimate(features), MetricRequest{});
     EXPECT_LE(e.error, 0.043);
     EXPECT_LT(e.error, ef.error);
+}
+
+TEST(AutoStrategy, WithAMaximumErrorRemovesTheMostFacesWithinIt) {
+    Session& s = fin_session();
+    LevelRequest r;
+    r.strategy = "auto";
+    r.max_error = 0.05;
+    AutoReport report;
+    const LevelRequest chosen = s.resolve_auto(r, &report);
+    EXPECT_EQ(report.mode, "max-error");
+    EXPECT_EQ(report.max_error, std::optional<double>(0.05));
+    // The target bisected over 0..0.99 from 0.5, up after a step where a level judged near it
+    // errs at most the limit, down otherwise, until the interval is within the window.
+    double lo = 0.0, hi = 0.99;
+    ASSERT_FALSE(report.targets.empty());
+    for (std::size_t k = 0; k < report.targets.size(); ++k) {
+        const double t = report.targets[k];
+        EXPECT_DOUBLE_EQ(t, k == 0 ? 0.5 : 0.5 * (lo + hi)) << k;
+        bool within = false;  // among the levels judged by this step (searched for it or before)
+        for (const AutoCandidate& c : report.candidates) {
+            const bool judged_by_now = std::find(report.targets.begin(), report.targets.begin() + k + 1,
+                                                 c.searched_for) != report.targets.begin() + k + 1;
+            within |= judged_by_now && std::abs(c.decimation - t) <= report.window && c.judged_whole &&
+                      c.judged_error <= 0.05;
+        }
+        (within ? lo : hi) = t;
+    }
+    EXPECT_LE(hi - lo, report.window);
+    EXPECT_GT(2.0 * (hi - lo), report.window);  // it stopped at the first interval within the window
+    // Measured on the blunt fin: the steps 0.5 up, 0.745 down, 0.6225 down, then up three times.
+    EXPECT_EQ(report.targets.size(), 6u);
+    EXPECT_DOUBLE_EQ(report.targets[1], 0.745);
+    // Each level judged once, near the target it was searched for.
+    std::set<std::tuple<std::string, std::optional<double>, int>> levels;
+    for (const AutoCandidate& c : report.candidates) {
+        EXPECT_TRUE(c.eligible);
+        EXPECT_LE(std::abs(c.decimation - c.searched_for), report.window);
+        EXPECT_TRUE(levels.insert({c.request.strategy, c.request.linear, c.buckets}).second) << c.request.label();
+    }
+    // The winner: judged whole within the limit, and no level judged whole within it removes more.
+    const AutoCandidate& won = report.candidates[report.chosen];
+    EXPECT_TRUE(won.judged_whole);
+    EXPECT_LE(won.judged_error, 0.05);
+    for (const AutoCandidate& c : report.candidates)
+        if (c.judged_whole && c.judged_error <= 0.05) {
+            EXPECT_LE(c.decimation, won.decimation) << c.request.label();
+        }
+    // Measured: features relaxed at 0.005, N = 8, 60.6% removed, judged 0.0441.
+    EXPECT_EQ(won.request.label(), "features+linear");
+    EXPECT_EQ(won.request.linear, std::optional<double>(0.005));
+    EXPECT_EQ(won.buckets, 8);
+    // The request returned is the winner's level at its N (no target to search again).
+    EXPECT_EQ(chosen.strategy, "features");
+    EXPECT_EQ(chosen.buckets, std::optional<int>(8));
+    EXPECT_FALSE(chosen.target);
+    const Level level = s.decimate(r);
+    EXPECT_EQ(level.faces_kept(), 45648u);
+    ASSERT_TRUE(level.automatic);
+    EXPECT_EQ(level.decimation(), won.decimation);
+    // The judged error is the paper's metric at the judge's size and views.
+    MetricRequest small;
+    small.size = report.judge_size;
+    small.views = report.judge_views;
+    EXPECT_NEAR(s.error(level, small).error, won.judged_error, 1e-12);
+}
+
+TEST(AutoStrategy, WithAMaximumErrorNoLevelMeetsSaysSo) {
+    Session& s = fin_session();
+    LevelRequest r;
+    r.strategy = "auto";
+    r.max_error = 1e-6;
+    try {
+        (void)s.resolve_auto(r);
+        FAIL() << "no level of the blunt fin errs 1e-6";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("--max-error 1e-06: no candidate level errs that little"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(AutoStrategy, WithoutACandidateInTheWindowTakesTheNearest) {

@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "polyvol/convert/polydata.hpp"
+#include "format.hpp"
 #include "polyvol/pipeline.hpp"
 
 namespace polyvol::pipeline {
@@ -31,15 +32,19 @@ std::span<const std::string_view> level_strategy_names() {
 
 void LevelRequest::check(const std::string& flag, bool has_tf) const {
     if (strategy.empty()) {
-        if (buckets || target || tolerance || linear || !boundaries.empty() || !use.empty() || !keep.empty())
-            throw Error("--buckets, --target, --tolerance, --linear, --boundaries, --use and --keep go with " + flag +
-                        " STRATEGY");
+        if (buckets || target || max_error || tolerance || linear || !boundaries.empty() || !use.empty() || !keep.empty())
+            throw Error("--buckets, --target, --max-error, --tolerance, --linear, --boundaries, --use and --keep go "
+                        "with " + flag + " STRATEGY");
         return;
     }
     const bool local = is_local();
     if (is_auto()) {
         if (target) naming_option("--target", [&] { check_target(*target); });
-        if (!target) throw Error(flag + " auto needs --target FRACTION (the faces to remove)");
+        if (target && max_error) throw Error("give --target or --max-error, not both");
+        if (!target && !max_error)
+            throw Error(flag + " auto needs --target FRACTION (the faces to remove) or --max-error E (the error allowed)");
+        if (max_error && !(*max_error >= 0.0 && std::isfinite(*max_error)))
+            throw Error("--max-error must be a finite error >= 0, got " + detail::format("%g", *max_error));
         if (buckets) throw Error("--buckets: " + flag + " auto chooses its own boundaries; give --target FRACTION");
         if (!boundaries.empty()) throw Error("--boundaries goes with " + flag + " user");
         if (!use.empty()) throw Error("--use thins a strategy's boundaries; " + flag + " auto chooses its own");
@@ -47,6 +52,7 @@ void LevelRequest::check(const std::string& flag, bool has_tf) const {
         if (linear) throw Error("--linear relaxes a paper strategy; " + flag + " auto weighs linear regions itself");
         return;
     }
+    if (max_error) throw Error("--max-error goes with " + flag + " auto");
     const bool counted = !local && strategy_takes_count(parse_strategy(strategy));
     if (target) naming_option("--target", [&] { check_target(*target); });
     if (tolerance && !local) throw Error("--tolerance goes with " + flag + " local");

@@ -140,6 +140,7 @@ json auto_json(const AutoReport& r) {
     for (const AutoCandidate& c : r.candidates) {
         json cj = {{"strategy", c.request.strategy},
                    {"linear", c.request.linear ? json(*c.request.linear) : json(nullptr)},
+                   {"searched_for", c.searched_for},
                    {"buckets", c.buckets},
                    {"decimation", c.decimation},
                    {"eligible", c.eligible}};
@@ -150,8 +151,13 @@ json auto_json(const AutoReport& r) {
         candidates.push_back(cj);
     }
     const AutoCandidate& won = r.candidates.at(r.chosen);
-    return {{"chosen", won.request.label()},
+    return {{"mode", r.mode},
+            {"max_error", r.max_error ? json(*r.max_error) : json(nullptr)},
+            {"targets", r.targets},
+            {"chosen", won.request.label()},
             {"linear", won.request.linear ? json(*won.request.linear) : json(nullptr)},
+            {"chosen_buckets", won.buckets},
+            {"chosen_judged_error", won.judged_error},
             {"window", r.window},
             {"judge", {{"size", r.judge_size}, {"views", r.judge_views}, {"kept_view_bytes", r.kept_view_bytes}}},
             {"seconds", r.seconds},

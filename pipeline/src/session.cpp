@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "format.hpp"
 #include "polyvol/pipeline.hpp"
 
 namespace polyvol::pipeline {
@@ -36,34 +37,40 @@ Level Session::decimate(const LevelRequest& request, std::span<const double> tf_
     return level;
 }
 
-LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* report) {
-    if (!request.is_auto() || !request.target) throw Error("the automatic strategy needs --target FRACTION");
-    AutoReport r;
-    const auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+// The automatic strategy's candidates: every strategy with a bucket count, plain and relaxed.
+const std::string auto_strategies[] = {"uniform-range", "uniform-histogram", "curvature", "features"};
+const std::optional<double> auto_linears[] = {std::nullopt, 0.002, 0.005, 0.01, 0.02};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+std::vector<AutoCandidate> Session::auto_candidates(const LevelRequest& request, double target) {
     // Every strategy's five variants searched together (one bucket rule per boundary set).
-    const std::string strategies[] = {"uniform-range", "uniform-histogram", "curvature", "features"};
-    const std::optional<double> linears[] = {std::nullopt, 0.002, 0.005, 0.01, 0.02};
     LevelRequest base;
-    base.target = request.target;
+    base.target = target;
     base.keep = request.keep;
-    const std::vector<std::vector<TargetResult>> found = decimation().find_targets(base, strategies, linears);
+    const std::vector<std::vector<TargetResult>> found = decimation().find_targets(base, auto_strategies, auto_linears);
+    std::vector<AutoCandidate> out;
     for (std::size_t k = 0; k < found.size(); ++k)
         for (std::size_t i = 0; i < found[k].size(); ++i) {
             AutoCandidate c;
             c.request = base;
-            c.request.strategy = strategies[k];
-            c.request.linear = linears[i];
+            c.request.strategy = auto_strategies[k];
+            c.request.linear = auto_linears[i];
+            c.searched_for = target;
             c.buckets = found[k][i].n;
             c.decimation = found[k][i].reached;
-            r.candidates.push_back(std::move(c));
+            out.push_back(std::move(c));
         }
-    r.search_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // Only candidates near the target compete: a level that removes less errs less.
-    double nearest = 1.0;
-    for (const AutoCandidate& c : r.candidates) nearest = std::min(nearest, std::abs(c.decimation - *request.target));
-    for (AutoCandidate& c : r.candidates)
-        c.eligible = std::abs(c.decimation - *request.target) <= std::max(r.window, nearest + 1e-12);
+    return out;
+}
 
+void Session::prepare_judge(const LevelRequest& request, AutoReport& r) {
     MetricRequest judge;
     judge.free_stream = request.free_stream;
     judge.gamma = request.gamma;
@@ -85,35 +92,108 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         judge_ = std::make_unique<XrayErrorMetric>(renderer(), scene_->grid_bounds(), std::move(o));
         judge_request_ = judge;
     }
+    if (!judge_->views_kept_in(renderer())) judge_->keep_views(renderer(), judge_kept_view_bytes);
+    r.kept_view_bytes = renderer().kept_view_bytes();
+}
+
+void Session::judge(AutoCandidate& c, double give_up_at) {
+    // Its level at the N found: the same masks as the target request's, without its search.
+    LevelRequest at_n = c.request;
+    at_n.target.reset();
+    at_n.buckets = c.buckets;
+    show(decimation().level(at_n));
+    const XrayError judged = judge_->measure(renderer(), nullptr, give_up_at);
+    c.judged_error = judged.error;
+    c.judged_whole = judged.complete;
+}
+
+LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* report) {
+    if (!request.is_auto() || (!request.target && !request.max_error))
+        throw Error("the automatic strategy needs --target FRACTION or --max-error E");
+    if (request.target && request.max_error) throw Error("give --target or --max-error, not both");
+    AutoReport r;
+    const auto t0 = std::chrono::steady_clock::now();
     // The kept views are let go once judged, so a session holds no more than it did; a
     // later search keeps them again.
     struct DropKeptViews {
         Renderer& renderer;
         ~DropKeptViews() { renderer.keep_views({}, 0); }
     } drop{renderer()};
-    if (!judge_->views_kept_in(renderer())) judge_->keep_views(renderer(), judge_kept_view_bytes);
-    r.kept_view_bytes = renderer().kept_view_bytes();
-    bool have = false;
-    for (std::size_t i = 0; i < r.candidates.size(); ++i) {
-        AutoCandidate& c = r.candidates[i];
-        if (!c.eligible) continue;
-        // Its level at the N found: the same masks as the target request's, without its search.
-        LevelRequest at_n = c.request;
-        at_n.target.reset();
-        at_n.buckets = c.buckets;
-        show(decimation().level(at_n));
-        // A candidate stops being rendered once it cannot beat the best so far.
-        const XrayError judged = judge_->measure(renderer(), nullptr,
-                                                 have ? r.candidates[r.chosen].judged_error
-                                                      : std::numeric_limits<double>::infinity());
-        c.judged_error = judged.error;
-        c.judged_whole = judged.complete;
-        if (judged.complete && (!have || c.judged_error < r.candidates[r.chosen].judged_error)) r.chosen = i, have = true;
+    if (request.target) {
+        r.targets = {*request.target};
+        r.candidates = auto_candidates(request, *request.target);
+        r.search_seconds = seconds_since(t0);
+        // Only candidates near the target compete: a level that removes less errs less.
+        double nearest = 1.0;
+        for (const AutoCandidate& c : r.candidates) nearest = std::min(nearest, std::abs(c.decimation - *request.target));
+        for (AutoCandidate& c : r.candidates)
+            c.eligible = std::abs(c.decimation - *request.target) <= std::max(r.window, nearest + 1e-12);
+        prepare_judge(request, r);
+        bool have = false;
+        for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+            AutoCandidate& c = r.candidates[i];
+            if (!c.eligible) continue;
+            // A candidate stops being rendered once it cannot beat the best so far.
+            judge(c, have ? r.candidates[r.chosen].judged_error : std::numeric_limits<double>::infinity());
+            if (c.judged_whole && (!have || c.judged_error < r.candidates[r.chosen].judged_error)) r.chosen = i, have = true;
+        }
+    } else {
+        const double limit = *request.max_error;
+        r.mode = "max-error";
+        r.max_error = limit;
+        prepare_judge(request, r);
+        bool have = false;
+        double lo = 0.0, hi = 0.99;
+        for (double t = 0.5; hi - lo > r.window; t = 0.5 * (lo + hi)) {
+            const auto ts = std::chrono::steady_clock::now();
+            std::vector<AutoCandidate> step = auto_candidates(request, t);
+            r.search_seconds += seconds_since(ts);
+            r.targets.push_back(t);
+            auto ok = [&](const AutoCandidate& c) { return c.judged_whole && c.judged_error <= limit; };
+            auto near = [&](const AutoCandidate& c) { return std::abs(c.decimation - t) <= r.window; };
+            for (AutoCandidate& c : step) {
+                if (!near(c)) continue;
+                // A level judged at an earlier step (the same strategy, relaxation and N) is not judged again.
+                const bool judged = std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& o) {
+                    return o.request.strategy == c.request.strategy && o.request.linear == c.request.linear &&
+                           o.buckets == c.buckets;
+                });
+                if (judged) continue;
+                c.eligible = true;
+                // Past the limit it cannot be chosen: judging stops there.
+                judge(c, std::nextafter(limit, std::numeric_limits<double>::infinity()));
+                r.candidates.push_back(std::move(c));
+                const AutoCandidate& added = r.candidates.back();
+                if (ok(added) && (!have || added.decimation > r.candidates[r.chosen].decimation ||
+                                  (added.decimation == r.candidates[r.chosen].decimation &&
+                                   added.judged_error < r.candidates[r.chosen].judged_error))) {
+                    r.chosen = r.candidates.size() - 1;
+                    have = true;
+                }
+            }
+            // Up while a level judged so far near t errs at most the limit.
+            const bool within = std::any_of(r.candidates.begin(), r.candidates.end(),
+                                            [&](const AutoCandidate& c) { return near(c) && ok(c); });
+            (within ? lo : hi) = t;
+        }
+        if (!have) {
+            double least = std::numeric_limits<double>::infinity();
+            for (const AutoCandidate& c : r.candidates) least = std::min(least, c.judged_error);
+            show_all();
+            using detail::format;
+            throw Error("--max-error " + format("%g", limit) + ": no candidate level errs that little (the least " +
+                        "judged error was at least " + format("%.3g", least) + ", down to a target of " +
+                        format("%.4g", r.targets.back()) + "); give a larger error or --target FRACTION");
+        }
     }
     show_all();
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = seconds_since(t0);
     r.judge_seconds = r.seconds - r.search_seconds;
     LevelRequest chosen = r.candidates[r.chosen].request;
+    if (r.mode == "max-error") {  // its level at the N found: no target to search again
+        chosen.target.reset();
+        chosen.buckets = r.candidates[r.chosen].buckets;
+    }
     if (report) *report = std::move(r);
     return chosen;
 }

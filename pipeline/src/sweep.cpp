@@ -7,19 +7,12 @@
 #include <cstdlib>
 #include <limits>
 
+#include "format.hpp"
 #include "polyvol/pipeline.hpp"
 
 namespace polyvol::pipeline {
 
-namespace {
-
-std::string format(const char* fmt, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, fmt, v);
-    return buf;
-}
-
-}  // namespace
+using detail::format;
 
 std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
     std::vector<SweepLevel> levels;

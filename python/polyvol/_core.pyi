@@ -143,7 +143,8 @@ class Scene:
     def sessions_built(self) -> int: ...
     def info(self) -> dict[str, Any]: ...
     def decimate(self, strategy: _Strategy, *, buckets: int | None = None, boundaries: Sequence[float] | None = None,
-                 use: Sequence[int] | None = None, target: float | None = None, keep: str | Sequence[str] | None = None,
+                 use: Sequence[int] | None = None, target: float | None = None, max_error: float | None = None,
+                 keep: str | Sequence[str] | None = None,
                  tolerance: float | None = None, linear: float | None = None, field: str = "",
                  tf: _TF | None = None, threads: int = 0) -> Level: ...
     def render(self, *, tf: _TF | None = None, xray: tuple[float, float] | None = None,

@@ -137,8 +137,8 @@ std::vector<std::string> strings_of(py::handle h) {
 }
 
 std::shared_ptr<PyLevel> decimate(const std::shared_ptr<PyScene>& s, const std::string& strategy, py::handle buckets,
-                                  py::handle boundaries, py::handle use, py::handle target, py::handle keep,
-                                  py::handle tolerance, py::handle linear, const std::string& field_arg,
+                                  py::handle boundaries, py::handle use, py::handle target, py::handle max_error,
+                                  py::handle keep, py::handle tolerance, py::handle linear, const std::string& field_arg,
                                   py::handle tf_obj, int threads) {
     auto lv = std::make_shared<PyLevel>();
     lv->owner = s;
@@ -148,6 +148,7 @@ std::shared_ptr<PyLevel> decimate(const std::shared_ptr<PyScene>& s, const std::
     if (!boundaries.is_none()) r.boundaries = boundaries.cast<std::vector<double>>();
     if (!use.is_none()) r.use = use.cast<std::vector<int>>();
     r.target = opt_double(target);
+    r.max_error = opt_double(max_error);
     r.tolerance = opt_double(tolerance);
     r.linear = opt_double(linear);
     for (const std::string& k : strings_of(keep)) r.keep.push_back(naming("keep", [&] { return parse_region(k); }));
@@ -449,13 +450,15 @@ into a new scene; polyvol.load reads one from files.)doc")
             "What `polyvol info --json` prints for this scene, as a dict.")
         .def("decimate", &decimate, py::arg("strategy"), py::kw_only(), py::arg("buckets") = py::none(),
              py::arg("boundaries") = py::none(), py::arg("use") = py::none(), py::arg("target") = py::none(),
-             py::arg("keep") = py::none(), py::arg("tolerance") = py::none(), py::arg("linear") = py::none(),
+             py::arg("max_error") = py::none(), py::arg("keep") = py::none(), py::arg("tolerance") = py::none(),
+             py::arg("linear") = py::none(),
              py::arg("field") = "", py::arg("tf") = py::none(), py::arg("threads") = 0,
              R"doc(
 A decimation level (the paper's rule; polyvol decimate's options).
 
-strategy: uniform-range, uniform-histogram, curvature, features, tf, user or local. buckets: N;
-target: wanted fraction of faces removed (searches N); boundaries: the user strategy's; use:
+strategy: uniform-range, uniform-histogram, curvature, features, tf, user, local or auto. buckets: N;
+target: wanted fraction of faces removed (searches N); max_error: with auto instead of target, the
+most faces removed whose judged error is at most this; boundaries: the user strategy's; use:
 indices of the boundaries kept; keep: regions kept whole, "box:x0,y0,z0,x1,y1,z1" or
 "sphere:cx,cy,cz,r" (optionally "GRID@" first); tolerance: the local baseline's; linear: polyvol's
 linear relaxation; field: default the tf's, else density; tf: for strategy 'tf'.)doc")

@@ -95,3 +95,15 @@ def test_auto_chooses_as_the_cli_does(fin):
     assert len(rep["auto"]["candidates"]) == 20
     with pytest.raises(polyvol.Error, match="auto needs --target"):
         fin.decimate("auto")
+
+
+def test_auto_with_a_maximum_error_chooses_as_the_cli_does(fin):
+    lv = fin.decimate("auto", max_error=0.05)
+    j = cli_json("decimate", FIN, "--strategy", "auto", "--max-error", 0.05)
+    assert lv.faces_kept == sum(g["faces_kept"] for g in j["grids"]) == 45648
+    rep = lv.report()
+    assert rep["auto"]["mode"] == j["auto"]["mode"] == "max-error"
+    assert rep["auto"]["chosen"] == j["auto"]["chosen"] == "features+linear"
+    assert rep["auto"]["chosen_judged_error"] <= 0.05
+    with pytest.raises(polyvol.Error, match="give --target or --max-error, not both"):
+        fin.decimate("auto", target=0.6, max_error=0.05)

@@ -97,6 +97,8 @@ struct LevelRequest {
     std::vector<ImportanceRegion> keep;  ///< regions kept whole
     std::optional<double> tolerance;   ///< the local baseline's (default 0.01 of the range)
     std::optional<double> linear;      ///< polyvol's linear relaxation of a bucket strategy
+    /// auto, instead of a target: the most faces removed with a judged error at most this
+    std::optional<double> max_error;
     /// auto: the metric's x-ray ramps it judges candidates by (free stream given, or the Q
     /// file's at gamma).
     std::optional<double> free_stream;
@@ -117,23 +119,29 @@ struct LevelRequest {
 /// The names LevelRequest::strategy takes (for the front ends' option checks and menus).
 std::span<const std::string_view> level_strategy_names();
 
-/// One candidate of the automatic strategy: a paper strategy at the target, relaxed or not.
+/// One candidate of the automatic strategy: a paper strategy at a target, relaxed or not.
 struct AutoCandidate {
     LevelRequest request;
+    double searched_for = 0.0;  ///< the target its search was given
     int buckets = 0;            ///< the N its target search found
     double decimation = 0.0;
     double judged_error = 0.0;  ///< the paper's metric at the judge's size and views
-    /// false: the judge stopped once this candidate could not win, and judged_error is the
-    /// lower bound it had reached (at least the winner's error)
+    /// false: the judge stopped once this candidate could not win (or, with a maximum error,
+    /// once it was past it), and judged_error is the lower bound it had reached
     bool judged_whole = true;
-    bool eligible = false;      ///< its decimation within AutoReport::window of the target
+    bool eligible = false;      ///< its decimation within AutoReport::window of its target: judged
 };
 
 /// How the automatic strategy chose: every candidate, and which won.
 struct AutoReport {
+    /// "target": the least judged error near the target; "max-error": the most faces removed
+    /// with a judged error at most max_error, the target bisected (AutoReport::targets).
+    std::string mode = "target";
+    std::optional<double> max_error;
+    std::vector<double> targets;  ///< the targets searched, in order
     std::vector<AutoCandidate> candidates;
     std::size_t chosen = 0;     ///< index into candidates
-    double window = 0.02;       ///< candidates this close to the target compete
+    double window = 0.02;       ///< candidates this close to their target compete
     int judge_size = 96, judge_views = 8;
     /// What the judge's views kept rasterised for all the candidates took
     /// (Renderer::keep_views; at most Session::judge_kept_view_bytes).
@@ -416,8 +424,16 @@ public:
     /// 0.002, 0.005, 0.01 and 0.02, searched to the request's target; those within
     /// AutoReport::window of it judged by the paper's metric at 96 x 96 pixels over its first
     /// 8 views (which ranks levels as the full metric does: see BENCHMARKS.md); the lowest
-    /// error wins. Returns the winner's request (a plain strategy request); leaves every face
-    /// shown. Throws polyvol::Error unless the request is auto with a target.
+    /// error wins.
+    /// With max_error instead of a target: the target is bisected over 0..0.99 (a step keeps
+    /// going up while one of its judged candidates errs at most max_error, down otherwise, until
+    /// the interval is within AutoReport::window), and of every candidate judged whole at most
+    /// max_error the one that removes the most faces wins. The bisection assumes the least
+    /// error near a target grows with the target; where it does not, a level that removes
+    /// more within max_error can be missed.
+    /// Returns the winner's request (a plain strategy request); leaves every face shown.
+    /// Throws polyvol::Error unless the request is auto with a target or a maximum error, or
+    /// when no candidate errs at most max_error.
     LevelRequest resolve_auto(const LevelRequest& request, AutoReport* report = nullptr);
 
     /// The renderer over the scene (setup timed in its setup_seconds()).
@@ -450,6 +466,13 @@ public:
 
 private:
     void prepare_metric(const MetricRequest& request);
+    /// The automatic strategy's candidates searched to `target`: each counted strategy, plain
+    /// and relaxed (one find_targets).
+    std::vector<AutoCandidate> auto_candidates(const LevelRequest& request, double target);
+    /// The judge (its views kept in the renderer) for the request's ramps.
+    void prepare_judge(const LevelRequest& request, AutoReport& report);
+    /// Judges one candidate (show()s its level), giving up once its error is at least `give_up_at`.
+    void judge(AutoCandidate& candidate, double give_up_at);
 
     std::shared_ptr<Scene> scene_;  // on the heap: the decimation and renderer point into it
     SessionSetup setup_;
