@@ -97,6 +97,7 @@ polyvol_add_test(test_render_xray test_render_xray.cpp render_reference.cpp LIBS
 polyvol_add_test(test_render_tile_setup test_render_tile_setup.cpp LIBS ${render} polyvol::decimate)
 polyvol_add_test(test_render_pixel_lanes test_render_pixel_lanes.cpp LIBS ${render} polyvol::decimate)
 polyvol_add_test(test_render_kept_views test_render_kept_views.cpp LIBS ${render} polyvol::decimate)
+polyvol_add_test(test_render_footprint test_render_footprint.cpp LIBS ${render} polyvol::decimate)
 # The paper's image-based error metric (section 4).
 polyvol_add_test(test_metric_xray_error test_metric_xray_error.cpp render_reference.cpp LIBS ${render} polyvol::decimate)
 # The CLI's line plots (for `polyvol bench`), from their sources; PNG::PNG reads the PNG back.

@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <atomic>
 #include <chrono>
 #include <string>
 
@@ -185,27 +186,38 @@ OverlapRule parse_overlap_rule(std::string_view name) {
     throw Error("overlap rule '" + std::string(name) + "': it is average, sum or priority");
 }
 
+namespace {
+
+/// A colour frame's transfer function, checked against the renderer's setup.
+void check_transfer_function(const Renderer::Impl& R, const TransferFunction& tf) {
+    if (!tf.field().empty() && tf.field() != R.setup.field)
+        throw Error("transfer function is for field '" + tf.field() + "', the renderer was set up for '" +
+                    R.setup.field + "'");
+    if (tf.knots().empty()) throw Error("transfer function has no control points");
+}
+
+/// Frame::face_clear for a colour frame with `tf` under the current masks, where empty space
+/// is skipped (returned): a grid's span behind an empty cell adds nothing, alone, as the
+/// priority grid, or as one of summed media; averaged with another grid's value it may.
+bool update_colour_face_clear(Renderer::Impl& R, const TransferFunction& tf, const RenderOptions& options) {
+    if (!skips_empty(R.cache, options)) return false;
+    std::vector<double> key{0.0};  // colour, then the knots and their extinctions
+    key.insert(key.end(), tf.knots().begin(), tf.knots().end());
+    key.insert(key.end(), tf.knot_extinction().begin(), tf.knot_extinction().end());
+    update_face_clear(R.cache, R.frame, std::move(key), [&](double lo, double hi) { return tf.transparent_between(lo, hi); });
+    return true;
+}
+
+}  // namespace
+
 FrameStats Renderer::render(const Camera& camera, const TransferFunction& tf,
                             const RenderOptions& options, Image& out) {
-    if (!tf.field().empty() && tf.field() != impl_->setup.field)
-        throw Error("transfer function is for field '" + tf.field() + "', the renderer was set up for '" +
-                    impl_->setup.field + "'");
-    if (tf.knots().empty()) throw Error("transfer function has no control points");
+    check_transfer_function(*impl_, tf);
     const auto t_start = Clock::now();
     ShadeParams P = base_params(*impl_, options);
     P.tf = &tf;
     P.tf_pieces.build(tf);
-    // Empty-space skipping: a grid's span behind an empty cell adds nothing, alone, as the
-    // priority grid, or as one of summed media; averaged with another grid's value it may.
-    const SceneCache& c = impl_->cache;
-    P.skip_empty = skips_empty(c, options);
-    if (P.skip_empty) {
-        std::vector<double> key{0.0};  // colour, then the knots and their extinctions
-        key.insert(key.end(), tf.knots().begin(), tf.knots().end());
-        key.insert(key.end(), tf.knot_extinction().begin(), tf.knot_extinction().end());
-        update_face_clear(c, impl_->frame, std::move(key),
-                          [&](double lo, double hi) { return tf.transparent_between(lo, hi); });
-    }
+    P.skip_empty = update_colour_face_clear(*impl_, tf, options);
     const double empty_space_seconds = seconds_since(t_start);
     FrameStats st = run_frame(*impl_, camera, P, &out, nullptr);
     st.empty_space_seconds = empty_space_seconds;
@@ -258,6 +270,40 @@ inline bool culled_as_empty(const SceneCache& c, const std::uint8_t* face_clear,
     return face_clear && face_clear[f] == 3 && !(c.face_flags[f] & (face_boundary | face_opaque));
 }
 
+/// Frame::face_clear_used is set back to null when this goes: the buffer a pass over every
+/// face was given dies with its caller, and the pointer must not outlive it.
+struct ForgetFaceClear {
+    Frame& F;
+    ~ForgetFaceClear() { F.face_clear_used = nullptr; }
+};
+
+/// `camera`'s frame with every face active (the masks set aside for the pass), projected and
+/// culled with `face_clear` as the cull pass takes it, in R.frame (the caller holds a
+/// ForgetFaceClear while it rasterises). Returns false, with nothing culled, when a vertex
+/// is behind the near plane. `all_active` holds a 1 a face.
+bool cull_every_face(Renderer::Impl& R, const Camera& camera, const std::uint8_t* face_clear,
+                     std::vector<std::uint8_t>& all_active, CullCounts& cc) {
+    SceneCache& c = R.cache;
+    Frame& F = R.frame;
+    F.camera = camera_frame(camera);
+    F.tiles_x = (camera.width + tile_size - 1) / tile_size;
+    F.tiles_y = (camera.height + tile_size - 1) / tile_size;
+    std::swap(c.face_active, all_active);
+    bool behind = false;
+    try {
+        project_vertices(c, F);
+        // A vertex behind the near plane: faces clipped or culled as behind, caps (which
+        // read the frame's own empty cells).
+        for (const std::size_t n : F.part_behind) behind |= n > 0;
+        if (!behind) cc = cull_and_setup(c, F, face_clear, 0);
+    } catch (...) {
+        std::swap(c.face_active, all_active);
+        throw;
+    }
+    std::swap(c.face_active, all_active);
+    return !behind;
+}
+
 /// View `bit`'s frame of keep_views (every face active, no empty space culled), its drawn
 /// triangles marked with `bit` in `triangle_views`.
 /// `all_active` and `side0` hold a 1 a face (buffers of keep_views).
@@ -270,30 +316,12 @@ KeptView keep_view(Renderer::Impl& R, const Camera& camera, std::uint16_t bit, s
     K.frame = camera_frame(camera);
     K.tiles_x = (camera.width + tile_size - 1) / tile_size;
     K.tiles_y = (camera.height + tile_size - 1) / tile_size;
-    F.camera = K.frame;
-    F.tiles_x = K.tiles_x;
-    F.tiles_y = K.tiles_y;
-    // Every face drawn: the masks set aside for the pass. Side 0 "empty" on every face: no
-    // face is culled, and frag_clear_behind marks the fragments whose ray goes on into side 0.
-    std::swap(c.face_active, all_active);
-    struct ForgetSide0 {  // side0 dies with this call; the pointer must not outlive it
-        Frame& F;
-        ~ForgetSide0() { F.face_clear_used = nullptr; }
-    } forget{F};
+    // Side 0 "empty" on every face: no face is culled, and frag_clear_behind marks the
+    // fragments whose ray goes on into side 0. Not kept: a view the near plane cuts.
     CullCounts cc;
-    bool behind = false;
-    try {
-        project_vertices(c, F);
-        // A vertex behind the near plane: faces clipped or culled as behind, caps (which
-        // read the frame's own empty cells). Not kept.
-        for (const std::size_t n : F.part_behind) behind |= n > 0;
-        if (!behind) cc = cull_and_setup(c, F, side0.data(), 0);
-    } catch (...) {
-        std::swap(c.face_active, all_active);
-        throw;
-    }
-    std::swap(c.face_active, all_active);
-    if (behind || cc.clipped || cc.cap_triangles || cc.behind || cc.outside || !F.extra.empty()) return K;
+    const ForgetFaceClear forget{F};
+    if (!cull_every_face(R, camera, side0.data(), all_active, cc)) return K;
+    if (cc.clipped || cc.cap_triangles || cc.behind || cc.outside || !F.extra.empty()) return K;
     tbb::parallel_for(std::size_t(0), F.chunk_items.size(), [&](std::size_t chunk) {
         for (const BinItem& item : F.chunk_items[chunk]) {
             const Index f = static_cast<Index>(item.ref);
@@ -509,6 +537,75 @@ FrameStats Renderer::render_kept_xray(std::size_t view, std::span<const XrayRamp
     add_tile_counts(F, st);
     st.total_seconds = seconds_since(t0);
     return st;
+}
+
+FaceFootprint Renderer::face_footprint(const Camera& camera) {
+    Impl& R = *impl_;
+    const SceneCache& c = R.cache;
+    Frame& F = R.frame;
+    std::vector<std::uint8_t> all_active(c.face_active.size(), 1);
+    CullCounts cc;
+    const ForgetFaceClear forget{F};
+    // A face the near plane or the guard band cuts is drawn through the clipper, whose
+    // triangles do not say their face: such a view has no footprint.
+    if (!cull_every_face(R, camera, nullptr, all_active, cc) || cc.clipped || cc.cap_triangles || !F.extra.empty())
+        throw Error("this view cuts faces at the near plane or far off the image, so what each face draws cannot be "
+                    "counted apart: zoom out or move the eye back");
+    FaceFootprint out;
+    out.camera = camera;
+    out.fragments.assign(c.face_active.size(), 0);
+    out.drawn.assign(c.face_active.size(), 0);
+    for (const auto& chunk : F.chunk_items)
+        for (const BinItem& item : chunk) out.drawn[item.ref] = 1;  // one item a face drawn
+    bin_items(F);
+    const int n_tiles = F.tiles_x * F.tiles_y;
+    tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
+        TileScratch& s = F.scratch.local();
+        std::vector<std::uint32_t> ends;
+        for (int tile = r.begin(); tile != r.end(); ++tile) {
+            const std::size_t t = static_cast<std::size_t>(tile);
+            if (F.tile_start[t] == F.tile_start[t + 1]) continue;
+            s.raw_count = 0;
+            ends.clear();
+            rasterize_tile(c, F, tile, s, &ends);
+            // A face's fragments in each tile it covers: tiles run in parallel.
+            std::uint32_t prev = 0;
+            for (std::uint32_t k = F.tile_start[t], i = 0; k < F.tile_start[t + 1]; ++k, ++i) {
+                if (ends[i] != prev)
+                    std::atomic_ref<std::uint32_t>(out.fragments[F.tile_items[k]]).fetch_add(ends[i] - prev,
+                                                                                              std::memory_order_relaxed);
+                prev = ends[i];
+            }
+        }
+    });
+    return out;
+}
+
+FrameCounts Renderer::count_frame(const FaceFootprint& footprint, const TransferFunction& tf,
+                                  const RenderOptions& options) {
+    Impl& R = *impl_;
+    const SceneCache& c = R.cache;
+    if (footprint.fragments.size() != c.face_active.size() || footprint.drawn.size() != c.face_active.size())
+        throw Error("a face footprint of " + std::to_string(footprint.drawn.size()) + " faces for a scene of " +
+                    std::to_string(c.face_active.size()));
+    check_transfer_function(R, tf);
+    const std::uint8_t* face_clear = update_colour_face_clear(R, tf, options) ? R.frame.face_clear.data() : nullptr;
+    const Index n_faces = static_cast<Index>(c.face_active.size());
+    return tbb::parallel_reduce(
+        tbb::blocked_range<Index>(0, n_faces, 16384), FrameCounts{},
+        [&](const tbb::blocked_range<Index>& r, FrameCounts n) {
+            for (Index f = r.begin(); f != r.end(); ++f) {
+                if (!c.face_active[f] || !footprint.drawn[f] || culled_as_empty(c, face_clear, f)) continue;
+                ++n.faces_drawn;
+                n.fragments += footprint.fragments[f];
+            }
+            return n;
+        },
+        [](FrameCounts a, const FrameCounts& b) {
+            a.faces_drawn += b.faces_drawn;
+            a.fragments += b.fragments;
+            return a;
+        });
 }
 
 }  // namespace polyvol

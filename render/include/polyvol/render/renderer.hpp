@@ -143,6 +143,22 @@ struct FrameStats {
     double total_seconds = 0.0;
 };
 
+/// What a frame at one camera draws of each face, every face active and no empty space
+/// culled (Renderer::face_footprint): what any masks and transfer function would draw there
+/// follows without rendering (Renderer::count_frame), since a face's fragments do not depend
+/// on the others.
+struct FaceFootprint {
+    Camera camera;
+    std::vector<std::uint32_t> fragments;  ///< per face: the pixel centres its triangles cover
+    std::vector<std::uint8_t> drawn;       ///< per face: 1 when the cull pass draws it (FrameStats::faces_drawn)
+};
+
+/// A frame's counts predicted from a footprint.
+struct FrameCounts {
+    std::size_t faces_drawn = 0;
+    std::size_t fragments = 0;
+};
+
 class Renderer {
 public:
     /// Caches triangles and scalars of `scene`, which must outlive the renderer. Throws
@@ -202,6 +218,15 @@ public:
     /// drawn face's bounding box reaches).
     FrameStats render_kept_xray(std::size_t view, std::span<const XrayRamp> ramps, const RenderOptions& options,
                                 std::span<XrayImage> out);
+
+    /// The footprint of every face at `camera` (one frame's projection, culling and
+    /// rasterisation, nothing composited; 5 bytes a face). Throws polyvol::Error for a view in
+    /// which a face crosses the near plane or the guard band (it would be clipped).
+    FaceFootprint face_footprint(const Camera& camera);
+    /// What render(footprint.camera, tf, options, ...) under the current masks would report as
+    /// faces_drawn and fragments, counted from the footprint (the empty cells of `tf` under
+    /// the masks decided as the frame decides them).
+    FrameCounts count_frame(const FaceFootprint& footprint, const TransferFunction& tf, const RenderOptions& options);
 
     struct Impl;
 
