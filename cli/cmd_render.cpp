@@ -130,13 +130,16 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     }
     check_ignored_options(a, cmd, xray, lower_extension(a.out) == ".pfm");
     pipeline::LevelRequest level_request = a.decimate.request(cmd);
-    level_request.check("--decimate", !a.tf.empty());
-    level_request.gamma = a.scene.gamma;
     std::optional<double> budget;
     if (!a.budget.empty()) {
         budget = naming_option("--budget", [&] { return pipeline::parse_duration_seconds(a.budget); });
         if (a.frames != 1) throw Error("--budget renders one frame: it cannot be given with --frames");
     }
+    // auto with neither a target nor an error: the budget chooses its level.
+    if (budget && level_request.is_auto() && !level_request.target && !level_request.max_error)
+        level_request.frame_budget = budget;
+    level_request.check("--decimate", !a.tf.empty());
+    level_request.gamma = a.scene.gamma;
     const pipeline::ThreadLimit threads(a.threads);
 
     std::optional<TransferFunction> tf;
@@ -173,18 +176,6 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
             throw Error("--cell-data constant is for cell fields; '" + field + "' is a vertex field in every grid");
     }
 
-    std::optional<pipeline::Level> level;
-    pipeline::BudgetLadder ladder;
-    if (budget) {
-        // auto's choice (a paper strategy, perhaps relaxed) is the ladder's finest level.
-        if (level_request.is_auto()) level_request = session.resolve_auto(level_request);
-        ladder = pipeline::budget_ladder(session.decimation(), level_request,
-                                         tf ? control_point_values(*tf) : std::vector<double>{});
-    } else if (!level_request.strategy.empty()) {
-        level = session.decimate(level_request, tf ? control_point_values(*tf) : std::vector<double>{}, true);
-        session.show(*level);
-    }
-
     pipeline::RenderRequest request;
     request.tf = tf ? &*tf : nullptr;
     if (xray) request.xray = XrayRamp{a.xray[0], a.xray[1]};
@@ -208,6 +199,25 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     request.frames = a.frames;
     request.orbit = a.orbit;
     request.keep_xray = !a.out.empty();
+
+    std::optional<pipeline::Level> level;
+    pipeline::BudgetLadder ladder;
+    std::optional<pipeline::AutoReport> auto_report;
+    if (budget) {
+        // auto's choice (a paper strategy, perhaps relaxed; none when the whole scene fits) is
+        // the ladder's finest level.
+        if (level_request.is_auto()) {
+            auto_report.emplace();
+            level_request = level_request.frame_budget
+                                ? session.resolve_auto_within(level_request, request, &*auto_report)
+                                : session.resolve_auto(level_request, &*auto_report);
+        }
+        ladder = pipeline::budget_ladder(session.decimation(), level_request,
+                                         tf ? control_point_values(*tf) : std::vector<double>{});
+    } else if (!level_request.strategy.empty()) {
+        level = session.decimate(level_request, tf ? control_point_values(*tf) : std::vector<double>{}, true);
+        session.show(*level);
+    }
 
     const auto write_frame = [&](int f, const Image& image) {
         if (!a.out.empty()) write_png(frame_path(a.out, f, a.frames), image);
@@ -239,6 +249,7 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
         if (a.threads > 0) j["threads"] = a.threads;
         if (a.pixel_lanes != 4) j["pixel_lanes"] = a.pixel_lanes;  // like --threads: said when chosen
         if (budgeted) j["budget"] = pipeline::budget_report(*budgeted, ladder.levels, *budget);
+        if (auto_report) j["auto"] = pipeline::auto_json(*auto_report);
         j["notes"] = notes_json();
         std::cout << j.dump(2) << "\n";
         return;
@@ -254,6 +265,21 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     if (tf)
         for (const auto& n : tf->notes()) std::printf("transfer function: %s\n", n.c_str());
     if (level) std::printf("decimation %s: %.1f%% of faces removed\n", level_request.strategy.c_str(), 100.0 * level->decimation());
+    if (auto_report && auto_report->mode == "budget") {
+        const pipeline::AutoReport& r = *auto_report;
+        if (r.none_chosen) {
+            std::printf("auto within %.1f ms: the whole scene, predicted %.1f ms\n", 1e3 * *budget,
+                        1e3 * r.full_predicted_seconds);
+        } else {
+            const pipeline::AutoCandidate& won = r.candidates.at(r.chosen);
+            char judged[48] = "none fits: the fastest";
+            if (r.fits) std::snprintf(judged, sizeof judged, "judged error %.4g", won.judged_error);
+            std::printf("auto within %.1f ms: %s N=%d (%.1f%% of faces removed), predicted %.1f ms, %s; %zu levels "
+                        "predicted in %.2f s\n",
+                        1e3 * *budget, won.request.label().c_str(), won.buckets, 100.0 * won.decimation,
+                        1e3 * won.predicted_seconds, judged, r.candidates.size(), r.seconds);
+        }
+    }
     if (budgeted)
         std::printf("budget %.1f ms: level %zu of %zu (%.1f%% of faces removed) at %.0f%% resolution, predicted %.1f ms, "
                     "measured %.1f ms\n",

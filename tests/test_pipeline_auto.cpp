@@ -254,6 +254,118 @@ TEST(AutoStrategy, WithAMaximumErrorNoLevelMeetsSaysSo) {
     }
 }
 
+RenderRequest fin_frame(const TransferFunction& tf) {
+    RenderRequest f;
+    f.tf = &tf;
+    f.width = 160;
+    f.height = 120;
+    return f;
+}
+
+LevelRequest auto_within(double seconds) {
+    LevelRequest r;
+    r.strategy = "auto";
+    r.frame_budget = seconds;
+    return r;
+}
+
+// Within a frame budget the choice depends on the machine's speed (the probe frames); what is
+// checked is how it follows from what the report says it measured.
+TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedToFit) {
+    Session& s = fin_session();
+    const TransferFunction tf = read_transfer_function(data_dir + "/bluntfin_density_tf.json");
+    const RenderRequest frame = fin_frame(tf);
+    // The undecimated frame's prediction, from a budget it cannot meet.
+    AutoReport tight;
+    const LevelRequest fastest = s.resolve_auto_within(auto_within(1e-9), frame, &tight);
+    EXPECT_EQ(tight.mode, "budget");
+    EXPECT_EQ(tight.probe_frames, 4u);
+    EXPECT_FALSE(tight.fits);
+    EXPECT_FALSE(tight.none_chosen);
+    ASSERT_FALSE(tight.candidates.empty());
+    for (const AutoCandidate& c : tight.candidates) {
+        EXPECT_FALSE(c.fits);
+        EXPECT_LE(tight.candidates[tight.chosen].predicted_seconds, c.predicted_seconds);  // the fastest
+    }
+    EXPECT_EQ(fastest.strategy, tight.candidates[tight.chosen].request.strategy);
+    EXPECT_EQ(fastest.buckets, std::optional<int>(tight.candidates[tight.chosen].buckets));
+    // Nothing fits: the target went up at every step.
+    EXPECT_GT(tight.targets.back(), 0.95);
+
+    // A budget between the fastest level's prediction and the whole scene's.
+    const double budget = 0.5 * (tight.candidates[tight.chosen].predicted_seconds + tight.full_predicted_seconds);
+    AutoReport r;
+    const LevelRequest chosen = s.resolve_auto_within(auto_within(budget), frame, &r);
+    ASSERT_FALSE(r.none_chosen);
+    ASSERT_TRUE(r.fits);
+    const Camera cam = make_camera(s.scene().grid_bounds(), frame.camera, frame.width, frame.height);
+    bool judged_any = false;
+    for (const AutoCandidate& c : r.candidates) {
+        // Each prediction: the counts of its frame (rendered here), through the cost model.
+        LevelRequest at_n = c.request;
+        at_n.target.reset();
+        at_n.buckets = c.buckets;
+        s.show(s.decimation().level(at_n));
+        Image img;
+        const FrameStats st = s.renderer().render(cam, tf, frame.options, img);
+        EXPECT_EQ(c.faces_drawn, st.faces_drawn) << c.request.label();
+        EXPECT_EQ(c.fragments, st.fragments) << c.request.label();
+        EXPECT_DOUBLE_EQ(c.predicted_seconds, r.cost[0] * double(c.faces_drawn) + r.cost[1] * double(c.fragments) +
+                                                  r.cost[2]);
+        EXPECT_EQ(c.fits, c.predicted_seconds <= budget);
+        EXPECT_EQ(c.eligible, c.fits);  // what fits is judged
+        if (c.fits && c.judged_whole) {
+            judged_any = true;
+            EXPECT_LE(r.candidates[r.chosen].judged_error, c.judged_error);
+        }
+    }
+    s.show_all();
+    EXPECT_TRUE(judged_any);
+    const AutoCandidate& won = r.candidates[r.chosen];
+    EXPECT_TRUE(won.fits);
+    EXPECT_TRUE(won.judged_whole);
+    EXPECT_EQ(chosen.strategy, won.request.strategy);
+    EXPECT_EQ(chosen.linear, won.request.linear);
+    EXPECT_EQ(chosen.buckets, std::optional<int>(won.buckets));
+    // The bisection went down after every step where a level near the target fits.
+    double lo = 0.0, hi = 0.99;
+    for (std::size_t k = 0; k < r.targets.size(); ++k) {
+        const double t = r.targets[k];
+        EXPECT_DOUBLE_EQ(t, k == 0 ? 0.5 : 0.5 * (lo + hi)) << k;
+        bool fits = false;
+        for (const AutoCandidate& c : r.candidates) {
+            const bool by_now = std::find(r.targets.begin(), r.targets.begin() + k + 1, c.searched_for) !=
+                                r.targets.begin() + k + 1;
+            fits |= by_now && std::abs(c.decimation - t) <= r.window && c.fits;
+        }
+        (fits ? hi : lo) = t;
+    }
+    EXPECT_LE(hi - lo, r.window);
+
+    // A budget the whole scene meets: no decimation.
+    AutoReport loose;
+    EXPECT_TRUE(s.resolve_auto_within(auto_within(1000.0), frame, &loose).strategy.empty());
+    EXPECT_TRUE(loose.none_chosen);
+    EXPECT_TRUE(loose.candidates.empty());
+    EXPECT_LE(loose.full_predicted_seconds, 1000.0);
+}
+
+TEST(AutoStrategy, WithinAFrameBudgetRefusesWhatItCannotWeigh) {
+    Session& s = fin_session();
+    const TransferFunction tf = read_transfer_function(data_dir + "/bluntfin_density_tf.json");
+    RenderRequest xray = fin_frame(tf);
+    xray.tf = nullptr;
+    xray.xray = XrayRamp{0.5, 1.5};
+    EXPECT_THROW(s.resolve_auto_within(auto_within(0.02), xray), Error);
+    EXPECT_THROW(s.resolve_auto_within(auto_at(0.6), fin_frame(tf)), Error);  // no budget
+    EXPECT_THROW(s.decimate(auto_within(0.02)), Error);  // a budget needs the frame
+    LevelRequest both = auto_within(0.02);
+    both.target = 0.6;
+    EXPECT_THROW(both.check("--decimate", true), Error);
+    EXPECT_THROW(auto_within(0.0).check("--decimate", true), Error);
+    EXPECT_NO_THROW(auto_within(0.02).check("--decimate", true));
+}
+
 TEST(AutoStrategy, WithoutACandidateInTheWindowTakesTheNearest) {
     Session& s = fin_session();
     AutoReport report;

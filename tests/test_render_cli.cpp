@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `polyvol render` end to end: the JSON it promises, images written, x-ray sets, decimation,
 // turntables, and clear failures.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +13,7 @@
 using polyvol::testing::bluntfin_spec;
 using polyvol::testing::data;
 using polyvol::testing::run_cli;
+namespace fs = std::filesystem;
 
 namespace {
 std::string tmp(const std::string& name) {
@@ -171,6 +173,57 @@ TEST(CliRender, BudgetPicksTheFinestLevelThatFitsAndSaysSo) {
     EXPECT_EQ(t["width"], 50);
     EXPECT_EQ(t["height"], 40);
     EXPECT_EQ(t["budget"]["ladder"][0]["decimation"], 0.0);  // no --decimate: the finest is everything
+}
+
+// render --decimate auto --budget: the level auto predicts to fit with the least judged error.
+TEST(CliRender, BudgetWithAutoChoosesAndSaysSo) {
+    const std::string base = "render " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") +
+                             " --size 200x160 --decimate auto";
+    // A minute: the whole scene fits, no decimation.
+    const auto loose = run_cli(base + " --budget 60s --json");
+    ASSERT_EQ(loose.code, 0) << loose.err;
+    const auto j = nlohmann::json::parse(loose.out);
+    EXPECT_EQ(j["auto"]["mode"], "budget");
+    EXPECT_EQ(j["auto"]["chosen"], "none");
+    EXPECT_EQ(j["auto"]["budget_seconds"], 60.0);
+    EXPECT_EQ(j["auto"]["probe_frames"], 4);
+    EXPECT_EQ(j["budget"]["ladder"][0]["decimation"], 0.0);
+    EXPECT_EQ(j["budget"]["level"], 0);
+    // A microsecond: nothing fits, the fastest level, then the smallest scale.
+    const auto tight = run_cli(base + " --budget 0.001ms --json");
+    ASSERT_EQ(tight.code, 0) << tight.err;
+    const auto t = nlohmann::json::parse(tight.out);
+    EXPECT_EQ(t["auto"]["fits"], false);
+    EXPECT_EQ(t["budget"]["fits"], false);
+    EXPECT_EQ(t["budget"]["scale"], 0.25);
+    double fastest = 1e300;
+    for (const auto& c : t["auto"]["candidates"]) {
+        EXPECT_EQ(c["fits"], false);
+        fastest = std::min(fastest, c["predicted_seconds"].get<double>());
+    }
+    bool chosen_is_fastest = false;
+    for (const auto& c : t["auto"]["candidates"])
+        chosen_is_fastest |= c["predicted_seconds"].get<double>() == fastest &&
+                             c["buckets"] == t["auto"]["chosen_buckets"] &&
+                             (c["linear"].is_null() ? c["strategy"].get<std::string>()
+                                                    : c["strategy"].get<std::string>() + "+linear") == t["auto"]["chosen"];
+    EXPECT_TRUE(chosen_is_fastest);
+    // The human form says what auto chose within the budget.
+    const auto h = run_cli(base + " --budget 60s --out " + (fs::temp_directory_path() / "polyvol_auto_budget.png").string());
+    ASSERT_EQ(h.code, 0) << h.err;
+    EXPECT_NE(h.out.find("auto within 60000.0 ms: the whole scene, predicted "), std::string::npos) << h.out;
+    fs::remove(fs::temp_directory_path() / "polyvol_auto_budget.png");
+    // Refused: x-ray (what costs time is what a transfer function makes visible), with a target too.
+    const auto xray = run_cli("render " + bluntfin_spec() + " --xray 0.5,1.5 --size 32x32 --json --decimate auto --budget 30ms");
+    EXPECT_EQ(xray.code, 2);
+    EXPECT_NE(xray.err.find("give --tf (colour)"), std::string::npos) << xray.err;
+    // With a target, auto's level at the target is the ladder's finest (as before).
+    const auto target = run_cli(base + " --target 0.6 --budget 60s --json");
+    ASSERT_EQ(target.code, 0) << target.err;
+    const auto jt = nlohmann::json::parse(target.out);
+    EXPECT_EQ(jt["auto"]["mode"], "target");
+    EXPECT_EQ(jt["auto"]["chosen"], "uniform-histogram+linear");
+    EXPECT_NEAR(jt["budget"]["ladder"][0]["decimation"].get<double>(), 0.593, 1e-3);
 }
 
 TEST(CliRender, BudgetRefusesWhatItCannotDo) {

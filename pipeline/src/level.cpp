@@ -32,7 +32,7 @@ std::span<const std::string_view> level_strategy_names() {
 
 void LevelRequest::check(const std::string& flag, bool has_tf) const {
     if (strategy.empty()) {
-        if (buckets || target || max_error || tolerance || linear || !boundaries.empty() || !use.empty() || !keep.empty())
+        if (buckets || target || max_error || frame_budget || tolerance || linear || !boundaries.empty() || !use.empty() || !keep.empty())
             throw Error("--buckets, --target, --max-error, --tolerance, --linear, --boundaries, --use and --keep go "
                         "with " + flag + " STRATEGY");
         return;
@@ -40,9 +40,13 @@ void LevelRequest::check(const std::string& flag, bool has_tf) const {
     const bool local = is_local();
     if (is_auto()) {
         if (target) naming_option("--target", [&] { check_target(*target); });
-        if (target && max_error) throw Error("give --target or --max-error, not both");
-        if (!target && !max_error)
-            throw Error(flag + " auto needs --target FRACTION (the faces to remove) or --max-error E (the error allowed)");
+        if (int(target.has_value()) + int(max_error.has_value()) + int(frame_budget.has_value()) > 1)
+            throw Error("give --target or --max-error, not both" + std::string(frame_budget ? " (nor with --budget)" : ""));
+        if (!target && !max_error && !frame_budget)
+            throw Error(flag + " auto needs --target FRACTION (the faces to remove) or --max-error E (the error allowed)" +
+                        (flag == "--decimate" ? ", or --budget TIME" : ""));
+        if (frame_budget && !(*frame_budget > 0.0 && std::isfinite(*frame_budget)))
+            throw Error("--budget must be a positive time");
         if (max_error && !(*max_error >= 0.0 && std::isfinite(*max_error)))
             throw Error("--max-error must be a finite error >= 0, got " + detail::format("%g", *max_error));
         if (buckets) throw Error("--buckets: " + flag + " auto chooses its own boundaries; give --target FRACTION");
@@ -53,6 +57,7 @@ void LevelRequest::check(const std::string& flag, bool has_tf) const {
         return;
     }
     if (max_error) throw Error("--max-error goes with " + flag + " auto");
+    if (frame_budget) throw Error("a frame budget chooses a level for " + flag + " auto only");
     const bool counted = !local && strategy_takes_count(parse_strategy(strategy));
     if (target) naming_option("--target", [&] { check_target(*target); });
     if (tolerance && !local) throw Error("--tolerance goes with " + flag + " local");

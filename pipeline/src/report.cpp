@@ -148,22 +148,41 @@ json auto_json(const AutoReport& r) {
             cj["judged_error"] = c.judged_error;  // a lower bound when not judged whole
             cj["judged_whole"] = c.judged_whole;
         }
+        if (r.mode == "budget") {
+            cj["faces_drawn"] = c.faces_drawn;
+            cj["fragments"] = c.fragments;
+            cj["predicted_seconds"] = c.predicted_seconds;
+            cj["fits"] = c.fits;
+        }
         candidates.push_back(cj);
     }
-    const AutoCandidate& won = r.candidates.at(r.chosen);
-    return {{"mode", r.mode},
-            {"max_error", r.max_error ? json(*r.max_error) : json(nullptr)},
-            {"targets", r.targets},
-            {"chosen", won.request.label()},
-            {"linear", won.request.linear ? json(*won.request.linear) : json(nullptr)},
-            {"chosen_buckets", won.buckets},
-            {"chosen_judged_error", won.judged_error},
-            {"window", r.window},
-            {"judge", {{"size", r.judge_size}, {"views", r.judge_views}, {"kept_view_bytes", r.kept_view_bytes}}},
-            {"seconds", r.seconds},
-            {"search_seconds", r.search_seconds},
-            {"judge_seconds", r.judge_seconds},
-            {"candidates", candidates}};
+    json j = {{"mode", r.mode},
+              {"max_error", r.max_error ? json(*r.max_error) : json(nullptr)},
+              {"targets", r.targets},
+              {"window", r.window},
+              {"judge", {{"size", r.judge_size}, {"views", r.judge_views}, {"kept_view_bytes", r.kept_view_bytes}}},
+              {"seconds", r.seconds},
+              {"search_seconds", r.search_seconds},
+              {"judge_seconds", r.judge_seconds},
+              {"candidates", candidates}};
+    if (r.none_chosen) {  // within a budget the whole scene fits
+        j["chosen"] = "none";
+        j["linear"] = nullptr;
+    } else {
+        const AutoCandidate& won = r.candidates.at(r.chosen);
+        j["chosen"] = won.request.label();
+        j["linear"] = won.request.linear ? json(*won.request.linear) : json(nullptr);
+        j["chosen_buckets"] = won.buckets;
+        j["chosen_judged_error"] = won.judged_error;
+    }
+    if (r.mode == "budget") {
+        j["budget_seconds"] = *r.frame_budget;
+        j["cost"] = {{"seconds_per_face", r.cost[0]}, {"seconds_per_fragment", r.cost[1]}, {"seconds_per_frame", r.cost[2]}};
+        j["probe_frames"] = r.probe_frames;
+        j["full_predicted_seconds"] = r.full_predicted_seconds;
+        j["fits"] = r.fits;
+    }
+    return j;
 }
 
 namespace {

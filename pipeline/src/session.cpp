@@ -8,6 +8,7 @@
 
 #include "format.hpp"
 #include "polyvol/pipeline.hpp"
+#include "polyvol/pipeline/budget.hpp"
 
 namespace polyvol::pipeline {
 
@@ -27,6 +28,8 @@ PreparedDecimation& Session::decimation() {
 
 Level Session::decimate(const LevelRequest& request, std::span<const double> tf_points, bool time_warm_run) {
     if (!request.is_auto()) return decimation().level(request, tf_points, time_warm_run);
+    if (request.frame_budget)
+        throw Error("the automatic strategy within a frame budget chooses for a frame: Session::resolve_auto_within");
     const auto t0 = std::chrono::steady_clock::now();
     AutoReport report;
     const LevelRequest chosen = resolve_auto(request, &report);
@@ -142,39 +145,25 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         r.mode = "max-error";
         r.max_error = limit;
         prepare_judge(request, r);
+        auto ok = [&](const AutoCandidate& c) { return c.judged_whole && c.judged_error <= limit; };
         bool have = false;
-        double lo = 0.0, hi = 0.99;
-        for (double t = 0.5; hi - lo > r.window; t = 0.5 * (lo + hi)) {
-            const auto ts = std::chrono::steady_clock::now();
-            std::vector<AutoCandidate> step = auto_candidates(request, t);
-            r.search_seconds += seconds_since(ts);
-            r.targets.push_back(t);
-            auto ok = [&](const AutoCandidate& c) { return c.judged_whole && c.judged_error <= limit; };
-            auto near = [&](const AutoCandidate& c) { return std::abs(c.decimation - t) <= r.window; };
-            for (AutoCandidate& c : step) {
-                if (!near(c)) continue;
-                // A level judged at an earlier step (the same strategy, relaxation and N) is not judged again.
-                const bool judged = std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& o) {
-                    return o.request.strategy == c.request.strategy && o.request.linear == c.request.linear &&
-                           o.buckets == c.buckets;
-                });
-                if (judged) continue;
-                c.eligible = true;
+        bisect_targets(
+            request, r,
+            [&](AutoCandidate& c) {
                 // Past the limit it cannot be chosen: judging stops there.
                 judge(c, std::nextafter(limit, std::numeric_limits<double>::infinity()));
-                r.candidates.push_back(std::move(c));
-                const AutoCandidate& added = r.candidates.back();
-                if (ok(added) && (!have || added.decimation > r.candidates[r.chosen].decimation ||
-                                  (added.decimation == r.candidates[r.chosen].decimation &&
-                                   added.judged_error < r.candidates[r.chosen].judged_error))) {
-                    r.chosen = r.candidates.size() - 1;
-                    have = true;
-                }
-            }
-            // Up while a level judged so far near t errs at most the limit.
-            const bool within = std::any_of(r.candidates.begin(), r.candidates.end(),
-                                            [&](const AutoCandidate& c) { return near(c) && ok(c); });
-            (within ? lo : hi) = t;
+            },
+            [&](double t) {  // up while a level judged so far near t errs at most the limit
+                return std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& c) {
+                    return std::abs(c.decimation - t) <= r.window && ok(c);
+                });
+            });
+        for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+            const AutoCandidate& c = r.candidates[i];
+            if (ok(c) && (!have || c.decimation > r.candidates[r.chosen].decimation ||
+                          (c.decimation == r.candidates[r.chosen].decimation &&
+                           c.judged_error < r.candidates[r.chosen].judged_error)))
+                r.chosen = i, have = true;
         }
         if (!have) {
             double least = std::numeric_limits<double>::infinity();
@@ -194,6 +183,135 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
         chosen.target.reset();
         chosen.buckets = r.candidates[r.chosen].buckets;
     }
+    if (report) *report = std::move(r);
+    return chosen;
+}
+
+void Session::bisect_targets(const LevelRequest& request, AutoReport& r,
+                             const std::function<void(AutoCandidate&)>& evaluate, const std::function<bool(double)>& up) {
+    double lo = 0.0, hi = 0.99;
+    for (double t = 0.5; hi - lo > r.window; t = 0.5 * (lo + hi)) {
+        const auto ts = std::chrono::steady_clock::now();
+        std::vector<AutoCandidate> step = auto_candidates(request, t);
+        r.search_seconds += seconds_since(ts);
+        r.targets.push_back(t);
+        for (AutoCandidate& c : step) {
+            if (std::abs(c.decimation - t) > r.window) continue;
+            // A level met at an earlier step (the same strategy, relaxation and N) is not evaluated again.
+            const bool met = std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& o) {
+                return o.request.strategy == c.request.strategy && o.request.linear == c.request.linear &&
+                       o.buckets == c.buckets;
+            });
+            if (met) continue;
+            c.eligible = true;
+            evaluate(c);
+            r.candidates.push_back(std::move(c));
+        }
+        (up(t) ? lo : hi) = t;
+    }
+}
+
+LevelRequest Session::resolve_auto_within(const LevelRequest& request, const RenderRequest& frame, AutoReport* report) {
+    if (!request.is_auto() || !request.frame_budget) throw Error("the automatic strategy within a budget needs --budget");
+    const double budget = *request.frame_budget;
+    if (!(budget > 0.0) || !std::isfinite(budget)) throw Error("--budget must be a positive time");
+    if (!frame.tf || frame.xray)
+        throw Error("--decimate auto within --budget weighs what a transfer function makes visible: give --tf (colour)");
+    AutoReport r;
+    r.mode = "budget";
+    r.frame_budget = budget;
+    const auto t0 = std::chrono::steady_clock::now();
+    struct DropKeptViews {
+        Renderer& renderer;
+        ~DropKeptViews() { renderer.keep_views({}, 0); }
+    } drop{renderer()};
+    Renderer& rd = renderer();
+    const Camera camera = make_camera(scene_->grid_bounds(), frame.camera, frame.width, frame.height);
+    // The cost model from probe frames that vary faces and fragments apart (render_within_budget's).
+    RenderRequest probe = frame;
+    probe.frames = 1;
+    probe.keep_xray = false;
+    LevelRequest coarse;
+    coarse.strategy = "features";
+    coarse.target = 0.9;
+    coarse.keep = request.keep;
+    const Level coarse_level = decimation().level(coarse);
+    FrameCostModel model;
+    show_all();
+    (void)render(probe);  // unrecorded: fills the renderer's buffer pools
+    for (const bool decimated : {false, true}) {
+        if (decimated) show(coarse_level);
+        for (const double scale : {1.0, 0.5}) {
+            RenderRequest p = probe;
+            p.width = std::max(1, static_cast<int>(std::lround(frame.width * scale)));
+            p.height = std::max(1, static_cast<int>(std::lround(frame.height * scale)));
+            const FrameStats st = render(p).frames.front();
+            model.add(static_cast<double>(st.faces_drawn), static_cast<double>(st.fragments), st.total_seconds);
+            ++r.probe_frames;
+        }
+    }
+    r.cost = model.coefficients();
+    show_all();
+    const FaceFootprint footprint = rd.face_footprint(camera);
+    auto predict = [&](AutoCandidate& c) {
+        const FrameCounts n = rd.count_frame(footprint, *frame.tf, frame.options);
+        c.faces_drawn = n.faces_drawn;
+        c.fragments = n.fragments;
+        c.predicted_seconds = model.predict(static_cast<double>(n.faces_drawn), static_cast<double>(n.fragments));
+        c.fits = c.predicted_seconds <= budget;
+    };
+    AutoCandidate none;  // the undecimated scene
+    predict(none);
+    r.full_predicted_seconds = none.predicted_seconds;
+    if (none.fits) {
+        r.none_chosen = true;
+        r.seconds = seconds_since(t0);
+        r.judge_seconds = r.seconds - r.search_seconds;
+        if (report) *report = std::move(r);
+        return LevelRequest{};
+    }
+    bisect_targets(
+        request, r,
+        [&](AutoCandidate& c) {
+            LevelRequest at_n = c.request;
+            at_n.target.reset();
+            at_n.buckets = c.buckets;
+            show(decimation().level(at_n));
+            predict(c);
+        },
+        [&](double t) {  // up while no level near t fits
+            return !std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& c) {
+                return std::abs(c.decimation - t) <= r.window && c.fits;
+            });
+        });
+    // Of the levels that fit, the least judged error (those that remove least first: they
+    // tend to err least, so the others give up early); none fits: the fastest.
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < r.candidates.size(); ++i)
+        if (r.candidates[i].fits) order.push_back(i);
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return r.candidates[a].decimation < r.candidates[b].decimation; });
+    for (AutoCandidate& c : r.candidates) c.eligible = c.fits;  // judged
+    if (order.empty()) {
+        r.fits = false;
+        r.chosen = 0;
+        for (std::size_t i = 1; i < r.candidates.size(); ++i)
+            if (r.candidates[i].predicted_seconds < r.candidates[r.chosen].predicted_seconds) r.chosen = i;
+    } else {
+        prepare_judge(request, r);
+        bool have = false;
+        for (const std::size_t i : order) {
+            AutoCandidate& c = r.candidates[i];
+            judge(c, have ? r.candidates[r.chosen].judged_error : std::numeric_limits<double>::infinity());
+            if (c.judged_whole && (!have || c.judged_error < r.candidates[r.chosen].judged_error)) r.chosen = i, have = true;
+        }
+    }
+    show_all();
+    r.seconds = seconds_since(t0);
+    r.judge_seconds = r.seconds - r.search_seconds;
+    LevelRequest chosen = r.candidates.at(r.chosen).request;
+    chosen.target.reset();
+    chosen.buckets = r.candidates[r.chosen].buckets;
     if (report) *report = std::move(r);
     return chosen;
 }

@@ -27,6 +27,7 @@
 /// - Quality: the paper's x-ray error metric of a level (MetricRequest -> XrayError, with the
 ///   free-stream ramps), and the sweep over strategies (SweepRequest -> SweepRow per level).
 /// - Reports: polyvol/pipeline/report.hpp gives the JSON every command prints with --json.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -99,6 +100,9 @@ struct LevelRequest {
     std::optional<double> linear;      ///< polyvol's linear relaxation of a bucket strategy
     /// auto, instead of a target: the most faces removed with a judged error at most this
     std::optional<double> max_error;
+    /// auto, instead of a target: the least judged error among the levels predicted to render
+    /// a frame within this many seconds (render --budget; Session::resolve_auto_within)
+    std::optional<double> frame_budget;
     /// auto: the metric's x-ray ramps it judges candidates by (free stream given, or the Q
     /// file's at gamma).
     std::optional<double> free_stream;
@@ -130,14 +134,29 @@ struct AutoCandidate {
     /// once it was past it), and judged_error is the lower bound it had reached
     bool judged_whole = true;
     bool eligible = false;      ///< its decimation within AutoReport::window of its target: judged
+    /// Within a frame budget: the frame's faces drawn and fragments (Renderer::count_frame),
+    /// the seconds the cost model predicts from them, and whether that is within the budget.
+    std::size_t faces_drawn = 0, fragments = 0;
+    double predicted_seconds = 0.0;
+    bool fits = false;
 };
 
 /// How the automatic strategy chose: every candidate, and which won.
 struct AutoReport {
     /// "target": the least judged error near the target; "max-error": the most faces removed
-    /// with a judged error at most max_error, the target bisected (AutoReport::targets).
+    /// with a judged error at most max_error, the target bisected (AutoReport::targets);
+    /// "budget": the least judged error among the levels predicted to fit frame_budget.
     std::string mode = "target";
     std::optional<double> max_error;
+    std::optional<double> frame_budget;
+    /// Within a frame budget: the cost model (seconds a face drawn, a fragment, a frame) fitted
+    /// to the probe frames, the undecimated frame's prediction (candidate "none"), and whether
+    /// any level fits (when none does, the fastest is chosen).
+    std::array<double, 3> cost{0.0, 0.0, 0.0};
+    std::size_t probe_frames = 0;
+    double full_predicted_seconds = 0.0;
+    bool none_chosen = false;  ///< the undecimated scene fits: no decimation
+    bool fits = true;
     std::vector<double> targets;  ///< the targets searched, in order
     std::vector<AutoCandidate> candidates;
     std::size_t chosen = 0;     ///< index into candidates
@@ -435,6 +454,20 @@ public:
     /// Throws polyvol::Error unless the request is auto with a target or a maximum error, or
     /// when no candidate errs at most max_error.
     LevelRequest resolve_auto(const LevelRequest& request, AutoReport* report = nullptr);
+    /// The automatic strategy within a frame budget (request.frame_budget, seconds) for the
+    /// colour frame `frame` (its camera, size, transfer function and options): the cost model
+    /// of `render --budget` (seconds = a faces drawn + b fragments + c) fitted to four probe
+    /// frames (the undecimated scene and a coarse level, at full and half size), each
+    /// candidate's faces drawn and fragments counted exactly from the frame's face footprint
+    /// (Renderer::count_frame: what costs time is what the transfer function makes visible,
+    /// not the faces kept), the target bisected for the least decimation some candidate near
+    /// it is predicted to fit, and the candidates that fit judged: the least error wins. The
+    /// undecimated scene wins when it fits (a request with no strategy); when nothing fits,
+    /// the fastest candidate (AutoReport::fits false). Throws polyvol::Error without a
+    /// transfer function or frame_budget, or for a view whose faces the near plane or guard
+    /// band clips (Renderer::face_footprint).
+    LevelRequest resolve_auto_within(const LevelRequest& request, const RenderRequest& frame,
+                                     AutoReport* report = nullptr);
 
     /// The renderer over the scene (setup timed in its setup_seconds()).
     Renderer& renderer();
@@ -473,6 +506,12 @@ private:
     void prepare_judge(const LevelRequest& request, AutoReport& report);
     /// Judges one candidate (show()s its level), giving up once its error is at least `give_up_at`.
     void judge(AutoCandidate& candidate, double give_up_at);
+    /// The target bisected over 0..0.99 from 0.5 until the interval is within r.window: at each
+    /// step the candidates searched for it that lie within the window of it and were not met
+    /// before are passed to `evaluate` and added to r.candidates; the next target goes up
+    /// when `up(t)` says so (it may read r.candidates), else down.
+    void bisect_targets(const LevelRequest& request, AutoReport& r, const std::function<void(AutoCandidate&)>& evaluate,
+                        const std::function<bool(double)>& up);
 
     std::shared_ptr<Scene> scene_;  // on the heap: the decimation and renderer point into it
     SessionSetup setup_;
