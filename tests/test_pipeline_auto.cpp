@@ -279,7 +279,7 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     AutoReport tight;
     const LevelRequest fastest = s.resolve_auto_within(auto_within(1e-9), frame, &tight);
     EXPECT_EQ(tight.mode, "budget");
-    EXPECT_EQ(tight.probe_frames, 4u);
+    EXPECT_EQ(tight.probe_frames, 12u);  // four probes, three frames each
     EXPECT_FALSE(tight.fits);
     EXPECT_FALSE(tight.none_chosen);
     ASSERT_FALSE(tight.candidates.empty());
@@ -327,9 +327,12 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     EXPECT_EQ(chosen.strategy, won.request.strategy);
     EXPECT_EQ(chosen.linear, won.request.linear);
     EXPECT_EQ(chosen.buckets, std::optional<int>(won.buckets));
-    // The bisection went down after every step where a level near the target fits.
+    // The bisection went down after every step where a level near the target fits; then the
+    // targets above the least that fits.
     double lo = 0.0, hi = 0.99;
-    for (std::size_t k = 0; k < r.targets.size(); ++k) {
+    std::size_t k = 0;
+    for (; hi - lo > r.window; ++k) {
+        ASSERT_LT(k, r.targets.size());
         const double t = r.targets[k];
         EXPECT_DOUBLE_EQ(t, k == 0 ? 0.5 : 0.5 * (lo + hi)) << k;
         bool fits = false;
@@ -340,7 +343,12 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
         }
         (fits ? hi : lo) = t;
     }
-    EXPECT_LE(hi - lo, r.window);
+    for (const double above : AutoReport::budget_targets_above)
+        if (hi + above < 0.99) {
+            ASSERT_LT(k, r.targets.size());
+            EXPECT_DOUBLE_EQ(r.targets[k++], hi + above);
+        }
+    EXPECT_EQ(k, r.targets.size());
 
     // A budget the whole scene meets: no decimation.
     AutoReport loose;

@@ -186,7 +186,7 @@ TEST(CliRender, BudgetWithAutoChoosesAndSaysSo) {
     EXPECT_EQ(j["auto"]["mode"], "budget");
     EXPECT_EQ(j["auto"]["chosen"], "none");
     EXPECT_EQ(j["auto"]["budget_seconds"], 60.0);
-    EXPECT_EQ(j["auto"]["probe_frames"], 4);
+    EXPECT_EQ(j["auto"]["probe_frames"], 12);
     EXPECT_EQ(j["budget"]["ladder"][0]["decimation"], 0.0);
     EXPECT_EQ(j["budget"]["level"], 0);
     // A microsecond: nothing fits, the fastest level, then the smallest scale.

@@ -187,28 +187,35 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
     return chosen;
 }
 
-void Session::bisect_targets(const LevelRequest& request, AutoReport& r,
-                             const std::function<void(AutoCandidate&)>& evaluate, const std::function<bool(double)>& up) {
+void Session::search_step(const LevelRequest& request, AutoReport& r, double t,
+                          const std::function<void(AutoCandidate&)>& evaluate) {
+    const auto ts = std::chrono::steady_clock::now();
+    std::vector<AutoCandidate> step = auto_candidates(request, t);
+    r.search_seconds += seconds_since(ts);
+    r.targets.push_back(t);
+    for (AutoCandidate& c : step) {
+        if (std::abs(c.decimation - t) > r.window) continue;
+        // A level met at an earlier step (the same strategy, relaxation and N) is not evaluated again.
+        const bool met = std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& o) {
+            return o.request.strategy == c.request.strategy && o.request.linear == c.request.linear &&
+                   o.buckets == c.buckets;
+        });
+        if (met) continue;
+        c.eligible = true;
+        evaluate(c);
+        r.candidates.push_back(std::move(c));
+    }
+}
+
+double Session::bisect_targets(const LevelRequest& request, AutoReport& r,
+                               const std::function<void(AutoCandidate&)>& evaluate,
+                               const std::function<bool(double)>& up) {
     double lo = 0.0, hi = 0.99;
     for (double t = 0.5; hi - lo > r.window; t = 0.5 * (lo + hi)) {
-        const auto ts = std::chrono::steady_clock::now();
-        std::vector<AutoCandidate> step = auto_candidates(request, t);
-        r.search_seconds += seconds_since(ts);
-        r.targets.push_back(t);
-        for (AutoCandidate& c : step) {
-            if (std::abs(c.decimation - t) > r.window) continue;
-            // A level met at an earlier step (the same strategy, relaxation and N) is not evaluated again.
-            const bool met = std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& o) {
-                return o.request.strategy == c.request.strategy && o.request.linear == c.request.linear &&
-                       o.buckets == c.buckets;
-            });
-            if (met) continue;
-            c.eligible = true;
-            evaluate(c);
-            r.candidates.push_back(std::move(c));
-        }
+        search_step(request, r, t, evaluate);
         (up(t) ? lo : hi) = t;
     }
+    return hi;
 }
 
 LevelRequest Session::resolve_auto_within(const LevelRequest& request, const RenderRequest& frame, AutoReport* report) {
@@ -238,16 +245,27 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     const Level coarse_level = decimation().level(coarse);
     FrameCostModel model;
     show_all();
-    (void)render(probe);  // unrecorded: fills the renderer's buffer pools
+    // Unrecorded: the first frames of a process fill the renderer's buffer pools and fault
+    // fresh memory in (measured on the blunt fin: 100, 60-90, 40-60, then 38-40 ms).
+    RenderRequest warm_up = probe;
+    warm_up.frames = 2;
+    warm_up.orbit = 0.0;
+    (void)render(warm_up);
     for (const bool decimated : {false, true}) {
         if (decimated) show(coarse_level);
         for (const double scale : {1.0, 0.5}) {
             RenderRequest p = probe;
             p.width = std::max(1, static_cast<int>(std::lround(frame.width * scale)));
             p.height = std::max(1, static_cast<int>(std::lround(frame.height * scale)));
-            const FrameStats st = render(p).frames.front();
-            model.add(static_cast<double>(st.faces_drawn), static_cast<double>(st.fragments), st.total_seconds);
-            ++r.probe_frames;
+            // The median of three: one frame on a shared machine can take twice as long, and the
+            // first after a mask change also rebuilds the empty cells.
+            p.frames = 3;
+            p.orbit = 0.0;
+            const RenderResult probed = render(p);
+            const FrameStats& st = probed.frames.front();
+            model.add(static_cast<double>(st.faces_drawn), static_cast<double>(st.fragments),
+                      probed.median_frame_seconds());
+            r.probe_frames += probed.frames.size();
         }
     }
     r.cost = model.coefficients();
@@ -270,20 +288,23 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
         if (report) *report = std::move(r);
         return LevelRequest{};
     }
-    bisect_targets(
-        request, r,
-        [&](AutoCandidate& c) {
-            LevelRequest at_n = c.request;
-            at_n.target.reset();
-            at_n.buckets = c.buckets;
-            show(decimation().level(at_n));
-            predict(c);
-        },
-        [&](double t) {  // up while no level near t fits
-            return !std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& c) {
-                return std::abs(c.decimation - t) <= r.window && c.fits;
-            });
+    const auto predict_level = [&](AutoCandidate& c) {
+        LevelRequest at_n = c.request;
+        at_n.target.reset();
+        at_n.buckets = c.buckets;
+        show(decimation().level(at_n));
+        predict(c);
+    };
+    const double least_fitting = bisect_targets(request, r, predict_level, [&](double t) {
+        // up while no level near t fits
+        return !std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& c) {
+            return std::abs(c.decimation - t) <= r.window && c.fits;
         });
+    });
+    // Levels that remove more also fit, and one of another strategy may err less (on the blunt
+    // fin features + linear at 65% errs less than features at 62%): a few targets above too.
+    for (const double above : AutoReport::budget_targets_above)
+        if (least_fitting + above < 0.99) search_step(request, r, least_fitting + above, predict_level);
     // Of the levels that fit, the least judged error (those that remove least first: they
     // tend to err least, so the others give up early); none fits: the fastest.
     std::vector<std::size_t> order;

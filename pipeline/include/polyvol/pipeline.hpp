@@ -157,6 +157,9 @@ struct AutoReport {
     double full_predicted_seconds = 0.0;
     bool none_chosen = false;  ///< the undecimated scene fits: no decimation
     bool fits = true;
+    /// Within a frame budget, beyond the bisection: targets this far above the least
+    /// decimation found to fit are searched too (their levels fit and may err less).
+    static constexpr std::array<double, 3> budget_targets_above{0.04, 0.08, 0.12};
     std::vector<double> targets;  ///< the targets searched, in order
     std::vector<AutoCandidate> candidates;
     std::size_t chosen = 0;     ///< index into candidates
@@ -456,12 +459,14 @@ public:
     LevelRequest resolve_auto(const LevelRequest& request, AutoReport* report = nullptr);
     /// The automatic strategy within a frame budget (request.frame_budget, seconds) for the
     /// colour frame `frame` (its camera, size, transfer function and options): the cost model
-    /// of `render --budget` (seconds = a faces drawn + b fragments + c) fitted to four probe
-    /// frames (the undecimated scene and a coarse level, at full and half size), each
+    /// of `render --budget` (seconds = a faces drawn + b fragments + c) fitted to four probes
+    /// (the undecimated scene and a coarse level, at full and half size; the median of three
+    /// frames each), each
     /// candidate's faces drawn and fragments counted exactly from the frame's face footprint
     /// (Renderer::count_frame: what costs time is what the transfer function makes visible,
     /// not the faces kept), the target bisected for the least decimation some candidate near
-    /// it is predicted to fit, and the candidates that fit judged: the least error wins. The
+    /// it is predicted to fit (and AutoReport::budget_targets_above it), and the candidates
+    /// that fit judged: the least error wins. The
     /// undecimated scene wins when it fits (a request with no strategy); when nothing fits,
     /// the fastest candidate (AutoReport::fits false). Throws polyvol::Error without a
     /// transfer function or frame_budget, or for a view whose faces the near plane or guard
@@ -506,12 +511,16 @@ private:
     void prepare_judge(const LevelRequest& request, AutoReport& report);
     /// Judges one candidate (show()s its level), giving up once its error is at least `give_up_at`.
     void judge(AutoCandidate& candidate, double give_up_at);
-    /// The target bisected over 0..0.99 from 0.5 until the interval is within r.window: at each
-    /// step the candidates searched for it that lie within the window of it and were not met
-    /// before are passed to `evaluate` and added to r.candidates; the next target goes up
-    /// when `up(t)` says so (it may read r.candidates), else down.
-    void bisect_targets(const LevelRequest& request, AutoReport& r, const std::function<void(AutoCandidate&)>& evaluate,
-                        const std::function<bool(double)>& up);
+    /// One step of a search over targets: the candidates searched for `t` that lie within
+    /// r.window of it and were not met before are passed to `evaluate` and added to
+    /// r.candidates; t to r.targets.
+    void search_step(const LevelRequest& request, AutoReport& r, double t,
+                     const std::function<void(AutoCandidate&)>& evaluate);
+    /// The target bisected over 0..0.99 from 0.5 until the interval is within r.window, a
+    /// search_step each; the next target goes up when `up(t)` says so (it may read
+    /// r.candidates), else down. Returns the interval's upper end.
+    double bisect_targets(const LevelRequest& request, AutoReport& r, const std::function<void(AutoCandidate&)>& evaluate,
+                          const std::function<bool(double)>& up);
 
     std::shared_ptr<Scene> scene_;  // on the heap: the decimation and renderer point into it
     SessionSetup setup_;
