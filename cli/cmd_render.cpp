@@ -225,7 +225,12 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
     std::optional<pipeline::BudgetRender> budgeted;
     pipeline::RenderResult result;
     if (budget) {
-        budgeted = pipeline::render_within_budget(session, request, ladder.levels, *budget, write_frame);
+        // Within a budget auto has probed this view already: its samples fit the model, and
+        // each level's counts come from the frame's footprint.
+        const bool probed = auto_report && auto_report->mode == "budget";
+        budgeted = pipeline::render_within_budget(session, request, ladder.levels, *budget, write_frame,
+                                                  probed ? std::span<const pipeline::CostSample>(auto_report->probes)
+                                                         : std::span<const pipeline::CostSample>());
         result = budgeted->result;
         request.width = std::max(1, static_cast<int>(std::lround(width * budgeted->choice.scale)));
         request.height = std::max(1, static_cast<int>(std::lround(height * budgeted->choice.scale)));

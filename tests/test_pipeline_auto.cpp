@@ -279,7 +279,8 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     AutoReport tight;
     const LevelRequest fastest = s.resolve_auto_within(auto_within(1e-9), frame, &tight);
     EXPECT_EQ(tight.mode, "budget");
-    EXPECT_EQ(tight.probe_frames, 12u);  // four probes, three frames each
+    EXPECT_EQ(tight.probe_frames, 14u);  // two warm-up frames, four probes of three frames each
+    EXPECT_EQ(tight.probes.size(), 4u);
     EXPECT_FALSE(tight.fits);
     EXPECT_FALSE(tight.none_chosen);
     ASSERT_FALSE(tight.candidates.empty());

@@ -102,6 +102,29 @@ TEST(BudgetLadder, RemovesMoreAtEachStepAndKeepsItsRequests) {
     for (std::size_t l = 1; l < uniform.levels.size(); ++l) EXPECT_EQ(uniform.requests[l].strategy, "uniform-range");
 }
 
+TEST(BudgetController, CountedLevelsAndSamplesWithoutFrames) {
+    BudgetController bc({100000, 50000, 20000});
+    const double a = 1e-7, b = 2e-8, c = 0.002;
+    auto cost = [&](double f, double g) { return a * f + b * g + c; };
+    // Samples of another ladder fit the model; the levels' counts are set without a frame.
+    for (const auto& [f, g] : {std::pair{90000.0, 900000.0}, {90000.0, 225000.0}, {10000.0, 80000.0}, {10000.0, 20000.0}})
+        bc.add_sample({f, g, cost(f, g)});
+    bc.set_counts(0, 60000, 700000);
+    bc.set_counts(1, 30000, 300000);
+    bc.set_counts(2, 12000, 100000);
+    for (std::size_t l = 0; l < 3; ++l) {
+        const double f = l == 0 ? 60000 : l == 1 ? 30000 : 12000, g = l == 0 ? 700000 : l == 1 ? 300000 : 100000;
+        EXPECT_NEAR(bc.predict(l, 1.0), cost(f, g), 1e-6) << l;  // the fit has a small ridge
+        EXPECT_NEAR(bc.predict(l, 0.5), cost(f, 0.25 * g), 1e-6) << l;  // fragments follow the pixels
+    }
+    const BudgetChoice ch = bc.choose(cost(30000, 300000) + 1e-6);
+    EXPECT_EQ(ch.level, 1u);
+    EXPECT_EQ(ch.scale, 1.0);
+    EXPECT_TRUE(ch.fits);
+    EXPECT_THROW(bc.set_counts(3, 1, 1), Error);
+    EXPECT_THROW(bc.set_counts(0, -1, 1), Error);
+}
+
 TEST(ParseDuration, MillisecondsOrSeconds) {
     EXPECT_DOUBLE_EQ(parse_duration_seconds("30ms"), 0.03);
     EXPECT_DOUBLE_EQ(parse_duration_seconds("30"), 0.03);

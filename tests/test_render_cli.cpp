@@ -186,9 +186,11 @@ TEST(CliRender, BudgetWithAutoChoosesAndSaysSo) {
     EXPECT_EQ(j["auto"]["mode"], "budget");
     EXPECT_EQ(j["auto"]["chosen"], "none");
     EXPECT_EQ(j["auto"]["budget_seconds"], 60.0);
-    EXPECT_EQ(j["auto"]["probe_frames"], 12);
+    EXPECT_EQ(j["auto"]["probe_frames"], 14);
     EXPECT_EQ(j["budget"]["ladder"][0]["decimation"], 0.0);
     EXPECT_EQ(j["budget"]["level"], 0);
+    // The controller takes auto's probes of this view: none again.
+    EXPECT_TRUE(j["budget"]["probes"].empty());
     // A microsecond: nothing fits, the fastest level, then the smallest scale.
     const auto tight = run_cli(base + " --budget 0.001ms --json");
     ASSERT_EQ(tight.code, 0) << tight.err;

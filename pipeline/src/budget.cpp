@@ -110,6 +110,16 @@ void BudgetController::record(std::size_t level, double scale, const FrameStats&
     measured_[level] = Measured{faces, fragments / (scale * scale)};
 }
 
+void BudgetController::add_sample(const CostSample& sample) {
+    model_.add(sample.faces_drawn, sample.fragments, sample.seconds);
+}
+
+void BudgetController::set_counts(std::size_t level, double faces_drawn, double fragments) {
+    if (level >= faces_kept_.size()) throw Error("no level " + std::to_string(level) + " in the budget's ladder");
+    if (!(faces_drawn >= 0.0) || !(fragments >= 0.0)) throw Error("a level's counts must be non-negative");
+    measured_[level] = Measured{faces_drawn, fragments};
+}
+
 double BudgetController::predict(std::size_t level, double scale) const {
     if (model_.samples() == 0) return 0.0;
     Measured m;
@@ -206,30 +216,60 @@ std::vector<std::size_t> faces_kept(std::span<const Level> ladder) {
     return kept;
 }
 
+CostSample probe_frame(Session& session, const RenderRequest& request, double scale, std::size_t* frames) {
+    RenderRequest p = request;
+    p.width = std::max(1, static_cast<int>(std::lround(request.width * scale)));
+    p.height = std::max(1, static_cast<int>(std::lround(request.height * scale)));
+    p.frames = 3;
+    p.orbit = 0.0;
+    p.keep_xray = false;
+    const RenderResult r = session.render(p);
+    if (frames) *frames += r.frames.size();
+    // The frames of one view and mask draw alike: their counts are the first's.
+    const FrameStats& st = r.frames.front();
+    return {static_cast<double>(st.faces_drawn), static_cast<double>(st.fragments), r.median_frame_seconds()};
+}
+
 BudgetRender render_within_budget(Session& session, const RenderRequest& request, std::span<const Level> ladder,
-                                  double budget_seconds, const ColourFrameSink& on_frame) {
+                                  double budget_seconds, const ColourFrameSink& on_frame,
+                                  std::span<const CostSample> samples) {
     if (!(budget_seconds > 0.0) || !std::isfinite(budget_seconds)) throw Error("--budget must be a positive time");
     if (ladder.empty()) throw Error("a frame budget needs at least one level");
     if (request.frames != 1) throw Error("--budget renders one frame; --frames must be 1");
     BudgetController controller(faces_kept(ladder));
     BudgetRender out;
-    RenderRequest probe = request;
-    probe.keep_xray = false;
-    // Probe frames that vary faces and fragments apart, so both costs can be told: the finest
-    // and coarsest levels at full size, and at half size (fragments a quarter, faces alike).
-    const std::size_t coarsest = ladder.size() - 1;
-    // A first, unrecorded frame fills the renderer's buffer pools.
-    const std::pair<std::size_t, double> probes[] = {{0, 0.5}, {coarsest, 1.0}, {coarsest, 0.5}, {0, 1.0}};
-    session.show(ladder[0]);
-    (void)session.render(probe);
-    for (const auto& [l, scale] : probes) {
-        RenderRequest p = probe;
-        p.width = std::max(1, static_cast<int>(std::lround(request.width * scale)));
-        p.height = std::max(1, static_cast<int>(std::lround(request.height * scale)));
-        session.show(ladder[l]);
-        const RenderResult r = session.render(p);
-        controller.record(l, scale, r.frames.front());
-        out.probes.push_back({l, scale, r.frames.front().total_seconds});
+    if (!samples.empty()) {
+        if (!request.tf) throw Error("a frame budget's counted levels need a transfer function (a colour frame)");
+        for (const CostSample& s : samples) controller.add_sample(s);
+        Renderer& rd = session.renderer();
+        const Camera cam = make_camera(session.scene().grid_bounds(), request.camera, request.width, request.height);
+        const FaceFootprint footprint = rd.face_footprint(cam);
+        for (std::size_t l = 0; l < ladder.size(); ++l) {
+            session.show(ladder[l]);
+            const FrameCounts n = rd.count_frame(footprint, *request.tf, request.options);
+            controller.set_counts(l, static_cast<double>(n.faces_drawn), static_cast<double>(n.fragments));
+        }
+    } else {
+        RenderRequest probe = request;
+        probe.keep_xray = false;
+        // Probe frames that vary faces and fragments apart, so both costs can be told: the
+        // finest and coarsest levels at full size, and at half size (fragments a quarter, faces
+        // alike). One frame each: the one frame this renders is as cold as they are (measured
+        // on a 1M-tet block, medians of three predicted it 15-18 % low, single frames 5-8 %).
+        const std::size_t coarsest = ladder.size() - 1;
+        // A first, unrecorded frame fills the renderer's buffer pools.
+        const std::pair<std::size_t, double> probes[] = {{0, 0.5}, {coarsest, 1.0}, {coarsest, 0.5}, {0, 1.0}};
+        session.show(ladder[0]);
+        (void)session.render(probe);
+        for (const auto& [l, scale] : probes) {
+            RenderRequest p = probe;
+            p.width = std::max(1, static_cast<int>(std::lround(request.width * scale)));
+            p.height = std::max(1, static_cast<int>(std::lround(request.height * scale)));
+            session.show(ladder[l]);
+            const RenderResult r = session.render(p);
+            controller.record(l, scale, r.frames.front());
+            out.probes.push_back({l, scale, r.frames.front().total_seconds});
+        }
     }
     out.choice = controller.choose(budget_seconds);
     RenderRequest chosen = request;

@@ -234,10 +234,8 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     } drop{renderer()};
     Renderer& rd = renderer();
     const Camera camera = make_camera(scene_->grid_bounds(), frame.camera, frame.width, frame.height);
-    // The cost model from probe frames that vary faces and fragments apart (render_within_budget's).
-    RenderRequest probe = frame;
-    probe.frames = 1;
-    probe.keep_xray = false;
+    // The cost model from probes that vary faces and fragments apart (render_within_budget's):
+    // the undecimated scene and a coarse level, at full and half size.
     LevelRequest coarse;
     coarse.strategy = "features";
     coarse.target = 0.9;
@@ -245,27 +243,17 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     const Level coarse_level = decimation().level(coarse);
     FrameCostModel model;
     show_all();
-    // Unrecorded: the first frames of a process fill the renderer's buffer pools and fault
-    // fresh memory in (measured on the blunt fin: 100, 60-90, 40-60, then 38-40 ms).
-    RenderRequest warm_up = probe;
-    warm_up.frames = 2;
+    RenderRequest warm_up = frame;
+    warm_up.frames = probe_warm_up_frames;
     warm_up.orbit = 0.0;
     (void)render(warm_up);
+    r.probe_frames = static_cast<std::size_t>(probe_warm_up_frames);
     for (const bool decimated : {false, true}) {
         if (decimated) show(coarse_level);
         for (const double scale : {1.0, 0.5}) {
-            RenderRequest p = probe;
-            p.width = std::max(1, static_cast<int>(std::lround(frame.width * scale)));
-            p.height = std::max(1, static_cast<int>(std::lround(frame.height * scale)));
-            // The median of three: one frame on a shared machine can take twice as long, and the
-            // first after a mask change also rebuilds the empty cells.
-            p.frames = 3;
-            p.orbit = 0.0;
-            const RenderResult probed = render(p);
-            const FrameStats& st = probed.frames.front();
-            model.add(static_cast<double>(st.faces_drawn), static_cast<double>(st.fragments),
-                      probed.median_frame_seconds());
-            r.probe_frames += probed.frames.size();
+            const CostSample sample = probe_frame(*this, frame, scale, &r.probe_frames);
+            model.add(sample.faces_drawn, sample.fragments, sample.seconds);
+            r.probes.push_back(sample);
         }
     }
     r.cost = model.coefficients();

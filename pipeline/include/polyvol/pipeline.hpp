@@ -141,6 +141,11 @@ struct AutoCandidate {
     bool fits = false;
 };
 
+/// One frame's cost, for the frame budget's cost model (pipeline/budget.hpp).
+struct CostSample {
+    double faces_drawn = 0.0, fragments = 0.0, seconds = 0.0;
+};
+
 /// How the automatic strategy chose: every candidate, and which won.
 struct AutoReport {
     /// "target": the least judged error near the target; "max-error": the most faces removed
@@ -153,7 +158,8 @@ struct AutoReport {
     /// to the probe frames, the undecimated frame's prediction (candidate "none"), and whether
     /// any level fits (when none does, the fastest is chosen).
     std::array<double, 3> cost{0.0, 0.0, 0.0};
-    std::size_t probe_frames = 0;
+    std::vector<CostSample> probes;  ///< what the cost model was fitted to
+    std::size_t probe_frames = 0;    ///< frames rendered for them (warm-up included)
     double full_predicted_seconds = 0.0;
     bool none_chosen = false;  ///< the undecimated scene fits: no decimation
     bool fits = true;

@@ -65,6 +65,11 @@ public:
     std::size_t levels() const { return faces_kept_.size(); }
     /// Records a frame rendered at `level` and `scale`.
     void record(std::size_t level, double scale, const FrameStats& stats);
+    /// A frame's cost for the model alone (a frame of another ladder, the same scene and view).
+    void add_sample(const CostSample& sample);
+    /// `level`'s faces drawn and fragments at scale 1 counted without a frame
+    /// (Renderer::count_frame); a frame recorded at the level replaces them.
+    void set_counts(std::size_t level, double faces_drawn, double fragments);
     /// The finest level at the largest scale predicted to take at most `budget_seconds`;
     /// the coarsest level at the smallest scale when nothing is. Before any frame is
     /// measured: level 0 at full size.
@@ -115,9 +120,23 @@ struct BudgetRender {
     RenderResult result;              ///< the chosen frame (at the chosen scale's size)
 };
 
+/// The median of three frames of `request` at `scale` of its size with the session's current
+/// masks (one frame on a shared machine can take twice as long, and the first after a mask
+/// change also rebuilds the empty cells): the automatic strategy's probes, which predict many
+/// levels' steady frames. `frames`, when given, counts the frames rendered.
+CostSample probe_frame(Session& session, const RenderRequest& request, double scale, std::size_t* frames = nullptr);
+/// Frames a process renders before it probes (unrecorded: the first frames fill the renderer's
+/// buffer pools and fault fresh memory in; measured on the blunt fin at 500 x 500: 100, 60-90,
+/// 40-60, then 38-40 ms).
+inline constexpr int probe_warm_up_frames = 2;
+
 /// Renders `request` (one frame) at the level of `ladder` and resolution predicted to fit
-/// `budget_seconds`, after probe frames of the coarsest and finest level fit the cost model.
+/// `budget_seconds`. Without `samples`: after a warm-up frame, one probe frame each of the
+/// coarsest and finest level at full and half size fit the cost model. With `samples` (the
+/// automatic strategy's probes of this scene and view, AutoReport::probes; colour frames): no
+/// probes, and each level's faces drawn and fragments counted from the frame's face footprint.
 BudgetRender render_within_budget(Session& session, const RenderRequest& request, std::span<const Level> ladder,
-                                  double budget_seconds, const ColourFrameSink& on_frame = {});
+                                  double budget_seconds, const ColourFrameSink& on_frame = {},
+                                  std::span<const CostSample> samples = {});
 
 }  // namespace polyvol::pipeline
