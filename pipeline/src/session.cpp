@@ -234,6 +234,10 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     } drop{renderer()};
     Renderer& rd = renderer();
     const Camera camera = make_camera(scene_->grid_bounds(), frame.camera, frame.width, frame.height);
+    // What each level draws is counted from the frame's footprint (first: a view it cannot
+    // count is refused before the probes).
+    const FaceFootprint footprint =
+        naming_option("--decimate auto within --budget", [&] { return rd.face_footprint(camera); });
     // The cost model from probes that vary faces and fragments apart (render_within_budget's):
     // the undecimated scene and a coarse level, at full and half size.
     LevelRequest coarse;
@@ -258,7 +262,6 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     }
     r.cost = model.coefficients();
     show_all();
-    const FaceFootprint footprint = rd.face_footprint(camera);
     auto predict = [&](AutoCandidate& c) {
         const FrameCounts n = rd.count_frame(footprint, *frame.tf, frame.options);
         c.faces_drawn = n.faces_drawn;
