@@ -24,12 +24,16 @@ Session& fin_session() {
     return s;
 }
 
-LevelRequest auto_at(double target) {
+/// auto with one of its aims: &LevelRequest::target, max_error or frame_budget.
+LevelRequest auto_with(std::optional<double> LevelRequest::*aim, double value) {
     LevelRequest r;
     r.strategy = "auto";
-    r.target = target;
+    r.*aim = value;
     return r;
 }
+
+LevelRequest auto_at(double target) { return auto_with(&LevelRequest::target, target); }
+LevelRequest auto_within(double seconds) { return auto_with(&LevelRequest::frame_budget, seconds); }
 
 TEST(AutoStrategy, RefusesWhatItChoosesItself) {
     EXPECT_NO_THROW(auto_at(0.6).check("--strategy", false));
@@ -178,9 +182,7 @@ TEST(AutoStrategy, OnTheBluntFinBeatsEveryPaperStrategyAtSixtyPercent) {
 
 TEST(AutoStrategy, WithAMaximumErrorRemovesTheMostFacesWithinIt) {
     Session& s = fin_session();
-    LevelRequest r;
-    r.strategy = "auto";
-    r.max_error = 0.05;
+    const LevelRequest r = auto_with(&LevelRequest::max_error, 0.05);
     AutoReport report;
     const LevelRequest chosen = s.resolve_auto(r, &report);
     EXPECT_EQ(report.mode, "max-error");
@@ -242,9 +244,7 @@ TEST(AutoStrategy, WithAMaximumErrorRemovesTheMostFacesWithinIt) {
 
 TEST(AutoStrategy, WithAMaximumErrorNoLevelMeetsSaysSo) {
     Session& s = fin_session();
-    LevelRequest r;
-    r.strategy = "auto";
-    r.max_error = 1e-6;
+    const LevelRequest r = auto_with(&LevelRequest::max_error, 1e-6);
     try {
         (void)s.resolve_auto(r);
         FAIL() << "no level of the blunt fin errs 1e-6";
@@ -260,13 +260,6 @@ RenderRequest fin_frame(const TransferFunction& tf) {
     f.width = 160;
     f.height = 120;
     return f;
-}
-
-LevelRequest auto_within(double seconds) {
-    LevelRequest r;
-    r.strategy = "auto";
-    r.frame_budget = seconds;
-    return r;
 }
 
 // Within a frame budget the choice depends on the machine's speed (the probe frames); what is
