@@ -187,8 +187,9 @@ TEST(AutoStrategy, WithAMaximumErrorRemovesTheMostFacesWithinIt) {
     const LevelRequest chosen = s.resolve_auto(r, &report);
     EXPECT_EQ(report.mode, "max-error");
     EXPECT_EQ(report.max_error, std::optional<double>(0.05));
-    // The target bisected over 0..0.99 from 0.5, up after a step where a level judged near it
-    // errs at most the limit, down otherwise, until the interval is within the window.
+    // The target bisected over 0..0.99 from 0.5, up after a step where a level judged so far
+    // removes about the target or more within the limit, down otherwise, until the interval
+    // is within the window.
     double lo = 0.0, hi = 0.99;
     ASSERT_FALSE(report.targets.empty());
     for (std::size_t k = 0; k < report.targets.size(); ++k) {
@@ -198,8 +199,7 @@ TEST(AutoStrategy, WithAMaximumErrorRemovesTheMostFacesWithinIt) {
         for (const AutoCandidate& c : report.candidates) {
             const bool judged_by_now = std::find(report.targets.begin(), report.targets.begin() + k + 1,
                                                  c.searched_for) != report.targets.begin() + k + 1;
-            within |= judged_by_now && std::abs(c.decimation - t) <= report.window && c.judged_whole &&
-                      c.judged_error <= 0.05;
+            within |= judged_by_now && c.decimation >= t - report.window && c.judged_whole && c.judged_error <= 0.05;
         }
         (within ? lo : hi) = t;
     }
@@ -208,11 +208,10 @@ TEST(AutoStrategy, WithAMaximumErrorRemovesTheMostFacesWithinIt) {
     // Measured on the blunt fin: the steps 0.5 up, 0.745 down, 0.6225 down, then up three times.
     EXPECT_EQ(report.targets.size(), 6u);
     EXPECT_DOUBLE_EQ(report.targets[1], 0.745);
-    // Each level judged once, near the target it was searched for.
+    // Each level judged once.
     std::set<std::tuple<std::string, std::optional<double>, int>> levels;
     for (const AutoCandidate& c : report.candidates) {
         EXPECT_TRUE(c.eligible);
-        EXPECT_LE(std::abs(c.decimation - c.searched_for), report.window);
         EXPECT_TRUE(levels.insert({c.request.strategy, c.request.linear, c.buckets}).second) << c.request.label();
     }
     // The winner: judged whole within the limit, and no level judged whole within it removes more.
@@ -321,7 +320,7 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     EXPECT_EQ(chosen.strategy, won.request.strategy);
     EXPECT_EQ(chosen.linear, won.request.linear);
     EXPECT_EQ(chosen.buckets, std::optional<int>(won.buckets));
-    // The bisection went down after every step where a level near the target fits; then the
+    // The bisection went down after every step where a level removing about the target or less fits; then the
     // targets above the least that fits.
     double lo = 0.0, hi = 0.99;
     std::size_t k = 0;
@@ -333,7 +332,7 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
         for (const AutoCandidate& c : r.candidates) {
             const bool by_now = std::find(r.targets.begin(), r.targets.begin() + k + 1, c.searched_for) !=
                                 r.targets.begin() + k + 1;
-            fits |= by_now && std::abs(c.decimation - t) <= r.window && c.fits;
+            fits |= by_now && c.decimation <= t + r.window && c.fits;
         }
         (fits ? hi : lo) = t;
     }
@@ -366,6 +365,49 @@ TEST(AutoStrategy, WithinAFrameBudgetRefusesWhatItCannotWeigh) {
     EXPECT_THROW(both.check("--decimate", true), Error);
     EXPECT_THROW(auto_within(0.0).check("--decimate", true), Error);
     EXPECT_NO_THROW(auto_within(0.02).check("--decimate", true));
+}
+
+// A field of known structure: f = |x - 4.5| on a 10 x 10 x 10 block of unit cells, linear on
+// each side of a kink between the planes x = 4 and x = 5. The renderer draws a removed region
+// linearly, so every interior vertex can go within no error but those of the two planes
+// around the kink (their neighbourhoods bend); removing those merges the kink away (the span
+// from x = 3 to x = 6 drawn at 1.5 where the field dips to 0.5). By hand: the faces kept are
+// the 6 x 81 exterior ones, the 81 of each of the two planes and the 2 x 8 x 9 interior faces
+// between them, 792 of the block's 3 x 10 x 81 = 2430.
+Session kink_session() {
+    std::vector<glm::dvec3> p;
+    for (int k = 0; k < 10; ++k)
+        for (int j = 0; j < 10; ++j)
+            for (int i = 0; i < 10; ++i) p.emplace_back(i, j, k);
+    Grid g = make_curvilinear_grid("kink", {10, 10, 10}, p);
+    std::vector<double> f;
+    for (const glm::dvec3& q : g.positions) f.push_back(std::abs(q.x - 4.5));
+    g.vertex_properties.add("density", f);
+    Scene scene;
+    scene.add(std::move(g));
+    return Session(std::move(scene), SessionSetup("density"));
+}
+
+TEST(AutoStrategy, OnAKinkedFieldRemovesAllButThePlanesAroundTheKink) {
+    Session s = kink_session();
+    const Level most = s.decimate(auto_with(&LevelRequest::max_error, 1e-4));
+    EXPECT_EQ(most.faces(), 2430u);
+    EXPECT_EQ(most.faces_kept(), 792u);
+    ASSERT_TRUE(most.automatic);
+    const AutoCandidate& won = most.automatic->candidates[most.automatic->chosen];
+    EXPECT_LT(won.judged_error, 1e-4);
+    // Every level judged that removes more merges the kink away: far past the limit.
+    std::size_t removing_more = 0;
+    for (const AutoCandidate& c : most.automatic->candidates)
+        if (c.decimation > won.decimation) {
+            ++removing_more;
+            EXPECT_GT(c.judged_error, 0.01) << c.request.label() << " N=" << c.buckets;
+        }
+    EXPECT_GT(removing_more, 5u);
+    // At that rate as a target: the same level, judged as good as exact.
+    const Level at = s.decimate(auto_at(1.0 - 792.0 / 2430.0));
+    EXPECT_EQ(at.faces_kept(), 792u);
+    EXPECT_LT(at.automatic->candidates[at.automatic->chosen].judged_error, 1e-4);
 }
 
 TEST(AutoStrategy, WithoutACandidateInTheWindowTakesTheNearest) {

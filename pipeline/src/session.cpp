@@ -153,9 +153,9 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
                 // Past the limit it cannot be chosen: judging stops there.
                 judge(c, std::nextafter(limit, std::numeric_limits<double>::infinity()));
             },
-            [&](double t) {  // up while a level judged so far near t errs at most the limit
+            [&](double t) {  // up while a level judged so far removes about t or more within the limit
                 return std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& c) {
-                    return std::abs(c.decimation - t) <= r.window && ok(c);
+                    return c.decimation >= t - r.window && ok(c);
                 });
             });
         for (std::size_t i = 0; i < r.candidates.size(); ++i) {
@@ -194,7 +194,6 @@ void Session::search_step(const LevelRequest& request, AutoReport& r, double t,
     r.search_seconds += seconds_since(ts);
     r.targets.push_back(t);
     for (AutoCandidate& c : step) {
-        if (std::abs(c.decimation - t) > r.window) continue;
         // A level met at an earlier step (the same strategy, relaxation and N) is not evaluated again.
         const bool met = std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& o) {
             return o.request.strategy == c.request.strategy && o.request.linear == c.request.linear &&
@@ -287,9 +286,9 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
         predict(c);
     };
     const double least_fitting = bisect_targets(request, r, predict_level, [&](double t) {
-        // up while no level near t fits
+        // up while no level that removes about t or less fits
         return !std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& c) {
-            return std::abs(c.decimation - t) <= r.window && c.fits;
+            return c.decimation <= t + r.window && c.fits;
         });
     });
     // Levels that remove more also fit, and one of another strategy may err less (on the blunt

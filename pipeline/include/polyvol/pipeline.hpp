@@ -453,12 +453,13 @@ public:
     /// AutoReport::window of it judged by the paper's metric at 96 x 96 pixels over its first
     /// 8 views (which ranks levels as the full metric does: see BENCHMARKS.md); the lowest
     /// error wins.
-    /// With max_error instead of a target: the target is bisected over 0..0.99 (a step keeps
-    /// going up while one of its judged candidates errs at most max_error, down otherwise, until
-    /// the interval is within AutoReport::window), and of every candidate judged whole at most
-    /// max_error the one that removes the most faces wins. The bisection assumes the least
-    /// error near a target grows with the target; where it does not, a level that removes
-    /// more within max_error can be missed.
+    /// With max_error instead of a target: the target is bisected over 0..0.99, every
+    /// candidate of a step judged (giving up past max_error); the next step goes up while a
+    /// level judged so far removes about the target or more (within AutoReport::window) within
+    /// max_error, down otherwise, until the interval is within the window; of every candidate
+    /// judged whole within max_error the one that removes the most faces wins. The bisection
+    /// assumes that what can be removed within an error does not come in separate ranges;
+    /// where it does, a level that removes more can be missed.
     /// Returns the winner's request (a plain strategy request); leaves every face shown.
     /// Throws polyvol::Error unless the request is auto with a target or a maximum error, or
     /// when no candidate errs at most max_error.
@@ -470,9 +471,9 @@ public:
     /// frames each), each
     /// candidate's faces drawn and fragments counted exactly from the frame's face footprint
     /// (Renderer::count_frame: what costs time is what the transfer function makes visible,
-    /// not the faces kept), the target bisected for the least decimation some candidate near
-    /// it is predicted to fit (and AutoReport::budget_targets_above it), and the candidates
-    /// that fit judged: the least error wins. The
+    /// not the faces kept), the target bisected for the least decimation at which some
+    /// candidate is predicted to fit (and AutoReport::budget_targets_above it searched too),
+    /// and the candidates that fit judged: the least error wins. The
     /// undecimated scene wins when it fits (a request with no strategy); when nothing fits,
     /// the fastest candidate (AutoReport::fits false). Throws polyvol::Error without a
     /// transfer function or frame_budget, or for a view whose faces the near plane or guard
@@ -517,9 +518,8 @@ private:
     void prepare_judge(const LevelRequest& request, AutoReport& report);
     /// Judges one candidate (show()s its level), giving up once its error is at least `give_up_at`.
     void judge(AutoCandidate& candidate, double give_up_at);
-    /// One step of a search over targets: the candidates searched for `t` that lie within
-    /// r.window of it and were not met before are passed to `evaluate` and added to
-    /// r.candidates; t to r.targets.
+    /// One step of a search over targets: the candidates searched for `t` that were not met
+    /// before are passed to `evaluate` and added to r.candidates; t to r.targets.
     void search_step(const LevelRequest& request, AutoReport& r, double t,
                      const std::function<void(AutoCandidate&)>& evaluate);
     /// The target bisected over 0..0.99 from 0.5 until the interval is within r.window, a
