@@ -228,11 +228,11 @@ TEST(BenchCli, SweepWritesCsvMarkdownAndPlot) {
         for (std::size_t i = 0; std::getline(lines, line); ++i) {
             const std::vector<std::string> row = cells(line);
             ASSERT_EQ(row.size(), header.size()) << line;
-            const auto& r = j["rows"][i];
-            EXPECT_EQ(row[column("strategy")], r["strategy"].get<std::string>()) << i;
-            EXPECT_EQ(row[column("decimation")], fixed(r["decimation"].get<double>(), 6)) << i;
-            EXPECT_EQ(row[column("faces_kept")], std::to_string(r["faces_kept"].get<long>())) << i;
-            EXPECT_EQ(row[column("error")], fixed(r["error"].get<double>(), 6)) << i;
+            const auto& jr = j["rows"][i];
+            EXPECT_EQ(row[column("strategy")], jr["strategy"].get<std::string>()) << i;
+            EXPECT_EQ(row[column("decimation")], fixed(jr["decimation"].get<double>(), 6)) << i;
+            EXPECT_EQ(row[column("faces_kept")], std::to_string(jr["faces_kept"].get<long>())) << i;
+            EXPECT_EQ(row[column("error")], fixed(jr["error"].get<double>(), 6)) << i;
         }
     }
     const std::string md = slurp(dir / "s.md");
@@ -295,6 +295,21 @@ TEST(ErrorCli, AutoJudgesAsDecimateDoes) {
     const auto j = nlohmann::json::parse(d.out)["auto"];
     EXPECT_EQ(j["chosen"], "curvature+linear");
     EXPECT_NEAR(j["chosen_judged_error"].get<double>(), 0.1792, 5e-4);
+}
+
+TEST(BenchCli, AutoWithAMaximumErrorIsASweepEntry) {
+    const auto r = run_cli("bench " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") +
+                           " --strategies auto-error:0.05 --views 1 --size 32 --render-size 64x48 --frames 1 --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["rows"].size(), 2u);  // none, then auto's level
+    EXPECT_EQ(j["rows"][1]["strategy"], "auto");
+    EXPECT_EQ(j["rows"][1]["parameter"], "max-error=0.05");
+    EXPECT_EQ(j["rows"][1]["faces_kept"], 45648);  // as decimate --strategy auto --max-error 0.05 gives
+    EXPECT_EQ(run_cli("bench " + bluntfin_spec() + " --tf " + data("bluntfin_density_tf.json") +
+                      " --strategies auto-error:-1 --views 1 --size 32 --render-size 64x48 --frames 1")
+                  .code,
+              2);
 }
 
 TEST(ErrorCli, AutoWithAMaximumError) {

@@ -322,6 +322,18 @@ TEST(PipelineSweep, PlansEveryEntry) {
     EXPECT_EQ(levels[4].parameter, "tol=0.01");
     EXPECT_EQ(*levels[4].request.tolerance, 0.01);
     EXPECT_EQ(levels[5].parameter, "N=3");
+    // auto with maximum errors: the ladder, or one.
+    r.strategies = {"auto-error", "auto-error:0.1"};
+    const auto errors = pl::plan_sweep(r);
+    ASSERT_EQ(errors.size(), r.max_errors.size() + 1);
+    for (std::size_t i = 0; i < errors.size(); ++i) {
+        EXPECT_EQ(errors[i].request.strategy, "auto");
+        EXPECT_EQ(errors[i].request.max_error, i < r.max_errors.size() ? r.max_errors[i] : 0.1);
+        EXPECT_FALSE(errors[i].request.target);
+    }
+    EXPECT_EQ(errors[2].parameter, "max-error=0.05");
+    r.strategies = {"auto-error+linear"};
+    EXPECT_THROW(pl::plan_sweep(r), Error);
     r.strategies = {"nope"};
     EXPECT_THROW(pl::plan_sweep(r), Error);
 }

@@ -55,6 +55,18 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
             for (std::size_t i = first; i < levels.size(); ++i) levels[i].request.check("--strategies", true);
             continue;
         }
+        if (s == "auto-error") {
+            // auto with a maximum error ("auto-error:0.05", or a ladder of errors).
+            if (relaxed) throw Error("--strategies: auto-error+linear means nothing: auto weighs linear regions itself");
+            const std::vector<double> errors = fixed ? std::vector<double>{*fixed} : a.max_errors;
+            for (double e : errors)
+                add("max-error=" + format("%g", e), [&](LevelRequest& c) {
+                    c.strategy = "auto";
+                    c.max_error = e;
+                });
+            for (std::size_t i = first; i < levels.size(); ++i) levels[i].request.check("--strategies", true);
+            continue;
+        }
         if (s == "local") {
             for (double t : fixed ? std::vector<double>{*fixed} : a.tolerances) {
                 if (!(t >= 0.0)) throw Error("--tolerances must be >= 0");
@@ -66,8 +78,9 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
                                                          "features",      "tf",                "local"};
         if (s != "user" && std::find(std::begin(sweepable), std::end(sweepable), s) == std::end(sweepable))
             throw Error("--strategies: unknown strategy '" + entry +
-                        "' (there are: uniform-range, uniform-histogram, curvature, features, tf, local, auto; S+linear "
-                        "relaxes S (not local or auto); S:P fixes S's N, local's tolerance or auto's target, to P)");
+                        "' (there are: uniform-range, uniform-histogram, curvature, features, tf, local, auto, auto-error; "
+                        "S+linear relaxes S (not local or auto); S:P fixes S's N, local's tolerance, auto's target or "
+                        "auto-error's maximum error, to P)");
         const Strategy st = naming_option("--strategies", [&] { return parse_strategy(s); });
         if (st == Strategy::user) throw Error("--strategies: 'user' needs its own boundaries; use polyvol error");
         if (st == Strategy::transfer_function) {

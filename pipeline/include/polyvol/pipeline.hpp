@@ -376,13 +376,15 @@ struct SweepLevel {
 struct SweepRequest {
     /// Entries: a strategy; "S+linear" for S relaxed at linear_tolerance; "S:P" fixes S's N
     /// (or local's tolerance) to P.
-    /// "auto" takes the targets (or "auto:T", or 0.2 .. 0.9 without targets).
+    /// "auto" takes the targets (or "auto:T", or 0.2 .. 0.9 without targets); "auto-error" is
+    /// auto with each of max_errors as its maximum error (or "auto-error:E").
     std::vector<std::string> strategies{"uniform-range", "uniform-histogram", "curvature",        "features", "tf",
                                         "local",         "features+linear",   "curvature+linear", "auto"};
     std::vector<int> buckets{2, 3, 4, 6, 8, 12, 16, 24};  ///< the counted strategies' N values
     std::vector<double> tolerances{0.002, 0.005, 0.01, 0.02, 0.04};  ///< the local baseline's
     double linear_tolerance = 0.005;
     std::vector<double> targets;       ///< instead of buckets: wanted decimations
+    std::vector<double> max_errors{0.02, 0.03, 0.05, 0.08};  ///< the auto-error entry's
     std::vector<int> tf_use;           ///< thinning of the tf strategy's boundaries
 };
 
