@@ -414,7 +414,7 @@ std::vector<Row> make_rows() {
         refused("bench", "--targets", bench_features + " --targets 0.5"),
         refused("bench", "--overlap", bench_features + " --overlap sum"),
         // The list in the message is bench's own (local, S+linear, S:P), not decimate's.
-        refused("bench", "--strategies", bench + " --strategies nope", "tf, local, auto; S+linear"),
+        refused("bench", "--strategies", bench + " --strategies nope", "tf, local, auto, auto-error; S+linear"),
     });
 
     // serve: a live server's options are the viewer's protocol tests'; here the refusals,
