@@ -216,10 +216,20 @@ std::vector<std::size_t> faces_kept(std::span<const Level> ladder) {
     return kept;
 }
 
-CostSample probe_frame(Session& session, const RenderRequest& request, double scale, std::size_t* frames) {
+namespace {
+
+/// `request` at `scale` of its image size (at least a pixel each way).
+RenderRequest at_scale(const RenderRequest& request, double scale) {
     RenderRequest p = request;
     p.width = std::max(1, static_cast<int>(std::lround(request.width * scale)));
     p.height = std::max(1, static_cast<int>(std::lround(request.height * scale)));
+    return p;
+}
+
+}  // namespace
+
+CostSample probe_frame(Session& session, const RenderRequest& request, double scale, std::size_t* frames) {
+    RenderRequest p = at_scale(request, scale);
     p.frames = 3;
     p.orbit = 0.0;
     p.keep_xray = false;
@@ -262,9 +272,7 @@ BudgetRender render_within_budget(Session& session, const RenderRequest& request
         session.show(ladder[0]);
         (void)session.render(probe);
         for (const auto& [l, scale] : probes) {
-            RenderRequest p = probe;
-            p.width = std::max(1, static_cast<int>(std::lround(request.width * scale)));
-            p.height = std::max(1, static_cast<int>(std::lround(request.height * scale)));
+            const RenderRequest p = at_scale(probe, scale);
             session.show(ladder[l]);
             const RenderResult r = session.render(p);
             controller.record(l, scale, r.frames.front());
@@ -272,9 +280,7 @@ BudgetRender render_within_budget(Session& session, const RenderRequest& request
         }
     }
     out.choice = controller.choose(budget_seconds);
-    RenderRequest chosen = request;
-    chosen.width = std::max(1, static_cast<int>(std::lround(request.width * out.choice.scale)));
-    chosen.height = std::max(1, static_cast<int>(std::lround(request.height * out.choice.scale)));
+    const RenderRequest chosen = at_scale(request, out.choice.scale);
     session.show(ladder[out.choice.level]);
     out.result = session.render(chosen, on_frame);
     out.decimation = ladder[out.choice.level].decimation();

@@ -46,6 +46,13 @@ namespace {
 const std::string auto_strategies[] = {"uniform-range", "uniform-histogram", "curvature", "features"};
 const std::optional<double> auto_linears[] = {std::nullopt, 0.002, 0.005, 0.01, 0.02};
 
+/// The judge's kept views are let go once it has judged, so a session holds no more than it
+/// did; a later search keeps them again.
+struct DropKeptViews {
+    Renderer& renderer;
+    ~DropKeptViews() { renderer.keep_views({}, 0); }
+};
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -116,12 +123,7 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
     if (request.target && request.max_error) throw Error("give --target or --max-error, not both");
     AutoReport r;
     const auto t0 = std::chrono::steady_clock::now();
-    // The kept views are let go once judged, so a session holds no more than it did; a
-    // later search keeps them again.
-    struct DropKeptViews {
-        Renderer& renderer;
-        ~DropKeptViews() { renderer.keep_views({}, 0); }
-    } drop{renderer()};
+    const DropKeptViews drop{renderer()};
     if (request.target) {
         r.targets = {*request.target};
         r.candidates = auto_candidates(request, *request.target);
@@ -227,10 +229,7 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     r.mode = "budget";
     r.frame_budget = budget;
     const auto t0 = std::chrono::steady_clock::now();
-    struct DropKeptViews {
-        Renderer& renderer;
-        ~DropKeptViews() { renderer.keep_views({}, 0); }
-    } drop{renderer()};
+    const DropKeptViews drop{renderer()};
     Renderer& rd = renderer();
     const Camera camera = make_camera(scene_->grid_bounds(), frame.camera, frame.width, frame.height);
     // What each level draws is counted from the frame's footprint (first: a view it cannot
