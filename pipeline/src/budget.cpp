@@ -248,14 +248,18 @@ BudgetRender render_within_budget(Session& session, const RenderRequest& request
     if (request.frames != 1) throw Error("--budget renders one frame; --frames must be 1");
     BudgetController controller(faces_kept(ladder));
     BudgetRender out;
+    std::size_t shown = ladder.size();  // the level the renderer's masks hold
     if (!samples.empty()) {
         if (!request.tf) throw Error("a frame budget's counted levels need a transfer function (a colour frame)");
         for (const CostSample& s : samples) controller.add_sample(s);
         Renderer& rd = session.renderer();
         const Camera cam = make_camera(session.scene().grid_bounds(), request.camera, request.width, request.height);
         const FaceFootprint footprint = rd.face_footprint(cam);
-        for (std::size_t l = 0; l < ladder.size(); ++l) {
+        // The finest last: it is most often the one chosen, and left shown its empty cells
+        // (which count_frame builds) need no rebuilding for the frame.
+        for (std::size_t l = ladder.size(); l-- > 0;) {
             session.show(ladder[l]);
+            shown = l;
             const FrameCounts n = rd.count_frame(footprint, *request.tf, request.options);
             controller.set_counts(l, static_cast<double>(n.faces_drawn), static_cast<double>(n.fragments));
         }
@@ -274,6 +278,7 @@ BudgetRender render_within_budget(Session& session, const RenderRequest& request
         for (const auto& [l, scale] : probes) {
             const RenderRequest p = at_scale(probe, scale);
             session.show(ladder[l]);
+            shown = l;
             const RenderResult r = session.render(p);
             controller.record(l, scale, r.frames.front());
             out.probes.push_back({l, scale, r.frames.front().total_seconds});
@@ -281,7 +286,8 @@ BudgetRender render_within_budget(Session& session, const RenderRequest& request
     }
     out.choice = controller.choose(budget_seconds);
     const RenderRequest chosen = at_scale(request, out.choice.scale);
-    session.show(ladder[out.choice.level]);
+    // Shown again, its masks would count as new and the frame rebuild their empty cells.
+    if (shown != out.choice.level) session.show(ladder[out.choice.level]);
     out.result = session.render(chosen, on_frame);
     out.decimation = ladder[out.choice.level].decimation();
     out.coefficients = controller.model().coefficients();
