@@ -354,7 +354,8 @@ void add_render_command(CLI::App& app) {
     cmd->add_flag("--json", a->json, "Print one JSON object with timings and statistics");
     cmd->add_option("--budget", a->budget,
                     "Frame time (e.g. 30ms): render the finest level (of --decimate's, then coarser ones) and "
-                    "resolution predicted to fit, from probe frames");
+                    "resolution predicted to fit, from probe frames; with --decimate auto and no --target or "
+                    "--max-error, the level auto judges best among those predicted to fit");
     auto* d = cmd->add_option_group("Decimation", "Decimate before rendering (polyvol decimate's strategies)");
     d->add_option("--decimate", a->decimate.strategy,
                   "Strategy: uniform-range, uniform-histogram, curvature, features, tf, user, local (the "
