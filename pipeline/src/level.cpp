@@ -32,7 +32,8 @@ std::span<const std::string_view> level_strategy_names() {
 
 void LevelRequest::check(const std::string& flag, bool has_tf) const {
     if (strategy.empty()) {
-        if (buckets || target || max_error || frame_budget || tolerance || linear || !boundaries.empty() || !use.empty() || !keep.empty())
+        if (buckets || target || max_error || frame_budget || tolerance || linear || !boundaries.empty() ||
+            !use.empty() || !keep.empty())
             throw Error("--buckets, --target, --max-error, --tolerance, --linear, --boundaries, --use and --keep go "
                         "with " + flag + " STRATEGY");
         return;

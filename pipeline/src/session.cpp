@@ -107,11 +107,7 @@ void Session::prepare_judge(const LevelRequest& request, AutoReport& r) {
 }
 
 void Session::judge(AutoCandidate& c, double give_up_at) {
-    // Its level at the N found: the same masks as the target request's, without its search.
-    LevelRequest at_n = c.request;
-    at_n.target.reset();
-    at_n.buckets = c.buckets;
-    show(decimation().level(at_n));
+    show(decimation().level(c.at_n()));
     const XrayError judged = judge_->measure(renderer(), nullptr, give_up_at);
     c.judged_error = judged.error;
     c.judged_whole = judged.complete;
@@ -180,11 +176,8 @@ LevelRequest Session::resolve_auto(const LevelRequest& request, AutoReport* repo
     show_all();
     r.seconds = seconds_since(t0);
     r.judge_seconds = r.seconds - r.search_seconds;
-    LevelRequest chosen = r.candidates[r.chosen].request;
-    if (r.mode == "max-error") {  // its level at the N found: no target to search again
-        chosen.target.reset();
-        chosen.buckets = r.candidates[r.chosen].buckets;
-    }
+    // With a maximum error its level at the N found: no target to search again.
+    const LevelRequest chosen = r.mode == "max-error" ? r.candidates[r.chosen].at_n() : r.candidates[r.chosen].request;
     if (report) *report = std::move(r);
     return chosen;
 }
@@ -221,8 +214,7 @@ double Session::bisect_targets(const LevelRequest& request, AutoReport& r,
 
 LevelRequest Session::resolve_auto_within(const LevelRequest& request, const RenderRequest& frame, AutoReport* report) {
     if (!request.is_auto() || !request.frame_budget) throw Error("the automatic strategy within a budget needs --budget");
-    const double budget = *request.frame_budget;
-    if (!(budget > 0.0) || !std::isfinite(budget)) throw Error("--budget must be a positive time");
+    const double budget = *request.frame_budget;  // positive: LevelRequest::check
     if (!frame.tf || frame.xray)
         throw Error("--decimate auto within --budget weighs what a transfer function makes visible: give --tf (colour)");
     AutoReport r;
@@ -278,10 +270,7 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
         return LevelRequest{};
     }
     const auto predict_level = [&](AutoCandidate& c) {
-        LevelRequest at_n = c.request;
-        at_n.target.reset();
-        at_n.buckets = c.buckets;
-        show(decimation().level(at_n));
+        show(decimation().level(c.at_n()));
         predict(c);
     };
     const double least_fitting = bisect_targets(request, r, predict_level, [&](double t) {
@@ -319,9 +308,7 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     show_all();
     r.seconds = seconds_since(t0);
     r.judge_seconds = r.seconds - r.search_seconds;
-    LevelRequest chosen = r.candidates.at(r.chosen).request;
-    chosen.target.reset();
-    chosen.buckets = r.candidates[r.chosen].buckets;
+    const LevelRequest chosen = r.candidates.at(r.chosen).at_n();
     if (report) *report = std::move(r);
     return chosen;
 }

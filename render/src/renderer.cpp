@@ -313,14 +313,15 @@ KeptView keep_view(Renderer::Impl& R, const Camera& camera, std::uint16_t bit, s
     Frame& F = R.frame;
     KeptView K;
     K.camera = camera;
-    K.frame = camera_frame(camera);
-    K.tiles_x = (camera.width + tile_size - 1) / tile_size;
-    K.tiles_y = (camera.height + tile_size - 1) / tile_size;
     // Side 0 "empty" on every face: no face is culled, and frag_clear_behind marks the
     // fragments whose ray goes on into side 0. Not kept: a view the near plane cuts.
     CullCounts cc;
     const ForgetFaceClear forget{F};
-    if (!cull_every_face(R, camera, side0.data(), all_active, cc)) return K;
+    const bool culled = cull_every_face(R, camera, side0.data(), all_active, cc);
+    K.frame = F.camera;
+    K.tiles_x = F.tiles_x;
+    K.tiles_y = F.tiles_y;
+    if (!culled) return K;
     if (cc.clipped || cc.cap_triangles || cc.behind || cc.outside || !F.extra.empty()) return K;
     tbb::parallel_for(std::size_t(0), F.chunk_items.size(), [&](std::size_t chunk) {
         for (const BinItem& item : F.chunk_items[chunk]) {

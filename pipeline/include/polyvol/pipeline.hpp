@@ -139,6 +139,13 @@ struct AutoCandidate {
     std::size_t faces_drawn = 0, fragments = 0;
     double predicted_seconds = 0.0;
     bool fits = false;
+    /// Its level at the N found: the same masks as its target request's, without its search.
+    LevelRequest at_n() const {
+        LevelRequest r = request;
+        r.target.reset();
+        r.buckets = buckets;
+        return r;
+    }
 };
 
 /// One frame's cost, for the frame budget's cost model (pipeline/budget.hpp).
