@@ -31,13 +31,6 @@ def run_json(polyvol, *args):
     return json.loads(p.stdout)
 
 
-def level_args(strategy, buckets, linear):
-    a = ["--buckets", str(buckets)]
-    if linear is not None:
-        a += ["--linear", str(linear)]
-    return strategy, a
-
-
 def frame_ms(polyvol, runs, decimate=()):
     medians = []
     for _ in range(runs):
@@ -47,16 +40,27 @@ def frame_ms(polyvol, runs, decimate=()):
 
 
 def level_of(auto):
-    """(strategy, buckets, linear) of auto's choice, from its JSON report."""
+    """(name, strategy options, candidate) of auto's choice, from its JSON report: a paper
+    strategy at its N, or the boundary refinement's own boundaries with isolated removals."""
+    linear = auto["linear"]
+    if "chosen_boundaries" in auto:
+        b = auto["chosen_boundaries"]
+        won = next(c for c in auto["candidates"] if c.get("boundaries") == b)
+        args = ["user", "--boundaries", ",".join(repr(x) for x in b), "--linear", str(linear), "--isolated"]
+        name = f"refined: {len(b)} boundaries ({', '.join(f'{x:.3f}' for x in b)}) + isolated linear {linear}"
+        return name, args, won
     label = auto["chosen"]
     strategy = label[: -len("+linear")] if label.endswith("+linear") else label
-    return strategy, auto["chosen_buckets"], auto["linear"]
+    buckets = auto["chosen_buckets"]
+    won = next(c for c in auto["candidates"] if c["strategy"] == strategy and c["buckets"] == buckets
+               and c["linear"] == linear and "boundaries" not in c)
+    args = [strategy, "--buckets", str(buckets)] + (["--linear", str(linear)] if linear is not None else [])
+    return f"{strategy}{'+linear ' + str(linear) if linear is not None else ''} N={buckets}", args, won
 
 
-def measure(polyvol, runs, full_ms, strategy, buckets, linear):
-    s, a = level_args(strategy, buckets, linear)
-    ms = frame_ms(polyvol, runs, ["--decimate", s, *a])
-    e = run_json(polyvol, "error", FIN, "--strategy", s, *a)
+def measure(polyvol, runs, full_ms, args):
+    ms = frame_ms(polyvol, runs, ["--decimate", *args])
+    e = run_json(polyvol, "error", FIN, "--strategy", *args)
     return ms, full_ms / ms, e["error"], e["decimation"]
 
 
@@ -74,19 +78,15 @@ def main():
         if auto["chosen"] == "none":
             rows.append((f"budget {budget_ms:.1f} ms ({speedup}x)", "none", "-", "-", "-", "-", "-", f"{auto['seconds']:.2f}"))
             continue
-        strategy, buckets, linear = level_of(auto)
-        won = next(c for c in auto["candidates"] if c["strategy"] == strategy and c["buckets"] == buckets
-                   and c["linear"] == linear)
-        ms, got, err, dec = measure(polyvol, runs, full_ms, strategy, buckets, linear)
-        name = f"{strategy}{'+linear ' + str(linear) if linear is not None else ''} N={buckets}"
+        name, args, won = level_of(auto)
+        ms, got, err, dec = measure(polyvol, runs, full_ms, args)
         rows.append((f"budget {budget_ms:.1f} ms ({speedup}x)", name, f"{100 * dec:.1f}%",
                      f"{1e3 * won['predicted_seconds']:.1f}", f"{ms:.1f}", f"{got:.2f}x", f"{err:.4f}",
                      f"{auto['seconds']:.2f}"))
     for e_max in (0.03, 0.05, 0.08):
         j = run_json(polyvol, "decimate", FIN, "--strategy", "auto", "--max-error", str(e_max))
-        strategy, buckets, linear = level_of(j["auto"])
-        ms, got, err, dec = measure(polyvol, runs, full_ms, strategy, buckets, linear)
-        name = f"{strategy}{'+linear ' + str(linear) if linear is not None else ''} N={buckets}"
+        name, args, _ = level_of(j["auto"])
+        ms, got, err, dec = measure(polyvol, runs, full_ms, args)
         rows.append((f"max error {e_max} (judged {j['auto']['chosen_judged_error']:.4f})", name, f"{100 * dec:.1f}%", "-",
                      f"{ms:.1f}", f"{got:.2f}x", f"{err:.4f}", f"{j['auto']['seconds']:.2f}"))
     out = [f"Undecimated frame: {full_ms:.1f} ms (median of {runs} runs; {os.cpu_count()} cores; load "

@@ -18,6 +18,9 @@ void LevelOptions::add_to(CLI::App& cmd) {
     cmd.add_option("--linear", linear,
                    "Also remove vertices whose neighbourhood is linear within this fraction of the range, across "
                    "bucket boundaries (polyvol's relaxation of the paper's rule; 0.005 is a good start)");
+    cmd.add_flag("--isolated", isolated,
+                 "With --linear or the local baseline: no two neighbours both go by the plane fit (the most linear "
+                 "first), so the error of each removal stays within the tolerance (try --linear 0.05 --isolated)");
 }
 
 pipeline::LevelRequest LevelOptions::request(const CLI::App& cmd) const {
@@ -30,6 +33,7 @@ pipeline::LevelRequest LevelOptions::request(const CLI::App& cmd) const {
     if (cmd.count("--max-error") > 0) r.max_error = max_error;
     if (cmd.count("--tolerance") > 0) r.tolerance = tolerance;
     if (cmd.count("--linear") > 0) r.linear = linear;
+    r.isolated = isolated;
     if (strategy.empty())
         r.keep.resize(keep.size());  // not parsed: LevelRequest::check says they need a strategy
     else

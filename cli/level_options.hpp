@@ -21,8 +21,9 @@ struct LevelOptions {
     std::vector<std::string> keep;
     double tolerance = 0.01;
     double linear = 0.0;
+    bool isolated = false;
 
-    /// Registers --buckets, --boundaries, --use, --target, --max-error, --keep, --tolerance and --linear.
+    /// Registers --buckets, --boundaries, --use, --target, --max-error, --keep, --tolerance, --linear and --isolated.
     void add_to(CLI::App& cmd);
     /// The request of the options given on `cmd` (call in its callback); parses --keep.
     pipeline::LevelRequest request(const CLI::App& cmd) const;

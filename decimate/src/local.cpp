@@ -119,14 +119,34 @@ Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, st
     const double limit = o.tolerance * range;
     Mask mask;
     mask.vertex_active.assign(nv, 1);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 8192), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t v = r.begin(); v < r.end(); ++v) {
-            if (!(fits.residual[v] <= limit)) continue;
+    if (o.isolated) {
+        if (!t.has_vertex_neighbours())
+            throw Error("local decimation: isolated removals need the vertex neighbours (call "
+                        "Topology::build_vertex_neighbours())");
+        std::vector<Index> order;
+        for (std::size_t v = 0; v < nv; ++v)
+            if (fits.residual[v] <= limit) order.push_back(static_cast<Index>(v));
+        std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+            return fits.residual[a] < fits.residual[b] || (fits.residual[a] == fits.residual[b] && a < b);
+        });
+        for (const Index v : order) {
             bool keep = false;
             for (const auto& reg : o.keep) keep = keep || reg.contains(positions[v]);
-            mask.vertex_active[v] = keep;
+            if (keep) continue;
+            bool neighbour_went = false;
+            for (const Index u : t.vertex_neighbours(VertexHandle(v))) neighbour_went = neighbour_went || !mask.vertex_active[u];
+            if (!neighbour_went) mask.vertex_active[v] = 0;
         }
-    });
+    } else {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 8192), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t v = r.begin(); v < r.end(); ++v) {
+                if (!(fits.residual[v] <= limit)) continue;
+                bool keep = false;
+                for (const auto& reg : o.keep) keep = keep || reg.contains(positions[v]);
+                mask.vertex_active[v] = keep;
+            }
+        });
+    }
     mask.vertices_kept = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, nv, 65536), std::size_t(0),
         [&](const tbb::blocked_range<std::size_t>& r, std::size_t n) {

@@ -32,9 +32,10 @@ std::span<const std::string_view> level_strategy_names() {
 
 void LevelRequest::check(const std::string& flag, bool has_tf) const {
     if (strategy.empty()) {
-        if (buckets || target || max_error || frame_budget || tolerance || linear || !boundaries.empty() ||
+        if (buckets || target || max_error || frame_budget || tolerance || linear || isolated || !boundaries.empty() ||
             !use.empty() || !keep.empty())
-            throw Error("--buckets, --target, --max-error, --tolerance, --linear, --boundaries, --use and --keep go "
+            throw Error("--buckets, --target, --max-error, --tolerance, --linear, --isolated, --boundaries, --use and "
+                        "--keep go "
                         "with " + flag + " STRATEGY");
         return;
     }
@@ -54,7 +55,9 @@ void LevelRequest::check(const std::string& flag, bool has_tf) const {
         if (!boundaries.empty()) throw Error("--boundaries goes with " + flag + " user");
         if (!use.empty()) throw Error("--use thins a strategy's boundaries; " + flag + " auto chooses its own");
         if (tolerance) throw Error("--tolerance goes with " + flag + " local");
-        if (linear) throw Error("--linear relaxes a paper strategy; " + flag + " auto weighs linear regions itself");
+        if (linear || isolated)
+            throw Error(std::string(linear ? "--linear" : "--isolated") + " relaxes a paper strategy; " + flag +
+                        " auto weighs linear regions itself");
         return;
     }
     if (max_error) throw Error("--max-error goes with " + flag + " auto");
@@ -65,6 +68,7 @@ void LevelRequest::check(const std::string& flag, bool has_tf) const {
     if (tolerance && !(*tolerance >= 0.0 && std::isfinite(*tolerance)))
         throw Error("--tolerance must be >= 0, got " + std::to_string(*tolerance));
     if (linear && local) throw Error("--linear relaxes a bucket strategy; the local method is all plane fits");
+    if (isolated && !linear && !local) throw Error("--isolated goes with --linear TOL or " + flag + " local");
     if (linear && !(*linear >= 0.0 && std::isfinite(*linear)))
         throw Error("--linear must be >= 0, got " + std::to_string(*linear));
     if (buckets && *buckets < 1) throw Error("--buckets must be at least 1, got " + std::to_string(*buckets));
@@ -163,9 +167,16 @@ std::vector<Mask> PreparedDecimation::rule(std::span<const double> boundaries,
 }
 
 namespace {
-LocalOptions local_options(const DecimateOptions& o, const Histogram& h, double tolerance) {
+bool same_regions(std::span<const ImportanceRegion> a, std::span<const ImportanceRegion> b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const ImportanceRegion& x, const ImportanceRegion& y) {
+        return x.kind == y.kind && x.min == y.min && x.max == y.max && x.radius == y.radius && x.grid == y.grid;
+    });
+}
+
+LocalOptions local_options(const DecimateOptions& o, const Histogram& h, double tolerance, bool isolated) {
     LocalOptions l;
     l.tolerance = tolerance;
+    l.isolated = isolated;
     l.range = h.max - h.min;
     l.keep = o.keep;
     return l;
@@ -181,23 +192,31 @@ const std::vector<NeighbourhoodFits>& PreparedDecimation::fits() {
     return fits_;
 }
 
-std::vector<Mask> PreparedDecimation::local(double tolerance, std::span<const DecimateOptions> options) {
+std::vector<Mask> PreparedDecimation::local(double tolerance, bool isolated, std::span<const DecimateOptions> options) {
     const auto& f = fits();
+    std::vector<std::vector<ImportanceRegion>> keep;
+    for (const DecimateOptions& o : options) keep.push_back(o.keep);
+    const auto same_keep = [&] {
+        return std::equal(keep.begin(), keep.end(), isolated_->keep.begin(), isolated_->keep.end(),
+                          [](const auto& a, const auto& b) { return same_regions(a, b); });
+    };
+    if (isolated && isolated_ && isolated_->tolerance == tolerance && same_keep()) return isolated_->masks;
     std::vector<Mask> masks;
     for (std::size_t g = 0; g < grids_.size(); ++g)
         masks.push_back(decimate_local(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values, f[g],
-                                       local_options(options[g], histogram_, tolerance)));
+                                       local_options(options[g], histogram_, tolerance, isolated)));
+    if (isolated) isolated_ = IsolatedRemovals{tolerance, std::move(keep), masks};
     return masks;
 }
 
 std::vector<Mask> PreparedDecimation::linear_relaxed(std::span<const double> boundaries, double tolerance,
-                                                     std::span<const DecimateOptions> options) {
-    const auto& f = fits();
-    std::vector<Mask> masks;
+                                                     bool isolated, std::span<const DecimateOptions> options) {
+    // decimate_linear_relaxed over the session's fits: the bucket rule and the local fit
+    // united by their removals.
+    const std::vector<Mask> fitted = local(tolerance, isolated, options);
+    std::vector<Mask> masks = rule(boundaries, options);
     for (std::size_t g = 0; g < grids_.size(); ++g)
-        masks.push_back(decimate_linear_relaxed(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values,
-                                                boundaries, options[g], f[g],
-                                                local_options(options[g], histogram_, tolerance)));
+        masks[g] = remove_either(grids_[g].grid->topology, std::move(masks[g]), fitted[g]);
     return masks;
 }
 
@@ -222,7 +241,7 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
             for (auto& o : own) for (std::uint8_t& b : o) b |= bit;
             continue;
         }
-        const std::vector<Mask> fitted = local(*linears[i], options);
+        const std::vector<Mask> fitted = local(*linears[i], r.isolated, options);
         for (std::size_t g = 0; g < grids_.size(); ++g)
             for (std::size_t v = 0; v < own[g].size(); ++v) own[g][v] |= fitted[g].vertex_active[v] ? bit : std::uint8_t{0};
     }
@@ -271,7 +290,7 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
             one.strategy = strategies[k];
             one.linear = linears[i];
             if (searched(one)) continue;
-            searched_.push_back({strategies[k], linears[i], *r.target, r.keep, out[k][i]});
+            searched_.push_back({strategies[k], linears[i], r.isolated, *r.target, r.keep, out[k][i]});
         }
     constexpr std::size_t kept_searches = 64;
     if (searched_.size() > kept_searches)
@@ -279,18 +298,11 @@ std::vector<std::vector<TargetResult>> PreparedDecimation::find_targets(
     return out;
 }
 
-namespace {
-bool same_regions(std::span<const ImportanceRegion> a, std::span<const ImportanceRegion> b) {
-    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const ImportanceRegion& x, const ImportanceRegion& y) {
-        return x.kind == y.kind && x.min == y.min && x.max == y.max && x.radius == y.radius && x.grid == y.grid;
-    });
-}
-}  // namespace
-
 const TargetResult* PreparedDecimation::searched(const LevelRequest& r) const {
     if (!r.target) return nullptr;
     for (const Searched& s : searched_)
-        if (s.strategy == r.strategy && s.linear == r.linear && s.target == *r.target && same_regions(s.keep, r.keep))
+        if (s.strategy == r.strategy && s.linear == r.linear && s.isolated == r.isolated && s.target == *r.target &&
+            same_regions(s.keep, r.keep))
             return &s.result;
     return nullptr;
 }
@@ -300,7 +312,7 @@ Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> t
     const std::vector<DecimateOptions> options = options_for(r.keep);
     Level out;
     auto rule_of = [&](std::span<const double> b) {
-        return r.linear ? linear_relaxed(b, *r.linear, options) : rule(b, options);
+        return r.linear ? linear_relaxed(b, *r.linear, r.isolated, options) : rule(b, options);
     };
     if (r.is_auto())
         throw Error("the automatic strategy renders its candidates: decimate it through a pipeline::Session");
@@ -331,7 +343,7 @@ Level PreparedDecimation::level(const LevelRequest& r, std::span<const double> t
     }
     auto timed = [&] {
         const auto t0 = std::chrono::steady_clock::now();
-        out.masks = r.is_local() ? local(r.local_tolerance(), options) : rule_of(out.boundaries);
+        out.masks = r.is_local() ? local(r.local_tolerance(), r.isolated, options) : rule_of(out.boundaries);
         return seconds_since(t0);
     };
     out.seconds = out.seconds_first_run = timed();

@@ -144,6 +144,11 @@ json auto_json(const AutoReport& r) {
                    {"buckets", c.buckets},
                    {"decimation", c.decimation},
                    {"eligible", c.eligible}};
+        if (c.refinement_round >= 0) {  // the boundary refinement's: its own boundaries
+            cj["boundaries"] = c.request.boundaries;
+            cj["isolated"] = c.request.isolated;
+            cj["refinement_round"] = c.refinement_round;
+        }
         if (c.eligible) {
             cj["judged_error"] = c.judged_error;  // a lower bound when not judged whole
             cj["judged_whole"] = c.judged_whole;
@@ -174,6 +179,8 @@ json auto_json(const AutoReport& r) {
         j["linear"] = won.request.linear ? json(*won.request.linear) : json(nullptr);
         j["chosen_buckets"] = won.buckets;
         j["chosen_judged_error"] = won.judged_error;
+        j["isolated"] = won.request.isolated;
+        if (won.refinement_round >= 0) j["chosen_boundaries"] = won.request.boundaries;
     }
     if (r.mode == "budget") {
         j["budget_seconds"] = *r.frame_budget;
@@ -181,6 +188,8 @@ json auto_json(const AutoReport& r) {
         j["probe_frames"] = r.probe_frames;
         j["full_predicted_seconds"] = r.full_predicted_seconds;
         j["fits"] = r.fits;
+        j["refinement_rounds"] = r.refinement_rounds;
+        j["refinement_capped"] = r.refinement_capped;
     }
     return j;
 }
@@ -192,6 +201,7 @@ void add_level_origin(json& j, const LevelRequest& request, const Level& level) 
     if (level.n) j["buckets"] = *level.n;
     if (request.is_local()) j["tolerance"] = request.local_tolerance();
     if (request.linear) j["linear"] = *request.linear;
+    if (request.isolated) j["isolated"] = true;
     if (level.automatic) j["auto"] = auto_json(*level.automatic);
 }
 }  // namespace

@@ -108,6 +108,10 @@ void Session::prepare_judge(const LevelRequest& request, AutoReport& r) {
 
 void Session::judge(AutoCandidate& c, double give_up_at) {
     show(decimation().level(c.at_n()));
+    judge_shown(c, give_up_at);
+}
+
+void Session::judge_shown(AutoCandidate& c, double give_up_at) {
     const XrayError judged = judge_->measure(renderer(), nullptr, give_up_at);
     c.judged_error = judged.error;
     c.judged_whole = judged.complete;
@@ -304,6 +308,7 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
             judge(c, have ? r.candidates[r.chosen].judged_error : std::numeric_limits<double>::infinity());
             if (c.judged_whole && (!have || c.judged_error < r.candidates[r.chosen].judged_error)) r.chosen = i, have = true;
         }
+        refine_within(request, r, predict);
     }
     show_all();
     r.seconds = seconds_since(t0);
@@ -311,6 +316,75 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     const LevelRequest chosen = r.candidates.at(r.chosen).at_n();
     if (report) *report = std::move(r);
     return chosen;
+}
+
+void Session::refine_within(const LevelRequest& request, AutoReport& r,
+                            const std::function<void(AutoCandidate&)>& predict) {
+    const Histogram& range = decimation().histogram();
+    std::vector<double> positions;
+    for (int k = 1; k < AutoReport::refine_positions; ++k)
+        positions.push_back(range.min + (range.max - range.min) * k / AutoReport::refine_positions);
+    // A level of these boundaries: counted, and judged when it fits (giving up past give_up_at).
+    auto evaluate = [&](std::vector<double> boundaries, int round, double give_up_at) {
+        std::sort(boundaries.begin(), boundaries.end());
+        AutoCandidate c;
+        c.request.strategy = "user";
+        c.request.boundaries = std::move(boundaries);
+        c.request.linear = AutoReport::refine_linear;
+        c.request.isolated = true;
+        c.request.keep = request.keep;
+        c.refinement_round = round;
+        const Level level = decimation().level(c.request);
+        c.decimation = level.decimation();
+        show(level);
+        predict(c);
+        c.eligible = c.fits;
+        if (c.fits) judge_shown(c, give_up_at);
+        r.candidates.push_back(c);
+        return r.candidates.size() - 1;
+    };
+    std::size_t faces = 0;
+    for (const Grid& g : scene_->grids()) faces += g.topology.n_faces();
+    const auto max_evaluations =
+        static_cast<std::size_t>(AutoReport::refine_face_work / double(std::max<std::size_t>(faces, 1)));
+    std::size_t evaluations = 1;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const std::size_t start = evaluate(decimation().level(r.candidates[r.chosen].at_n()).boundaries, 0, inf);
+    if (!r.candidates[start].fits) return;
+    std::size_t best = start;
+    for (int round = 1; round <= AutoReport::refine_rounds; ++round) {
+        const std::vector<double> from = r.candidates[best].request.boundaries;
+        std::optional<std::size_t> round_best;
+        // A round's moves: each position added, each boundary taken out (which makes room).
+        std::vector<std::vector<double>> moves;
+        for (const double p : positions) {
+            if (std::find(from.begin(), from.end(), p) != from.end()) continue;
+            moves.push_back(from);
+            moves.back().push_back(p);
+        }
+        for (std::size_t k = 0; from.size() > 1 && k < from.size(); ++k) {
+            moves.push_back(from);
+            moves.back().erase(moves.back().begin() + static_cast<std::ptrdiff_t>(k));
+        }
+        for (std::vector<double>& b : moves) {
+            if (evaluations++ >= max_evaluations) {
+                r.refinement_capped = true;
+                break;
+            }
+            const double bar = round_best ? r.candidates[*round_best].judged_error : r.candidates[best].judged_error;
+            const std::size_t i = evaluate(std::move(b), round, bar);
+            const AutoCandidate& c = r.candidates[i];
+            if (c.fits && c.judged_whole && c.judged_error < bar) round_best = i;
+        }
+        const bool better = round_best && r.candidates[*round_best].judged_error <
+                                              (1.0 - AutoReport::refine_gain) * r.candidates[best].judged_error;
+        if (better) {
+            best = *round_best;
+            ++r.refinement_rounds;
+        }
+        if (!better || r.refinement_capped) break;
+    }
+    if (r.candidates[best].judged_error < r.candidates[r.chosen].judged_error) r.chosen = best;
 }
 
 Renderer& Session::renderer() {

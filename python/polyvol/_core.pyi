@@ -145,8 +145,8 @@ class Scene:
     def decimate(self, strategy: _Strategy, *, buckets: int | None = None, boundaries: Sequence[float] | None = None,
                  use: Sequence[int] | None = None, target: float | None = None, max_error: float | None = None,
                  keep: str | Sequence[str] | None = None,
-                 tolerance: float | None = None, linear: float | None = None, field: str = "",
-                 tf: _TF | None = None, threads: int = 0) -> Level: ...
+                 tolerance: float | None = None, linear: float | None = None, isolated: bool = False,
+                 field: str = "", tf: _TF | None = None, threads: int = 0) -> Level: ...
     def render(self, *, tf: _TF | None = None, xray: tuple[float, float] | None = None,
                view: tuple[float, float] = (30.0, 20.0), eye: _Vec3 | None = None, centre: _Vec3 | None = None,
                up: _Vec3 | None = None, zoom: float = 1.0, perspective: bool = False, fov: float = 30.0,

@@ -138,8 +138,8 @@ std::vector<std::string> strings_of(py::handle h) {
 
 std::shared_ptr<PyLevel> decimate(const std::shared_ptr<PyScene>& s, const std::string& strategy, py::handle buckets,
                                   py::handle boundaries, py::handle use, py::handle target, py::handle max_error,
-                                  py::handle keep, py::handle tolerance, py::handle linear, const std::string& field_arg,
-                                  py::handle tf_obj, int threads) {
+                                  py::handle keep, py::handle tolerance, py::handle linear, bool isolated,
+                                  const std::string& field_arg, py::handle tf_obj, int threads) {
     auto lv = std::make_shared<PyLevel>();
     lv->owner = s;
     pipeline::LevelRequest& r = lv->request;
@@ -151,6 +151,7 @@ std::shared_ptr<PyLevel> decimate(const std::shared_ptr<PyScene>& s, const std::
     r.max_error = opt_double(max_error);
     r.tolerance = opt_double(tolerance);
     r.linear = opt_double(linear);
+    r.isolated = isolated;
     for (const std::string& k : strings_of(keep)) r.keep.push_back(naming("keep", [&] { return parse_region(k); }));
     std::optional<TransferFunction> tf;
     if (!tf_obj.is_none()) tf = transfer_function_from(tf_obj, field_arg);
@@ -451,7 +452,7 @@ into a new scene; polyvol.load reads one from files.)doc")
         .def("decimate", &decimate, py::arg("strategy"), py::kw_only(), py::arg("buckets") = py::none(),
              py::arg("boundaries") = py::none(), py::arg("use") = py::none(), py::arg("target") = py::none(),
              py::arg("max_error") = py::none(), py::arg("keep") = py::none(), py::arg("tolerance") = py::none(),
-             py::arg("linear") = py::none(),
+             py::arg("linear") = py::none(), py::arg("isolated") = false,
              py::arg("field") = "", py::arg("tf") = py::none(), py::arg("threads") = 0,
              R"doc(
 A decimation level (the paper's rule; polyvol decimate's options).
@@ -461,7 +462,8 @@ target: wanted fraction of faces removed (searches N); max_error: with auto inst
 most faces removed whose judged error is at most this; boundaries: the user strategy's; use:
 indices of the boundaries kept; keep: regions kept whole, "box:x0,y0,z0,x1,y1,z1" or
 "sphere:cx,cy,cz,r" (optionally "GRID@" first); tolerance: the local baseline's; linear: polyvol's
-linear relaxation; field: default the tf's, else density; tf: for strategy 'tf'.)doc")
+linear relaxation; isolated: with linear or local, no two neighbours both go by the plane fit;
+field: default the tf's, else density; tf: for strategy 'tf'.)doc")
         .def("render", &render, py::kw_only(), py::arg("tf") = py::none(), py::arg("xray") = py::none(),
              py::arg("view") = py::make_tuple(30.0, 20.0), py::arg("eye") = py::none(), py::arg("centre") = py::none(),
              py::arg("up") = py::none(), py::arg("zoom") = 1.0, py::arg("perspective") = false, py::arg("fov") = 30.0,

@@ -98,6 +98,9 @@ struct LevelRequest {
     std::vector<ImportanceRegion> keep;  ///< regions kept whole
     std::optional<double> tolerance;   ///< the local baseline's (default 0.01 of the range)
     std::optional<double> linear;      ///< polyvol's linear relaxation of a bucket strategy
+    /// With linear or local: no two neighbours both go by the plane fit, the most linear
+    /// first (LocalOptions::isolated)
+    bool isolated = false;
     /// auto, instead of a target: the most faces removed with a judged error at most this
     std::optional<double> max_error;
     /// auto, instead of a target: the least judged error among the levels predicted to render
@@ -115,8 +118,9 @@ struct LevelRequest {
     bool is_auto() const { return strategy == "auto"; }
     /// Plane fits to neighbourhoods (the local baseline, linear, auto): needs every grid's CSR.
     bool uses_local_fits() const { return is_local() || is_auto() || linear.has_value(); }
-    /// A name for reports: the strategy, "+linear" when relaxed.
-    std::string label() const { return linear ? strategy + "+linear" : strategy; }
+    /// A name for reports: the strategy, "+linear" when relaxed, "+isolated" when its
+    /// plane-fit removals are isolated.
+    std::string label() const { return strategy + (linear ? "+linear" : "") + (isolated ? "+isolated" : ""); }
     double local_tolerance() const { return tolerance.value_or(0.01); }
 };
 
@@ -139,11 +143,17 @@ struct AutoCandidate {
     std::size_t faces_drawn = 0, fragments = 0;
     double predicted_seconds = 0.0;
     bool fits = false;
-    /// Its level at the N found: the same masks as its target request's, without its search.
+    /// Within a frame budget, a level of the boundary refinement: the round that made it
+    /// (0 its start, the chosen level's boundaries with isolated removals); -1 otherwise.
+    int refinement_round = -1;
+    /// Its level at the N found: the same masks as its target request's, without its search
+    /// (a refinement's request has no target: itself).
     LevelRequest at_n() const {
         LevelRequest r = request;
-        r.target.reset();
-        r.buckets = buckets;
+        if (r.target) {
+            r.target.reset();
+            r.buckets = buckets;
+        }
         return r;
     }
 };
@@ -173,6 +183,23 @@ struct AutoReport {
     /// Within a frame budget, beyond the bisection: targets this far above the least
     /// decimation found to fit are searched too (their levels fit and may err less).
     static constexpr std::array<double, 3> budget_targets_above{0.04, 0.08, 0.12};
+    /// Within a frame budget, after the strategies' levels: the boundary refinement. From the
+    /// chosen level's boundaries with isolated linear removals at refine_linear (they take
+    /// faces from smooth visible regions at a bounded error, which buys room in the budget),
+    /// each round adds the boundary of refine_positions - 1 evenly spaced over the range that
+    /// lowers the judged error most while the frame still fits, up to refine_rounds rounds and
+    /// while a round lowers it by at least refine_gain of itself.
+    static constexpr double refine_linear = 0.05;
+    static constexpr int refine_positions = 32;
+    static constexpr int refine_rounds = 8;
+    static constexpr double refine_gain = 0.01;
+    /// The refinement evaluates levels of at most this many faces in all (levels x the
+    /// scene's faces): every move on the blunt fin, a round's first moves at a million
+    /// tetrahedra, none beyond its start at ten million (each move costs a bucket rule, a
+    /// count and a judgement of the whole scene).
+    static constexpr double refine_face_work = 6e7;
+    std::size_t refinement_rounds = 0;  ///< rounds that lowered the error
+    bool refinement_capped = false;     ///< stopped at refine_face_work
     std::vector<double> targets;  ///< the targets searched, in order
     std::vector<AutoCandidate> candidates;
     std::size_t chosen = 0;     ///< index into candidates
@@ -243,6 +270,7 @@ private:
     struct Searched {
         std::string strategy;
         std::optional<double> linear;
+        bool isolated = false;
         double target = 0.0;
         std::vector<ImportanceRegion> keep;
         TargetResult result;
@@ -255,8 +283,10 @@ private:
     void need_neighbour_lists();
     std::vector<DecimateOptions> options_for(std::span<const ImportanceRegion> keep) const;
     std::vector<Mask> rule(std::span<const double> boundaries, std::span<const DecimateOptions> options) const;
-    std::vector<Mask> local(double tolerance, std::span<const DecimateOptions> options);
-    std::vector<Mask> linear_relaxed(std::span<const double> boundaries, double tolerance,
+    /// The local fit's masks; isolated ones are kept for the next call with the same
+    /// tolerance and regions (they cost a sort, and a search asks for them per boundary set).
+    std::vector<Mask> local(double tolerance, bool isolated, std::span<const DecimateOptions> options);
+    std::vector<Mask> linear_relaxed(std::span<const double> boundaries, double tolerance, bool isolated,
                                      std::span<const DecimateOptions> options);
     /// Every grid's plane fits, made once (they depend on the field only).
     const std::vector<NeighbourhoodFits>& fits();
@@ -268,6 +298,12 @@ private:
     bool all_lists_ = false;
     std::size_t neighbour_builds_ = 0;
     std::vector<NeighbourhoodFits> fits_;
+    struct IsolatedRemovals {
+        double tolerance = 0.0;
+        std::vector<std::vector<ImportanceRegion>> keep;  // per grid
+        std::vector<Mask> masks;
+    };
+    std::optional<IsolatedRemovals> isolated_;  // the last isolated local masks
     std::vector<Searched> searched_;  // the last few, oldest first
     std::size_t searches_reused_ = 0;
 };
@@ -527,6 +563,10 @@ private:
     void prepare_judge(const LevelRequest& request, AutoReport& report);
     /// Judges one candidate (show()s its level), giving up once its error is at least `give_up_at`.
     void judge(AutoCandidate& candidate, double give_up_at);
+    /// judge() of the level shown now.
+    void judge_shown(AutoCandidate& candidate, double give_up_at);
+    /// AutoReport::refine_linear and on, from r.chosen; `predict` counts the level shown.
+    void refine_within(const LevelRequest& request, AutoReport& r, const std::function<void(AutoCandidate&)>& predict);
     /// One step of a search over targets: the candidates searched for `t` that were not met
     /// before are passed to `evaluate` and added to r.candidates; t to r.targets.
     void search_step(const LevelRequest& request, AutoReport& r, double t,

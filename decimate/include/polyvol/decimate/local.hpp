@@ -20,6 +20,13 @@ struct LocalOptions {
     /// When > 0, the value range the tolerance is relative to (e.g. a scene's range).
     double range = 0.0;
     std::vector<ImportanceRegion> keep;  ///< as DecimateOptions::keep
+    /// Isolated removals ("--isolated"): no two neighbours both go by the fit. Vertices are
+    /// taken most linear first (least residual, then least index), each going unless a
+    /// neighbour already went. Why: the span drawn across a removed vertex runs between the
+    /// faces around it, so a lone removal errs by at most its own residual, while a run of
+    /// neighbours each linear within the tolerance can join a region over which the field is
+    /// far from linear (their errors add up). Needs the vertex-neighbour CSR.
+    bool isolated = false;
 };
 
 /// The plane fit of every vertex's neighbourhood, shared by the local baseline, the linear
