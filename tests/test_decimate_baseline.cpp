@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 // The paper's local-linearity baseline (section 3.1).
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
 
 #include "test_decimate_grids.hpp"
 
@@ -91,6 +94,71 @@ TEST(LinearRelaxed, RemovesTheBandTheBucketRuleKeepsWhereTheFieldIsLinear) {
         }
         EXPECT_EQ(all.faces_kept, faces_kept);
         EXPECT_THROW(remove_either(g.topology, Mask{}, all), Error);  // masks of another size
+    }
+}
+
+TEST(IsolatedRemovals, TheCentreAloneGoesWhenItIsTheMostLinear) {
+    // A linear field inside the 5 x 5 x 5 block, disturbed on the exterior: the centre (2, 2, 2)
+    // is the one inside vertex whose neighbourhood is all inside, so its fit is exact and it
+    // comes first; every other inside vertex is its neighbour, so isolated removals take it
+    // alone: 1 vertex and its 12 faces. Without isolation all 27 inside vertices go. (The
+    // disturbance is quadratic, so no other neighbourhood fits a plane.)
+    Grid g = test::hex_block({5, 5, 5});
+    V f = test::field_of(g, [](const glm::dvec3& p) { return 2.0 * p.x + 3.0 * p.y - p.z + 1.0; });
+    for (std::size_t v = 0; v < f.size(); ++v)
+        if (g.topology.is_exterior(VertexHandle(static_cast<Index>(v))))
+            f[v] += 0.01 * glm::dot(g.positions[v], g.positions[v]);
+    LocalOptions o;
+    o.tolerance = 1.0;
+    EXPECT_EQ(decimate_local(g.topology, g.positions, f, o).vertices_kept, 98u);
+    o.isolated = true;
+    const Mask lone = decimate_local(g.topology, g.positions, f, o);
+    EXPECT_EQ(lone.vertices_kept, 124u);
+    EXPECT_EQ(lone.vertex_active[2 + 5 * (2 + 5 * 2)], 0);
+    EXPECT_EQ(lone.faces_kept, std::size_t(g.topology.n_faces()) - 12u);
+    g.topology.drop_vertex_neighbours();
+    const NeighbourhoodFits none{std::vector<double>(f.size(), 0.0)};
+    EXPECT_THROW(decimate_local(g.topology, g.positions, f, none, o), Error);  // needs the neighbour lists
+}
+
+TEST(IsolatedRemovals, EachLinearVertexGoesUnlessANeighbourBeforeItWent) {
+    // The rule exactly, on tetrahedra with a curved field: in order of (residual, index), a
+    // vertex within the tolerance goes unless a neighbour earlier in that order went; vertices
+    // in a region never go and hold nobody back.
+    Grid g = test::tet_block({9, 9, 9});
+    const V f = test::field_of(
+        g, [](const glm::dvec3& p) { return std::sin(0.7 * p.x) * std::cos(0.4 * p.y) + 0.05 * p.z * p.z; });
+    const NeighbourhoodFits fits = fit_neighbourhoods(g.topology, g.positions, f);
+    const auto [lo, hi] = std::minmax_element(f.begin(), f.end());
+    for (const bool region : {false, true}) {
+        LocalOptions o;
+        o.tolerance = 0.05;
+        o.isolated = true;
+        if (region) o.keep.push_back(ImportanceRegion::box({2, 2, 2}, {5, 5, 5}));
+        const Mask m = decimate_local(g.topology, g.positions, f, fits, o);
+        o.isolated = false;
+        const Mask plain = decimate_local(g.topology, g.positions, f, fits, o);
+        const double limit = 0.05 * (*hi - *lo);
+        auto before = [&](Index u, Index v) {
+            return fits.residual[u] < fits.residual[v] || (fits.residual[u] == fits.residual[v] && u < v);
+        };
+        std::size_t went = 0, held_back = 0;
+        for (Index v = 0; v < g.topology.n_vertices(); ++v) {
+            const bool in_region = !o.keep.empty() && o.keep[0].contains(g.positions[v]);
+            if (!(fits.residual[v] <= limit) || in_region) {
+                EXPECT_EQ(m.vertex_active[v], 1) << v;
+                continue;
+            }
+            EXPECT_EQ(plain.vertex_active[v], 0) << v;
+            bool earlier_went = false;
+            for (const Index u : g.topology.vertex_neighbours(VertexHandle(v)))
+                earlier_went = earlier_went || (before(u, v) && !m.vertex_active[u]);
+            EXPECT_EQ(m.vertex_active[v], earlier_went ? 1 : 0) << v;
+            (earlier_went ? held_back : went) += 1;
+        }
+        EXPECT_GT(went, 20u) << region;
+        EXPECT_GT(held_back, 20u) << region;
+        EXPECT_EQ(m.vertices_kept, std::size_t(g.topology.n_vertices()) - went);
     }
 }
 

@@ -104,8 +104,8 @@ TEST(PipelineLevel, ChecksNameTheOption) {
     t.strategy = "tf";
     EXPECT_EQ(message(t), "--strategy tf needs --tf FILE");
     // Without a strategy every level option is refused, each alone.
-    const std::string alone = "--buckets, --target, --max-error, --tolerance, --linear, --boundaries, --use and "
-                              "--keep go with --strategy STRATEGY";
+    const std::string alone = "--buckets, --target, --max-error, --tolerance, --linear, --isolated, --boundaries, "
+                              "--use and --keep go with --strategy STRATEGY";
     pl::LevelRequest none;
     EXPECT_EQ(message(none), "");
     none.buckets = 4;
@@ -119,6 +119,27 @@ TEST(PipelineLevel, ChecksNameTheOption) {
     none = {};
     none.max_error = 0.05;
     EXPECT_EQ(message(none), alone);
+    none = {};
+    none.isolated = true;
+    EXPECT_EQ(message(none), alone);
+    // Isolated removals are of plane fits: with --linear or the local baseline.
+    pl::LevelRequest iso;
+    iso.strategy = "features";
+    iso.buckets = 4;
+    iso.isolated = true;
+    EXPECT_EQ(message(iso), "--isolated goes with --linear TOL or --strategy local");
+    iso.linear = 0.05;
+    EXPECT_EQ(message(iso), "");
+    EXPECT_EQ(iso.label(), "features+linear+isolated");
+    pl::LevelRequest local_iso;
+    local_iso.strategy = "local";
+    local_iso.isolated = true;
+    EXPECT_EQ(message(local_iso), "");
+    pl::LevelRequest auto_iso;
+    auto_iso.strategy = "auto";
+    auto_iso.target = 0.6;
+    auto_iso.isolated = true;
+    EXPECT_EQ(message(auto_iso), "--isolated relaxes a paper strategy; --strategy auto weighs linear regions itself");
 }
 
 TEST(PipelineLevel, EqualsTheRuleCalledByHand) {
@@ -135,6 +156,23 @@ TEST(PipelineLevel, EqualsTheRuleCalledByHand) {
     EXPECT_EQ(level.faces(), 115816u);
     ASSERT_TRUE(level.n);
     EXPECT_EQ(*level.n, 4);
+    // Relaxed with isolated removals: the bucket rule's and the isolated plane fits' united,
+    // also when the isolated masks are reused (a second level at the same tolerance).
+    scene.grids()[0].topology.build_vertex_neighbours();
+    const Grid& g = scene.grids()[0];
+    LocalOptions lo;
+    lo.tolerance = 0.05;
+    lo.range = h.max - h.min;
+    lo.isolated = true;
+    const Mask fitted = decimate_local(g.topology, g.positions, s.decimation().values(0), lo);
+    for (const int n : {4, 6, 4}) {
+        pl::LevelRequest iso = counted("features", n);
+        iso.linear = 0.05;
+        iso.isolated = true;
+        const Mask by_hand = remove_either(g.topology, decimate(g, "density", feature_boundaries(h, n)), fitted);
+        EXPECT_EQ(s.decimate(iso).masks[0].face_active, by_hand.face_active) << n;
+        EXPECT_LT(s.decimate(iso).faces_kept(), s.decimate(counted("features", n)).faces_kept()) << n;
+    }
 }
 
 TEST(PipelineLevel, LevelsComputedOnceSwitchBackAndForth) {

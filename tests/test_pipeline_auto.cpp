@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <set>
 #include <tuple>
@@ -295,10 +296,7 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     bool judged_any = false;
     for (const AutoCandidate& c : r.candidates) {
         // Each prediction: the counts of its frame (rendered here), through the cost model.
-        LevelRequest at_n = c.request;
-        at_n.target.reset();
-        at_n.buckets = c.buckets;
-        s.show(s.decimation().level(at_n));
+        s.show(s.decimation().level(c.at_n()));
         Image img;
         const FrameStats st = s.renderer().render(cam, tf, frame.options, img);
         EXPECT_EQ(c.faces_drawn, st.faces_drawn) << c.request.label();
@@ -317,9 +315,11 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     const AutoCandidate& won = r.candidates[r.chosen];
     EXPECT_TRUE(won.fits);
     EXPECT_TRUE(won.judged_whole);
-    EXPECT_EQ(chosen.strategy, won.request.strategy);
-    EXPECT_EQ(chosen.linear, won.request.linear);
-    EXPECT_EQ(chosen.buckets, std::optional<int>(won.buckets));
+    EXPECT_EQ(chosen.strategy, won.at_n().strategy);
+    EXPECT_EQ(chosen.linear, won.at_n().linear);
+    EXPECT_EQ(chosen.buckets, won.at_n().buckets);
+    EXPECT_EQ(chosen.boundaries, won.at_n().boundaries);
+    EXPECT_EQ(chosen.isolated, won.at_n().isolated);
     // The bisection went down after every step where a level removing about the target or less fits; then the
     // targets above the least that fits.
     double lo = 0.0, hi = 0.99;
@@ -349,6 +349,102 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     EXPECT_TRUE(loose.none_chosen);
     EXPECT_TRUE(loose.candidates.empty());
     EXPECT_LE(loose.full_predicted_seconds, 1000.0);
+}
+
+TEST(AutoStrategy, WithinAFrameBudgetRefinesTheChosenBoundaries) {
+    Session& s = fin_session();
+    const TransferFunction tf = read_transfer_function(data_dir + "/bluntfin_density_tf.json");
+    const RenderRequest frame = fin_frame(tf);
+    AutoReport tight;
+    s.resolve_auto_within(auto_within(1e-9), frame, &tight);
+    const double budget = 0.5 * (tight.candidates[tight.chosen].predicted_seconds + tight.full_predicted_seconds);
+    AutoReport r;
+    const LevelRequest chosen = s.resolve_auto_within(auto_within(budget), frame, &r);
+    ASSERT_TRUE(r.fits);
+    // The paper strategies' best, where the refinement starts.
+    std::optional<std::size_t> paper_best;
+    std::vector<std::vector<std::size_t>> rounds;
+    for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+        const AutoCandidate& c = r.candidates[i];
+        if (c.refinement_round < 0) {
+            EXPECT_TRUE(rounds.empty()) << "the refinement comes after the strategies' levels";
+            if (c.fits && c.judged_whole && (!paper_best || c.judged_error < r.candidates[*paper_best].judged_error))
+                paper_best = i;
+            continue;
+        }
+        ASSERT_LE(std::size_t(c.refinement_round), rounds.size());
+        if (std::size_t(c.refinement_round) == rounds.size()) rounds.emplace_back();
+        rounds[std::size_t(c.refinement_round)].push_back(i);
+        EXPECT_EQ(c.request.strategy, "user");
+        if (c.request.isolated) EXPECT_EQ(c.request.linear, std::optional<double>(AutoReport::refine_linear));
+        EXPECT_EQ(c.eligible, c.fits);
+        EXPECT_DOUBLE_EQ(c.decimation, s.decimation().level(c.request).decimation());
+    }
+    ASSERT_TRUE(paper_best);
+    // The start: the paper best's boundaries with isolated removals, or with its own relaxation when those do not
+    // fit (here, at 160 x 120, they join empty cells to visible ones: the frame draws more).
+    ASSERT_GE(rounds.size(), 2u);
+    ASSERT_GE(rounds[0].size(), 1u);
+    ASSERT_LE(rounds[0].size(), 2u);
+    const std::vector<double> paper_boundaries = s.decimation().level(r.candidates[*paper_best].at_n()).boundaries;
+    const AutoCandidate& first = r.candidates[rounds[0][0]];
+    EXPECT_EQ(first.request.boundaries, paper_boundaries);
+    EXPECT_TRUE(first.request.isolated);
+    EXPECT_EQ(rounds[0].size() == 2, !first.fits);
+    const AutoCandidate& start = r.candidates[rounds[0].back()];
+    EXPECT_EQ(start.request.boundaries, paper_boundaries);
+    ASSERT_TRUE(start.fits);
+    if (!first.fits) {
+        EXPECT_FALSE(start.request.isolated);
+        EXPECT_EQ(start.request.linear, r.candidates[*paper_best].request.linear);
+    }
+    for (std::size_t k = 1; k < rounds.size(); ++k)
+        for (const std::size_t i : rounds[k]) {
+            EXPECT_EQ(r.candidates[i].request.isolated, start.request.isolated);
+            EXPECT_EQ(r.candidates[i].request.linear, start.request.linear);
+        }
+    // Each round moves one boundary from the last round's best: one of the evenly spaced
+    // positions added, or one boundary taken out; it goes on while the best gains 1%.
+    const Histogram& h = s.decimation().histogram();
+    auto is_position = [&](double b) {
+        for (int k = 1; k < AutoReport::refine_positions; ++k)
+            if (b == h.min + (h.max - h.min) * k / AutoReport::refine_positions) return true;
+        return false;
+    };
+    std::size_t best = rounds[0].back(), improved = 0, evaluated = rounds[0].size();
+    for (std::size_t k = 1; k < rounds.size(); ++k) {
+        const std::vector<double>& from = r.candidates[best].request.boundaries;
+        std::optional<std::size_t> round_best;
+        for (const std::size_t i : rounds[k]) {
+            const std::vector<double>& b = r.candidates[i].request.boundaries;
+            std::vector<double> added, removed;
+            std::set_difference(b.begin(), b.end(), from.begin(), from.end(), std::back_inserter(added));
+            std::set_difference(from.begin(), from.end(), b.begin(), b.end(), std::back_inserter(removed));
+            EXPECT_EQ(added.size() + removed.size(), 1u) << k;
+            if (added.size() == 1) EXPECT_TRUE(is_position(added[0])) << added[0];
+            const AutoCandidate& c = r.candidates[i];
+            if (c.fits && c.judged_whole && (!round_best || c.judged_error < r.candidates[*round_best].judged_error))
+                round_best = i;
+        }
+        evaluated += rounds[k].size();
+        const bool better = round_best && r.candidates[*round_best].judged_error <
+                                              (1.0 - AutoReport::refine_gain) * r.candidates[best].judged_error;
+        if (k + 1 < rounds.size()) ASSERT_TRUE(better) << "a round follows only one that gained";
+        if (better) best = *round_best, ++improved;
+    }
+    EXPECT_EQ(improved, r.refinement_rounds);
+    EXPECT_GE(r.refinement_rounds, 1u);
+    EXPECT_LE(evaluated, std::size_t(AutoReport::refine_face_work / 115816.0));
+    // The least judged error of all that fit wins, the refinement's best here.
+    for (const AutoCandidate& c : r.candidates)
+        if (c.fits && c.judged_whole) {
+            EXPECT_LE(r.candidates[r.chosen].judged_error, c.judged_error);
+        }
+    EXPECT_GE(r.chosen, rounds[0][0]);
+    EXPECT_LE(r.candidates[r.chosen].judged_error, r.candidates[best].judged_error);
+    EXPECT_EQ(chosen.boundaries, r.candidates[r.chosen].request.boundaries);
+    EXPECT_EQ(chosen.isolated, start.request.isolated);
+    EXPECT_LT(r.candidates[best].judged_error, r.candidates[*paper_best].judged_error);
 }
 
 TEST(AutoStrategy, WithinAFrameBudgetRefusesWhatItCannotWeigh) {

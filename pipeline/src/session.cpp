@@ -325,13 +325,14 @@ void Session::refine_within(const LevelRequest& request, AutoReport& r,
     for (int k = 1; k < AutoReport::refine_positions; ++k)
         positions.push_back(range.min + (range.max - range.min) * k / AutoReport::refine_positions);
     // A level of these boundaries: counted, and judged when it fits (giving up past give_up_at).
-    auto evaluate = [&](std::vector<double> boundaries, int round, double give_up_at) {
+    // `relaxed`: the relaxation of the start (its linear and isolated).
+    auto evaluate = [&](std::vector<double> boundaries, int round, double give_up_at, const LevelRequest& relaxed) {
         std::sort(boundaries.begin(), boundaries.end());
         AutoCandidate c;
         c.request.strategy = "user";
         c.request.boundaries = std::move(boundaries);
-        c.request.linear = AutoReport::refine_linear;
-        c.request.isolated = true;
+        c.request.linear = relaxed.linear;
+        c.request.isolated = relaxed.isolated;
         c.request.keep = request.keep;
         c.refinement_round = round;
         const Level level = decimation().level(c.request);
@@ -349,8 +350,18 @@ void Session::refine_within(const LevelRequest& request, AutoReport& r,
         static_cast<std::size_t>(AutoReport::refine_face_work / double(std::max<std::size_t>(faces, 1)));
     std::size_t evaluations = 1;
     constexpr double inf = std::numeric_limits<double>::infinity();
-    const std::size_t start = evaluate(decimation().level(r.candidates[r.chosen].at_n()).boundaries, 0, inf);
+    // Isolated removals may cost time where they join empty cells to visible ones (the frame
+    // then draws faces it culled): when the start does not fit so, the chosen level's own
+    // relaxation instead (it fits).
+    const LevelRequest chosen = r.candidates[r.chosen].at_n();
+    const std::vector<double> boundaries = decimation().level(chosen).boundaries;
+    LevelRequest isolated;
+    isolated.linear = AutoReport::refine_linear;
+    isolated.isolated = true;
+    std::size_t start = evaluate(boundaries, 0, inf, isolated);
+    if (!r.candidates[start].fits && evaluations++ < max_evaluations) start = evaluate(boundaries, 0, inf, chosen);
     if (!r.candidates[start].fits) return;
+    const LevelRequest relaxed = r.candidates[start].request;
     std::size_t best = start;
     for (int round = 1; round <= AutoReport::refine_rounds; ++round) {
         const std::vector<double> from = r.candidates[best].request.boundaries;
@@ -372,7 +383,7 @@ void Session::refine_within(const LevelRequest& request, AutoReport& r,
                 break;
             }
             const double bar = round_best ? r.candidates[*round_best].judged_error : r.candidates[best].judged_error;
-            const std::size_t i = evaluate(std::move(b), round, bar);
+            const std::size_t i = evaluate(std::move(b), round, bar, relaxed);
             const AutoCandidate& c = r.candidates[i];
             if (c.fits && c.judged_whole && c.judged_error < bar) round_best = i;
         }
@@ -384,7 +395,11 @@ void Session::refine_within(const LevelRequest& request, AutoReport& r,
         }
         if (!better || r.refinement_capped) break;
     }
-    if (r.candidates[best].judged_error < r.candidates[r.chosen].judged_error) r.chosen = best;
+    // The least judged error of all that fit (a last round's best that gained too little too).
+    for (std::size_t i = start; i < r.candidates.size(); ++i) {
+        const AutoCandidate& c = r.candidates[i];
+        if (c.fits && c.judged_whole && c.judged_error < r.candidates[r.chosen].judged_error) r.chosen = i;
+    }
 }
 
 Renderer& Session::renderer() {

@@ -144,7 +144,8 @@ struct AutoCandidate {
     double predicted_seconds = 0.0;
     bool fits = false;
     /// Within a frame budget, a level of the boundary refinement: the round that made it
-    /// (0 its start, the chosen level's boundaries with isolated removals); -1 otherwise.
+    /// (0 its start: the chosen level's boundaries with isolated removals, or with its own
+    /// relaxation when those do not fit); -1 otherwise.
     int refinement_round = -1;
     /// Its level at the N found: the same masks as its target request's, without its search
     /// (a refinement's request has no target: itself).
@@ -185,10 +186,11 @@ struct AutoReport {
     static constexpr std::array<double, 3> budget_targets_above{0.04, 0.08, 0.12};
     /// Within a frame budget, after the strategies' levels: the boundary refinement. From the
     /// chosen level's boundaries with isolated linear removals at refine_linear (they take
-    /// faces from smooth visible regions at a bounded error, which buys room in the budget),
-    /// each round adds the boundary of refine_positions - 1 evenly spaced over the range that
-    /// lowers the judged error most while the frame still fits, up to refine_rounds rounds and
-    /// while a round lowers it by at least refine_gain of itself.
+    /// faces from smooth visible regions at a bounded error, which buys room in the budget;
+    /// with the chosen level's own relaxation when that start does not fit), each round
+    /// makes the one move that lowers the judged error most while the frame still fits: one
+    /// of refine_positions - 1 values evenly spaced over the range added as a boundary, or one
+    /// boundary taken out; up to refine_rounds rounds, while a round gains refine_gain.
     static constexpr double refine_linear = 0.05;
     static constexpr int refine_positions = 32;
     static constexpr int refine_rounds = 8;
