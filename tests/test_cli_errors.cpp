@@ -223,6 +223,7 @@ const Case cases[] = {
     {"ErrorTinyImages", "error " + tiny + " --strategy uniform-range --buckets 2 --size 4", "--size", ""},
     {"ErrorLinearWithLocal", "error " + tiny + " --strategy local --linear 0.01", "--linear", ""},
     {"ErrorNegativeLinear", "error " + tiny + " --strategy features --buckets 2 --linear -1", "--linear", ""},
+    {"ErrorIsolatedWithoutFits", "error " + tiny + " --strategy features --buckets 2 --isolated", "--isolated", ""},
     {"ErrorToleranceWithoutLocal", "error " + tiny + " --strategy features --buckets 2 --tolerance 0.1", "--tolerance", ""},
     {"ErrorNanFreeStream", "error " + tiny + " --strategy features --buckets 2 --free-stream nan", "--free-stream", ""},
     {"BenchWithoutTf", "bench " + tiny + " --views 1 --size 16", "--tf", ""},

@@ -48,6 +48,17 @@ def test_target_and_linear_and_keep(fin):
     assert kept.faces_kept == kept.faces  # the box holds every vertex
 
 
+def test_isolated_removals_are_the_clis(fin):
+    iso = fin.decimate("features", buckets=4, linear=0.05, isolated=True)
+    j = cli_json("decimate", FIN, "--strategy", "features", "--buckets", 4, "--linear", 0.05, "--isolated")
+    assert without_timings(iso.report()) == without_timings(j)
+    assert j["isolated"] is True and iso.strategy == "features+linear+isolated"
+    # No two vertices the plane fits removed are neighbours: fewer go than without isolation.
+    assert iso.faces_kept > fin.decimate("features", buckets=4, linear=0.05).faces_kept
+    with pytest.raises(polyvol.Error, match="--isolated goes with --linear TOL"):
+        fin.decimate("features", buckets=4, isolated=True)
+
+
 def test_tf_strategy_takes_the_transfer_function(fin):
     lv = fin.decimate("tf", tf=TF)
     j = cli_json("decimate", FIN, "--strategy", "tf", "--tf", TF)
