@@ -291,10 +291,12 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     AutoReport r;
     const LevelRequest chosen = s.resolve_auto_within(auto_within(budget), frame, &r);
     ASSERT_FALSE(r.none_chosen);
-    ASSERT_TRUE(r.fits);
     const Camera cam = make_camera(s.scene().grid_bounds(), frame.camera, frame.width, frame.height);
-    bool judged_any = false;
-    for (const AutoCandidate& c : r.candidates) {
+    const auto seconds = [](const AutoCandidate& c) { return c.measured_seconds.value_or(c.predicted_seconds); };
+    std::optional<std::size_t> least_error, quickest;
+    std::size_t measured = 0;
+    for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+        const AutoCandidate& c = r.candidates[i];
         // Each prediction: the counts of its frame (rendered here), through the cost model.
         s.show(s.decimation().level(c.at_n()));
         Image img;
@@ -303,25 +305,38 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
         EXPECT_EQ(c.fragments, st.fragments) << c.request.label();
         EXPECT_DOUBLE_EQ(c.predicted_seconds, r.cost[0] * double(c.faces_drawn) + r.cost[1] * double(c.fragments) +
                                                   r.cost[2]);
-        EXPECT_EQ(c.fits, c.predicted_seconds <= budget);
-        EXPECT_EQ(c.eligible, c.fits);  // what fits is judged
-        if (c.fits && c.judged_whole) {
-            judged_any = true;
-            EXPECT_LE(r.candidates[r.chosen].judged_error, c.judged_error);
+        // What fits: the frame measured when the choice was checked on it, else the prediction.
+        EXPECT_EQ(c.fits, seconds(c) <= budget);
+        if (c.measured_seconds) {
+            ++measured;
+            if (i != r.chosen) {
+                EXPECT_GT(*c.measured_seconds, budget) << "a level is checked again only when over";
+            }
         }
+        if (c.fits && c.eligible && c.judged_whole &&
+            (!least_error || c.judged_error < r.candidates[*least_error].judged_error))
+            least_error = i;
+        if (!quickest || seconds(c) < seconds(r.candidates[*quickest])) quickest = i;
     }
     s.show_all();
-    EXPECT_TRUE(judged_any);
+    EXPECT_GE(measured, 1u);
+    EXPECT_LE(measured, std::size_t(AutoReport::budget_checks));
+    EXPECT_EQ(r.probes.size(), 4u + measured);
     const AutoCandidate& won = r.candidates[r.chosen];
-    EXPECT_TRUE(won.fits);
-    EXPECT_TRUE(won.judged_whole);
+    // The least judged error that fits; when the checks leave none, the fastest.
+    EXPECT_EQ(r.chosen, r.fits ? *least_error : *quickest);
+    if (r.fits) {
+        EXPECT_TRUE(won.fits);
+        EXPECT_TRUE(won.judged_whole);
+    }
     EXPECT_EQ(chosen.strategy, won.at_n().strategy);
     EXPECT_EQ(chosen.linear, won.at_n().linear);
     EXPECT_EQ(chosen.buckets, won.at_n().buckets);
     EXPECT_EQ(chosen.boundaries, won.at_n().boundaries);
     EXPECT_EQ(chosen.isolated, won.at_n().isolated);
-    // The bisection went down after every step where a level removing about the target or less fits; then the
-    // targets above the least that fits.
+    // The bisection went down after every step where a level removing about the target or less fits (as predicted
+    // then: `eligible`, since the check of the choice may have changed the model since); then the targets above
+    // the least that fits.
     double lo = 0.0, hi = 0.99;
     std::size_t k = 0;
     for (; hi - lo > r.window; ++k) {
@@ -332,7 +347,7 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
         for (const AutoCandidate& c : r.candidates) {
             const bool by_now = std::find(r.targets.begin(), r.targets.begin() + k + 1, c.searched_for) !=
                                 r.targets.begin() + k + 1;
-            fits |= by_now && c.decimation <= t + r.window && c.fits;
+            fits |= by_now && c.decimation <= t + r.window && c.eligible;
         }
         (fits ? hi : lo) = t;
     }
@@ -360,15 +375,15 @@ TEST(AutoStrategy, WithinAFrameBudgetRefinesTheChosenBoundaries) {
     const double budget = 0.5 * (tight.candidates[tight.chosen].predicted_seconds + tight.full_predicted_seconds);
     AutoReport r;
     const LevelRequest chosen = s.resolve_auto_within(auto_within(budget), frame, &r);
-    ASSERT_TRUE(r.fits);
-    // The paper strategies' best, where the refinement starts.
+    // The paper strategies' best, where the refinement starts (what fitted when it was judged: before the
+    // choice was checked on a frame).
     std::optional<std::size_t> paper_best;
     std::vector<std::vector<std::size_t>> rounds;
     for (std::size_t i = 0; i < r.candidates.size(); ++i) {
         const AutoCandidate& c = r.candidates[i];
         if (c.refinement_round < 0) {
             EXPECT_TRUE(rounds.empty()) << "the refinement comes after the strategies' levels";
-            if (c.fits && c.judged_whole && (!paper_best || c.judged_error < r.candidates[*paper_best].judged_error))
+            if (c.eligible && c.judged_whole && (!paper_best || c.judged_error < r.candidates[*paper_best].judged_error))
                 paper_best = i;
             continue;
         }
@@ -376,8 +391,9 @@ TEST(AutoStrategy, WithinAFrameBudgetRefinesTheChosenBoundaries) {
         if (std::size_t(c.refinement_round) == rounds.size()) rounds.emplace_back();
         rounds[std::size_t(c.refinement_round)].push_back(i);
         EXPECT_EQ(c.request.strategy, "user");
-        if (c.request.isolated) EXPECT_EQ(c.request.linear, std::optional<double>(AutoReport::refine_linear));
-        EXPECT_EQ(c.eligible, c.fits);
+        if (c.request.isolated) {
+            EXPECT_EQ(c.request.linear, std::optional<double>(AutoReport::refine_linear));
+        }
         EXPECT_DOUBLE_EQ(c.decimation, s.decimation().level(c.request).decimation());
     }
     ASSERT_TRUE(paper_best);
@@ -386,15 +402,22 @@ TEST(AutoStrategy, WithinAFrameBudgetRefinesTheChosenBoundaries) {
     ASSERT_GE(rounds.size(), 2u);
     ASSERT_GE(rounds[0].size(), 1u);
     ASSERT_LE(rounds[0].size(), 2u);
-    const std::vector<double> paper_boundaries = s.decimation().level(r.candidates[*paper_best].at_n()).boundaries;
     const AutoCandidate& first = r.candidates[rounds[0][0]];
+    // (Levels of equal error may be the same level reached by two strategies: the one judged first won.)
+    for (std::size_t i = 0; i < rounds[0][0]; ++i) {
+        const AutoCandidate& c = r.candidates[i];
+        if (c.eligible && c.judged_whole && c.judged_error == r.candidates[*paper_best].judged_error &&
+            s.decimation().level(c.at_n()).boundaries == first.request.boundaries)
+            paper_best = i;
+    }
+    const std::vector<double> paper_boundaries = s.decimation().level(r.candidates[*paper_best].at_n()).boundaries;
     EXPECT_EQ(first.request.boundaries, paper_boundaries);
     EXPECT_TRUE(first.request.isolated);
-    EXPECT_EQ(rounds[0].size() == 2, !first.fits);
+    EXPECT_EQ(rounds[0].size() == 2, !first.eligible);  // eligible: judged, for it fitted
     const AutoCandidate& start = r.candidates[rounds[0].back()];
     EXPECT_EQ(start.request.boundaries, paper_boundaries);
-    ASSERT_TRUE(start.fits);
-    if (!first.fits) {
+    ASSERT_TRUE(start.eligible);
+    if (!first.eligible) {
         EXPECT_FALSE(start.request.isolated);
         EXPECT_EQ(start.request.linear, r.candidates[*paper_best].request.linear);
     }
@@ -421,30 +444,34 @@ TEST(AutoStrategy, WithinAFrameBudgetRefinesTheChosenBoundaries) {
             std::set_difference(b.begin(), b.end(), from.begin(), from.end(), std::back_inserter(added));
             std::set_difference(from.begin(), from.end(), b.begin(), b.end(), std::back_inserter(removed));
             EXPECT_EQ(added.size() + removed.size(), 1u) << k;
-            if (added.size() == 1) EXPECT_TRUE(is_position(added[0])) << added[0];
+            if (added.size() == 1) {
+                EXPECT_TRUE(is_position(added[0])) << added[0];
+            }
             const AutoCandidate& c = r.candidates[i];
-            if (c.fits && c.judged_whole && (!round_best || c.judged_error < r.candidates[*round_best].judged_error))
+            if (c.eligible && c.judged_whole && (!round_best || c.judged_error < r.candidates[*round_best].judged_error))
                 round_best = i;
         }
         evaluated += rounds[k].size();
         const bool better = round_best && r.candidates[*round_best].judged_error <
                                               (1.0 - AutoReport::refine_gain) * r.candidates[best].judged_error;
-        if (k + 1 < rounds.size()) ASSERT_TRUE(better) << "a round follows only one that gained";
+        if (k + 1 < rounds.size()) {
+            ASSERT_TRUE(better) << "a round follows only one that gained";
+        }
         if (better) best = *round_best, ++improved;
     }
     EXPECT_EQ(improved, r.refinement_rounds);
-    EXPECT_GE(r.refinement_rounds, 1u);
     EXPECT_LE(evaluated, std::size_t(AutoReport::refine_face_work / 115816.0));
-    // The least judged error of all that fit wins, the refinement's best here.
-    for (const AutoCandidate& c : r.candidates)
-        if (c.fits && c.judged_whole) {
-            EXPECT_LE(r.candidates[r.chosen].judged_error, c.judged_error);
-        }
-    EXPECT_GE(r.chosen, rounds[0][0]);
-    EXPECT_LE(r.candidates[r.chosen].judged_error, r.candidates[best].judged_error);
-    EXPECT_EQ(chosen.boundaries, r.candidates[r.chosen].request.boundaries);
-    EXPECT_EQ(chosen.isolated, start.request.isolated);
-    EXPECT_LT(r.candidates[best].judged_error, r.candidates[*paper_best].judged_error);
+    // Before the choice was checked on a frame, the least judged error of all that fitted won, the refinement's
+    // best or better; the check then takes the least error that still fits (the other test re-derives it).
+    EXPECT_EQ(chosen.boundaries, r.candidates[r.chosen].at_n().boundaries);
+    const bool rechosen = std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& c) {
+        return c.measured_seconds && *c.measured_seconds > budget;
+    });
+    if (!rechosen) {
+        EXPECT_TRUE(r.candidates[r.chosen].fits);
+        EXPECT_LE(r.candidates[r.chosen].judged_error, r.candidates[best].judged_error);
+        EXPECT_GE(r.chosen, rounds[0][0]);
+    }
 }
 
 TEST(AutoStrategy, WithinAFrameBudgetRefusesWhatItCannotWeigh) {

@@ -157,6 +157,7 @@ json auto_json(const AutoReport& r) {
             cj["faces_drawn"] = c.faces_drawn;
             cj["fragments"] = c.fragments;
             cj["predicted_seconds"] = c.predicted_seconds;
+            if (c.measured_seconds) cj["measured_seconds"] = *c.measured_seconds;
             cj["fits"] = c.fits;
         }
         candidates.push_back(cj);

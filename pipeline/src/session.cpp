@@ -309,6 +309,7 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
             if (c.judged_whole && (!have || c.judged_error < r.candidates[r.chosen].judged_error)) r.chosen = i, have = true;
         }
         refine_within(request, r, predict);
+        check_within(frame, r, model, budget);
     }
     show_all();
     r.seconds = seconds_since(t0);
@@ -316,6 +317,38 @@ LevelRequest Session::resolve_auto_within(const LevelRequest& request, const Ren
     const LevelRequest chosen = r.candidates.at(r.chosen).at_n();
     if (report) *report = std::move(r);
     return chosen;
+}
+
+void Session::check_within(const RenderRequest& frame, AutoReport& r, FrameCostModel& model, double budget) {
+    for (int check = 0; check < AutoReport::budget_checks; ++check) {
+        AutoCandidate& won = r.candidates[r.chosen];
+        show(decimation().level(won.at_n()));
+        const CostSample sample = probe_frame(*this, frame, 1.0, &r.probe_frames);
+        r.probes.push_back(sample);
+        won.measured_seconds = sample.seconds;
+        if (sample.seconds <= budget) break;
+        // Over: the model learns this frame, and what fits is decided again (by the frame
+        // measured where there is one); the least judged error that fits, else the fastest.
+        model.add(sample.faces_drawn, sample.fragments, sample.seconds);
+        r.cost = model.coefficients();
+        std::optional<std::size_t> best;
+        for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+            AutoCandidate& c = r.candidates[i];
+            c.predicted_seconds = model.predict(static_cast<double>(c.faces_drawn), static_cast<double>(c.fragments));
+            c.fits = c.measured_seconds.value_or(c.predicted_seconds) <= budget;
+            if (c.fits && c.eligible && c.judged_whole && (!best || c.judged_error < r.candidates[*best].judged_error))
+                best = i;
+        }
+        if (!best) {
+            r.fits = false;
+            const auto seconds = [](const AutoCandidate& c) { return c.measured_seconds.value_or(c.predicted_seconds); };
+            for (std::size_t i = 0; i < r.candidates.size(); ++i)
+                if (seconds(r.candidates[i]) < seconds(r.candidates[r.chosen])) r.chosen = i;
+            break;
+        }
+        r.chosen = *best;
+    }
+    show_all();
 }
 
 void Session::refine_within(const LevelRequest& request, AutoReport& r,

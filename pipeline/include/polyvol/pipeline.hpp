@@ -142,6 +142,9 @@ struct AutoCandidate {
     /// the seconds the cost model predicts from them, and whether that is within the budget.
     std::size_t faces_drawn = 0, fragments = 0;
     double predicted_seconds = 0.0;
+    /// Within a frame budget, when its frame was rendered to check the choice (a probe): the
+    /// seconds measured, which then decide `fits` instead of the prediction.
+    std::optional<double> measured_seconds;
     bool fits = false;
     /// Within a frame budget, a level of the boundary refinement: the round that made it
     /// (0 its start: the chosen level's boundaries with isolated removals, or with its own
@@ -200,6 +203,10 @@ struct AutoReport {
     /// tetrahedra, none beyond its start at ten million (each move costs a bucket rule, a
     /// count and a judgement of the whole scene).
     static constexpr double refine_face_work = 6e7;
+    /// Within a frame budget, the choice checked: the chosen level's frame probed; when it is
+    /// over the budget the probe joins the cost model, every level is predicted again and the
+    /// least judged error that fits is chosen, up to this many probes.
+    static constexpr int budget_checks = 3;
     std::size_t refinement_rounds = 0;  ///< rounds that lowered the error
     bool refinement_capped = false;     ///< stopped at refine_face_work
     std::vector<double> targets;  ///< the targets searched, in order
@@ -473,6 +480,8 @@ struct SessionSetup {
 
 /// A loaded scene with one field: decimate it to any number of levels, show one, render it,
 /// measure it. The decimation and the renderer are built on first use.
+class FrameCostModel;  // polyvol/pipeline/budget.hpp
+
 class Session {
 public:
     Session(Scene scene, SessionSetup setup);
@@ -567,6 +576,8 @@ private:
     void judge(AutoCandidate& candidate, double give_up_at);
     /// judge() of the level shown now.
     void judge_shown(AutoCandidate& candidate, double give_up_at);
+    /// AutoReport::budget_checks: the chosen level's frame probed, the choice made again while over.
+    void check_within(const RenderRequest& frame, AutoReport& r, FrameCostModel& model, double budget);
     /// AutoReport::refine_linear and on, from r.chosen; `predict` counts the level shown.
     void refine_within(const LevelRequest& request, AutoReport& r, const std::function<void(AutoCandidate&)>& predict);
     /// One step of a search over targets: the candidates searched for `t` that were not met
