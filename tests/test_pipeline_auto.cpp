@@ -372,9 +372,22 @@ TEST(AutoStrategy, WithinAFrameBudgetRefinesTheChosenBoundaries) {
     const RenderRequest frame = fin_frame(tf);
     AutoReport tight;
     s.resolve_auto_within(auto_within(1e-9), frame, &tight);
-    const double budget = 0.5 * (tight.candidates[tight.chosen].predicted_seconds + tight.full_predicted_seconds);
+    // A budget some paper level fits (the probes of each call differ, so a budget between the fastest level's
+    // prediction and the whole scene's may fit none: then one nearer the whole scene's).
     AutoReport r;
-    const LevelRequest chosen = s.resolve_auto_within(auto_within(budget), frame, &r);
+    LevelRequest chosen;
+    double budget = 0.0;
+    for (const double towards_full : {0.5, 0.7, 0.85, 0.95}) {
+        budget = tight.candidates[tight.chosen].predicted_seconds +
+                 towards_full * (tight.full_predicted_seconds - tight.candidates[tight.chosen].predicted_seconds);
+        r = AutoReport{};
+        chosen = s.resolve_auto_within(auto_within(budget), frame, &r);
+        if (!r.none_chosen && std::any_of(r.candidates.begin(), r.candidates.end(), [](const AutoCandidate& c) {
+                return c.refinement_round < 0 && c.eligible;
+            }))
+            break;
+    }
+    ASSERT_FALSE(r.none_chosen);
     // The paper strategies' best, where the refinement starts (what fitted when it was judged: before the
     // choice was checked on a frame).
     std::optional<std::size_t> paper_best;
