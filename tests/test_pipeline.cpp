@@ -165,12 +165,15 @@ TEST(PipelineLevel, EqualsTheRuleCalledByHand) {
     lo.range = h.max - h.min;
     lo.isolated = true;
     const Mask fitted = decimate_local(g.topology, g.positions, s.decimation().values(0), lo);
-    for (const int n : {4, 6, 4}) {
+    lo.tolerance = 0.01;
+    const Mask fitted_finer = decimate_local(g.topology, g.positions, s.decimation().values(0), lo);
+    for (const auto& [n, tolerance] : {std::pair{4, 0.05}, {6, 0.05}, {4, 0.05}, {4, 0.01}, {6, 0.05}}) {
         pl::LevelRequest iso = counted("features", n);
-        iso.linear = 0.05;
+        iso.linear = tolerance;
         iso.isolated = true;
-        const Mask by_hand = remove_either(g.topology, decimate(g, "density", feature_boundaries(h, n)), fitted);
-        EXPECT_EQ(s.decimate(iso).masks[0].face_active, by_hand.face_active) << n;
+        const Mask by_hand = remove_either(g.topology, decimate(g, "density", feature_boundaries(h, n)),
+                                           tolerance == 0.05 ? fitted : fitted_finer);
+        EXPECT_EQ(s.decimate(iso).masks[0].face_active, by_hand.face_active) << n << " " << tolerance;
         EXPECT_LT(s.decimate(iso).faces_kept(), s.decimate(counted("features", n)).faces_kept()) << n;
     }
 }

@@ -464,6 +464,17 @@ TEST(AutoStrategy, WithinAFrameBudgetRefinesTheChosenBoundaries) {
             if (c.eligible && c.judged_whole && (!round_best || c.judged_error < r.candidates[*round_best].judged_error))
                 round_best = i;
         }
+        // Every move of the round was made, unless the work cap cut it short.
+        std::size_t positions_free = 0;
+        for (int j = 1; j < AutoReport::refine_positions; ++j)
+            positions_free += std::find(from.begin(), from.end(), h.min + (h.max - h.min) * j /
+                                                                             AutoReport::refine_positions) == from.end();
+        const std::size_t moves = positions_free + (from.size() > 1 ? from.size() : 0);
+        if (r.refinement_capped && k + 1 == rounds.size()) {
+            EXPECT_LE(rounds[k].size(), moves);
+        } else {
+            EXPECT_EQ(rounds[k].size(), moves) << k;
+        }
         evaluated += rounds[k].size();
         const bool better = round_best && r.candidates[*round_best].judged_error <
                                               (1.0 - AutoReport::refine_gain) * r.candidates[best].judged_error;
@@ -482,6 +493,10 @@ TEST(AutoStrategy, WithinAFrameBudgetRefinesTheChosenBoundaries) {
     });
     if (!rechosen) {
         EXPECT_TRUE(r.candidates[r.chosen].fits);
+        for (const AutoCandidate& c : r.candidates)
+            if (c.eligible && c.judged_whole) {
+                EXPECT_LE(r.candidates[r.chosen].judged_error, c.judged_error);
+            }
         EXPECT_LE(r.candidates[r.chosen].judged_error, r.candidates[best].judged_error);
         EXPECT_GE(r.chosen, rounds[0][0]);
     }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "polyvol/pipeline/budget.hpp"
 
@@ -44,6 +46,46 @@ TEST(FrameCostModel, KeepsOnlyTheLatestWindow) {
     FrameCostModel m;
     for (std::size_t i = 0; i < FrameCostModel::window + 10; ++i) m.add(100, 1000.0 + static_cast<double>(i), 0.001);
     EXPECT_EQ(m.samples(), FrameCostModel::window);
+}
+
+TEST(AutoWithinBudget, ChoosesAgainByTheMeasuredFrameWhereThereIsOne) {
+    // A model of 1 microsecond a face drawn and nothing else (three samples on that line).
+    FrameCostModel m;
+    m.add(1000, 10, 0.001);
+    m.add(2000, 70, 0.002);
+    m.add(4000, 30, 0.004);
+    ASSERT_NEAR(m.predict(3000, 0), 0.003, 1e-7);
+    auto candidate = [](std::size_t faces, double error, bool judged, std::optional<double> measured) {
+        AutoCandidate c;
+        c.faces_drawn = faces;
+        c.judged_error = error;
+        c.eligible = judged;
+        c.measured_seconds = measured;
+        return c;
+    };
+    std::vector<AutoCandidate> c = {
+        candidate(2000, 0.01, true, 0.0045),     // predicted 2 ms, but measured over a 3 ms budget
+        candidate(2500, 0.02, true, {}),         // 2.5 ms: the least error that fits
+        candidate(1000, 0.0, false, {}),         // fits, never judged (its error means nothing)
+        candidate(2800, 0.015, true, {}),        // fits, judged only in part
+        candidate(3500, 0.001, true, {}),        // predicted over
+        candidate(1500, 0.03, true, 0.0029),     // measured within
+    };
+    c[3].judged_whole = false;
+    const std::optional<std::size_t> best = choose_again_within(c, m, 0.003);
+    ASSERT_TRUE(best);
+    EXPECT_EQ(*best, 1u);
+    const bool fits[] = {false, true, true, true, false, true};
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        EXPECT_NEAR(c[i].predicted_seconds, m.predict(double(c[i].faces_drawn), 0.0), 1e-15) << i;
+        EXPECT_NEAR(c[i].predicted_seconds, 1e-6 * double(c[i].faces_drawn), 1e-7) << i;
+        EXPECT_EQ(c[i].fits, fits[i]) << i;
+    }
+    // Nothing judged whole fits: none.
+    c[1].judged_error = 0.5;
+    c[1].measured_seconds = 0.0031;
+    c[5].eligible = false;
+    EXPECT_FALSE(choose_again_within(c, m, 0.003));
 }
 
 TEST(BudgetController, ChoosesTheFinestLevelThatFits) {

@@ -331,14 +331,7 @@ void Session::check_within(const RenderRequest& frame, AutoReport& r, FrameCostM
         // measured where there is one); the least judged error that fits, else the fastest.
         model.add(sample.faces_drawn, sample.fragments, sample.seconds);
         r.cost = model.coefficients();
-        std::optional<std::size_t> best;
-        for (std::size_t i = 0; i < r.candidates.size(); ++i) {
-            AutoCandidate& c = r.candidates[i];
-            c.predicted_seconds = model.predict(static_cast<double>(c.faces_drawn), static_cast<double>(c.fragments));
-            c.fits = c.measured_seconds.value_or(c.predicted_seconds) <= budget;
-            if (c.fits && c.eligible && c.judged_whole && (!best || c.judged_error < r.candidates[*best].judged_error))
-                best = i;
-        }
+        const std::optional<std::size_t> best = choose_again_within(r.candidates, model, budget);
         if (!best) {
             r.fits = false;
             const auto seconds = [](const AutoCandidate& c) { return c.measured_seconds.value_or(c.predicted_seconds); };
