@@ -95,6 +95,9 @@ void check_parameter_lists(const BenchArgs& a, const CLI::App& cmd) {
         if (name.ends_with("+linear")) {
             relaxed = true;
             name.resize(name.size() - 7);
+        } else if (name.ends_with("+isolated")) {
+            name.resize(name.size() - 9);
+            relaxed = relaxed || name != "local";
         }
         if (name == "tf") tf = true;
         if (fixed) continue;  // S:P takes its parameter from the entry
@@ -114,7 +117,7 @@ void check_parameter_lists(const BenchArgs& a, const CLI::App& cmd) {
                     "are the local baseline's; --strategies has no 'local' entry (local:P fixes its own)");
     refuse_if_given(cmd, "--tf-use", !tf, "thins the tf strategy's boundaries; --strategies has no 'tf' entry");
     refuse_if_given(cmd, "--linear-tolerance", !relaxed,
-                    "is the tolerance of the S+linear entries; --strategies has none");
+                    "is the tolerance of the S+linear and S+isolated entries; --strategies has none");
 }
 
 void run(const BenchArgs& a, const CLI::App& cmd) {
@@ -237,7 +240,7 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--strategies", a->sweep.strategies,
                     "Comma-separated: uniform-range, uniform-histogram, curvature, features, tf, local, auto (at each "
                     "target), auto-error (auto at maximum errors 0.02, 0.03, 0.05, 0.08); S+linear for strategy S "
-                    "relaxed by plane fits (polyvol's own); S:P fixes S's N (or local's tolerance, auto's target, "
+                    "relaxed by plane fits (polyvol's own), S+isolated with isolated removals (--isolated); S:P fixes S's N (or local's tolerance, auto's target, "
                     "auto-error's error) to P")
         ->delimiter(',');
     cmd->add_option("--buckets", a->sweep.buckets, "The counted strategies' N values, comma-separated")->delimiter(',');

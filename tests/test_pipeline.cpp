@@ -375,6 +375,21 @@ TEST(PipelineSweep, PlansEveryEntry) {
     EXPECT_EQ(errors[2].parameter, "max-error=0.05");
     r.strategies = {"auto-error+linear"};
     EXPECT_THROW(pl::plan_sweep(r), Error);
+    // Isolated removals: a bucket strategy's at the linear tolerance, the local baseline's at its own.
+    r.strategies = {"features+isolated", "local+isolated"};
+    r.linear_tolerance = 0.05;
+    const auto isolated = pl::plan_sweep(r);
+    ASSERT_EQ(isolated.size(), 2u + 1u);
+    EXPECT_EQ(isolated[0].parameter, "N=2 linear=0.05 isolated");
+    EXPECT_EQ(isolated[0].request.label(), "features+linear+isolated");
+    EXPECT_EQ(isolated[2].parameter, "tol=0.5 isolated");
+    EXPECT_EQ(isolated[2].request.label(), "local+isolated");
+    EXPECT_FALSE(isolated[2].request.linear);
+    for (const auto& l : isolated) EXPECT_NO_THROW(l.request.check("--strategies", true));
+    for (const char* bad : {"auto+isolated", "auto-error+isolated", "local+linear"}) {
+        r.strategies = {bad};
+        EXPECT_THROW(pl::plan_sweep(r), Error) << bad;
+    }
     r.strategies = {"nope"};
     EXPECT_THROW(pl::plan_sweep(r), Error);
 }

@@ -29,10 +29,13 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
                 throw Error("--strategies: '" + entry + "': the parameter after ':' is not a number");
             fixed = v;
         }
-        // "S+linear": strategy S with polyvol's linear relaxation at the linear tolerance.
-        const bool relaxed = name.ends_with("+linear");
-        const std::string s = relaxed ? name.substr(0, name.size() - 7) : name;
-        if (relaxed && s == "local") throw Error("--strategies: local+linear means nothing: local is all plane fits");
+        // "S+linear": strategy S with polyvol's linear relaxation at the linear tolerance;
+        // "S+isolated" the same with isolated removals (local+isolated: the local baseline's).
+        const bool isolated = name.ends_with("+isolated");
+        const bool plus_linear = name.ends_with("+linear");
+        const std::string s = name.substr(0, name.size() - (isolated ? 9 : plus_linear ? 7 : 0));
+        if (plus_linear && s == "local") throw Error("--strategies: local+linear means nothing: local is all plane fits");
+        const bool relaxed = plus_linear || (isolated && s != "local");
         const std::size_t first = levels.size();
         auto add = [&](std::string parameter, auto&& set) {
             SweepLevel l;
@@ -43,11 +46,15 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
                 l.request.linear = a.linear_tolerance;
                 l.parameter += (l.parameter.empty() ? "" : " ") + std::string("linear=") + format("%g", a.linear_tolerance);
             }
+            if (isolated) {
+                l.request.isolated = true;
+                l.parameter += (l.parameter.empty() ? "" : " ") + std::string("isolated");
+            }
             levels.push_back(std::move(l));
         };
         if (s == "auto") {
             // auto takes targets: the sweep's (--targets), a fixed one ("auto:0.6"), or a ladder.
-            if (relaxed) throw Error("--strategies: auto+linear means nothing: auto weighs linear regions itself");
+            if (relaxed) throw Error("--strategies: " + name + " means nothing: auto weighs linear regions itself");
             const std::vector<double> targets =
                 fixed ? std::vector<double>{*fixed}
                       : !a.targets.empty() ? a.targets : std::vector<double>{0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
@@ -57,7 +64,7 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
         }
         if (s == "auto-error") {
             // auto with a maximum error ("auto-error:0.05", or a ladder of errors).
-            if (relaxed) throw Error("--strategies: auto-error+linear means nothing: auto weighs linear regions itself");
+            if (relaxed) throw Error("--strategies: " + name + " means nothing: auto weighs linear regions itself");
             const std::vector<double> errors = fixed ? std::vector<double>{*fixed} : a.max_errors;
             for (double e : errors)
                 add("max-error=" + format("%g", e), [&](LevelRequest& c) {
@@ -79,7 +86,8 @@ std::vector<SweepLevel> plan_sweep(const SweepRequest& a) {
         if (s != "user" && std::find(std::begin(sweepable), std::end(sweepable), s) == std::end(sweepable))
             throw Error("--strategies: unknown strategy '" + entry +
                         "' (there are: uniform-range, uniform-histogram, curvature, features, tf, local, auto, auto-error; "
-                        "S+linear relaxes S (not local or auto); S:P fixes S's N, local's tolerance, auto's target or "
+                        "S+linear relaxes S (not local or auto), S+isolated with isolated removals; S:P fixes S's N, "
+                        "local's tolerance, auto's target or "
                         "auto-error's maximum error, to P)");
         const Strategy st = naming_option("--strategies", [&] { return parse_strategy(s); });
         if (st == Strategy::user) throw Error("--strategies: 'user' needs its own boundaries; use polyvol error");

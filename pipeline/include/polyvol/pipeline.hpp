@@ -426,7 +426,8 @@ struct SweepLevel {
 };
 
 struct SweepRequest {
-    /// Entries: a strategy; "S+linear" for S relaxed at linear_tolerance; "S:P" fixes S's N
+    /// Entries: a strategy; "S+linear" for S relaxed at linear_tolerance ("S+isolated": with
+    /// isolated removals, LevelRequest::isolated); "S:P" fixes S's N
     /// (or local's tolerance) to P.
     /// "auto" takes the targets (or "auto:T", or 0.2 .. 0.9 without targets); "auto-error" is
     /// auto with each of max_errors as its maximum error (or "auto-error:E").
