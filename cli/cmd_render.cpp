@@ -279,10 +279,29 @@ void run(const RenderArgs& a, const CLI::App& cmd) {
             const pipeline::AutoCandidate& won = r.candidates.at(r.chosen);
             char judged[48] = "none fits: the fastest";
             if (r.fits) std::snprintf(judged, sizeof judged, "judged error %.4g", won.judged_error);
-            std::printf("auto within %.1f ms: %s N=%d (%.1f%% of faces removed), predicted %.1f ms, %s; %zu levels "
+            // A paper strategy at its N, or the refinement's own boundaries (after its rounds).
+            std::string what = won.request.label() + " N=" + std::to_string(won.buckets);
+            const auto number = [](const char* f, double v) {
+                char out[32];
+                std::snprintf(out, sizeof out, f, v);
+                return std::string(out);
+            };
+            if (won.refinement_round >= 0) {
+                what = "refined boundaries (" + std::to_string(won.request.boundaries.size()) + ":";
+                for (const double b : won.request.boundaries) what += " " + number("%.4g", b);
+                what += ")";
+                if (won.request.linear)
+                    what += std::string(" + ") + (won.request.isolated ? "isolated " : "") + "linear " +
+                            number("%g", *won.request.linear);
+                what += ", round " + std::to_string(won.refinement_round);
+            }
+            char measured[48] = "";
+            if (won.measured_seconds)
+                std::snprintf(measured, sizeof measured, " (probed %.1f ms)", 1e3 * *won.measured_seconds);
+            std::printf("auto within %.1f ms: %s (%.1f%% of faces removed), predicted %.1f ms%s, %s; %zu levels "
                         "predicted in %.2f s\n",
-                        1e3 * *budget, won.request.label().c_str(), won.buckets, 100.0 * won.decimation,
-                        1e3 * won.predicted_seconds, judged, r.candidates.size(), r.seconds);
+                        1e3 * *budget, what.c_str(), 100.0 * won.decimation, 1e3 * won.predicted_seconds, measured,
+                        judged, r.candidates.size(), r.seconds);
         }
     }
     if (budgeted)
