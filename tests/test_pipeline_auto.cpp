@@ -292,7 +292,9 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     const LevelRequest chosen = s.resolve_auto_within(auto_within(budget), frame, &r);
     ASSERT_FALSE(r.none_chosen);
     const Camera cam = make_camera(s.scene().grid_bounds(), frame.camera, frame.width, frame.height);
-    const auto seconds = [](const AutoCandidate& c) { return c.measured_seconds.value_or(c.predicted_seconds); };
+    const auto seconds = [&](const AutoCandidate& c) {
+        return c.measured_seconds.value_or(r.prediction_scale * c.predicted_seconds);
+    };
     std::optional<std::size_t> least_error, quickest;
     std::size_t measured = 0;
     for (std::size_t i = 0; i < r.candidates.size(); ++i) {
@@ -305,7 +307,8 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
         EXPECT_EQ(c.fragments, st.fragments) << c.request.label();
         EXPECT_DOUBLE_EQ(c.predicted_seconds, r.cost[0] * double(c.faces_drawn) + r.cost[1] * double(c.fragments) +
                                                   r.cost[2]);
-        // What fits: the frame measured when the choice was checked on it, else the prediction.
+        // What fits: the frame measured when the choice was checked on it, else the prediction (scaled by the
+        // most the model missed a frame measured over the budget).
         EXPECT_EQ(c.fits, seconds(c) <= budget);
         if (c.measured_seconds) {
             ++measured;
@@ -322,6 +325,15 @@ TEST(AutoStrategy, WithinAFrameBudgetTakesTheLeastErrorAmongTheLevelsPredictedTo
     EXPECT_GE(measured, 1u);
     EXPECT_LE(measured, std::size_t(AutoReport::budget_checks));
     EXPECT_EQ(r.probes.size(), 4u + measured);
+    // Scaled only after a check over the budget (by each check's model, so not re-derived here).
+    const bool over = std::any_of(r.candidates.begin(), r.candidates.end(), [&](const AutoCandidate& c) {
+        return c.measured_seconds && *c.measured_seconds > budget;
+    });
+    if (over) {
+        EXPECT_GE(r.prediction_scale, 1.0);
+    } else {
+        EXPECT_EQ(r.prediction_scale, 1.0);
+    }
     const AutoCandidate& won = r.candidates[r.chosen];
     // The least judged error that fits; when the checks leave none, the fastest.
     EXPECT_EQ(r.chosen, r.fits ? *least_error : *quickest);

@@ -81,6 +81,12 @@ TEST(AutoWithinBudget, ChoosesAgainByTheMeasuredFrameWhereThereIsOne) {
         EXPECT_NEAR(c[i].predicted_seconds, 1e-6 * double(c[i].faces_drawn), 1e-7) << i;
         EXPECT_EQ(c[i].fits, fits[i]) << i;
     }
+    // Predictions scaled: 2.8 ms x 1.1 no longer fits, 2.5 ms x 1.1 does; measured frames decide alone.
+    EXPECT_EQ(choose_again_within(c, m, 0.003, 1.1), std::optional<std::size_t>(1));
+    EXPECT_FALSE(c[3].fits);
+    EXPECT_TRUE(c[5].fits);
+    EXPECT_EQ(choose_again_within(c, m, 0.003, 1.25), std::optional<std::size_t>(5));
+    EXPECT_FALSE(c[1].fits);
     // Nothing judged whole fits: none.
     c[1].judged_error = 0.5;
     c[1].measured_seconds = 0.0031;

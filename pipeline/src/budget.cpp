@@ -229,12 +229,12 @@ RenderRequest at_scale(const RenderRequest& request, double scale) {
 }  // namespace
 
 std::optional<std::size_t> choose_again_within(std::span<AutoCandidate> candidates, const FrameCostModel& model,
-                                               double budget) {
+                                               double budget, double scale) {
     std::optional<std::size_t> best;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
         AutoCandidate& c = candidates[i];
         c.predicted_seconds = model.predict(static_cast<double>(c.faces_drawn), static_cast<double>(c.fragments));
-        c.fits = c.measured_seconds.value_or(c.predicted_seconds) <= budget;
+        c.fits = c.measured_seconds.value_or(scale * c.predicted_seconds) <= budget;
         if (c.fits && c.eligible && c.judged_whole && (!best || c.judged_error < candidates[*best].judged_error))
             best = i;
     }

@@ -191,6 +191,7 @@ json auto_json(const AutoReport& r) {
         j["fits"] = r.fits;
         j["refinement_rounds"] = r.refinement_rounds;
         j["refinement_capped"] = r.refinement_capped;
+        j["prediction_scale"] = r.prediction_scale;
     }
     return j;
 }

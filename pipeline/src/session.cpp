@@ -331,10 +331,20 @@ void Session::check_within(const RenderRequest& frame, AutoReport& r, FrameCostM
         // measured where there is one); the least judged error that fits, else the fastest.
         model.add(sample.faces_drawn, sample.fragments, sample.seconds);
         r.cost = model.coefficients();
-        const std::optional<std::size_t> best = choose_again_within(r.candidates, model, budget);
+        // One sample among several moves a least-squares fit little near the levels at the
+        // budget's edge (many alike, after the refinement): their predictions are also scaled
+        // by how far the refitted model still misses the frames measured.
+        for (const AutoCandidate& c : r.candidates)
+            if (c.measured_seconds)
+                r.prediction_scale = std::max(
+                    r.prediction_scale,
+                    *c.measured_seconds / model.predict(static_cast<double>(c.faces_drawn), static_cast<double>(c.fragments)));
+        const std::optional<std::size_t> best = choose_again_within(r.candidates, model, budget, r.prediction_scale);
         if (!best) {
             r.fits = false;
-            const auto seconds = [](const AutoCandidate& c) { return c.measured_seconds.value_or(c.predicted_seconds); };
+            const auto seconds = [&](const AutoCandidate& c) {
+                return c.measured_seconds.value_or(r.prediction_scale * c.predicted_seconds);
+            };
             for (std::size_t i = 0; i < r.candidates.size(); ++i)
                 if (seconds(r.candidates[i]) < seconds(r.candidates[r.chosen])) r.chosen = i;
             break;

@@ -204,9 +204,13 @@ struct AutoReport {
     /// count and a judgement of the whole scene).
     static constexpr double refine_face_work = 6e7;
     /// Within a frame budget, the choice checked: the chosen level's frame probed; when it is
-    /// over the budget the probe joins the cost model, every level is predicted again and the
-    /// least judged error that fits is chosen, up to this many probes.
+    /// over the budget the probe joins the cost model, every level is predicted again (and
+    /// scaled, prediction_scale) and the least judged error that fits is chosen, up to this many
+    /// probes.
     static constexpr int budget_checks = 3;
+    /// After a check over the budget, unmeasured levels fit by their prediction times this: the
+    /// most the refitted model under-predicts a frame measured (1 before any check fails).
+    double prediction_scale = 1.0;
     std::size_t refinement_rounds = 0;  ///< rounds that lowered the error
     bool refinement_capped = false;     ///< stopped at refine_face_work
     std::vector<double> targets;  ///< the targets searched, in order

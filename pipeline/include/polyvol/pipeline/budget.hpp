@@ -122,10 +122,10 @@ struct BudgetRender {
 
 /// The automatic strategy's choice within `budget` made again after `model` changed: every
 /// candidate predicted again from its counts, fitting by its measured frame where it has one
-/// (AutoCandidate::measured_seconds) and by the prediction elsewhere; returns the least judged
-/// error among those judged whole (`eligible`) that fit, none when none does.
+/// (AutoCandidate::measured_seconds) and by the prediction times `scale` elsewhere; returns the
+/// least judged error among those judged whole (`eligible`) that fit, none when none does.
 std::optional<std::size_t> choose_again_within(std::span<AutoCandidate> candidates, const FrameCostModel& model,
-                                               double budget);
+                                               double budget, double scale = 1.0);
 
 /// The median of three frames of `request` at `scale` of its size with the session's current
 /// masks (one frame on a shared machine can take twice as long, and the first after a mask
