@@ -240,8 +240,8 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--strategies", a->sweep.strategies,
                     "Comma-separated: uniform-range, uniform-histogram, curvature, features, tf, local, auto (at each "
                     "target), auto-error (auto at maximum errors 0.02, 0.03, 0.05, 0.08); S+linear for strategy S "
-                    "relaxed by plane fits (polyvol's own), S+isolated with isolated removals (--isolated); S:P fixes S's N (or local's tolerance, auto's target, "
-                    "auto-error's error) to P")
+                    "relaxed by plane fits (polyvol's own), S+isolated with isolated removals (--isolated); S:P "
+                    "fixes S's N (or local's tolerance, auto's target, auto-error's error) to P")
         ->delimiter(',');
     cmd->add_option("--buckets", a->sweep.buckets, "The counted strategies' N values, comma-separated")->delimiter(',');
     cmd->add_option("--targets", a->sweep.targets, "Instead of --buckets: wanted decimations (0..1), N searched")

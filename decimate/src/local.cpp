@@ -133,9 +133,9 @@ Mask decimate_local(const Topology& t, std::span<const glm::dvec3> positions, st
             bool keep = false;
             for (const auto& reg : o.keep) keep = keep || reg.contains(positions[v]);
             if (keep) continue;
-            bool neighbour_went = false;
-            for (const Index u : t.vertex_neighbours(VertexHandle(v))) neighbour_went = neighbour_went || !mask.vertex_active[u];
-            if (!neighbour_went) mask.vertex_active[v] = 0;
+            const auto around = t.vertex_neighbours(VertexHandle(v));
+            if (std::all_of(around.begin(), around.end(), [&](Index u) { return mask.vertex_active[u] != 0; }))
+                mask.vertex_active[v] = 0;
         }
     } else {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 8192), [&](const tbb::blocked_range<std::size_t>& r) {

@@ -194,13 +194,14 @@ const std::vector<NeighbourhoodFits>& PreparedDecimation::fits() {
 
 std::vector<Mask> PreparedDecimation::local(double tolerance, bool isolated, std::span<const DecimateOptions> options) {
     const auto& f = fits();
-    std::vector<std::vector<ImportanceRegion>> keep;
-    for (const DecimateOptions& o : options) keep.push_back(o.keep);
-    const auto same_keep = [&] {
-        return std::equal(keep.begin(), keep.end(), isolated_->keep.begin(), isolated_->keep.end(),
-                          [](const auto& a, const auto& b) { return same_regions(a, b); });
-    };
-    if (isolated && isolated_ && isolated_->tolerance == tolerance && same_keep()) return isolated_->masks;
+    std::vector<std::vector<ImportanceRegion>> keep;  // the key of the isolated masks kept
+    if (isolated) {
+        for (const DecimateOptions& o : options) keep.push_back(o.keep);
+        if (isolated_ && isolated_->tolerance == tolerance &&
+            std::equal(keep.begin(), keep.end(), isolated_->keep.begin(), isolated_->keep.end(),
+                       [](const auto& a, const auto& b) { return same_regions(a, b); }))
+            return isolated_->masks;
+    }
     std::vector<Mask> masks;
     for (std::size_t g = 0; g < grids_.size(); ++g)
         masks.push_back(decimate_local(grids_[g].grid->topology, grids_[g].grid->positions, grids_[g].values, f[g],

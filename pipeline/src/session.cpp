@@ -335,10 +335,11 @@ void Session::check_within(const RenderRequest& frame, AutoReport& r, FrameCostM
         // budget's edge (many alike, after the refinement): their predictions are also scaled
         // by how far the refitted model still misses the frames measured.
         for (const AutoCandidate& c : r.candidates)
-            if (c.measured_seconds)
-                r.prediction_scale = std::max(
-                    r.prediction_scale,
-                    *c.measured_seconds / model.predict(static_cast<double>(c.faces_drawn), static_cast<double>(c.fragments)));
+            if (c.measured_seconds) {
+                const double predicted =
+                    model.predict(static_cast<double>(c.faces_drawn), static_cast<double>(c.fragments));
+                r.prediction_scale = std::max(r.prediction_scale, *c.measured_seconds / predicted);
+            }
         const std::optional<std::size_t> best = choose_again_within(r.candidates, model, budget, r.prediction_scale);
         if (!best) {
             r.fits = false;
@@ -351,7 +352,6 @@ void Session::check_within(const RenderRequest& frame, AutoReport& r, FrameCostM
         }
         r.chosen = *best;
     }
-    show_all();
 }
 
 void Session::refine_within(const LevelRequest& request, AutoReport& r,
@@ -360,8 +360,9 @@ void Session::refine_within(const LevelRequest& request, AutoReport& r,
     std::vector<double> positions;
     for (int k = 1; k < AutoReport::refine_positions; ++k)
         positions.push_back(range.min + (range.max - range.min) * k / AutoReport::refine_positions);
-    // A level of these boundaries: counted, and judged when it fits (giving up past give_up_at).
-    // `relaxed`: the relaxation of the start (its linear and isolated).
+    // A level of these boundaries: counted, and judged when it fits (giving up past give_up_at);
+    // the least judged error of all that fit is chosen (a last round's best that gained too
+    // little too). `relaxed`: the relaxation of the start (its linear and isolated).
     auto evaluate = [&](std::vector<double> boundaries, int round, double give_up_at, const LevelRequest& relaxed) {
         std::sort(boundaries.begin(), boundaries.end());
         AutoCandidate c;
@@ -378,7 +379,9 @@ void Session::refine_within(const LevelRequest& request, AutoReport& r,
         c.eligible = c.fits;
         if (c.fits) judge_shown(c, give_up_at);
         r.candidates.push_back(c);
-        return r.candidates.size() - 1;
+        const std::size_t i = r.candidates.size() - 1;
+        if (c.fits && c.judged_whole && c.judged_error < r.candidates[r.chosen].judged_error) r.chosen = i;
+        return i;
     };
     std::size_t faces = 0;
     for (const Grid& g : scene_->grids()) faces += g.topology.n_faces();
@@ -430,11 +433,6 @@ void Session::refine_within(const LevelRequest& request, AutoReport& r,
             ++r.refinement_rounds;
         }
         if (!better || r.refinement_capped) break;
-    }
-    // The least judged error of all that fit (a last round's best that gained too little too).
-    for (std::size_t i = start; i < r.candidates.size(); ++i) {
-        const AutoCandidate& c = r.candidates[i];
-        if (c.fits && c.judged_whole && c.judged_error < r.candidates[r.chosen].judged_error) r.chosen = i;
     }
 }
 

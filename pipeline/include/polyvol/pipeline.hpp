@@ -199,9 +199,9 @@ struct AutoReport {
     static constexpr int refine_rounds = 8;
     static constexpr double refine_gain = 0.01;
     /// The refinement evaluates levels of at most this many faces in all (levels x the
-    /// scene's faces): every move on the blunt fin, a round's first moves at a million
-    /// tetrahedra, none beyond its start at ten million (each move costs a bucket rule, a
-    /// count and a judgement of the whole scene).
+    /// scene's faces): every move on the blunt fin, a round's first 28 levels at a million
+    /// tetrahedra, its start and two more at ten million (each costs a bucket rule, a count
+    /// and a judgement of the whole scene).
     static constexpr double refine_face_work = 6e7;
     /// Within a frame budget, the choice checked: the chosen level's frame probed; when it is
     /// over the budget the probe joins the cost model, every level is predicted again (and
@@ -483,10 +483,10 @@ struct SessionSetup {
     std::vector<std::string> walls;  ///< wall specs (wall_flags)
 };
 
-/// A loaded scene with one field: decimate it to any number of levels, show one, render it,
-/// measure it. The decimation and the renderer are built on first use.
 class FrameCostModel;  // polyvol/pipeline/budget.hpp
 
+/// A loaded scene with one field: decimate it to any number of levels, show one, render it,
+/// measure it. The decimation and the renderer are built on first use.
 class Session {
 public:
     Session(Scene scene, SessionSetup setup);
